@@ -1,0 +1,1 @@
+"""drakeloop: model-based control, learning and optimisation of robots, built on Drake."""
