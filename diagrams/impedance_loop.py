@@ -1,0 +1,324 @@
+"""The arm under Cartesian impedance control against the world's surface.
+
+    motion_generator ─► controller ─► servo ─► plant ─► ft_sensor ─┐
+                            ▲                    │                 │
+                            └────── state ───────┴──── wrench ◄────┘
+
+`MakeImpedanceLoop` builds it from a `Scenario`, with the controller either fused
+(`CartesianImpedanceController`, one callback) or wired up from its blocks.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+from pydrake.geometry import (
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    ProximityProperties,
+    Role,
+    RoleAssign,
+)
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import (
+    JointActuatorIndex,
+    PdControllerGains,
+    SpatialInertia,
+)
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Gain, RandomSource, ZeroOrderHold
+from pydrake.common import RandomDistribution
+from pydrake.trajectories import PiecewisePose
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.scenario import ROBOTS, WORLDS, Scenario, ValidateScenario
+from drakeloop.systems.actuators.joint_velocity_servo import JointVelocityServo
+from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers.acceleration_integrator import (
+    AccelerationIntegrator,
+)
+from drakeloop.systems.controllers.cartesian_impedance_controller import (
+    CartesianImpedanceController,
+)
+from drakeloop.systems.controllers.cartesian_to_joint_velocity import (
+    CartesianToJointVelocity,
+)
+from drakeloop.systems.controllers.force_generator import ForceGenerator
+from drakeloop.systems.controllers.force_regulator import ForceRegulator
+from drakeloop.systems.controllers.motion_generator import MotionGenerator
+from drakeloop.systems.controllers.payload_compensator import PayloadCompensator
+from drakeloop.systems.sensors.force_torque_sensor import ForceTorqueSensor
+from drakeloop.systems.sensors.one_euro_filter import OneEuroFilter
+from drakeloop.systems.sensors.tool_state_sensor import ToolStateSensor
+
+# Ports the loop exports, each from the named subsystem's port.
+EXPORTED_OUTPUTS = (
+    "state", "wrench", "interaction_wrench", "joint_velocity_command",
+    "cartesian_velocity_command", "brake_factor", "desired_pose",
+)
+
+
+class ContactGeometry(NamedTuple):
+    """Where the experiment starts, found from the built plant."""
+
+    q0: np.ndarray           # (n,) rad, the start configuration
+    surface_height: float    # m, z of the surface's top face in W
+    X_WT0: RigidTransform    # the tool centre point's start pose
+
+
+def _SetSurfaceContact(plant, scene_graph, body_name, geometry_name, contact):
+    """Replaces the surface's proximity properties with the scenario's."""
+    inspector = scene_graph.model_inspector()
+    frame_id = plant.GetBodyFrameIdOrThrow(plant.GetBodyByName(body_name).index())
+    for geometry_id in inspector.GetGeometries(frame_id, Role.kProximity):
+        if inspector.GetName(geometry_id).endswith(geometry_name):
+            props = ProximityProperties(
+                inspector.GetProximityProperties(geometry_id))
+            props.UpdateProperty(
+                "material", "point_contact_stiffness", contact.stiffness)
+            props.UpdateProperty(
+                "material", "hunt_crossley_dissipation", contact.dissipation)
+            props.UpdateProperty(
+                "material", "coulomb_friction",
+                CoulombFriction(contact.friction, contact.friction))
+            scene_graph.AssignRole(
+                plant.get_source_id(), geometry_id, props, RoleAssign.kReplace)
+            return inspector.GetShape(geometry_id), inspector.GetPoseInFrame(
+                geometry_id)
+    raise ValueError(
+        f"world: no collision geometry '{geometry_name}' on body '{body_name}'")
+
+
+def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
+    """Builds the arm, world, servo, sensor and impedance controller of a scenario.
+
+    Subsystems: "plant", "scene_graph", "servo", "ft_sensor", "motion_generator",
+    and "controller" (fused) or "force_filter", "tool_state", "payload_compensator",
+    "force_generator", "force_regulator", "acceleration_integrator",
+    "cartesian_to_joint_velocity", "command_hold" (wired up); "sensor_noise" when
+    the sensor is noisy. Exported outputs: see `EXPORTED_OUTPUTS`. The diagram's
+    default Context starts the tool `start_height` above the surface, at rest.
+
+    Args:
+        scenario: validated here; not modified.
+        meshcat: if given, the scene (and contact forces) are drawn there.
+    """
+    ValidateScenario(scenario)
+    robot, world = ROBOTS[scenario.robot], WORLDS[scenario.world]
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=scenario.time_step, contact_model="point",
+                             discrete_contact_approximation="sap"), builder)
+    parser = Parser(plant)
+    arm_urdf = FindAsset(robot.urdf)
+    (arm,) = parser.AddModels(str(arm_urdf))
+    parser.AddModels(str(FindAsset(world.urdf)))
+    plant.WeldFrames(plant.world_frame(),
+                     plant.GetFrameByName(robot.base_link, arm))
+    surface_shape, X_BG = _SetSurfaceContact(
+        plant, scene_graph, world.surface_body, world.surface_geometry,
+        scenario.contact)
+
+    payload = scenario.payload
+    tool = plant.GetBodyByName(robot.tool_body, arm)
+    if payload.mass > 0:
+        payload_body = plant.AddRigidBody(
+            "payload", arm, SpatialInertia.PointMass(
+                payload.mass, np.asarray(payload.center_of_mass)))
+        plant.WeldFrames(tool.body_frame(), payload_body.body_frame())
+
+    servo_params = scenario.servo
+    actuators = [JointActuatorIndex(i) for i in range(plant.num_actuators())
+                 if plant.get_joint_actuator(
+                     JointActuatorIndex(i)).model_instance() == arm]
+    for i, index in enumerate(actuators):
+        plant.get_mutable_joint_actuator(index).set_controller_gains(
+            PdControllerGains(p=servo_params.integral_gain[i],
+                              d=servo_params.proportional_gain[i]))
+    plant.Finalize()
+    plant.set_name("plant")
+
+    kinematics = ArmKinematics(arm_urdf, robot.tool_frame)
+    geometry = _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
+                          scenario.start_height)
+    plant.SetDefaultPositions(arm, geometry.q0)
+
+    servo = builder.AddNamedSystem("servo", JointVelocityServo(
+        kinematics, scenario.time_step,
+        windup_limit=kinematics.effort_limits / np.asarray(
+            servo_params.integral_gain),
+        initial_position=geometry.q0,
+        gravity_feedforward=servo_params.gravity_feedforward))
+    builder.Connect(plant.get_state_output_port(arm),
+                    servo.GetInputPort("estimated_state"))
+    builder.Connect(servo.GetOutputPort("desired_state"),
+                    plant.get_desired_state_input_port(arm))
+    builder.Connect(servo.GetOutputPort("actuation"),
+                    plant.get_actuation_input_port(arm))
+
+    sensor = builder.AddNamedSystem("ft_sensor", ForceTorqueSensor(
+        plant, robot.sensor_joint, bias=scenario.sensor.bias))
+    builder.Connect(plant.get_reaction_forces_output_port(),
+                    sensor.GetInputPort("reaction_forces"))
+    if any(s > 0 for s in scenario.sensor.noise_std):
+        noise = builder.AddNamedSystem("sensor_noise", RandomSource(
+            RandomDistribution.kGaussian, 6, scenario.controller_period))
+        scale = builder.AddNamedSystem(
+            "sensor_noise_scale", Gain(np.asarray(scenario.sensor.noise_std)))
+        builder.Connect(noise.get_output_port(), scale.get_input_port())
+        builder.Connect(scale.get_output_port(), sensor.GetInputPort("noise"))
+
+    X_WT_ref = RigidTransform(
+        geometry.X_WT0.rotation(),
+        geometry.X_WT0.translation()
+        - [0, 0, scenario.start_height + scenario.reference_depth])
+    motion = builder.AddNamedSystem("motion_generator", MotionGenerator(
+        PiecewisePose.MakeLinear([0.0, 1.0], [X_WT_ref, X_WT_ref]),
+        scenario.motion_period))
+
+    X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
+            .inverse())  # tool frame is attached to the tool body = sensor frame
+    p_TS_T = X_TS.translation()
+    known_mass = payload.mass if payload.known_to_controller else 0.0
+    tool_mass = tool.default_mass() + known_mass
+    p_SC_S = ((tool.default_mass() * tool.default_com()
+               + known_mass * np.asarray(payload.center_of_mass)) / tool_mass)
+    args = dict(
+        p_TS_T=p_TS_T, payload_mass=tool_mass, p_SC_S=p_SC_S,
+        inertia_C_S=np.zeros(3))
+    if scenario.fused_controller:
+        exported = _AddFusedController(
+            builder, scenario, kinematics, plant, arm, sensor, motion, args)
+    else:
+        exported = _AddWiredController(
+            builder, scenario, kinematics, plant, arm, sensor, motion, args)
+    builder.Connect(exported["joint_velocity_command"],
+                    servo.GetInputPort("velocity_command"))
+
+    exported.update(
+        state=plant.get_state_output_port(arm),
+        wrench=sensor.GetOutputPort("wrench"),
+        desired_pose=motion.GetOutputPort("desired_pose"))
+    for name in EXPORTED_OUTPUTS:
+        builder.ExportOutput(exported[name], name)
+
+    if meshcat is not None:
+        MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat,
+            MeshcatVisualizerParams(publish_period=1 / 32))
+        ContactVisualizer.AddToBuilder(
+            builder, plant, meshcat,
+            ContactVisualizerParams(publish_period=1 / 32, newtons_per_meter=500))
+    diagram = builder.Build()
+    diagram.set_name("impedance_loop")
+    return diagram
+
+
+def _ControllerKwargs(scenario):
+    g, f = scenario.impedance, scenario.filter
+    return dict(
+        period=scenario.controller_period, stiffness=g.stiffness,
+        damping=g.damping, force_gain=g.force_gain, brake_gain=g.brake_gain,
+        release_factor=g.brake_release_factor,
+        contact_on_force=g.contact_on_force,
+        contact_off_force=g.contact_off_force, use_braking=g.use_braking,
+        min_cutoff=f.min_cutoff, beta=f.beta,
+        derivative_cutoff=f.derivative_cutoff, bypass=f.bypass,
+        ik_damping=g.ik_damping)
+
+
+def _AddFusedController(builder, scenario, kinematics, plant, arm, sensor,
+                        motion, payload_args):
+    controller = builder.AddNamedSystem("controller", CartesianImpedanceController(
+        kinematics, **_ControllerKwargs(scenario), **payload_args))
+    builder.Connect(plant.get_state_output_port(arm),
+                    controller.GetInputPort("estimated_state"))
+    builder.Connect(sensor.GetOutputPort("wrench"),
+                    controller.GetInputPort("wrench"))
+    builder.Connect(motion.GetOutputPort("desired_pose"),
+                    controller.GetInputPort("desired_pose"))
+    builder.Connect(motion.GetOutputPort("desired_velocity"),
+                    controller.GetInputPort("desired_velocity"))
+    return {name: controller.GetOutputPort(name) for name in (
+        "joint_velocity_command", "cartesian_velocity_command",
+        "interaction_wrench", "brake_factor")}
+
+
+def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
+                        motion, payload_args):
+    k = _ControllerKwargs(scenario)
+    period = k["period"]
+    state = plant.get_state_output_port(arm)
+    force_filter = builder.AddNamedSystem("force_filter", OneEuroFilter(
+        6, period, k["min_cutoff"], k["beta"], k["derivative_cutoff"],
+        k["bypass"]))
+    tool_state = builder.AddNamedSystem("tool_state", ToolStateSensor(kinematics))
+    compensator = builder.AddNamedSystem("payload_compensator", PayloadCompensator(
+        payload_args["p_TS_T"], payload_args["payload_mass"],
+        payload_args["p_SC_S"], payload_args["inertia_C_S"]))
+    generator = builder.AddNamedSystem("force_generator", ForceGenerator(
+        k["stiffness"], k["damping"]))
+    regulator = builder.AddNamedSystem("force_regulator", ForceRegulator(
+        period, k["force_gain"], k["brake_gain"], k["release_factor"],
+        k["contact_on_force"], k["contact_off_force"], k["use_braking"]))
+    integrator = builder.AddNamedSystem(
+        "acceleration_integrator", AccelerationIntegrator(6, period))
+    ik = builder.AddNamedSystem("cartesian_to_joint_velocity",
+                                CartesianToJointVelocity(kinematics, k["ik_damping"]))
+    hold = builder.AddNamedSystem(
+        "command_hold", ZeroOrderHold(period, kinematics.num_joints))
+
+    builder.Connect(sensor.GetOutputPort("wrench"), force_filter.GetInputPort("u"))
+    builder.Connect(state, tool_state.GetInputPort("estimated_state"))
+    builder.Connect(force_filter.GetOutputPort("y"),
+                    compensator.GetInputPort("wrench"))
+    for name in ("pose", "velocity"):
+        builder.Connect(tool_state.GetOutputPort(name),
+                        compensator.GetInputPort(name))
+        builder.Connect(tool_state.GetOutputPort(name),
+                        generator.GetInputPort(name))
+    builder.Connect(motion.GetOutputPort("desired_pose"),
+                    generator.GetInputPort("desired_pose"))
+    builder.Connect(motion.GetOutputPort("desired_velocity"),
+                    generator.GetInputPort("desired_velocity"))
+    builder.Connect(generator.GetOutputPort("desired_wrench"),
+                    regulator.GetInputPort("desired_wrench"))
+    builder.Connect(compensator.GetOutputPort("interaction_wrench"),
+                    regulator.GetInputPort("wrench"))
+    builder.Connect(tool_state.GetOutputPort("velocity"),
+                    regulator.GetInputPort("velocity"))
+    builder.Connect(regulator.GetOutputPort("acceleration"),
+                    integrator.GetInputPort("acceleration"))
+    builder.Connect(integrator.GetOutputPort("velocity_command"),
+                    ik.GetInputPort("cartesian_velocity_command"))
+    builder.Connect(state, ik.GetInputPort("estimated_state"))
+    builder.Connect(ik.GetOutputPort("joint_velocity_command"),
+                    hold.get_input_port())
+    return {
+        "joint_velocity_command": hold.get_output_port(),
+        "cartesian_velocity_command": integrator.GetOutputPort(
+            "velocity_command"),
+        "interaction_wrench": compensator.GetOutputPort("interaction_wrench"),
+        "brake_factor": regulator.GetOutputPort("brake_factor"),
+    }
+
+
+def _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
+               start_height) -> ContactGeometry:
+    """The configuration that holds the tool, pointing down, above the surface."""
+    context = plant.CreateDefaultContext()
+    X_WB = plant.EvalBodyPoseInWorld(
+        context, plant.GetBodyByName(world.surface_body))
+    X_WG = X_WB @ X_BG
+    half_height = surface_shape.height() / 2
+    surface_height = X_WG.translation()[2] + half_height
+    p_WT0 = np.array([*X_WG.translation()[:2], surface_height + start_height])
+    R_WT0 = RotationMatrix.MakeXRotation(np.pi)  # tool z axis pointing down
+    q0 = kinematics.SolveToolPose(R_WT0.matrix(), p_WT0, robot.initial_guess)
+    return ContactGeometry(q0, surface_height, RigidTransform(R_WT0, p_WT0))
