@@ -13,6 +13,13 @@ Conventions: a pose is (7,) [x, y, z, qw, qx, qy, qz] (eq. 2.7), a twist (6,)
 import numpy as np
 
 
+def Cross(a, b):
+    """a × b of (3,) vectors; np.cross costs ~15 µs of overhead per call."""
+    return np.array([a[1] * b[2] - a[2] * b[1],
+                     a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def QuaternionMultiply(a, b):
     """Hamilton product a ⊗ b of quaternions given as (4,) [w, x, y, z]."""
     aw, ax, ay, az = a
@@ -66,10 +73,11 @@ def NextContactState(
     """The contact state machine of figure 2.2, one controller tick.
 
     Contact starts when |f| (the force part of ft_act) rises above
-    `contact_on_force` N and ends when it falls below `contact_off_force` N. At the
-    start of a contact the brake factor α jumps to 1, then falls by
-    `release_factor` per tick to 0, where it stays while contact lasts; in free
-    space α is 0. With `use_braking` 0 (the vanilla regulator) α is always 0.
+    `contact_on_force` N and ends when it falls below `contact_off_force` N. The
+    brake factor α is 0 before the first contact, jumps to 1 whenever a contact
+    starts, and from there falls by `release_factor` per tick to 0, where it stays
+    (it keeps falling through a bounce, so braking also damps the rebound). With
+    `use_braking` 0 (the vanilla regulator of eq. 2.17) α is always 0.
 
     Returns:
         (α_next, in_contact_next), each a scalar (1.0 or 0.0 for the flag).
@@ -82,9 +90,9 @@ def NextContactState(
         contact_next = 0.0
     else:
         contact_next = 1.0 if in_contact > 0.5 else 0.0
-    if contact_next < 0.5 or use_braking < 0.5:
+    if use_braking < 0.5:
         return brake_factor * 0.0, contact_next
-    if in_contact < 0.5:
+    if contact_next > 0.5 and in_contact < 0.5:
         return brake_factor * 0.0 + 1.0, contact_next
     released = brake_factor - release_factor
     return (released if released > 0.0 else released * 0.0), contact_next
@@ -140,13 +148,13 @@ def CompensatedWrench(
     omega = velocity_S[3:]
     omega_dot = acceleration_S[3:]
     r = R_WS @ p_SC_S
-    a_C = (acceleration_S[:3] + np.cross(omega_dot, r)
-           + np.cross(omega, np.cross(omega, r)))
+    a_C = (acceleration_S[:3] + Cross(omega_dot, r)
+           + Cross(omega, Cross(omega, r)))
     I_W = R_WS @ np.diag(inertia_C_S) @ R_WS.T
     f_env = mass * a_C - mass * gravity_W - f_fl
-    tau_env_C = (I_W @ omega_dot + np.cross(omega, I_W @ omega)
-                 - tau_fl_S + np.cross(r, f_fl))
-    tau_env_T = tau_env_C + np.cross(p_WS + r - p_WT, f_env)
+    tau_env_C = (I_W @ omega_dot + Cross(omega, I_W @ omega)
+                 - tau_fl_S + Cross(r, f_fl))
+    tau_env_T = tau_env_C + Cross(p_WS + r - p_WT, f_env)
     return -np.concatenate([f_env, tau_env_T])
 
 
@@ -158,7 +166,7 @@ def InteractionWrench(wrench_S, R_WT, p_WT, V_WT, A_WS, p_TS_T, payload,
     with the same orientation; `payload` is (7,) [mass, p_SC_S (3), inertia (3)].
     """
     p_TS_W = R_WT @ p_TS_T
-    V_WS = np.concatenate([V_WT[:3] + np.cross(V_WT[3:], p_TS_W), V_WT[3:]])
+    V_WS = np.concatenate([V_WT[:3] + Cross(V_WT[3:], p_TS_W), V_WT[3:]])
     return CompensatedWrench(
         wrench_S, R_WT, p_WT + p_TS_W, p_WT, V_WS, A_WS, payload[0],
         payload[1:4], payload[4:7], gravity_W)

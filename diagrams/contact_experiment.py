@@ -1,0 +1,176 @@
+"""The 1-D contact experiment of the cobot thesis (section 3.2), run on the impedance loop.
+
+The tool starts `start_height` above the wooden block, the reference is held
+`reference_depth` inside it, and the normal force is recorded for `duration` s.
+"""
+
+from typing import Callable, NamedTuple
+
+import numpy as np
+import pandas as pd
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import LogVectorOutput
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop
+from drakeloop.diagrams.scenario import ROBOTS, Scenario
+from drakeloop.logs import ColumnSpec
+from drakeloop.optimisation.contact_metrics import (
+    ContactCost,
+    ContactMetrics,
+    ComputeContactMetrics,
+    CostWeights,
+)
+from drakeloop.systems.arm_kinematics import ArmKinematics
+
+# Beyond these the run is declared diverged (a real robot would protective-stop).
+DIVERGENCE_LIMITS = dict(
+    cartesian_velocity_command=5.0,   # m/s or rad/s, any component
+    wrench=5000.0,                    # N, norm of the sensor's force reading
+)
+
+
+class SimulationDiverged(RuntimeError):
+    """A run stopped because a signal blew up; says when and which."""
+
+    def __init__(self, time: float, signal: str, value: float):
+        self.time, self.signal, self.value = time, signal, value
+        super().__init__(
+            f"simulation diverged at t = {time:.3f} s: {signal} reached "
+            f"{value:.4g}")
+
+
+class Contact1dRun(NamedTuple):
+    """What one run of the experiment gives."""
+
+    log: pd.DataFrame                 # t + named signals (see `LogColumns`)
+    columns: dict                     # column → ColumnSpec, for the sidecar
+    metrics: ContactMetrics
+    cost: float
+
+
+def _Monitor(diagram, root_context, state_size):
+    """A simulator monitor that stops the run when a signal blows up."""
+    twist_port = diagram.GetOutputPort("cartesian_velocity_command")
+    wrench_port = diagram.GetOutputPort("wrench")
+    state_port = diagram.GetOutputPort("state")
+
+    def Check(context):
+        state = state_port.Eval(context)
+        if not np.all(np.isfinite(state)):
+            return _Fail(context.get_time(), "state", float("nan"))
+        twist = np.max(np.abs(twist_port.Eval(context)))
+        if not twist < DIVERGENCE_LIMITS["cartesian_velocity_command"]:
+            return _Fail(context.get_time(), "cartesian_velocity_command", twist)
+        force = np.linalg.norm(wrench_port.Eval(context)[:3])
+        if not force < DIVERGENCE_LIMITS["wrench"]:
+            return _Fail(context.get_time(), "wrench", force)
+        return EventStatus.Succeeded()
+
+    return Check
+
+
+_failure = {}
+
+
+def _Fail(time, signal, value):
+    _failure["last"] = SimulationDiverged(time, signal, value)
+    return EventStatus.ReachedTermination(None, str(_failure["last"]))
+
+
+def RunContact1d(scenario: Scenario, *, meshcat=None,
+                 weights: CostWeights = CostWeights(),
+                 progress: Callable[[float], None] | None = None) -> Contact1dRun:
+    """Builds the loop, runs the experiment and computes its metrics and cost.
+
+    Args:
+        scenario: the run (validated by `MakeImpedanceLoop`; not modified).
+        meshcat: drawn and recorded there if given (the caller publishes).
+        weights: of the cost, eq. 3.1.
+        progress: called with the simulated time every 0.25 s.
+
+    Raises:
+        SimulationDiverged: with the time and the signal that blew up.
+    """
+    builder = DiagramBuilder()
+    loop = builder.AddNamedSystem(
+        "impedance_loop", MakeImpedanceLoop(scenario, meshcat=meshcat))
+    period = scenario.controller_period
+    loggers = {name: LogVectorOutput(loop.GetOutputPort(name), builder, period)
+               for name in ("state", "wrench", "interaction_wrench",
+                            "joint_velocity_command",
+                            "cartesian_velocity_command", "brake_factor")}
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    loop_context = loop.GetMyContextFromRoot(context)
+
+    monitor = _Monitor(loop, loop_context, None)
+    simulator.set_monitor(lambda root: monitor(loop.GetMyContextFromRoot(root)))
+    if meshcat is not None:
+        meshcat.StartRecording(set_visualizations_while_recording=False)
+    simulator.Initialize()
+    t = 0.0
+    while t < scenario.duration - 1e-12:
+        t = min(t + 0.25, scenario.duration)
+        status = simulator.AdvanceTo(t)
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            raise _failure.pop("last")
+        if progress is not None:
+            progress(t)
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+
+    logs = {name: logger.FindLog(context) for name, logger in loggers.items()}
+    log, columns = _LogTable(scenario, logs)
+    metrics = ComputeContactMetrics(log["t"], log["normal_force"])
+    return Contact1dRun(log, columns, metrics, ContactCost(metrics, weights))
+
+
+def _LogTable(scenario, logs):
+    """The run as one table in the drakeloop log format."""
+    robot = ROBOTS[scenario.robot]
+    kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
+    names = [kinematics.model.names[i] for i in range(1, kinematics.model.njoints)]
+    n = len(names)
+    state = logs["state"].data()
+    t = logs["state"].sample_times()
+    columns, data = {}, {"t": t}
+
+    def Add(name, values, signal, unit, role):
+        data[name] = values
+        columns[name] = ColumnSpec(signal, unit, role)
+
+    for i, joint in enumerate(names):
+        Add(f"q_{joint}", state[i], f"{joint}/position", "rad", "measurement")
+        Add(f"v_{joint}", state[n + i], f"{joint}/velocity", "rad/s",
+            "measurement")
+        Add(f"vcmd_{joint}", logs["joint_velocity_command"].data()[i],
+            f"{joint}/velocity_command", "rad/s", "input")
+    p_WT = np.array([kinematics.ToolState(state[:n, k], state[n:, k]).p_WF
+                     for k in range(len(t))]).T
+    for i, axis in enumerate("xyz"):
+        Add(f"tcp_{axis}", p_WT[i], f"tcp/position_{axis}", "m", "measurement")
+    labels = ("fx", "fy", "fz", "tx", "ty", "tz")
+    units = ("N",) * 3 + ("N·m",) * 3
+    for i, (label, unit) in enumerate(zip(labels, units)):
+        Add(f"ft_{label}", logs["wrench"].data()[i], f"ft_sensor/{label}", unit,
+            "measurement")
+        Add(f"interaction_{label}", logs["interaction_wrench"].data()[i],
+            f"controller/interaction_wrench_{label}", unit, "internal")
+    twist_labels = ("vx", "vy", "vz", "wx", "wy", "wz")
+    for i, label in enumerate(twist_labels):
+        Add(f"xdot_cmd_{label}", logs["cartesian_velocity_command"].data()[i],
+            f"controller/cartesian_velocity_command_{label}",
+            "m/s" if i < 3 else "rad/s", "internal")
+    Add("brake_factor", logs["brake_factor"].data()[0],
+        "controller/brake_factor", "1", "internal")
+    Add("normal_force", -logs["interaction_wrench"].data()[2],
+        "controller/normal_force", "N", "internal")
+    # A discrete plant's sampled outputs (the reaction forces the sensor reads)
+    # hold no value before its first step: the log starts after it.
+    table = pd.DataFrame(data)
+    table = table[table["t"] >= scenario.time_step].reset_index(drop=True)
+    return table, columns
