@@ -44,10 +44,11 @@ def OrientationError(q_ref, q_act):
     if q_delta[0] < 0:
         q_delta = -q_delta
     v = q_delta[1:]
-    norm = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    if norm < 1e-12:
+    norm_squared = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    if norm_squared < 1e-24:
         # acos(w) / |v| → 1 as the rotation vanishes.
         return v * 1.0
+    norm = np.sqrt(norm_squared)
     w = q_delta[0] if q_delta[0] < 1.0 else q_delta[0] * 0.0 + 1.0
     return v * (np.arccos(w) / norm)
 
