@@ -173,9 +173,9 @@ def _Check(value, name, metadata):
         raise ScenarioError(f"{name} must be a finite number, got {value}")
     minimum = metadata.get("minimum")
     if minimum is not None and value < minimum:
-        raise ScenarioError(f"{name} must be >= {minimum}, got {value}")
+        raise ScenarioError(f"{name} must be >= {minimum:g}, got {value:g}")
     if metadata.get("positive") and value <= 0:
-        raise ScenarioError(f"{name} must be > 0, got {value}")
+        raise ScenarioError(f"{name} must be > 0, got {value:g}")
 
 
 def _Walk(obj, prefix):
