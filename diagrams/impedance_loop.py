@@ -95,23 +95,25 @@ def _SetSurfaceContact(plant, scene_graph, body_name, geometry_name, contact):
         f"world: no collision geometry '{geometry_name}' on body '{body_name}'")
 
 
-def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
-    """Builds the arm, world, servo, sensor and impedance controller of a scenario.
+class ArmStation(NamedTuple):
+    """The plant, its servo and sensor as `AddArmStation` added them."""
 
-    Subsystems: "plant", "scene_graph", "servo", "ft_sensor", "motion_generator",
-    and "controller" (fused) or "force_filter", "tool_state", "payload_compensator",
-    "force_generator", "force_regulator", "acceleration_integrator",
-    "cartesian_to_joint_velocity", "command_hold" (wired up); "sensor_noise" when
-    the sensor is noisy. Exported outputs: see `EXPORTED_OUTPUTS`. The diagram's
-    default Context starts the tool `start_height` above the surface, at rest.
+    plant: object
+    scene_graph: object
+    arm: object              # the arm's ModelInstanceIndex
+    kinematics: ArmKinematics
+    servo: JointVelocityServo
+    sensor: ForceTorqueSensor
+    geometry: ContactGeometry
+    tool_mass: float         # kg, the tool and the payload the controller knows
+    p_SC_S: np.ndarray       # (3,) m, their centre of mass in the sensor frame
 
-    Args:
-        scenario: validated here; not modified.
-        meshcat: if given, the scene (and contact forces) are drawn there.
-    """
-    ValidateScenario(scenario)
+
+def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
+    """Adds the arm and world ("plant", "scene_graph"), the joint velocity servo
+    ("servo") and the force-torque sensor ("ft_sensor"), wired together; the
+    servo's `velocity_command` input is left for the caller."""
     robot, world = ROBOTS[scenario.robot], WORLDS[scenario.world]
-    builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=scenario.time_step, contact_model="point",
                              discrete_contact_approximation="sap"), builder)
@@ -174,6 +176,35 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
         builder.Connect(noise.get_output_port(), scale.get_input_port())
         builder.Connect(scale.get_output_port(), sensor.GetInputPort("noise"))
 
+    known_mass = payload.mass if payload.known_to_controller else 0.0
+    tool_mass = tool.default_mass() + known_mass
+    p_SC_S = ((tool.default_mass() * tool.default_com()
+               + known_mass * np.asarray(payload.center_of_mass)) / tool_mass)
+    return ArmStation(plant, scene_graph, arm, kinematics, servo, sensor,
+                      geometry, tool_mass, p_SC_S)
+
+
+def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
+    """Builds the arm, world, servo, sensor and impedance controller of a scenario.
+
+    Subsystems: "plant", "scene_graph", "servo", "ft_sensor", "motion_generator",
+    and "controller" (fused) or "force_filter", "tool_state", "payload_compensator",
+    "force_generator", "force_regulator", "acceleration_integrator",
+    "cartesian_to_joint_velocity", "command_hold" (wired up); "sensor_noise" when
+    the sensor is noisy. Exported outputs: see `EXPORTED_OUTPUTS`. The diagram's
+    default Context starts the tool `start_height` above the surface, at rest.
+
+    Args:
+        scenario: validated here; not modified.
+        meshcat: if given, the scene (and contact forces) are drawn there.
+    """
+    ValidateScenario(scenario)
+    builder = DiagramBuilder()
+    station = AddArmStation(builder, scenario)
+    plant, arm, sensor = station.plant, station.arm, station.sensor
+    geometry, kinematics = station.geometry, station.kinematics
+    robot = ROBOTS[scenario.robot]
+
     X_WT_ref = RigidTransform(
         geometry.X_WT0.rotation(),
         geometry.X_WT0.translation()
@@ -183,15 +214,10 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
         scenario.motion_period))
 
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
-            .inverse())  # tool frame is attached to the tool body = sensor frame
-    p_TS_T = X_TS.translation()
-    known_mass = payload.mass if payload.known_to_controller else 0.0
-    tool_mass = tool.default_mass() + known_mass
-    p_SC_S = ((tool.default_mass() * tool.default_com()
-               + known_mass * np.asarray(payload.center_of_mass)) / tool_mass)
+            .inverse())  # the tool frame's body is the sensor frame S
     args = dict(
-        p_TS_T=p_TS_T, payload_mass=tool_mass, p_SC_S=p_SC_S,
-        inertia_C_S=np.zeros(3))
+        p_TS_T=X_TS.translation(), payload_mass=station.tool_mass,
+        p_SC_S=station.p_SC_S, inertia_C_S=np.zeros(3))
     if scenario.fused_controller:
         exported = _AddFusedController(
             builder, scenario, kinematics, plant, arm, sensor, motion, args)
@@ -199,7 +225,7 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
         exported = _AddWiredController(
             builder, scenario, kinematics, plant, arm, sensor, motion, args)
     builder.Connect(exported["joint_velocity_command"],
-                    servo.GetInputPort("velocity_command"))
+                    station.servo.GetInputPort("velocity_command"))
 
     exported.update(
         state=plant.get_state_output_port(arm),
@@ -210,7 +236,7 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
 
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(
-            builder, scene_graph, meshcat,
+            builder, station.scene_graph, meshcat,
             MeshcatVisualizerParams(publish_period=1 / 32))
         ContactVisualizer.AddToBuilder(
             builder, plant, meshcat,

@@ -151,7 +151,7 @@ def CompensatedWrench(
     r = R_WS @ p_SC_S
     a_C = (acceleration_S[:3] + Cross(omega_dot, r)
            + Cross(omega, Cross(omega, r)))
-    I_W = R_WS @ np.diag(inertia_C_S) @ R_WS.T
+    I_W = (R_WS * inertia_C_S) @ R_WS.T
     f_env = mass * a_C - mass * gravity_W - f_fl
     tau_env_C = (I_W @ omega_dot + Cross(omega, I_W @ omega)
                  - tau_fl_S + Cross(r, f_fl))

@@ -3,6 +3,7 @@
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
+import pinocchio as pin
 from pydrake.math import RotationMatrix
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
@@ -10,9 +11,15 @@ from drakeloop.systems.arm_kinematics import ArmKinematics
 
 
 def PoseVector(R_WF, p_WF) -> np.ndarray:
-    """(7,) [p (m); q_wxyz] from a rotation matrix and a position."""
-    q = RotationMatrix(R_WF).ToQuaternion()
-    return np.array([*p_WF, q.w(), q.x(), q.y(), q.z()])
+    """(7,) [p (m); q_wxyz] from a rotation matrix and a position.
+
+    Uses pinocchio's conversion: Drake's RotationMatrix validates its input and
+    costs ~10× more per call, which shows at 500 Hz.
+    """
+    q = pin.Quaternion(R_WF)
+    if q.w < 0:   # one sign for the same rotation: w ≥ 0, as Drake returns it
+        return np.array([*p_WF, -q.w, -q.x, -q.y, -q.z])
+    return np.array([*p_WF, q.w, q.x, q.y, q.z])
 
 
 def RotationFromPose(pose) -> np.ndarray:

@@ -1,0 +1,83 @@
+"""Cost of the impedance loop in steady contact, against the plant and servo alone.
+
+Runs the contact experiment's scenario until the contact has settled (3 s), then
+times 5 more simulated seconds of (a) the loop with the fused controller, (b) the
+loop with the wired-up blocks, (c) the plant and servo alone, started in the same
+settled state and holding it (zero velocity command). Prints the real-time
+factors and the ratios of wall time per simulated second, measured in this run.
+
+    .venv/bin/python benchmarks/impedance_loop_cost.py
+"""
+
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
+from drakeloop.diagrams.scenario import Scenario
+
+SETTLE, MEASURE = 3.0, 5.0
+
+
+def _Timed(simulator, duration):
+    t0 = simulator.get_context().get_time()
+    start = time.perf_counter()
+    simulator.AdvanceTo(t0 + duration)
+    return (time.perf_counter() - start) / duration  # wall s per simulated s
+
+
+def _SettledLoop(fused):
+    diagram = MakeImpedanceLoop(Scenario(fused_controller=fused))
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(SETTLE)
+    return diagram, simulator
+
+
+def _PlantAndServo(settled_diagram, settled_context):
+    builder = DiagramBuilder()
+    station = AddArmStation(builder, Scenario())
+    hold = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    builder.Connect(hold.get_output_port(),
+                    station.servo.GetInputPort("velocity_command"))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    for name in ("plant", "servo"):
+        source = settled_diagram.GetSubsystemByName(name)
+        target = diagram.GetSubsystemByName(name)
+        target.GetMyMutableContextFromRoot(context).SetStateAndParametersFrom(
+            source.GetMyContextFromRoot(settled_context))
+    context.SetTime(settled_context.get_time())
+    simulator.Initialize()
+    return diagram, simulator
+
+
+def main():
+    fused_diagram, fused = _SettledLoop(True)
+    _, wired = _SettledLoop(False)
+    base_diagram, base = _PlantAndServo(fused_diagram, fused.get_context())
+    costs = dict(
+        fused=_Timed(fused, MEASURE), wired=_Timed(wired, MEASURE),
+        plant_and_servo=_Timed(base, MEASURE))
+    force = -fused_diagram.GetOutputPort("interaction_wrench").Eval(
+        fused.get_context())[2]
+    wrench = base_diagram.GetSubsystemByName("ft_sensor").GetOutputPort(
+        "wrench").Eval(base_diagram.GetSubsystemByName("ft_sensor")
+                       .GetMyContextFromRoot(base.get_context()))
+    print(f"steady contact: normal force {force:.1f} N (loop), "
+          f"{abs(wrench[2]):.1f} N sensor z (plant and servo alone)")
+    for name, cost in costs.items():
+        print(f"{name:>16}: real-time factor {1 / cost:6.2f}  "
+              f"({1e3 * cost:6.1f} ms per simulated s)")
+    base_cost = costs["plant_and_servo"]
+    print(f"fused controller / plant and servo alone: "
+          f"{costs['fused'] / base_cost:.2f}x (target <= 1.5x)")
+    print(f"wired-up blocks  / plant and servo alone: "
+          f"{costs['wired'] / base_cost:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
