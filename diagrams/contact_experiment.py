@@ -50,33 +50,30 @@ class Contact1dRun(NamedTuple):
     cost: float
 
 
-def _Monitor(diagram, root_context, state_size):
-    """A simulator monitor that stops the run when a signal blows up."""
+def _Monitor(diagram, failures: list):
+    """A simulator monitor on the loop `diagram` that stops the run when a signal
+    blows up, appending the `SimulationDiverged` to `failures`."""
     twist_port = diagram.GetOutputPort("cartesian_velocity_command")
     wrench_port = diagram.GetOutputPort("wrench")
     state_port = diagram.GetOutputPort("state")
 
+    def Fail(time, signal, value):
+        failures.append(SimulationDiverged(time, signal, value))
+        return EventStatus.ReachedTermination(None, str(failures[-1]))
+
     def Check(context):
         state = state_port.Eval(context)
         if not np.all(np.isfinite(state)):
-            return _Fail(context.get_time(), "state", float("nan"))
+            return Fail(context.get_time(), "state", float("nan"))
         twist = np.max(np.abs(twist_port.Eval(context)))
         if not twist < DIVERGENCE_LIMITS["cartesian_velocity_command"]:
-            return _Fail(context.get_time(), "cartesian_velocity_command", twist)
+            return Fail(context.get_time(), "cartesian_velocity_command", twist)
         force = np.linalg.norm(wrench_port.Eval(context)[:3])
         if not force < DIVERGENCE_LIMITS["wrench"]:
-            return _Fail(context.get_time(), "wrench", force)
+            return Fail(context.get_time(), "wrench", force)
         return EventStatus.Succeeded()
 
     return Check
-
-
-_failure = {}
-
-
-def _Fail(time, signal, value):
-    _failure["last"] = SimulationDiverged(time, signal, value)
-    return EventStatus.ReachedTermination(None, str(_failure["last"]))
 
 
 def RunContact1d(scenario: Scenario, *, meshcat=None,
@@ -104,9 +101,9 @@ def RunContact1d(scenario: Scenario, *, meshcat=None,
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    loop_context = loop.GetMyContextFromRoot(context)
 
-    monitor = _Monitor(loop, loop_context, None)
+    failures = []
+    monitor = _Monitor(loop, failures)
     simulator.set_monitor(lambda root: monitor(loop.GetMyContextFromRoot(root)))
     if meshcat is not None:
         meshcat.StartRecording(set_visualizations_while_recording=False)
@@ -116,7 +113,7 @@ def RunContact1d(scenario: Scenario, *, meshcat=None,
         t = min(t + 0.25, scenario.duration)
         status = simulator.AdvanceTo(t)
         if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            raise _failure.pop("last")
+            raise failures[-1]
         if progress is not None:
             progress(t)
     if meshcat is not None:

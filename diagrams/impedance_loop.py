@@ -68,7 +68,6 @@ class ContactGeometry(NamedTuple):
     """Where the experiment starts, found from the built plant."""
 
     q0: np.ndarray           # (n,) rad, the start configuration
-    surface_height: float    # m, z of the surface's top face in W
     X_WT0: RigidTransform    # the tool centre point's start pose
 
 
@@ -347,4 +346,4 @@ def _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
     p_WT0 = np.array([*X_WG.translation()[:2], surface_height + start_height])
     R_WT0 = RotationMatrix.MakeXRotation(np.pi)  # tool z axis pointing down
     q0 = kinematics.SolveToolPose(R_WT0.matrix(), p_WT0, robot.initial_guess)
-    return ContactGeometry(q0, surface_height, RigidTransform(R_WT0, p_WT0))
+    return ContactGeometry(q0, RigidTransform(R_WT0, p_WT0))

@@ -236,9 +236,6 @@ def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
         raise ScenarioError(f"{path}: {e}") from e
 
 
-SCENARIO_FOLDER = "scenarios"
-
-
 def FindScenario(name_or_path: str) -> Scenario:
     """A scenario by name (a file in assets/scenarios/) or by path."""
     path = Path(name_or_path)
