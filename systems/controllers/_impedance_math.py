@@ -13,17 +13,23 @@ Conventions: a pose is (7,) [x, y, z, qw, qx, qy, qz] (eq. 2.7), a twist (6,)
 import numpy as np
 
 
+def _Items(a):
+    """The entries of a small vector as Python scalars (floats or AutoDiffXd):
+    arithmetic on them is several times faster than on numpy scalars."""
+    return a.tolist() if isinstance(a, np.ndarray) else list(a)
+
+
 def Cross(a, b):
     """a × b of (3,) vectors; np.cross costs ~15 µs of overhead per call."""
-    return np.array([a[1] * b[2] - a[2] * b[1],
-                     a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+    a0, a1, a2 = _Items(a)
+    b0, b1, b2 = _Items(b)
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def QuaternionMultiply(a, b):
     """Hamilton product a ⊗ b of quaternions given as (4,) [w, x, y, z]."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
+    aw, ax, ay, az = _Items(a)
+    bw, bx, by, bz = _Items(b)
     return np.array([
         aw * bw - ax * bx - ay * by - az * bz,
         aw * bx + ax * bw + ay * bz - az * by,
@@ -119,7 +125,7 @@ def OneEuroStep(x, x_hat, dx_hat, period, min_cutoff, beta, derivative_cutoff):
     a_d = _SmoothingFactor(period, derivative_cutoff)
     dx_hat_next = a_d * dx + (1.0 - a_d) * dx_hat
     cutoff = min_cutoff + beta * np.abs(dx_hat_next)
-    a = np.array([_SmoothingFactor(period, c) for c in cutoff])
+    a = _SmoothingFactor(period, cutoff)
     return a * x + (1.0 - a) * x_hat, dx_hat_next
 
 
