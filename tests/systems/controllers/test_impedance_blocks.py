@@ -55,9 +55,14 @@ def _Regulator(**kwargs):
     return dut, context
 
 
-def _Tick(dut, context):
+def _Advance(dut, context):
+    """Applies one periodic discrete update of `dut` to `context`."""
     update = dut.EvalUniquePeriodicDiscreteUpdate(context)
     context.SetDiscreteState(update.get_vector().CopyToVector())
+
+
+def _Tick(dut, context):
+    _Advance(dut, context)
     return dut.GetOutputPort("brake_factor").Eval(context)[0]
 
 
@@ -100,14 +105,9 @@ def test_integrator_over_n_steps():
     a = np.array([1.0, -2.0, 0.5, 0, 0, 3.0])
     dut.GetInputPort("acceleration").FixValue(context, a)
     for _ in range(7):
-        _Tick_integrator(dut, context)
+        _Advance(dut, context)
     np.testing.assert_allclose(
         dut.GetOutputPort("velocity_command").Eval(context), 7 * 0.002 * a)
-
-
-def _Tick_integrator(dut, context):
-    update = dut.EvalUniquePeriodicDiscreteUpdate(context)
-    context.SetDiscreteState(update.get_vector().CopyToVector())
 
 
 @pytest.mark.parametrize("system", [
