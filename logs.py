@@ -1,19 +1,26 @@
 """The one log format of drakeloop (DESIGN.md rule 3).
 
-A log is a table with a time column `t` (s) and named signal columns, stored as
-CSV or Parquet (read also from MATLAB .mat), with a YAML sidecar next to it
+A log is a table with a time column (s) and named signal columns, stored as CSV or
+Parquet, or read from MATLAB .mat, with a YAML sidecar next to it
 (`run.parquet` → `run.yaml`) that says, for each column, which model signal it is,
-its unit and its role (input or measurement):
+its unit and its role:
 
     format: drakeloop-log/1
     time: t
     columns:
-      q_elbow_joint: {signal: elbow_joint/position, unit: rad, role: measurement}
-      vcmd_elbow_joint: {signal: elbow_joint/velocity_command, unit: rad/s, role: input}
+      qm:  {signal: cart_joint/position, unit: m, role: measurement}
+      qg:  {signal: cart_joint/position_reference, unit: m, role: input}
+      vir: {signal: cart_joint/effort, unit: N, role: measurement, scale: gtau}
 
-Simulated logs are written in the same format, so they can stand in for measured ones.
+`scale` (optional) multiplies the column on reading: a number, or in a .mat file the
+name of a scalar stored beside the columns; `unit` is the unit after scaling.
+Signals are `<target>/<kind>`; the model that reads the log says which it knows and
+in which units (`CheckSignals`). Simulated logs are written in the same format, so
+they can stand in for measured ones. Reading never writes to the input files.
 """
 
+import difflib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +30,7 @@ import yaml
 
 FORMAT = "drakeloop-log/1"
 ROLES = ("input", "measurement", "reference", "internal")
+TABLE_SUFFIXES = (".parquet", ".csv", ".mat")
 
 
 @dataclass(frozen=True)
@@ -30,14 +38,53 @@ class ColumnSpec:
     signal: str
     unit: str
     role: str
+    scale: float | str = 1.0
 
 
 class LogError(ValueError):
     """A log or sidecar that cannot be read as the drakeloop log format."""
 
 
+@dataclass(frozen=True)
+class Log:
+    """A log read from disk: `table` holds `t` (s) and the scaled columns."""
+
+    table: pd.DataFrame
+    columns: dict[str, ColumnSpec]
+    path: Path
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.table["t"].to_numpy()
+
+    def Column(self, signal: str) -> str:
+        """The column that holds `signal`; LogError when none does."""
+        for name, spec in self.columns.items():
+            if spec.signal == signal:
+                return name
+        raise LogError(f"{self.path}: no column holds signal '{signal}'")
+
+    def Has(self, signal: str) -> bool:
+        return any(spec.signal == signal for spec in self.columns.values())
+
+    def Signal(self, signal: str) -> np.ndarray:
+        return self.table[self.Column(signal)].to_numpy()
+
+    def Signals(self, role: str | None = None) -> list[str]:
+        return [s.signal for s in self.columns.values()
+                if role is None or s.role == role]
+
+
 def SidecarPath(table_path) -> Path:
     return Path(table_path).with_suffix(".yaml")
+
+
+def NormalUnit(unit: str) -> str:
+    """`N*m`, `N m`, `Nm` and `N·m` are one unit; so are `1/s` and `s^-1`."""
+    text = str(unit).strip().replace("*", "·").replace(" ", "·")
+    aliases = {"Nm": "N·m", "Nm/rad": "N·m/rad", "Nms/rad": "N·m·s/rad",
+               "s^-1": "1/s", "m/s^2": "m/s²", "rad/s^2": "rad/s²"}
+    return aliases.get(text, text)
 
 
 def WriteLog(table: pd.DataFrame, path, columns: dict[str, ColumnSpec]) -> Path:
@@ -65,3 +112,158 @@ def WriteLog(table: pd.DataFrame, path, columns: dict[str, ColumnSpec]) -> Path:
         for name, spec in columns.items() if name in table.columns})
     SidecarPath(path).write_text(yaml.safe_dump(sidecar, sort_keys=False))
     return path
+
+
+def _ReadTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
+    """The raw columns, and (for .mat) the scalars stored beside them."""
+    if path.suffix == ".parquet":
+        return pd.read_parquet(path), {}
+    if path.suffix == ".csv":
+        return pd.read_csv(path), {}
+    if path.suffix == ".mat":
+        from scipy.io import loadmat
+        raw = {k: np.asarray(v) for k, v in loadmat(str(path)).items()
+               if not k.startswith("__")}
+        scalars = {k: float(v.item()) for k, v in raw.items() if v.size == 1}
+        vectors = {k: v.ravel().astype(float) for k, v in raw.items()
+                   if v.size > 1 and (v.ndim == 1 or min(v.shape) == 1)}
+        lengths = {len(v) for v in vectors.values()}
+        if len(lengths) > 1:
+            sizes = {k: len(v) for k, v in vectors.items()}
+            raise LogError(f"{path}: vectors of different lengths {sizes}")
+        return pd.DataFrame(vectors), scalars
+    raise LogError(
+        f"{path}: unknown log suffix '{path.suffix}' (use one of {TABLE_SUFFIXES})")
+
+
+def _Near(name, options) -> str:
+    close = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
+    if not sidecar.is_file():
+        raise LogError(f"sidecar not found: {sidecar} (every log needs one)")
+    try:
+        doc = yaml.safe_load(sidecar.read_text())
+    except yaml.YAMLError as e:
+        raise LogError(f"{sidecar}: not valid YAML: {e}") from e
+    if not isinstance(doc, dict):
+        raise LogError(f"{sidecar}: expected a mapping with 'columns'")
+    unknown = set(doc) - {"format", "time", "columns", "description"}
+    if unknown:
+        raise LogError(f"{sidecar}: unknown key(s) {sorted(unknown)}")
+    if doc.get("format", FORMAT) != FORMAT:
+        raise LogError(f"{sidecar}: format must be '{FORMAT}', "
+                       f"got '{doc.get('format')}'")
+    columns = doc.get("columns")
+    if not isinstance(columns, dict) or not columns:
+        raise LogError(f"{sidecar}: 'columns' must map column names to "
+                       "{signal, unit, role}")
+    for name, entry in columns.items():
+        if not isinstance(entry, dict):
+            raise LogError(f"{sidecar}: columns.{name} must be a mapping")
+        for key in ("signal", "unit", "role"):
+            if key not in entry:
+                raise LogError(f"{sidecar}: columns.{name} has no '{key}'")
+        extra = set(entry) - {"signal", "unit", "role", "scale", "description"}
+        if extra:
+            raise LogError(f"{sidecar}: columns.{name}: unknown key(s) "
+                           f"{sorted(extra)}")
+        if entry["role"] not in ROLES:
+            raise LogError(f"{sidecar}: columns.{name}.role must be one of "
+                           f"{ROLES}, got '{entry['role']}'")
+        if "/" not in str(entry["signal"]):
+            raise LogError(f"{sidecar}: columns.{name}.signal must be "
+                           f"'<target>/<kind>', got '{entry['signal']}'")
+    return str(doc.get("time", "t")), columns
+
+
+def ReadLog(path, sidecar=None) -> Log:
+    """Reads a log and its sidecar (default: same name, .yaml) and checks it.
+
+    Raises:
+        LogError: naming the file and the column or key at fault: a missing or
+            misspelt column, a bad sidecar entry, time stamps that are not strictly
+            increasing, NaN or infinite values, an unknown scale name.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"log not found: {path}")
+    sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
+    time_name, entries = _ParseSidecar(sidecar)
+    raw, scalars = _ReadTable(path)
+    for name in [time_name, *entries]:
+        if name not in raw.columns:
+            raise LogError(f"{path}: column '{name}' named in {sidecar.name} is "
+                           f"not in the log{_Near(name, raw.columns)}; columns: "
+                           f"{sorted(raw.columns)}")
+    signals = [e["signal"] for e in entries.values()]
+    repeated = sorted({s for s in signals if signals.count(s) > 1})
+    if repeated:
+        raise LogError(f"{sidecar}: signal(s) {repeated} mapped more than once")
+    t = raw[time_name].to_numpy(dtype=float)
+    table = {"t": t}
+    columns = {}
+    for name, entry in entries.items():
+        scale = entry.get("scale", 1.0)
+        if isinstance(scale, str):
+            if scale not in scalars:
+                raise LogError(f"{sidecar}: columns.{name}.scale names '{scale}',"
+                               f" which is not a scalar in {path.name}"
+                               f"{_Near(scale, scalars)}")
+            factor = scalars[scale]
+        else:
+            factor = float(scale)
+        values = raw[name].to_numpy(dtype=float) * factor
+        table[name] = values
+        columns[name] = ColumnSpec(str(entry["signal"]), NormalUnit(entry["unit"]),
+                                   entry["role"], scale)
+    for name, values in table.items():
+        bad = ~np.isfinite(values)
+        if bad.any():
+            first = int(np.argmax(bad))
+            raise LogError(
+                f"{path}: column '{time_name if name == 't' else name}' has "
+                f"{int(bad.sum())} NaN/infinite value(s), the first at row {first}"
+                + ("" if name == "t" else f" (t = {t[first]:.6g} s)"))
+    steps = np.diff(t)
+    if len(t) < 2:
+        raise LogError(f"{path}: fewer than two samples")
+    if np.any(steps <= 0):
+        row = int(np.argmax(steps <= 0)) + 1
+        kind = "repeated" if steps[row - 1] == 0 else "decreasing"
+        raise LogError(f"{path}: time column '{time_name}' is not strictly "
+                       f"increasing: {kind} stamp at row {row} "
+                       f"(t = {t[row]:.6g} s after {t[row - 1]:.6g} s)")
+    return Log(pd.DataFrame(table), columns, path)
+
+
+def CheckSignals(log: Log, known: dict[str, str]) -> None:
+    """Checks every signal of `log` against a model's signals and their units.
+
+    Args:
+        known: signal name → unit the model uses for it.
+
+    Raises:
+        LogError: a signal the model does not have, or a unit that differs.
+    """
+    for name, spec in log.columns.items():
+        if spec.signal not in known:
+            raise LogError(
+                f"{log.path}: column '{name}' maps to signal '{spec.signal}', "
+                f"which the model does not have{_Near(spec.signal, known)}; "
+                f"known signals: {sorted(known)}")
+        want = NormalUnit(known[spec.signal])
+        if spec.unit != want:
+            raise LogError(
+                f"{log.path}: column '{name}' ({spec.signal}) is in '{spec.unit}' "
+                f"but the model uses '{want}'")
+
+
+def SamplePeriod(t: np.ndarray) -> float:
+    """Median sample period (s) of a time column."""
+    step = float(np.median(np.diff(t)))
+    if not math.isfinite(step) or step <= 0:
+        raise LogError("cannot find a sample period")
+    return step

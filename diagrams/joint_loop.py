@@ -1,0 +1,367 @@
+"""A robot from a URDF under a joint-level controller, with effects, as a Diagram.
+
+The joint-space counterpart of `impedance_loop`: what the gap workflow replays
+logs on and what hidden-effect tests and the demo generate logs from.
+
+    reference ─► CascadedPositionController ─► effort ─► [actuator effects] ─► B ─┐
+                        ▲                                                         ▼
+           measured_state ◄─ S ◄─ [+ sensor offsets] ◄─ plant ◄─ Σ generalized forces
+                                                          ▲          (friction, offsets,
+                                                          └───────── transmissions)
+
+Efforts enter through the plant's `applied_generalized_force` port, so the URDF
+needs no transmissions; rotors added by transmission effects are measured and
+driven instead of their links, as a drive with a motor encoder is.
+"""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JointActuatorIndex
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import (
+    Adder,
+    Demultiplexer,
+    LogVectorOutput,
+    MatrixGain,
+    Multiplexer,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
+
+from drakeloop.diagrams.contact_experiment import SimulationDiverged
+from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
+from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.logs import ColumnSpec
+from drakeloop.optimisation.effects import MakeEffect
+from drakeloop.systems.controllers.cascaded_position_controller import (
+    CascadedPositionController,
+)
+
+SMOOTHING_VELOCITY = 1e-3  # m/s or rad/s, of the dry-friction blocks' tanh
+DIVERGENCE_POSITION = 1e3  # m or rad: beyond it a run is declared diverged
+
+
+class JointLoopParts:
+    """What effect hooks see while the diagram is being built."""
+
+    def __init__(self, builder, plant, model_instance, period):
+        self.builder = builder
+        self.plant = plant
+        self.model_instance = model_instance
+        self.period = period
+        self.smoothing_velocity = SMOOTHING_VELOCITY
+        self.rotors: dict[str, tuple[str, str]] = {}  # joint → (body, rotor joint)
+        self.forces = []
+        self.offsets = []
+        self.stages: dict[str, list] = {}
+
+    def TakeRotorInertia(self, joint_name: str) -> float:
+        """The joint's reflected rotor inertia (kg·m²), which it then loses: a
+        rotor body added by a transmission effect carries it instead."""
+        for i in range(self.plant.num_actuators()):
+            actuator = self.plant.get_joint_actuator(JointActuatorIndex(i))
+            if actuator.joint().name() == joint_name:
+                armature = (actuator.default_rotor_inertia()
+                            * actuator.default_gear_ratio() ** 2)
+                actuator.set_default_rotor_inertia(0.0)
+                if armature > 0:
+                    return armature
+        raise ScenarioError(
+            f"effects: joint '{joint_name}' has no rotor inertia in its URDF "
+            "(drake:rotor_inertia, drake:gear_ratio); a transmission effect "
+            "needs it")
+
+    def AddGeneralizedForce(self, port):
+        self.forces.append(port)
+
+    def AddMeasurementOffset(self, port):
+        self.offsets.append(port)
+
+    def AddActuatorStage(self, joint, input_port, output_port):
+        self.stages.setdefault(joint, []).append((input_port, output_port))
+
+
+class JointLoop(NamedTuple):
+    diagram: object
+    plant: MultibodyPlant
+    joints: list  # names of the actuated one-DoF joints, in order
+    joint_types: list  # "revolute" | "prismatic"
+    effects: list  # Effect objects, in scenario order
+    handles: dict  # effect key → handle with Set(root_context, values)
+    controller: CascadedPositionController | None
+    sinks: dict  # "state", "effort", "controller_output", "reference" → VectorLogSink
+    scenario: JointScenario
+
+
+def _RootLink(urdf: Path) -> str:
+    root = ET.parse(urdf).getroot()
+    children = {j.find("child").get("link") for j in root.findall("joint")}
+    links = [link.get("name") for link in root.findall("link")
+             if link.get("name") not in children]
+    if len(links) != 1:
+        raise ScenarioError(f"robot: {urdf} must have one root link, has {links}")
+    return links[0]
+
+
+def UrdfJoints(urdf: Path) -> list[tuple[str, str]]:
+    """(name, type) of the one-DoF joints, in file order (continuous = revolute)."""
+    out = []
+    for joint in ET.parse(urdf).getroot().findall("joint"):
+        kind = joint.get("type")
+        if kind in ("revolute", "continuous", "prismatic"):
+            out.append((joint.get("name"),
+                        "prismatic" if kind == "prismatic" else "revolute"))
+    return out
+
+
+def _Selection(plant, joints, rotors) -> np.ndarray:
+    """S: plant state → measured [q; v] of the joints (rotor side where present)."""
+    n = len(joints)
+    nq = plant.num_positions()
+    S = np.zeros((2 * n, nq + plant.num_velocities()))
+    for i, name in enumerate(joints):
+        joint = plant.GetJointByName(rotors[name][1] if name in rotors else name)
+        S[i, joint.position_start()] = 1.0
+        S[n + i, nq + joint.velocity_start()] = 1.0
+    return S
+
+
+def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
+                  log_period=None) -> JointLoop:
+    """Builds the loop of `scenario` with its effects.
+
+    Args:
+        reference: PiecewisePolynomial (n,) of position references; default the
+            scenario's multisine. Ignored when `effort` is given.
+        effort: PiecewisePolynomial (n,) of commanded efforts (open loop: no
+            controller).
+        log_period: s, sample period of the sinks (default: the time step).
+    """
+    urdf = RobotUrdf(scenario)
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(scenario.time_step))
+    plant.set_name("plant")
+    (instance,) = Parser(plant).AddModels(str(urdf))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(_RootLink(urdf)))
+    plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
+    joints = [name for name, _ in UrdfJoints(urdf)]
+    types = [t for _, t in UrdfJoints(urdf)]
+    n = len(joints)
+    parts = JointLoopParts(builder, plant, instance, scenario.controller_period)
+    effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
+    for effect in effects:
+        effect.ModifyPlant(parts)
+    plant.Finalize()
+    handles = {}
+    for effect, config in zip(effects, scenario.effects):
+        handles[effect.key] = effect.Insert(parts)
+
+    if effort is not None:
+        controller = None
+        command = builder.AddSystem(TrajectorySource(effort)).get_output_port()
+    else:
+        c = scenario.controller
+        if not c.position_gain:
+            raise ScenarioError("controller: a closed-loop run needs "
+                                "controller.position_gain")
+        controller = builder.AddSystem(
+            CascadedPositionController(n, scenario.controller_period))
+        controller.set_name("controller")
+        if reference is None:
+            reference = MultisineReference(scenario, n)
+        source = builder.AddSystem(TrajectorySource(reference))
+        source.set_name("reference")
+        builder.Connect(source.get_output_port(),
+                        controller.GetInputPort("position_reference"))
+        command = controller.GetOutputPort("effort")
+
+    # Effort path: per-joint actuator stages, then into generalized forces.
+    B = _Selection(plant, joints, parts.rotors)[n:, plant.num_positions():].T
+    applied = _ActuatorPath(builder, command, joints, parts.stages)
+    to_forces = builder.AddSystem(MatrixGain(B))
+    builder.Connect(applied, to_forces.get_input_port())
+    forces = [to_forces.get_output_port(), *parts.forces]
+    total = builder.AddSystem(Adder(len(forces), plant.num_velocities()))
+    for i, port in enumerate(forces):
+        builder.Connect(port, total.get_input_port(i))
+    builder.Connect(total.get_output_port(),
+                    plant.get_applied_generalized_force_input_port())
+
+    # Measurement path.
+    state = plant.get_state_output_port()
+    if parts.offsets:
+        offset = builder.AddSystem(Adder(1 + len(parts.offsets), state.size()))
+        builder.Connect(state, offset.get_input_port(0))
+        for i, port in enumerate(parts.offsets):
+            builder.Connect(port, offset.get_input_port(i + 1))
+        state = offset.get_output_port()
+    select = builder.AddSystem(MatrixGain(_Selection(plant, joints, parts.rotors)))
+    select.set_name("measured_state")
+    builder.Connect(state, select.get_input_port())
+    if controller is not None:
+        builder.Connect(select.get_output_port(),
+                        controller.GetInputPort("estimated_state"))
+
+    period = log_period or scenario.time_step
+    sinks = dict(state=LogVectorOutput(select.get_output_port(), builder, period),
+                 effort=LogVectorOutput(command, builder, period))
+    if controller is not None:
+        sinks["controller_output"] = LogVectorOutput(
+            controller.GetOutputPort("controller_output"), builder, period)
+        sinks["reference"] = LogVectorOutput(source.get_output_port(), builder,
+                                             period)
+    builder.ExportOutput(select.get_output_port(), "measured_state")
+    diagram = builder.Build()
+    diagram.set_name("joint_loop")
+    return JointLoop(diagram, plant, joints, types, effects, handles, controller,
+                     sinks, scenario)
+
+
+def _ActuatorPath(builder, command, joints, stages):
+    if not stages:
+        return command
+    n = len(joints)
+    split = builder.AddSystem(Demultiplexer(n, 1))
+    join = builder.AddSystem(Multiplexer(n))
+    builder.Connect(command, split.get_input_port())
+    for i, joint in enumerate(joints):
+        port = split.get_output_port(i)
+        for input_port, output_port in stages.get(joint, []):
+            builder.Connect(port, input_port)
+            port = output_port
+        builder.Connect(port, join.get_input_port(i))
+    return join.get_output_port()
+
+
+def MultisineReference(scenario: JointScenario, n: int) -> PiecewisePolynomial:
+    """The scenario's multisine, phases from its seed, sampled at the time step."""
+    r = scenario.reference
+    if not r.amplitude:
+        raise ScenarioError("reference: a generated run needs reference.amplitude")
+    rng = np.random.default_rng(scenario.seed)
+    t = np.arange(0.0, scenario.duration + 2 * scenario.time_step,
+                  scenario.time_step)
+    phases = rng.uniform(0, 2 * np.pi, (n, len(r.frequencies)))
+    q = np.zeros((n, len(t)))
+    for i in range(n):
+        for f, phase in zip(r.frequencies, phases[i]):
+            q[i] += r.amplitude[i] / len(r.frequencies) * (
+                np.sin(2 * np.pi * f * t + phase) - np.sin(phase))
+        q[i] += r.offset[i]
+    return PiecewisePolynomial.FirstOrderHold(t, q)
+
+
+def SetEffectValues(loop: JointLoop, root_context, values: dict[str, dict]):
+    """Sets effect parameters in `root_context`: effect key → {param: value}."""
+    for key, params in values.items():
+        loop.handles[key].Set(root_context, params)
+
+
+def ScenarioEffectValues(loop: JointLoop) -> dict[str, dict]:
+    return {effect.key: dict(config.parameters)
+            for effect, config in zip(loop.effects, loop.scenario.effects)}
+
+
+def CreateLoopContext(loop: JointLoop, *, initial_position=None, values=None):
+    """A fresh Context with the scenario's controller gains and effect values."""
+    context = loop.diagram.CreateDefaultContext()
+    c = loop.scenario.controller
+    if loop.controller is not None:
+        loop.controller.SetGains(
+            loop.controller.GetMyMutableContextFromRoot(context),
+            position_gain=c.position_gain, velocity_gain=c.velocity_gain,
+            effort_gain=c.effort_gain, output_limit=c.output_limit)
+    SetEffectValues(loop, context, ScenarioEffectValues(loop) | (values or {}))
+    if initial_position is not None:
+        plant = loop.plant
+        plant_context = plant.GetMyMutableContextFromRoot(context)
+        for name, q0 in zip(loop.joints, initial_position):
+            _SetJointPosition(plant, plant_context, name, q0)
+        for name, (_, rotor) in _Rotors(loop).items():
+            _SetJointPosition(plant, plant_context, rotor,
+                              initial_position[loop.joints.index(name)])
+    return context
+
+
+def _Rotors(loop):
+    return {name: (None, f"rotor_joint_{name}") for name in loop.joints
+            if loop.plant.HasJointNamed(f"rotor_joint_{name}")}
+
+
+def _SetJointPosition(plant, plant_context, name, value):
+    joint = plant.GetJointByName(name)
+    positions = plant.GetPositions(plant_context)
+    positions[joint.position_start()] = value
+    plant.SetPositions(plant_context, positions)
+
+
+def SimulateJointLoop(loop: JointLoop, context,
+                      duration: float) -> tuple[pd.DataFrame, dict]:
+    """Runs the loop from `context` for `duration` s; returns its log table and
+    column specs (`LoopTable`).
+
+    Raises:
+        SimulationDiverged: a position beyond `DIVERGENCE_POSITION` or not finite.
+    """
+    for sink in loop.sinks.values():
+        sink.FindMutableLog(context).Clear()
+    simulator = Simulator(loop.diagram, context)
+    state_port = loop.diagram.GetOutputPort("measured_state")
+    failures = []
+
+    def Check(root_context):
+        x = state_port.Eval(root_context)
+        worst = float(np.max(np.abs(x[:len(loop.joints)])))
+        if not worst < DIVERGENCE_POSITION:
+            failures.append(SimulationDiverged(root_context.get_time(),
+                                               "measured_state", worst))
+            return EventStatus.ReachedTermination(None, str(failures[-1]))
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(Check)
+    try:
+        simulator.AdvanceTo(duration)
+    except RuntimeError as e:
+        if failures:
+            raise failures[0] from None
+        raise SimulationDiverged(context.get_time(), f"simulator ({e})",
+                                 float("nan")) from e
+    if failures:
+        raise failures[0]
+    return LoopTable(loop, context)
+
+
+def LoopTable(loop: JointLoop, context) -> tuple[pd.DataFrame, dict]:
+    """The sinks of `loop` as a log table (t + signals) and its column specs."""
+    n = len(loop.joints)
+    state = loop.sinks["state"].FindLog(context)
+    t = state.sample_times()
+    table = {"t": t}
+    columns = {}
+    c = loop.scenario.controller
+    for i, (joint, kind) in enumerate(zip(loop.joints, loop.joint_types)):
+        p = "m" if kind == "prismatic" else "rad"
+        e = "N" if kind == "prismatic" else "N·m"
+        signals = [("position", state.data()[i], p, "measurement"),
+                   ("velocity", state.data()[n + i], f"{p}/s", "measurement"),
+                   ("effort", loop.sinks["effort"].FindLog(context).data()[i], e,
+                    "measurement" if loop.controller is not None else "input")]
+        if loop.controller is not None:
+            signals += [
+                ("controller_output",
+                 loop.sinks["controller_output"].FindLog(context).data()[i],
+                 c.output_unit, "internal"),
+                ("position_reference",
+                 loop.sinks["reference"].FindLog(context).data()[i], p, "input")]
+        for kind_name, values, unit, role in signals:
+            name = f"{joint}/{kind_name}"
+            table[name] = values
+            columns[name] = ColumnSpec(name, unit, role)
+    return pd.DataFrame(table), columns

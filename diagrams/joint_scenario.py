@@ -1,0 +1,219 @@
+"""Joint-space scenarios: a robot from a URDF, a joint-level controller, effects.
+
+The model the gap workflow compares logs with, and the machine the hidden-effect
+tests and the demo generate logs from (DESIGN.md rule 1). Loaded from YAML with
+`yaml_load_typed`; `kind: joint_loop` marks the file. An effects overlay (a YAML file
+with a list `effects`, written by `drakeloop gap`) adds effects to any scenario:
+
+    effects:
+      - {name: coulomb_friction, target: cart_joint, parameters: {force: 20.4}}
+"""
+
+import copy
+import math
+import re
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.scenario import ScenarioError
+
+
+@dataclass
+class EffectConfig:
+    """One effect: its library name, what it acts on, its parameter values."""
+
+    name: str = ""
+    target: str = ""
+    parameters: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class CascadedControllerParams:
+    """u = kv·(kp·(q_ref − q) − v), clipped to ±output_limit; effort = gain·u.
+
+    One entry per actuated joint. An empty `position_gain` means no controller:
+    the effort then comes from the log (open-loop replay).
+    """
+
+    position_gain: list[float] = field(default_factory=list)  # 1/s
+    velocity_gain: list[float] = field(default_factory=list)  # u per (unit/s)
+    effort_gain: list[float] = field(default_factory=list)  # N or N·m per u
+    output_limit: list[float] = field(default_factory=list)  # u
+    output_unit: str = "N·m"
+
+
+@dataclass
+class ReferenceParams:
+    """A multisine position reference per joint: offset + Σ a·sin(2π f t + φ).
+
+    Used when a scenario generates its own motion (no logged reference). Phases
+    are drawn from the scenario's seed.
+    """
+
+    offset: list[float] = field(default_factory=list)
+    amplitude: list[float] = field(default_factory=list)
+    frequencies: list[float] = field(default_factory=lambda: [0.2, 0.5, 1.1])
+
+
+@dataclass
+class JointScenario:
+    kind: str = "joint_loop"
+    robot: str = ""  # an asset path (emps/emps.urdf) or a file path
+    strip_joint_dynamics: bool = False  # drop URDF <dynamics damping/friction>
+    gravity: list[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])
+    controller: CascadedControllerParams = field(
+        default_factory=CascadedControllerParams)
+    reference: ReferenceParams = field(default_factory=ReferenceParams)
+    effects: list[EffectConfig] = field(default_factory=list)
+    effects_overlay: str = ""
+    duration: float = 10.0
+    time_step: float = 0.001
+    controller_period: float = 0.001
+    seed: int = 0
+
+
+def RobotUrdf(scenario: JointScenario, base_dir: Path | None = None) -> Path:
+    """The URDF file of the scenario's robot, dynamics tags stripped if asked.
+
+    A stripped copy is written to a temporary folder; the original is never
+    modified.
+    """
+    if not scenario.robot:
+        raise ScenarioError("robot: no URDF given")
+    path = Path(scenario.robot)
+    if not path.is_absolute() and base_dir is not None and (base_dir / path).is_file():
+        path = base_dir / path
+    elif not path.is_file():
+        try:
+            path = Path(FindAsset(scenario.robot))
+        except FileNotFoundError:
+            raise ScenarioError(
+                f"robot: '{scenario.robot}' is neither a file nor an asset") from None
+    if not scenario.strip_joint_dynamics:
+        return path
+    tree = ET.parse(path)
+    for joint in tree.getroot().iter("joint"):
+        for dynamics in joint.findall("dynamics"):
+            joint.remove(dynamics)
+    out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / path.name
+    tree.write(out)
+    return out
+
+
+def _CheckList(values, name, length=None, positive=False):
+    if length is not None and len(values) != length:
+        raise ScenarioError(f"{name} must have {length} entries, got {len(values)}")
+    for i, v in enumerate(values):
+        if not math.isfinite(v):
+            raise ScenarioError(f"{name}[{i}] must be finite, got {v}")
+        if positive and v <= 0:
+            raise ScenarioError(f"{name}[{i}] must be > 0, got {v:g}")
+
+
+def ValidateJointScenario(scenario: JointScenario, num_joints: int | None = None):
+    """Raises `ScenarioError` naming the first bad field; returns the scenario."""
+    if scenario.kind != "joint_loop":
+        raise ScenarioError(f"kind must be 'joint_loop', got '{scenario.kind}'")
+    for name in ("duration", "time_step", "controller_period"):
+        value = getattr(scenario, name)
+        if not (math.isfinite(value) and value > 0):
+            raise ScenarioError(f"{name} must be > 0, got {value}")
+    ratio = scenario.controller_period / scenario.time_step
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ScenarioError("controller_period must be a whole multiple of "
+                            "time_step")
+    _CheckList(scenario.gravity, "gravity", 3)
+    c = scenario.controller
+    if c.position_gain:
+        n = len(c.position_gain) if num_joints is None else num_joints
+        _CheckList(c.position_gain, "controller.position_gain", n)
+        _CheckList(c.velocity_gain, "controller.velocity_gain", n)
+        _CheckList(c.effort_gain, "controller.effort_gain", n)
+        _CheckList(c.output_limit, "controller.output_limit", n, positive=True)
+    r = scenario.reference
+    if r.amplitude and num_joints is not None:
+        _CheckList(r.amplitude, "reference.amplitude", num_joints)
+        _CheckList(r.offset, "reference.offset", num_joints)
+    _CheckList(r.frequencies, "reference.frequencies", positive=True)
+    for i, effect in enumerate(scenario.effects):
+        if not effect.name or not effect.target:
+            raise ScenarioError(f"effects[{i}] needs a name and a target")
+    return scenario
+
+
+def LoadEffectsOverlay(path) -> list[EffectConfig]:
+    """Reads an effects overlay (YAML with a list `effects`)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"effects overlay not found: {path}")
+    doc = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(doc, dict) or not isinstance(doc.get("effects"), list):
+        raise ScenarioError(f"{path}: an effects overlay needs a list 'effects'")
+    effects = []
+    for i, entry in enumerate(doc["effects"]):
+        if not isinstance(entry, dict):
+            raise ScenarioError(f"{path}: effects[{i}] must be a mapping")
+        unknown = set(entry) - {"name", "target", "parameters"}
+        if unknown:
+            raise ScenarioError(f"{path}: effects[{i}]: unknown key(s) "
+                                f"{sorted(unknown)}")
+        params = entry.get("parameters") or {}
+        effects.append(EffectConfig(str(entry.get("name", "")),
+                                    str(entry.get("target", "")),
+                                    {k: float(v) for k, v in params.items()}))
+    return effects
+
+
+def WriteEffectsOverlay(effects: list[EffectConfig], path, comment="") -> Path:
+    path = Path(path)
+    doc = dict(effects=[dict(name=e.name, target=e.target,
+                             parameters=dict(e.parameters)) for e in effects])
+    header = "".join(f"# {line}\n" for line in comment.splitlines())
+    path.write_text(header + yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+def IsJointScenarioFile(path) -> bool:
+    text = Path(path).read_text()
+    return re.search(r"^kind:\s*joint_loop\s*$", text, re.MULTILINE) is not None
+
+
+def LoadJointScenario(source, *, overlay=None) -> JointScenario:
+    """Loads a joint scenario; its `effects_overlay` and then `overlay` add effects.
+
+    A relative `robot` or `effects_overlay` path is looked up next to the file
+    first, then among the assets.
+    """
+    path = Path(source)
+    if not path.is_file():
+        raise ScenarioError(f"scenario file not found: {path}")
+    try:
+        scenario = yaml_load_typed(schema=JointScenario, filename=str(path),
+                                   defaults=JointScenario())
+    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
+        raise ScenarioError(f"{path}: {e}") from e
+    if scenario.robot and (path.parent / scenario.robot).is_file():
+        scenario.robot = str((path.parent / scenario.robot).resolve())
+    for extra in (scenario.effects_overlay, overlay):
+        if extra:
+            extra_path = Path(extra)
+            if not extra_path.is_absolute() and (path.parent / extra_path).is_file():
+                extra_path = path.parent / extra_path
+            scenario.effects = [*scenario.effects, *LoadEffectsOverlay(extra_path)]
+    try:
+        return ValidateJointScenario(scenario)
+    except ScenarioError as e:
+        raise ScenarioError(f"{path}: {e}") from e
+
+
+def WithEffects(scenario: JointScenario, effects) -> JointScenario:
+    """A copy of `scenario` with `effects` added (the scenario is not modified)."""
+    result = copy.deepcopy(scenario)
+    result.effects = [*result.effects, *copy.deepcopy(list(effects))]
+    return result

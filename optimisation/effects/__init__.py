@@ -1,0 +1,45 @@
+"""The library of candidate effects the gap workflow tries (DESIGN.md rule 4).
+
+`EFFECTS` maps each name to its class. A new effect (the crawler's
+`tether_force`, `wheel_slip`) is a subclass of `Effect` passed to `RegisterEffect`;
+the workflow then tries it with the others without changes.
+"""
+
+from drakeloop.optimisation.effects.actuator import (
+    ActuatorDelay,
+    ActuatorLag,
+    EffortSaturation,
+)
+from drakeloop.optimisation.effects.base import Effect, Parameter, Unit
+from drakeloop.optimisation.effects.friction import (
+    CoulombFriction,
+    StribeckFriction,
+    ViscousFriction,
+)
+from drakeloop.optimisation.effects.inertial import PayloadMass
+from drakeloop.optimisation.effects.offsets import EffortOffset, SensorBias
+from drakeloop.optimisation.effects.transmission import Backlash, JointElasticity
+
+EFFECTS: dict[str, type[Effect]] = {}
+
+
+def RegisterEffect(cls: type[Effect]) -> type[Effect]:
+    if cls.name in EFFECTS and EFFECTS[cls.name] is not cls:
+        raise ValueError(f"an effect named '{cls.name}' is already registered")
+    EFFECTS[cls.name] = cls
+    return cls
+
+
+for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
+             Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
+             SensorBias, JointElasticity):
+    RegisterEffect(_cls)
+
+
+def MakeEffect(name: str, target: str) -> Effect:
+    if name not in EFFECTS:
+        raise ValueError(f"unknown effect '{name}'; known: {sorted(EFFECTS)}")
+    return EFFECTS[name](target)
+
+
+__all__ = ["EFFECTS", "Effect", "MakeEffect", "Parameter", "RegisterEffect", "Unit"]

@@ -1,0 +1,118 @@
+"""Actuator effects: the commanded effort is delayed, lagged or clipped."""
+
+import numpy as np
+from scipy.signal import lfilter
+
+from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.systems.effects.actuator_delay import ActuatorDelay as ActuatorDelayBlock
+from drakeloop.systems.effects.effort_limit import EffortLimit
+from drakeloop.systems.effects.first_order_lag import FirstOrderLag
+
+MAX_DELAY = 0.1  # s
+
+
+class _ParameterHandle:
+    def __init__(self, block, setter, name):
+        self._block = block
+        self._setter = setter
+        self._name = name
+
+    def Set(self, root_context, values):
+        context = self._block.GetMyMutableContextFromRoot(root_context)
+        getattr(self._block, self._setter)(context, values[self._name])
+
+
+def _OneJoint(parts, joint, block, name):
+    """Puts `block` (size 1) in the actuator path of one joint."""
+    block.set_name(f"{name}_{joint}")
+    parts.AddActuatorStage(joint, block.get_input_port(0), block.get_output_port(0))
+
+
+class ActuatorDelay(Effect):
+    """The joint receives the command `delay` seconds late (a bus, a drive's
+    computation)."""
+
+    name = "actuator_delay"
+    stage = "command"
+    parameters = (Parameter("delay", "s", 0.0, MAX_DELAY),)
+    signature = "high_effort_rate"
+    exposed_by = "effort_rate"
+
+    def Bounds(self, problem):
+        return {"delay": (0.0, min(MAX_DELAY, 0.02 * problem.duration))}
+
+    def Grid(self, problem):
+        lo, hi = self.Bounds(problem)["delay"]
+        return [{"delay": d} for d in np.linspace(lo, hi, 41)[1:]]
+
+    def Command(self, problem, values, effort):
+        j = self.JointIndex(problem)
+        out = effort.copy()
+        out[:, j] = np.interp(problem.t - values["delay"], problem.t, effort[:, j])
+        return out
+
+    def Insert(self, parts):
+        block = parts.builder.AddSystem(ActuatorDelayBlock(1, parts.period, MAX_DELAY))
+        _OneJoint(parts, self.target, block, "actuator_delay")
+        return _ParameterHandle(block, "SetDelay", "delay")
+
+
+class ActuatorLag(Effect):
+    """The joint's effort follows the command through a first-order lag (a
+    current loop of limited bandwidth)."""
+
+    name = "actuator_lag"
+    stage = "command"
+    parameters = (Parameter("time_constant", "s", 1e-4, 0.2, log_scale=True),)
+    signature = "high_effort_rate"
+    exposed_by = "effort_rate"
+
+    def Bounds(self, problem):
+        return {"time_constant": (0.5 * problem.h, min(0.2, 0.02 * problem.duration))}
+
+    def Grid(self, problem):
+        lo, hi = self.Bounds(problem)["time_constant"]
+        return [{"time_constant": T} for T in np.geomspace(lo, hi, 30)]
+
+    def Command(self, problem, values, effort):
+        j = self.JointIndex(problem)
+        alpha = 1.0 - np.exp(-problem.h / values["time_constant"])
+        out = effort.copy()
+        out[:, j] = lfilter([alpha], [1.0, alpha - 1.0], effort[:, j],
+                            zi=[(1 - alpha) * effort[0, j]])[0]
+        return out
+
+    def Insert(self, parts):
+        block = parts.builder.AddSystem(FirstOrderLag(1, parts.period))
+        _OneJoint(parts, self.target, block, "actuator_lag")
+        return _ParameterHandle(block, "SetTimeConstant", "time_constant")
+
+
+class EffortSaturation(Effect):
+    """The joint's effort is clipped to ±limit whatever the command asks."""
+
+    name = "effort_saturation"
+    stage = "command"
+    parameters = (Parameter("limit", "{e}", 0.0, np.inf),)
+    signature = "high_effort"
+    exposed_by = "effort"
+
+    def Bounds(self, problem):
+        peak = float(np.max(np.abs(problem.effort[:, self.JointIndex(problem)])))
+        return {"limit": (0.2 * peak, 1.05 * peak)}
+
+    def Grid(self, problem):
+        effort = np.abs(problem.effort[:, self.JointIndex(problem)])
+        levels = np.quantile(effort, np.linspace(0.5, 0.999, 30))
+        return [{"limit": float(level)} for level in levels]
+
+    def Command(self, problem, values, effort):
+        j = self.JointIndex(problem)
+        out = effort.copy()
+        out[:, j] = np.clip(effort[:, j], -values["limit"], values["limit"])
+        return out
+
+    def Insert(self, parts):
+        block = parts.builder.AddSystem(EffortLimit(1))
+        _OneJoint(parts, self.target, block, "effort_saturation")
+        return _ParameterHandle(block, "SetLimit", "limit")

@@ -1,0 +1,127 @@
+"""What every effect of the library is (DESIGN.md rule 4).
+
+An effect has a name, a target (a joint, a body or a measured signal), bounded
+parameters with units, the operating condition whose residual suggests it, and two
+ways in:
+
+- into the inverse model of the gap workflow (`optimisation.gap.inverse`), at one
+  of three stages: `motion` (it changes the motion the dynamics see: a position
+  bias, a gear's play or compliance), `load` (it adds effort linear in its linear
+  parameters: friction, offsets, a payload) or `command` (it changes the commanded
+  effort on its way to the joint: delay, lag, saturation);
+- into a Drake diagram (`diagrams.joint_loop`): `ModifyPlant` before the plant is
+  finalised (a payload body, a rotor), `Insert` after (a block or a plant
+  parameter), returning a handle whose `Set(context, values)` changes the effect's
+  parameters in a Context, so one built diagram serves every trial.
+
+The same classes generate test data with a hidden effect and repair a model.
+"""
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A bounded effect parameter. `unit` may contain {e} (effort: N or N·m) and
+    {p} (position: m or rad), resolved for the target joint."""
+
+    name: str
+    unit: str
+    lower: float
+    upper: float
+    linear: bool = False
+    log_scale: bool = False
+
+
+def Unit(template: str, joint_type: str) -> str:
+    prismatic = joint_type == "prismatic"
+    return template.format(e="N" if prismatic else "N·m", p="m" if prismatic else "rad")
+
+
+class Effect:
+    """Base class; subclasses set the class variables and the hooks they need."""
+
+    name: ClassVar[str]
+    stage: ClassVar[str]  # "motion" | "load" | "command"
+    target_kind: ClassVar[str] = "joint"  # "joint" | "body" | "position"
+    parameters: ClassVar[tuple[Parameter, ...]]
+    signature: ClassVar[str]  # the operating condition that exposes it
+    exposed_by: ClassVar[str]  # variable to plot the residual against
+    description: ClassVar[str] = ""
+
+    def __init__(self, target: str):
+        self.target = target
+
+    @property
+    def key(self) -> str:
+        return f"{self.name}@{self.target}"
+
+    @property
+    def linear_names(self) -> list[str]:
+        return [p.name for p in self.parameters if p.linear]
+
+    @property
+    def nonlinear_names(self) -> list[str]:
+        return [p.name for p in self.parameters if not p.linear]
+
+    @classmethod
+    def Targets(cls, problem) -> list[str]:
+        """The targets this effect can take in `problem` (default: compared joints)."""
+        return [problem.joints[j] for j in problem.compared]
+
+    def JointIndex(self, problem) -> int:
+        return problem.joints.index(self.target)
+
+    def Bounds(self, problem) -> dict[str, tuple[float, float]]:
+        """Bounds per parameter; subclasses scale some by the data."""
+        return {p.name: (p.lower, p.upper) for p in self.parameters}
+
+    def Grid(self, problem) -> list[dict[str, float]]:
+        """Starting points for the nonlinear parameters (a coarse grid)."""
+        names = self.nonlinear_names
+        if not names:
+            return [{}]
+        bounds = self.Bounds(problem)
+        axes = []
+        for p in self.parameters:
+            if p.linear:
+                continue
+            lo, hi = bounds[p.name]
+            axes.append(np.geomspace(lo, hi, 12) if p.log_scale
+                        else np.linspace(lo, hi, 12))
+        mesh = np.meshgrid(*axes, indexing="ij")
+        return [dict(zip(names, point)) for point in
+                np.stack([m.ravel() for m in mesh], axis=1)]
+
+    def Units(self, problem) -> dict[str, str]:
+        joint_type = problem.JointType(self.target) if self.target_kind != "body" \
+            else "revolute"
+        return {p.name: Unit(p.unit, joint_type) for p in self.parameters}
+
+    # Inverse-model hooks (arrays are (N, n): samples × model joints).
+    def Motion(self, problem, values, motion):
+        return motion
+
+    def Columns(self, problem, values, motion) -> np.ndarray:
+        """(N, n, k) effort per unit of each linear parameter."""
+        return np.zeros((len(motion.q), len(problem.joints), 0))
+
+    def Command(self, problem, values, effort):
+        return effort
+
+    # Diagram hooks.
+    def ModifyPlant(self, parts):
+        pass
+
+    def Insert(self, parts):
+        raise NotImplementedError(f"{self.name} cannot enter a diagram")
+
+
+def JointColumn(problem, joint_index: int, values: np.ndarray) -> np.ndarray:
+    """(N, n, 1) with `values` (N,) in the joint's column, zeros elsewhere."""
+    out = np.zeros((len(values), len(problem.joints), 1))
+    out[:, joint_index, 0] = values
+    return out

@@ -1,0 +1,152 @@
+"""The gear between motor and link: compliance and play.
+
+In a diagram the joint gets a rotor of its own (the joint's reflected rotor
+inertia moves from the link to it), coupled to the link by a
+`TransmissionCoupling`; the drive measures and commands the rotor, as real drives
+with motor-side encoders do. In the inverse model the link's motion is derived from
+the measured (motor) motion: through the coupling's linear dynamics for
+elasticity, and through the play operator (the link stays put until the motor has
+crossed the gap) for backlash, a kinematic approximation that holds where the
+load's friction or inertia, not a reversing gravity load, keeps the link still
+inside the gap. The effort is then the link's dynamics at the link's motion plus
+the rotor's inertia at the motor's.
+"""
+
+import numpy as np
+from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
+from scipy.signal import bilinear, lfilter
+
+from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
+
+BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
+BACKLASH_DAMPING = 2.0  # N·m·s/rad
+
+
+class _Transmission(Effect):
+    stage = "motion"
+
+    @classmethod
+    def Targets(cls, problem):
+        return [problem.joints[j] for j in problem.compared
+                if problem.JointType(problem.joints[j]) == "revolute"]
+
+    def _LinkMotion(self, problem, values, motion, q_link):
+        j = self.JointIndex(problem)
+        q = motion.q.copy()
+        v = motion.v.copy()
+        a = motion.a.copy()
+        q[:, j] = q_link
+        v[:, j] = np.gradient(q_link, problem.t)
+        a[:, j] = np.gradient(v[:, j], problem.t)
+        a_motor = motion.a if motion.a_motor is None else motion.a_motor
+        return motion._replace(q=q, v=v, a=a, a_motor=a_motor)
+
+    def ModifyPlant(self, parts):
+        plant = parts.plant
+        joint = plant.GetJointByName(self.target)
+        if not isinstance(joint, RevoluteJoint):
+            raise ValueError(f"{self.name}: joint '{self.target}' is not revolute")
+        inertia = parts.TakeRotorInertia(self.target)
+        rotor = plant.AddRigidBody(
+            f"rotor_{self.target}", parts.model_instance,
+            SpatialInertia(1.0, np.zeros(3), UnitInertia(inertia, inertia, inertia)))
+        self._rotor_joint = plant.AddJoint(RevoluteJoint(
+            f"rotor_joint_{self.target}", joint.frame_on_parent(),
+            rotor.body_frame(), joint.revolute_axis()))
+        parts.rotors[self.target] = (rotor.name(), self._rotor_joint.name())
+
+    def Insert(self, parts):
+        plant = parts.plant
+        block = parts.builder.AddSystem(TransmissionCoupling(
+            plant.num_positions(), plant.num_velocities(),
+            self._rotor_joint.velocity_start(),
+            plant.GetJointByName(self.target).velocity_start()))
+        block.set_name(f"{self.name}_{self.target}")
+        parts.builder.Connect(plant.get_state_output_port(), block.get_input_port())
+        parts.AddGeneralizedForce(block.get_output_port())
+        return _CouplingHandle(block, self._Coupling)
+
+
+class _CouplingHandle:
+    def __init__(self, block, coupling):
+        self._block = block
+        self._coupling = coupling
+
+    def Set(self, root_context, values):
+        context = self._block.GetMyMutableContextFromRoot(root_context)
+        self._block.SetCoupling(context, **self._coupling(values))
+
+
+class JointElasticity(_Transmission):
+    """A compliant gear (harmonic drive, belt): a spring and damper between motor
+    and link."""
+
+    name = "joint_elasticity"
+    parameters = (Parameter("stiffness", "N·m/rad", 10.0, 1e5, log_scale=True),
+                  Parameter("damping", "N·m·s/rad", 1e-3, 100.0, log_scale=True))
+    signature = "high_acceleration"
+    exposed_by = "acceleration"
+
+    def Bounds(self, problem):
+        inertia = problem.model.LinkInertia(self.JointIndex(problem))
+        # Resonances from 1 Hz to a fifth of the sample rate; damping ratio 0.01–2.
+        lo = inertia * (2 * np.pi * 1.0) ** 2
+        hi = inertia * (2 * np.pi * 0.2 / problem.h) ** 2
+        return {"stiffness": (lo, hi),
+                "damping": (0.02 * np.sqrt(lo * inertia), 4 * np.sqrt(hi * inertia))}
+
+    def Grid(self, problem):
+        bounds = self.Bounds(problem)
+        inertia = problem.model.LinkInertia(self.JointIndex(problem))
+        points = []
+        for k in np.geomspace(*bounds["stiffness"], 16):
+            for zeta in (0.05, 0.2, 0.7):
+                points.append({"stiffness": k,
+                               "damping": 2 * zeta * np.sqrt(k * inertia)})
+        return points
+
+    def Motion(self, problem, values, motion):
+        j = self.JointIndex(problem)
+        inertia = problem.model.LinkInertia(j)
+        k, c = values["stiffness"], values["damping"]
+        b, a = bilinear([c, k], [inertia, c, k], fs=1.0 / problem.h)
+        q_motor = motion.q[:, j]
+        q_link = q_motor[0] + lfilter(b, a, q_motor - q_motor[0])
+        return self._LinkMotion(problem, values, motion, q_link)
+
+    def _Coupling(self, values):
+        return dict(stiffness=values["stiffness"], damping=values["damping"],
+                    backlash=0.0)
+
+
+class Backlash(_Transmission):
+    """Play in the gear: the link does not follow the motor until the gap of
+    total width `width` is crossed."""
+
+    name = "backlash"
+    parameters = (Parameter("width", "rad", 1e-4, 0.2, log_scale=True),)
+    signature = "near_velocity_reversal"
+    exposed_by = "velocity"
+
+    def Bounds(self, problem):
+        span = float(np.ptp(problem.motion.q[:, self.JointIndex(problem)]))
+        return {"width": (1e-4, max(2e-4, min(0.2, 0.5 * span)))}
+
+    def Grid(self, problem):
+        return [{"width": w} for w in np.geomspace(*self.Bounds(problem)["width"], 30)]
+
+    def Motion(self, problem, values, motion):
+        j = self.JointIndex(problem)
+        q_motor = motion.q[:, j]
+        half = 0.5 * values["width"]
+        q_link = np.empty_like(q_motor)
+        last = q_motor[0]
+        for i, qm in enumerate(q_motor):
+            last = min(max(last, qm - half), qm + half)
+            q_link[i] = last
+        return self._LinkMotion(problem, values, motion, problem.Smooth(q_link))
+
+    def _Coupling(self, values):
+        return dict(stiffness=BACKLASH_STIFFNESS, damping=BACKLASH_DAMPING,
+                    backlash=values["width"])

@@ -1,0 +1,269 @@
+"""Fitting effect structures to an inverse problem, and choosing one.
+
+For a structure (a list of effects) with its nonlinear parameters θ fixed, the
+effort is linear in the remaining parameters β:
+
+    C_θ(τ_measured) − τ_model(M_θ(motion)) = Φ_θ(motion) β + residual
+
+(C: the command-stage effects applied to the measured command, M: the
+motion-stage effects, Φ: the load-stage columns), so β comes from bounded linear
+least squares (scipy `lsq_linear`) and θ from a coarse grid, then bounded
+nonlinear least squares (scipy `least_squares`) over that projected residual.
+Each joint's residual is divided by its measured effort's spread.
+
+The structure is chosen by greedy forward selection on the held-out error of
+contiguous time blocks (never random samples: neighbouring samples leak).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares, lsq_linear
+
+from drakeloop.optimisation.effects import Effect
+
+
+@dataclass
+class StructureFit:
+    """Effects with fitted values (and standard deviations) and their scores."""
+
+    effects: list[Effect]
+    values: list[dict[str, float]]
+    std: list[dict[str, float]] = field(default_factory=list)
+    cv_error: float = float("nan")
+
+    @property
+    def keys(self) -> list[str]:
+        return [e.key for e in self.effects]
+
+    @property
+    def num_parameters(self) -> int:
+        return sum(len(e.parameters) for e in self.effects)
+
+
+def _Apply(problem, effects, values, rows):
+    """(target (R, m), columns (R, m, k), measured (R, m)) over the compared
+    joints, scaled by spread; `values` must hold every nonlinear parameter."""
+    motion = problem.motion
+    moved = False
+    for effect, v in zip(effects, values):
+        if effect.stage == "motion":
+            motion = effect.Motion(problem, v, motion)
+            moved = True
+    sub = problem.Subset(rows) if not moved else type(motion)(
+        *(None if x is None else x[rows] for x in motion))
+    model = problem.BaseEffort(rows) if not moved else problem.model.Effort(sub)
+    measured = problem.effort
+    for effect, v in zip(effects, values):
+        if effect.stage == "command":
+            measured = effect.Command(problem, v, measured)
+    columns = [effect.Columns(problem, v, sub) for effect, v in zip(effects, values)
+               if effect.linear_names]
+    c = problem.compared
+    scale = problem.spread[c]
+    target = (measured[rows][:, c] - model[:, c]) / scale
+    if columns:
+        phi = np.concatenate(columns, axis=2)[:, c, :] / scale[None, :, None]
+    else:
+        phi = np.zeros((len(rows), len(c), 0))
+    return target, phi, problem.effort[rows][:, c] / scale
+
+
+def _LinearBounds(problem, effects):
+    lower, upper = [], []
+    for effect in effects:
+        bounds = effect.Bounds(problem)
+        for name in effect.linear_names:
+            lower.append(bounds[name][0])
+            upper.append(bounds[name][1])
+    return np.array(lower), np.array(upper)
+
+
+def _SolveLinear(target, phi, lower, upper):
+    if phi.shape[2] == 0:
+        return np.zeros(0)
+    A = phi.reshape(-1, phi.shape[2])
+    b = target.ravel()
+    norms = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
+    result = lsq_linear(A / norms, b, bounds=(lower * norms, upper * norms),
+                        method="bvls" if A.shape[1] <= 30 else "trf")
+    return result.x / norms
+
+
+def _Residual(target, phi, beta):
+    return target - (phi @ beta if phi.shape[2] else 0.0)
+
+
+def _Split(effects, values):
+    """Per-effect dicts of nonlinear values only."""
+    return [{n: v[n] for n in e.nonlinear_names} for e, v in zip(effects, values)]
+
+
+def _WithLinear(problem, effects, nonlinear, beta):
+    out, i = [], 0
+    for effect, v in zip(effects, nonlinear):
+        full = dict(v)
+        for name in effect.linear_names:
+            full[name] = float(beta[i])
+            i += 1
+        out.append(full)
+    return out
+
+
+def ProjectedFit(problem, effects, nonlinear, rows):
+    """β for fixed θ on `rows`; returns (values with β, scaled residual)."""
+    target, phi, _ = _Apply(problem, effects, nonlinear, rows)
+    lower, upper = _LinearBounds(problem, effects)
+    beta = _SolveLinear(target, phi, lower, upper)
+    return _WithLinear(problem, effects, nonlinear, beta), _Residual(target, phi, beta)
+
+
+def PredictionResidual(problem, effects, values, rows):
+    """Scaled residual and scaled measured effort with every value given (no fit)."""
+    target, phi, measured = _Apply(problem, effects, _Split(effects, values), rows)
+    beta = np.array([v[n] for e, v in zip(effects, values) for n in e.linear_names])
+    return _Residual(target, phi, beta), measured
+
+
+def RelativeError(problem, effects, values, rows) -> float:
+    """‖measured − model‖ / ‖measured‖ over the compared joints, each scaled by its
+    spread."""
+    residual, measured = PredictionResidual(problem, effects, values, rows)
+    return float(np.linalg.norm(residual) / max(np.linalg.norm(measured), 1e-300))
+
+
+def _Theta(effects, nonlinear, which):
+    return np.array([nonlinear[i][n] for i in which for n in effects[i].nonlinear_names])
+
+
+def _Unpack(effects, nonlinear, which, theta):
+    out = [dict(v) for v in nonlinear]
+    k = 0
+    for i in which:
+        for name in effects[i].nonlinear_names:
+            out[i][name] = float(theta[k])
+            k += 1
+    return out
+
+
+def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=None,
+                      max_nfev=30):
+    """θ of the effects `which` (indices), the others fixed: grid on `grid_rows`
+    (the candidate's own grid when `which` is one effect), then bounded least
+    squares on `rows`."""
+    which = [i for i in which if effects[i].nonlinear_names]
+    if not which:
+        return nonlinear, None
+    if len(which) == 1:
+        i = which[0]
+        best, best_cost = None, np.inf
+        for point in effects[i].Grid(problem):
+            trial = [dict(v) for v in nonlinear]
+            trial[i] = point
+            _, r = ProjectedFit(problem, effects, trial,
+                                rows if grid_rows is None else grid_rows)
+            cost = float(np.sum(r ** 2))
+            if cost < best_cost:
+                best, best_cost = trial, cost
+        nonlinear = best
+    lower, upper = [], []
+    for i in which:
+        bounds = effects[i].Bounds(problem)
+        for name in effects[i].nonlinear_names:
+            lower.append(bounds[name][0])
+            upper.append(bounds[name][1])
+    lower, upper = np.array(lower), np.array(upper)
+    theta0 = np.clip(_Theta(effects, nonlinear, which), lower, upper)
+    scale = np.maximum(upper - lower, 1e-12)
+
+    def F(x):
+        trial = _Unpack(effects, nonlinear, which, lower + x * scale)
+        return ProjectedFit(problem, effects, trial, rows)[1].ravel()
+
+    x0 = (theta0 - lower) / scale
+    result = least_squares(F, x0, bounds=(0.0, 1.0), diff_step=1e-3,
+                           max_nfev=max_nfev, x_scale=1.0)
+    theta = lower + result.x * scale
+    return _Unpack(effects, nonlinear, which, theta), (result, scale, which)
+
+
+def _Std(problem, effects, values, rows, nonlinear_result):
+    """Standard deviations: linear from (ΦᵀΦ)⁻¹σ², nonlinear from the Jacobian."""
+    target, phi, _ = _Apply(problem, effects, _Split(effects, values), rows)
+    beta = np.array([v[n] for e, v in zip(effects, values) for n in e.linear_names])
+    r = _Residual(target, phi, beta).ravel()
+    dof = max(len(r) - len(beta), 1)
+    sigma2 = float(r @ r) / dof
+    std = [dict.fromkeys(e.parameters and [p.name for p in e.parameters], np.nan)
+           for e in effects]
+    if len(beta):
+        A = phi.reshape(-1, phi.shape[2])
+        cov = sigma2 * np.linalg.pinv(A.T @ A)
+        k = 0
+        for i, effect in enumerate(effects):
+            for name in effect.linear_names:
+                std[i][name] = float(np.sqrt(max(cov[k, k], 0.0)))
+                k += 1
+    if nonlinear_result is not None:
+        result, scale, which = nonlinear_result
+        J = result.jac / scale[None, :]  # dr/dθ; x = (θ − lower) / scale
+        cov = sigma2 * np.linalg.pinv(J.T @ J)
+        k = 0
+        for i in which:
+            for name in effects[i].nonlinear_names:
+                std[i][name] = float(np.sqrt(max(cov[k, k], 0.0)))
+                k += 1
+    return std
+
+
+def Folds(rows: np.ndarray, count: int, guard: int) -> list[tuple]:
+    """Contiguous blocks of `rows`: (train, test) pairs; `guard` rows either side
+    of each test block are left out of its training set."""
+    blocks = np.array_split(np.arange(len(rows)), count)
+    folds = []
+    for block in blocks:
+        keep = np.ones(len(rows), bool)
+        keep[max(block[0] - guard, 0):block[-1] + guard + 1] = False
+        folds.append((rows[keep], rows[block]))
+    return folds
+
+
+def CrossValidatedError(problem, effects, nonlinear, folds) -> float:
+    """Held-out relative error over the folds, θ fixed, β refitted per fold."""
+    num, den = 0.0, 0.0
+    lower, upper = _LinearBounds(problem, effects)
+    for train, test in folds:
+        target, phi, _ = _Apply(problem, effects, nonlinear, train)
+        beta = _SolveLinear(target, phi, lower, upper)
+        t_target, t_phi, t_measured = _Apply(problem, effects, nonlinear, test)
+        r = _Residual(t_target, t_phi, beta)
+        num += float(np.sum(r ** 2))
+        den += float(np.sum(t_measured ** 2))
+    return float(np.sqrt(num / max(den, 1e-300)))
+
+
+def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
+                 grid_rows=None) -> StructureFit:
+    """Fits θ (of the effect at index `new` only, or of all when None), then β,
+    scores by cross-validation, and returns the fit on all `rows`."""
+    nonlinear = [({n: v[n] for n in e.nonlinear_names} if v else {})
+                 for e, v in zip(effects, nonlinear)]
+    which = [new] if new is not None else list(range(len(effects)))
+    for i in which:
+        if not nonlinear[i] and effects[i].nonlinear_names:
+            nonlinear[i] = effects[i].Grid(problem)[0]
+    nonlinear, result = OptimiseNonlinear(problem, effects, nonlinear, rows, which,
+                                          grid_rows=grid_rows)
+    values, _ = ProjectedFit(problem, effects, nonlinear, rows)
+    std = _Std(problem, effects, values, rows, result)
+    return StructureFit(list(effects), values, std,
+                        CrossValidatedError(problem, effects, nonlinear, folds))
+
+
+def CandidateEffects(problem, library) -> list[Effect]:
+    """Every effect of `library` on every target it can take in `problem`."""
+    out = []
+    for name, cls in library.items():
+        for target in cls.Targets(problem):
+            out.append(cls(target))
+    return out

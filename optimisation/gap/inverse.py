@@ -1,0 +1,185 @@
+"""The inverse model of a logged motion: the effort the model says it takes.
+
+`InverseDynamicsModel` wraps pinocchio's recursive Newton–Euler algorithm
+(pinocchio, not Drake, because it runs 4–5× faster from Python, DESIGN.md) with the
+joints' reflected rotor inertia read from the URDF's `drake:rotor_inertia` and
+`drake:gear_ratio`, so it agrees with the Drake plant the replays run on.
+
+`InverseProblem` is the measured side: time, the motion (positions; velocities and
+accelerations from the log or from zero-phase filtering and differentiation), the
+measured effort, which joints are compared, and the rows the fit uses.
+"""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from scipy.signal import butter, sosfiltfilt
+
+
+class Motion(NamedTuple):
+    """(N, n) arrays. `a_motor` is the rotor-side acceleration where a
+    transmission effect separates rotor and link (None: the same as `a`)."""
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    a_motor: np.ndarray | None = None
+
+
+def _Armature(urdf: Path, joints: list[str]) -> np.ndarray:
+    armature = np.zeros(len(joints))
+    root = ET.parse(urdf).getroot()
+    for transmission in root.iter("transmission"):
+        joint = transmission.find("joint")
+        actuator = transmission.find("actuator")
+        if joint is None or actuator is None or joint.get("name") not in joints:
+            continue
+        values = {}
+        for child in actuator:
+            tag = child.tag.split("}")[-1]
+            if tag in ("rotor_inertia", "gear_ratio"):
+                values[tag] = float(child.get("value"))
+        armature[joints.index(joint.get("name"))] = (
+            values.get("rotor_inertia", 0.0) * values.get("gear_ratio", 1.0) ** 2)
+    return armature
+
+
+class InverseDynamicsModel:
+    """τ = RNEA(q, v, a) + armature·a_motor for a fixed-base robot from a URDF.
+
+    Args:
+        urdf: the robot (meshes are not needed).
+        gravity: (3,) m/s² in the world frame.
+    """
+
+    def __init__(self, urdf: Path, gravity=(0.0, 0.0, -9.81)):
+        self.model = pin.buildModelFromUrdf(str(urdf))
+        self.model.gravity.linear = np.asarray(gravity, float)
+        self.data = self.model.createData()
+        self.joints = [name for name in list(self.model.names)[1:]]
+        if self.model.nq != len(self.joints) or self.model.nv != len(self.joints):
+            raise ValueError(f"{urdf}: only one-DoF joints are supported")
+        self.armature = _Armature(urdf, self.joints)
+        self._point_mass_models = {}
+
+    def _Rnea(self, model, data, motion: Motion) -> np.ndarray:
+        out = np.empty_like(motion.q)
+        for i in range(len(out)):
+            out[i] = pin.rnea(model, data, motion.q[i], motion.v[i], motion.a[i])
+        return out
+
+    def Effort(self, motion: Motion) -> np.ndarray:
+        """(N, n) effort, N or N·m per joint."""
+        a_motor = motion.a if motion.a_motor is None else motion.a_motor
+        return self._Rnea(self.model, self.data, motion) + self.armature * a_motor
+
+    def PointMassEffort(self, body: str, motion: Motion) -> np.ndarray:
+        """(N, n) effort per kg of a point mass at the origin of `body`'s frame."""
+        if body not in self._point_mass_models:
+            if not self.model.existFrame(body):
+                raise ValueError(f"payload target '{body}' is not a frame of the "
+                                 "model")
+            frame = self.model.frames[self.model.getFrameId(body)]
+            loaded = self.model.copy()
+            joint = frame.parentJoint
+            loaded.inertias[joint] = loaded.inertias[joint] + pin.Inertia(
+                1.0, frame.placement.translation, np.zeros((3, 3)))
+            self._point_mass_models[body] = (loaded, loaded.createData())
+        loaded, data = self._point_mass_models[body]
+        return (self._Rnea(loaded, data, motion)
+                - self._Rnea(self.model, self.data, motion))
+
+    def LinkInertia(self, j: int, q=None) -> float:
+        """The link-side inertia of joint j (no rotor), kg·m² or kg, at q (default
+        zeros)."""
+        q = np.zeros(self.model.nq) if q is None else q
+        return float(pin.crba(self.model, self.data, q)[j, j])
+
+    def Bodies(self) -> list[str]:
+        """Frames a payload can sit on: the child link of each joint and what is
+        welded after the last joint."""
+        names = []
+        for frame in self.model.frames:
+            if frame.type == pin.FrameType.BODY and frame.parentJoint > 0:
+                names.append(frame.name)
+        return names
+
+
+def ZeroPhaseLowPass(x: np.ndarray, cutoff: float, h: float, order: int = 4):
+    """Butterworth low-pass run forwards and backwards (no phase lag), along axis 0."""
+    nyquist = 0.5 / h
+    if cutoff >= nyquist:
+        return np.array(x, float)
+    sos = butter(order, cutoff / nyquist, output="sos")
+    return sosfiltfilt(sos, x, axis=0)
+
+
+class InverseProblem:
+    """The measured side of an inverse comparison.
+
+    Args:
+        t: (N,) s, uniformly sampled.
+        motion: the measured motion (filtered), (N, n) each.
+        effort: (N, n) measured effort (columns of joints not compared are unused).
+        model: the inverse model.
+        joint_types: "revolute" | "prismatic" per joint.
+        compared: indices of the joints whose effort is measured.
+        cutoff: Hz, of the zero-phase filter used on positions (and by `Smooth`).
+        rows: indices of the samples the fit and the scores use.
+    """
+
+    def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows):
+        self.t = t
+        self.h = float(np.median(np.diff(t)))
+        self.duration = float(t[-1] - t[0])
+        self.motion = motion
+        self.effort = effort
+        self.model = model
+        self.joints = model.joints
+        self.joint_types = joint_types
+        self.compared = list(compared)
+        self.cutoff = cutoff
+        self.rows = rows
+        speed = np.quantile(np.abs(motion.v[rows]), 0.99, axis=0)
+        self.speed_scale = np.maximum(speed, 1e-6)
+        self.payload_bodies = model.Bodies()[-1:]
+        self.spread = np.maximum(np.std(effort[rows], axis=0), 1e-9)
+        self._base = np.full(effort.shape, np.nan)
+
+    def BaseEffort(self, rows) -> np.ndarray:
+        """The nominal model's effort at `rows` (cached)."""
+        missing = rows[np.isnan(self._base[rows, 0])]
+        if len(missing):
+            self._base[missing] = self.model.Effort(self.Subset(missing))
+        return self._base[rows]
+
+    def JointType(self, joint: str) -> str:
+        return self.joint_types[self.joints.index(joint)]
+
+    def SpeedScale(self, j: int) -> float:
+        return float(self.speed_scale[j])
+
+    def Sign(self, v: np.ndarray, j: int) -> np.ndarray:
+        """sign(v), smoothed over 1 % of the joint's speed range."""
+        return np.tanh(v / (0.01 * self.speed_scale[j]))
+
+    def Smooth(self, x: np.ndarray) -> np.ndarray:
+        return ZeroPhaseLowPass(x, self.cutoff, self.h)
+
+    def Subset(self, rows) -> Motion:
+        return Motion(*(None if x is None else x[rows] for x in self.motion))
+
+
+def MotionFromPositions(t, q, cutoff, v=None, a=None) -> Motion:
+    """Filters positions with a zero-phase low-pass at `cutoff` Hz and
+    differentiates (central differences) what the log does not give."""
+    h = float(np.median(np.diff(t)))
+    q_f = ZeroPhaseLowPass(q, cutoff, h)
+    if v is None:
+        v = np.gradient(q_f, t, axis=0)
+    if a is None:
+        a = np.gradient(ZeroPhaseLowPass(v, cutoff, h), t, axis=0)
+    return Motion(q_f, v, a)

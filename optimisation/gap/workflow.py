@@ -1,0 +1,346 @@
+"""`RunGap`: compare a scenario with a measured log, find and fit what is missing.
+
+1. Compare: `inverse` (the model's effort for the measured motion against the
+   measured effort) or `replay` (simulate the scenario driven by the logged
+   inputs, see `optimisation.gap.replay`).
+2. Where: localise the nominal residual (`optimisation.gap.where`).
+3. Which: greedy forward selection over the effect library, scored by the
+   held-out error of contiguous time blocks; stop when no candidate improves it by
+   `min_improvement`. Among candidates within `tie` of the best, the one with the
+   fewest parameters wins (pure Coulomb before Stribeck on Coulomb data).
+4. Report the gap before and after on the fitted part of the log, on its held-out
+   tail and on any held-out logs.
+"""
+
+from dataclasses import asdict, dataclass, field
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+from drakeloop.diagrams.joint_loop import UrdfJoints
+from drakeloop.diagrams.joint_scenario import EffectConfig, JointScenario, RobotUrdf
+from drakeloop.logs import CheckSignals, Log, LogError
+from drakeloop.optimisation.effects import EFFECTS, MakeEffect
+from drakeloop.optimisation.executor import MakeExecutor
+from drakeloop.optimisation.gap import fit as gapfit
+from drakeloop.optimisation.gap.inverse import (
+    InverseDynamicsModel,
+    InverseProblem,
+    Motion,
+    MotionFromPositions,
+)
+from drakeloop.optimisation.gap.where import Conditions, Localise
+
+MODES = ("inverse", "replay")
+NO_EFFECT = "no missing effect found"
+
+
+@dataclass(frozen=True)
+class GapSettings:
+    """How the workflow compares, splits, fits and stops.
+
+    Attributes:
+        mode: "inverse" or "replay".
+        filter_cutoff: Hz, zero-phase low-pass of logged positions before
+            differentiation (default: a tenth of the sample rate, at most 100 Hz).
+        fit_rate: Hz, the rate the fit samples rows at (the log is decimated).
+        heldout_fraction: the tail of the log held out from fitting and selection.
+        folds: contiguous blocks of the fitted part for cross-validation.
+        min_improvement: a candidate must cut the held-out error by this fraction.
+        tie: candidates within this fraction of the best count as equal.
+        max_effects: at most this many effects are added.
+        edge: s trimmed at both ends (filter transients).
+        workers: candidate fits run in parallel on this many processes.
+        library: effect names to try (empty: the whole library).
+        replay_max_nfev: replays allowed to refine the chosen structure (replay).
+    """
+
+    mode: str = "inverse"
+    filter_cutoff: float | None = None
+    fit_rate: float = 250.0
+    heldout_fraction: float = 0.25
+    folds: int = 4
+    min_improvement: float = 0.03
+    tie: float = 0.01
+    max_effects: int = 8
+    edge: float = 0.05
+    workers: int = 1
+    library: tuple = ()
+    replay_max_nfev: int = 12
+
+    def __post_init__(self):
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got '{self.mode}'")
+        if not 0.0 < self.heldout_fraction < 0.9:
+            raise ValueError("heldout_fraction must be in (0, 0.9), got "
+                             f"{self.heldout_fraction}")
+        if self.folds < 2:
+            raise ValueError(f"folds must be >= 2, got {self.folds}")
+        unknown = set(self.library) - set(EFFECTS)
+        if unknown:
+            raise ValueError(f"library: unknown effect(s) {sorted(unknown)}; "
+                             f"known: {sorted(EFFECTS)}")
+
+
+class GapResult(NamedTuple):
+    report: dict
+    overlay: list[EffectConfig]
+    problem: InverseProblem
+    fit_rows: np.ndarray
+    heldout_rows: np.ndarray
+    structure: gapfit.StructureFit
+    replay: dict | None  # measured vs simulated tables of the replay mode
+
+
+def ModelSignals(scenario: JointScenario, joints, types) -> dict[str, str]:
+    """The signals a joint scenario knows, with their units."""
+    out = {}
+    for joint, kind in zip(joints, types):
+        p, e = ("m", "N") if kind == "prismatic" else ("rad", "N·m")
+        out |= {f"{joint}/position": p, f"{joint}/velocity": f"{p}/s",
+                f"{joint}/acceleration": f"{p}/s²", f"{joint}/effort": e,
+                f"{joint}/position_reference": p,
+                f"{joint}/controller_output": scenario.controller.output_unit}
+    return out
+
+
+class _Uniform(NamedTuple):
+    t: np.ndarray
+    get: Callable
+
+
+def _Resample(log: Log) -> _Uniform:
+    """The log on a uniform grid at its median period (jittered logs are
+    interpolated linearly)."""
+    t = log.t
+    h = float(np.median(np.diff(t)))
+    jitter = np.max(np.abs(np.diff(t) - h)) / h
+    if jitter < 1e-3:
+        return _Uniform(t - t[0], log.Signal)
+    grid = np.arange(t[0], t[-1] + 0.5 * h, h)
+    return _Uniform(grid - t[0], lambda s: np.interp(grid, t, log.Signal(s)))
+
+
+def _Stack(uniform, log, joints, kind):
+    if not all(log.Has(f"{j}/{kind}") for j in joints):
+        return None
+    return np.stack([uniform.get(f"{j}/{kind}") for j in joints], axis=1)
+
+
+def BuildInverseProblem(scenario, log: Log, settings: GapSettings, *,
+                        split=True):
+    """The inverse problem of `log` and its fit and held-out rows.
+
+    Raises:
+        LogError: signals the model lacks or in the wrong unit, positions or
+            efforts missing, a log too short for the held-out block.
+    """
+    urdf = RobotUrdf(scenario)
+    joint_info = UrdfJoints(urdf)
+    joints = [j for j, _ in joint_info]
+    types = [k for _, k in joint_info]
+    CheckSignals(log, ModelSignals(scenario, joints, types))
+    model = InverseDynamicsModel(urdf, scenario.gravity)
+    if model.joints != joints:
+        raise LogError(f"{urdf}: joint order differs between parsers")
+    missing = [f"{j}/position" for j in joints if not log.Has(f"{j}/position")]
+    if missing:
+        raise LogError(f"{log.path}: the inverse comparison needs {missing}")
+    compared = [i for i, j in enumerate(joints) if log.Has(f"{j}/effort")]
+    if not compared:
+        raise LogError(f"{log.path}: no '<joint>/effort' signal to compare; "
+                       f"the model's joints are {joints}")
+    uniform = _Resample(log)
+    t = uniform.t
+    h = float(np.median(np.diff(t)))
+    cutoff = settings.filter_cutoff or min(100.0, 0.1 / h)
+    q = _Stack(uniform, log, joints, "position")
+    motion = MotionFromPositions(t, q, cutoff, v=_Stack(uniform, log, joints, "velocity"),
+                                 a=_Stack(uniform, log, joints, "acceleration"))
+    effort = np.zeros_like(q)
+    for i in compared:
+        effort[:, i] = uniform.get(f"{joints[i]}/effort")
+    step = max(1, int(round(1.0 / (h * settings.fit_rate))))
+    valid = np.flatnonzero((t >= settings.edge) & (t <= t[-1] - settings.edge))
+    rows = valid[::step]
+    split_time = t[-1] * (1.0 - settings.heldout_fraction)
+    fit_rows = rows[t[rows] < split_time] if split else rows
+    heldout_rows = rows[t[rows] >= split_time] if split else rows[:0]
+    minimum = 20 * settings.folds
+    if len(fit_rows) < minimum or (split and len(heldout_rows) < 20):
+        raise LogError(
+            f"{log.path}: {t[-1]:.3g} s at {1 / h:.4g} Hz is too short: the "
+            f"held-out block ({settings.heldout_fraction:.0%}) and "
+            f"{settings.folds} folds need at least {minimum} fitted and 20 "
+            "held-out samples at the fit rate")
+    problem = InverseProblem(t, motion, effort, model, types, compared, cutoff,
+                             np.concatenate([fit_rows, heldout_rows]))
+    return problem, fit_rows, heldout_rows
+
+
+# Worker state for parallel candidate fits (set once per process).
+_STATE = {}
+
+
+def _SetState(problem, fit_rows, folds, grid_rows):
+    _STATE.update(problem=problem, rows=fit_rows, folds=folds, grid=grid_rows)
+
+
+def _FitCandidate(item):
+    effects, values, candidate = item
+    s = _STATE
+    try:
+        return gapfit.FitStructure(
+            s["problem"], [*effects, candidate], [*values, {}], s["rows"],
+            s["folds"], new=len(effects), grid_rows=s["grid"])
+    except (np.linalg.LinAlgError, ValueError) as e:
+        return str(e)
+
+
+def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
+    """Greedy forward selection. Returns (structure, candidate table, nominal
+    cross-validated error)."""
+    folds = gapfit.Folds(fit_rows, settings.folds,
+                         guard=max(1, int(0.1 / (problem.h * max(
+                             1, len(problem.t) // max(len(problem.rows), 1))))))
+    grid_rows = fit_rows[::max(1, len(fit_rows) // 1500)]
+    library = {k: v for k, v in EFFECTS.items()
+               if not settings.library or k in settings.library}
+    candidates = gapfit.CandidateEffects(problem, library)
+    order = {name: i for i, name in enumerate(EFFECTS)}
+    executor = MakeExecutor(settings.workers, initializer=_SetState,
+                            initargs=(problem, fit_rows, folds, grid_rows))
+    _SetState(problem, fit_rows, folds, grid_rows)
+    current = gapfit.StructureFit([], [], [],
+                                  gapfit.CrossValidatedError(problem, [], [], folds))
+    nominal_cv = current.cv_error
+    table = []
+    done = 0
+    total = len(candidates)
+    try:
+        for round_index in range(settings.max_effects):
+            remaining = [c for c in candidates if c.key not in current.keys]
+            if not remaining:
+                break
+            items = [(current.effects, current.values, c) for c in remaining]
+            fits = []
+            chunk = max(1, 2 * settings.workers)
+            for start in range(0, len(items), chunk):
+                fits += executor.map(_FitCandidate, items[start:start + chunk])
+                done += len(items[start:start + chunk])
+                if progress is not None:
+                    progress(done, total * (round_index + 1),
+                             f"round {round_index + 1}")
+            scored = []
+            for candidate, result in zip(remaining, fits):
+                row = dict(round=round_index + 1, name=candidate.name,
+                           target=candidate.target)
+                if isinstance(result, str):
+                    table.append(row | dict(score=None, improvement=None,
+                                            error=result))
+                    continue
+                improvement = (current.cv_error - result.cv_error) / current.cv_error
+                table.append(row | dict(score=result.cv_error,
+                                        improvement=improvement,
+                                        parameters=result.values[-1]))
+                scored.append((result, candidate))
+            if not scored:
+                break
+            best_error = min(r.cv_error for r, _ in scored)
+            close = [(r, c) for r, c in scored
+                     if r.cv_error <= best_error * (1 + settings.tie)]
+            close.sort(key=lambda rc: (len(rc[1].parameters), order[rc[1].name],
+                                       rc[0].cv_error))
+            best, chosen = close[0]
+            gain = (current.cv_error - best.cv_error) / current.cv_error
+            if gain < settings.min_improvement:
+                break
+            refined = gapfit.FitStructure(problem, best.effects, best.values,
+                                          fit_rows, folds)
+            refined.improvements = [*getattr(current, "improvements", []), gain]
+            current = refined
+    finally:
+        executor.close()
+    return current, table, nominal_cv
+
+
+def _EffectReport(problem, structure):
+    out = []
+    for effect, values, std, gain in zip(structure.effects, structure.values,
+                                         structure.std,
+                                         getattr(structure, "improvements", [])):
+        units = effect.Units(problem)
+        out.append(dict(
+            name=effect.name, target=effect.target,
+            parameters={p.name: dict(value=float(values[p.name]),
+                                     unit=units[p.name],
+                                     std=float(std.get(p.name, np.nan)))
+                        for p in effect.parameters},
+            heldout_improvement=float(gain),
+            signature=effect.signature))
+    return out
+
+
+def Overlay(structure) -> list[EffectConfig]:
+    return [EffectConfig(e.name, e.target, {k: float(v) for k, v in values.items()})
+            for e, values in zip(structure.effects, structure.values)]
+
+
+def _Where(problem, rows, structure=None):
+    effects = [] if structure is None else structure.effects
+    values = [] if structure is None else structure.values
+    residual, _ = gapfit.PredictionResidual(problem, effects, values, rows)
+    t = problem.t[rows]
+    conditions = []
+    for j in problem.compared:
+        m = problem.motion
+        conditions.append(Conditions(t, m.q[rows, j], m.v[rows, j], m.a[rows, j],
+                                     problem.effort[rows, j]))
+    signals = [f"{problem.joints[j]}/effort" for j in problem.compared]
+    return Localise(t, residual, signals, conditions)
+
+
+def RunGap(scenario: JointScenario, log: Log, settings: GapSettings = GapSettings(),
+           *, heldout_logs=(), progress=None) -> GapResult:
+    """The whole workflow on one log; `heldout_logs` are scored, never fitted."""
+    problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, log, settings)
+    structure, table, nominal_cv = SelectEffects(problem, fit_rows, settings,
+                                                 progress=progress)
+    E, V = structure.effects, structure.values
+    error = dict(
+        before=gapfit.RelativeError(problem, [], [], fit_rows),
+        after=gapfit.RelativeError(problem, E, V, fit_rows),
+        heldout_before=gapfit.RelativeError(problem, [], [], heldout_rows),
+        heldout_after=gapfit.RelativeError(problem, E, V, heldout_rows))
+    others = []
+    for other in heldout_logs:
+        other_problem, rows, _ = BuildInverseProblem(scenario, other, settings,
+                                                     split=False)
+        before = gapfit.RelativeError(other_problem, [], [], rows)
+        fresh = [MakeEffect(e.name, e.target) for e in E]
+        after = gapfit.RelativeError(other_problem, fresh, V, rows)
+        others.append(dict(log=str(other.path), before=before, after=after))
+    replay = None
+    if settings.mode == "replay":
+        from drakeloop.optimisation.gap.replay import ReplayComparison
+        replay = ReplayComparison(scenario, log, structure, settings,
+                                  heldout_split=problem.t[heldout_rows[0]])
+        error = replay["relative_error"]
+    where = _Where(problem, np.concatenate([fit_rows, heldout_rows]))
+    report = dict(
+        mode=settings.mode,
+        log=str(log.path),
+        result=NO_EFFECT if not E else ", ".join(e.key for e in E),
+        where=[w.AsDict() for w in where],
+        effects=_EffectReport(problem, structure),
+        candidates=table,
+        relative_error=error,
+        heldout_logs=others,
+        cross_validated_error=dict(before=nominal_cv, after=structure.cv_error),
+        settings=asdict(settings) | dict(filter_cutoff=problem.cutoff),
+        fit_window=[float(problem.t[fit_rows[0]]), float(problem.t[fit_rows[-1]])],
+        heldout_window=[float(problem.t[heldout_rows[0]]),
+                        float(problem.t[heldout_rows[-1]])],
+    )
+    return GapResult(report, Overlay(structure), problem, fit_rows, heldout_rows,
+                     structure, replay)

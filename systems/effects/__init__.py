@@ -1,0 +1,1 @@
+"""Blocks that put a physical effect into a diagram (used by the effect library)."""
