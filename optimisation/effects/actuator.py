@@ -98,12 +98,12 @@ class EffortSaturation(Effect):
     exposed_by = "effort"
 
     def Bounds(self, problem):
-        peak = float(np.max(np.abs(problem.effort[:, self.JointIndex(problem)])))
-        return {"limit": (0.2 * peak, 1.05 * peak)}
+        peak = float(np.max(np.abs(problem.raw_effort[:, self.JointIndex(problem)])))
+        return {"limit": (0.01 * peak, 1.05 * peak)}
 
     def Grid(self, problem):
-        effort = np.abs(problem.effort[:, self.JointIndex(problem)])
-        levels = np.quantile(effort, np.linspace(0.5, 0.999, 30))
+        effort = np.abs(problem.raw_effort[:, self.JointIndex(problem)])
+        levels = np.quantile(effort, np.linspace(0.3, 0.999, 40))
         return [{"limit": float(level)} for level in levels]
 
     def Command(self, problem, values, effort):

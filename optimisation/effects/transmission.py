@@ -3,18 +3,24 @@
 In a diagram the joint gets a rotor of its own (the joint's reflected rotor
 inertia moves from the link to it), coupled to the link by a
 `TransmissionCoupling`; the drive measures and commands the rotor, as real drives
-with motor-side encoders do. In the inverse model the link's motion is derived from
-the measured (motor) motion: through the coupling's linear dynamics for
-elasticity, and through the play operator (the link stays put until the motor has
-crossed the gap) for backlash, a kinematic approximation that holds where the
-load's friction or inertia, not a reversing gravity load, keeps the link still
-inside the gap. The effort is then the link's dynamics at the link's motion plus
-the rotor's inertia at the motor's.
+with motor-side encoders do.
+
+In the inverse model the link lags the measured (motor) position by the gear's
+twist δ, q_link = q_motor − δ, with δ from the torque τ_link the gear transmits
+(the link-side dynamics of the measured motion, to first order in δ):
+elasticity k·δ + c·δ̇ = τ_link (a first-order lag of τ_link/k). For backlash,
+when τ_link reverses the teeth separate: the link coasts at the velocity it had
+while the motor crosses the gap of width b, then the teeth meet and the link
+takes the motor's velocity again (an impact, smoothed by the same zero-phase
+filter as the measured motion). A gear whose load never reverses, a
+gravity-loaded joint, never opens its gap and shows no backlash. The effort is
+then the link's dynamics at the link's motion plus the rotor's inertia at the
+motor's.
 """
 
 import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
-from scipy.signal import bilinear, lfilter
+from scipy.signal import lfilter
 
 from drakeloop.optimisation.effects.base import Effect, Parameter
 from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
@@ -31,8 +37,9 @@ class _Transmission(Effect):
         return [problem.joints[j] for j in problem.compared
                 if problem.JointType(problem.joints[j]) == "revolute"]
 
-    def _LinkMotion(self, problem, values, motion, q_link):
+    def _LinkMotion(self, problem, values, motion, twist):
         j = self.JointIndex(problem)
+        q_link = motion.q[:, j] - twist
         q = motion.q.copy()
         v = motion.v.copy()
         a = motion.a.copy()
@@ -90,9 +97,10 @@ class JointElasticity(_Transmission):
 
     def Bounds(self, problem):
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
-        # Resonances from 1 Hz to a fifth of the sample rate; damping ratio 0.01–2.
+        # Resonances from 1 Hz to half the motion filter's cutoff (above it the
+        # filtered data cannot show one); damping ratio 0.01–2.
         lo = inertia * (2 * np.pi * 1.0) ** 2
-        hi = inertia * (2 * np.pi * 0.2 / problem.h) ** 2
+        hi = inertia * (2 * np.pi * max(0.5 * problem.cutoff, 2.0)) ** 2
         return {"stiffness": (lo, hi),
                 "damping": (0.02 * np.sqrt(lo * inertia), 4 * np.sqrt(hi * inertia))}
 
@@ -108,12 +116,12 @@ class JointElasticity(_Transmission):
 
     def Motion(self, problem, values, motion):
         j = self.JointIndex(problem)
-        inertia = problem.model.LinkInertia(j)
         k, c = values["stiffness"], values["damping"]
-        b, a = bilinear([c, k], [inertia, c, k], fs=1.0 / problem.h)
-        q_motor = motion.q[:, j]
-        q_link = q_motor[0] + lfilter(b, a, q_motor - q_motor[0])
-        return self._LinkMotion(problem, values, motion, q_link)
+        alpha = 1.0 - np.exp(-problem.h * k / c)
+        torque = problem.LinkTorque()[:, j]
+        twist = lfilter([alpha], [1.0, alpha - 1.0], torque / k,
+                        zi=[(1 - alpha) * torque[0] / k])[0]
+        return self._LinkMotion(problem, values, motion, twist)
 
     def _Coupling(self, values):
         return dict(stiffness=values["stiffness"], damping=values["damping"],
@@ -138,14 +146,26 @@ class Backlash(_Transmission):
 
     def Motion(self, problem, values, motion):
         j = self.JointIndex(problem)
-        q_motor = motion.q[:, j]
-        half = 0.5 * values["width"]
-        q_link = np.empty_like(q_motor)
-        last = q_motor[0]
-        for i, qm in enumerate(q_motor):
-            last = min(max(last, qm - half), qm + half)
-            q_link[i] = last
-        return self._LinkMotion(problem, values, motion, problem.Smooth(q_link))
+        t = problem.t
+        q_motor, v_motor = motion.q[:, j], motion.v[:, j]
+        torque = problem.LinkTorque()[:, j]
+        v_link = v_motor.copy()
+        for start in np.flatnonzero(np.diff(np.sign(torque)) != 0) + 1:
+            coast = q_motor[start] + v_motor[start] * (t[start:] - t[start])
+            crossed = np.flatnonzero(np.abs(q_motor[start:] - coast)
+                                     >= values["width"])
+            end = start + (crossed[0] if len(crossed) else len(coast))
+            v_link[start:end] = v_motor[start]
+        v_link = problem.Smooth(v_link)
+        q = motion.q.copy()
+        v = motion.v.copy()
+        a = motion.a.copy()
+        q[:, j] = q_motor[0] + np.concatenate(
+            [[0.0], np.cumsum(0.5 * (v_link[1:] + v_link[:-1]) * np.diff(t))])
+        v[:, j] = v_link
+        a[:, j] = np.gradient(v_link, t)
+        a_motor = motion.a if motion.a_motor is None else motion.a_motor
+        return motion._replace(q=q, v=v, a=a, a_motor=a_motor)
 
     def _Coupling(self, values):
         return dict(stiffness=BACKLASH_STIFFNESS, damping=BACKLASH_DAMPING,

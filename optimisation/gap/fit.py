@@ -54,9 +54,12 @@ def _Apply(problem, effects, values, rows):
         *(None if x is None else x[rows] for x in motion))
     model = problem.BaseEffort(rows) if not moved else problem.model.Effort(sub)
     measured = problem.effort
-    for effect, v in zip(effects, values):
-        if effect.stage == "command":
+    commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]
+    if commands:
+        measured = problem.raw_effort
+        for effect, v in commands:
             measured = effect.Command(problem, v, measured)
+        measured = problem.Smooth(measured)
     columns = [effect.Columns(problem, v, sub) for effect, v in zip(effects, values)
                if effect.linear_names]
     c = problem.compared

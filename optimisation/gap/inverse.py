@@ -124,6 +124,9 @@ class InverseProblem:
         t: (N,) s, uniformly sampled.
         motion: the measured motion (filtered), (N, n) each.
         effort: (N, n) measured effort (columns of joints not compared are unused).
+            It is low-passed with the same zero-phase filter as the positions
+            ("parallel filtering": both sides of the comparison see the same
+            band); `raw_effort` keeps it as logged.
         model: the inverse model.
         joint_types: "revolute" | "prismatic" per joint.
         compared: indices of the joints whose effort is measured.
@@ -136,7 +139,8 @@ class InverseProblem:
         self.h = float(np.median(np.diff(t)))
         self.duration = float(t[-1] - t[0])
         self.motion = motion
-        self.effort = effort
+        self.raw_effort = effort
+        self.effort = ZeroPhaseLowPass(effort, cutoff, self.h)
         self.model = model
         self.joints = model.joints
         self.joint_types = joint_types
@@ -146,8 +150,17 @@ class InverseProblem:
         speed = np.quantile(np.abs(motion.v[rows]), 0.99, axis=0)
         self.speed_scale = np.maximum(speed, 1e-6)
         self.payload_bodies = model.Bodies()[-1:]
-        self.spread = np.maximum(np.std(effort[rows], axis=0), 1e-9)
+        self.spread = np.maximum(np.std(self.effort[rows], axis=0), 1e-9)
         self._base = np.full(effort.shape, np.nan)
+        self._link = None
+
+    def LinkTorque(self) -> np.ndarray:
+        """(N, n) the link-side effort of the measured motion (no rotor inertia),
+        at every sample (cached): what a gear transmits."""
+        if self._link is None:
+            m = self.motion
+            self._link = self.model.Effort(m) - self.model.armature * m.a
+        return self._link
 
     def BaseEffort(self, rows) -> np.ndarray:
         """The nominal model's effort at `rows` (cached)."""
@@ -163,8 +176,8 @@ class InverseProblem:
         return float(self.speed_scale[j])
 
     def Sign(self, v: np.ndarray, j: int) -> np.ndarray:
-        """sign(v), smoothed over 1 % of the joint's speed range."""
-        return np.tanh(v / (0.01 * self.speed_scale[j]))
+        """sign(v), smoothed over 0.5 % of the joint's speed range."""
+        return np.tanh(v / (0.005 * self.speed_scale[j]))
 
     def Smooth(self, x: np.ndarray) -> np.ndarray:
         return ZeroPhaseLowPass(x, self.cutoff, self.h)

@@ -42,14 +42,19 @@ class GapSettings:
     Attributes:
         mode: "inverse" or "replay".
         filter_cutoff: Hz, zero-phase low-pass of logged positions before
-            differentiation (default: a tenth of the sample rate, at most 100 Hz).
+            differentiation (default: 20 Hz or a tenth of the sample rate if
+            lower; robot excitation has a few Hz of bandwidth, and a higher cutoff
+            lets encoder noise through twice differentiated).
         fit_rate: Hz, the rate the fit samples rows at (the log is decimated).
         heldout_fraction: the tail of the log held out from fitting and selection.
         folds: contiguous blocks of the fitted part for cross-validation.
-        min_improvement: a candidate must cut the held-out error by this fraction.
+        min_improvement: a candidate must cut the held-out error by this fraction
+        min_absolute: ... and by at least this much (relative error units): what a
+            model already explains to within half a per cent is not improved.
         tie: candidates within this fraction of the best count as equal.
         max_effects: at most this many effects are added.
-        edge: s trimmed at both ends (filter transients).
+        edge: s trimmed at both ends (filter transients; default four periods
+            of the filter's cutoff).
         workers: candidate fits run in parallel on this many processes.
         library: effect names to try (empty: the whole library).
         replay_max_nfev: replays allowed to refine the chosen structure (replay).
@@ -61,9 +66,10 @@ class GapSettings:
     heldout_fraction: float = 0.25
     folds: int = 4
     min_improvement: float = 0.03
+    min_absolute: float = 0.005
     tie: float = 0.01
     max_effects: int = 8
-    edge: float = 0.05
+    edge: float | None = None
     workers: int = 1
     library: tuple = ()
     replay_max_nfev: int = 12
@@ -153,7 +159,7 @@ def BuildInverseProblem(scenario, log: Log, settings: GapSettings, *,
     uniform = _Resample(log)
     t = uniform.t
     h = float(np.median(np.diff(t)))
-    cutoff = settings.filter_cutoff or min(100.0, 0.1 / h)
+    cutoff = settings.filter_cutoff or min(20.0, 0.1 / h)
     q = _Stack(uniform, log, joints, "position")
     motion = MotionFromPositions(t, q, cutoff, v=_Stack(uniform, log, joints, "velocity"),
                                  a=_Stack(uniform, log, joints, "acceleration"))
@@ -161,7 +167,8 @@ def BuildInverseProblem(scenario, log: Log, settings: GapSettings, *,
     for i in compared:
         effort[:, i] = uniform.get(f"{joints[i]}/effort")
     step = max(1, int(round(1.0 / (h * settings.fit_rate))))
-    valid = np.flatnonzero((t >= settings.edge) & (t <= t[-1] - settings.edge))
+    edge = settings.edge if settings.edge is not None else 4.0 / cutoff
+    valid = np.flatnonzero((t >= edge) & (t <= t[-1] - edge))
     rows = valid[::step]
     split_time = t[-1] * (1.0 - settings.heldout_fraction)
     fit_rows = rows[t[rows] < split_time] if split else rows
@@ -253,7 +260,8 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
                                        rc[0].cv_error))
             best, chosen = close[0]
             gain = (current.cv_error - best.cv_error) / current.cv_error
-            if gain < settings.min_improvement:
+            if (gain < settings.min_improvement or current.cv_error - best.cv_error
+                    < settings.min_absolute):
                 break
             refined = gapfit.FitStructure(problem, best.effects, best.values,
                                           fit_rows, folds)

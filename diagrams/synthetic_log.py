@@ -1,0 +1,54 @@
+"""Logs from a "true" machine: a scenario plus effects its model lacks, plus
+sensor noise. What the hidden-effect tests and the demo feed the gap workflow."""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.diagrams.joint_loop import (
+    CreateLoopContext,
+    MakeJointLoop,
+    MultisineReference,
+)
+from drakeloop.diagrams.joint_scenario import JointScenario, WithEffects
+from drakeloop.logs import WriteLog
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Gaussian noise added to the logged signals (standard deviations)."""
+
+    position: float = 0.0  # m or rad
+    effort: float = 0.0  # N or N·m
+
+
+def SimulateLog(scenario: JointScenario, hidden_effects=(), *,
+                noise: SensorNoise = SensorNoise(), seed: int = 0):
+    """Runs `scenario` with `hidden_effects` added; returns (table, columns).
+
+    Velocities are dropped from the log: like most drives' logs, it holds
+    positions, references and efforts, and the workflow differentiates.
+    """
+    from drakeloop.diagrams.joint_loop import SimulateJointLoop
+    true = WithEffects(scenario, hidden_effects)
+    loop = MakeJointLoop(true)
+    reference = MultisineReference(scenario, len(loop.joints))
+    context = CreateLoopContext(loop, initial_position=reference.value(0.0).ravel())
+    table, columns = SimulateJointLoop(loop, context, scenario.duration)
+    rng = np.random.default_rng(seed)
+    for name, spec in list(columns.items()):
+        kind = spec.signal.split("/")[1]
+        if kind == "velocity" or kind == "controller_output":
+            del table[name]
+            del columns[name]
+        elif kind == "position" and noise.position:
+            table[name] = table[name] + rng.normal(0, noise.position, len(table))
+        elif kind == "effort" and noise.effort:
+            table[name] = table[name] + rng.normal(0, noise.effort, len(table))
+    return table, columns
+
+
+def WriteSyntheticLog(path: Path, scenario, hidden_effects=(), **kwargs) -> Path:
+    table, columns = SimulateLog(scenario, hidden_effects, **kwargs)
+    return WriteLog(table, path, columns)
