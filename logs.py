@@ -1,7 +1,8 @@
 """The one log format of drakeloop (DESIGN.md rule 3).
 
 A log is a table with a time column (s) and named signal columns, stored as CSV or
-Parquet, or read from MATLAB .mat, with a YAML sidecar next to it
+Parquet, or read from MATLAB .mat or numpy .npz (a 2-D array `x` gives the columns
+`x[0]`, `x[1]`, ...), with a YAML sidecar next to it
 (`run.parquet` → `run.yaml`) that says, for each column, which model signal it is,
 its unit and its role:
 
@@ -30,7 +31,7 @@ import yaml
 
 FORMAT = "drakeloop-log/1"
 ROLES = ("input", "measurement", "reference", "internal")
-TABLE_SUFFIXES = (".parquet", ".csv", ".mat")
+TABLE_SUFFIXES = (".parquet", ".csv", ".mat", ".npz")
 
 
 @dataclass(frozen=True)
@@ -132,6 +133,22 @@ def _ReadTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
             sizes = {k: len(v) for k, v in vectors.items()}
             raise LogError(f"{path}: vectors of different lengths {sizes}")
         return pd.DataFrame(vectors), scalars
+    if path.suffix == ".npz":
+        columns, scalars = {}, {}
+        with np.load(path, allow_pickle=False) as archive:
+            for name in archive.files:
+                value = np.asarray(archive[name], float)
+                if value.size == 1:
+                    scalars[name] = float(value.item())
+                elif value.ndim == 1:
+                    columns[name] = value
+                elif value.ndim == 2:
+                    for i in range(value.shape[1]):
+                        columns[f"{name}[{i}]"] = value[:, i]
+        lengths = {len(v) for v in columns.values()}
+        if len(lengths) > 1:
+            raise LogError(f"{path}: arrays of different lengths")
+        return pd.DataFrame(columns), scalars
     raise LogError(
         f"{path}: unknown log suffix '{path.suffix}' (use one of {TABLE_SUFFIXES})")
 

@@ -98,12 +98,14 @@ class EffortSaturation(Effect):
     exposed_by = "effort"
 
     def Bounds(self, problem):
-        peak = float(np.max(np.abs(problem.raw_effort[:, self.JointIndex(problem)])))
-        return {"limit": (0.01 * peak, 1.05 * peak)}
+        # A limit below the median command would hold the joint at ±limit most
+        # of the time: that is not saturation but a wrong model.
+        effort = np.abs(problem.raw_effort[:, self.JointIndex(problem)])
+        return {"limit": (float(np.median(effort)), 1.05 * float(effort.max()))}
 
     def Grid(self, problem):
         effort = np.abs(problem.raw_effort[:, self.JointIndex(problem)])
-        levels = np.quantile(effort, np.linspace(0.3, 0.999, 40))
+        levels = np.quantile(effort, np.linspace(0.5, 0.999, 30))
         return [{"limit": float(level)} for level in levels]
 
     def Command(self, problem, values, effort):

@@ -97,10 +97,10 @@ class JointElasticity(_Transmission):
 
     def Bounds(self, problem):
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
-        # Resonances from 1 Hz to half the motion filter's cutoff (above it the
-        # filtered data cannot show one); damping ratio 0.01–2.
-        lo = inertia * (2 * np.pi * 1.0) ** 2
-        hi = inertia * (2 * np.pi * max(0.5 * problem.cutoff, 2.0)) ** 2
+        # Resonances from 2 Hz (a softer arm would not stand) to half the motion
+        # filter's cutoff (above it the filtered data cannot show one).
+        lo = inertia * (2 * np.pi * 2.0) ** 2
+        hi = inertia * (2 * np.pi * max(0.5 * problem.cutoff, 4.0)) ** 2
         return {"stiffness": (lo, hi),
                 "damping": (0.02 * np.sqrt(lo * inertia), 4 * np.sqrt(hi * inertia))}
 
@@ -108,7 +108,7 @@ class JointElasticity(_Transmission):
         bounds = self.Bounds(problem)
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
         points = []
-        for k in np.geomspace(*bounds["stiffness"], 16):
+        for k in np.geomspace(*bounds["stiffness"], 10):
             for zeta in (0.05, 0.2, 0.7):
                 points.append({"stiffness": k,
                                "damping": 2 * zeta * np.sqrt(k * inertia)})

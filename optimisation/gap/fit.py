@@ -56,10 +56,12 @@ def _Apply(problem, effects, values, rows):
     measured = problem.effort
     commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]
     if commands:
-        measured = problem.raw_effort
+        changed = sorted({e.JointIndex(problem) for e, _ in commands})
+        commanded = problem.raw_effort
         for effect, v in commands:
-            measured = effect.Command(problem, v, measured)
-        measured = problem.Smooth(measured)
+            commanded = effect.Command(problem, v, commanded)
+        measured = measured.copy()
+        measured[:, changed] = problem.Smooth(commanded[:, changed])
     columns = [effect.Columns(problem, v, sub) for effect, v in zip(effects, values)
                if effect.linear_names]
     c = problem.compared
@@ -150,14 +152,14 @@ def _Unpack(effects, nonlinear, which, theta):
 
 
 def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=None,
-                      max_nfev=30):
+                      max_nfev=30, use_grid=True):
     """θ of the effects `which` (indices), the others fixed: grid on `grid_rows`
-    (the candidate's own grid when `which` is one effect), then bounded least
-    squares on `rows`."""
+    (the candidate's own grid when `which` is one effect and `use_grid`), then
+    bounded least squares on `rows` from the best point."""
     which = [i for i in which if effects[i].nonlinear_names]
     if not which:
         return nonlinear, None
-    if len(which) == 1:
+    if len(which) == 1 and use_grid:
         i = which[0]
         best, best_cost = None, np.inf
         for point in effects[i].Grid(problem):
@@ -219,48 +221,52 @@ def _Std(problem, effects, values, rows, nonlinear_result):
     return std
 
 
-def Folds(rows: np.ndarray, count: int, guard: int) -> list[tuple]:
-    """Contiguous blocks of `rows`: (train, test) pairs; `guard` rows either side
-    of each test block are left out of its training set."""
-    blocks = np.array_split(np.arange(len(rows)), count)
+def Folds(count: int, size: int, guard: int) -> list[tuple]:
+    """Contiguous blocks of `size` rows as (train, test) positions; `guard` rows
+    either side of each test block are left out of its training set."""
+    blocks = np.array_split(np.arange(size), count)
     folds = []
     for block in blocks:
-        keep = np.ones(len(rows), bool)
+        keep = np.ones(size, bool)
         keep[max(block[0] - guard, 0):block[-1] + guard + 1] = False
-        folds.append((rows[keep], rows[block]))
+        folds.append((np.flatnonzero(keep), block))
     return folds
 
 
-def CrossValidatedError(problem, effects, nonlinear, folds) -> float:
-    """Held-out relative error over the folds, θ fixed, β refitted per fold."""
+def CrossValidatedError(problem, effects, nonlinear, rows, folds) -> float:
+    """Held-out relative error over the folds (positions into `rows`), θ fixed,
+    β refitted per fold."""
     num, den = 0.0, 0.0
     lower, upper = _LinearBounds(problem, effects)
+    target, phi, measured = _Apply(problem, effects, nonlinear, rows)
     for train, test in folds:
-        target, phi, _ = _Apply(problem, effects, nonlinear, train)
-        beta = _SolveLinear(target, phi, lower, upper)
-        t_target, t_phi, t_measured = _Apply(problem, effects, nonlinear, test)
-        r = _Residual(t_target, t_phi, beta)
+        beta = _SolveLinear(target[train], phi[train], lower, upper)
+        r = _Residual(target[test], phi[test], beta)
         num += float(np.sum(r ** 2))
-        den += float(np.sum(t_measured ** 2))
+        den += float(np.sum(measured[test] ** 2))
     return float(np.sqrt(num / max(den, 1e-300)))
 
 
 def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
-                 grid_rows=None) -> StructureFit:
+                 grid_rows=None, start=None) -> StructureFit:
     """Fits θ (of the effect at index `new` only, or of all when None), then β,
-    scores by cross-validation, and returns the fit on all `rows`."""
+    scores by cross-validation, and returns the fit on all `rows`. `start`: θ of
+    the new effect to start from instead of its grid (a warm start)."""
     nonlinear = [({n: v[n] for n in e.nonlinear_names} if v else {})
                  for e, v in zip(effects, nonlinear)]
     which = [new] if new is not None else list(range(len(effects)))
+    if new is not None and start:
+        nonlinear[new] = dict(start)
     for i in which:
         if not nonlinear[i] and effects[i].nonlinear_names:
             nonlinear[i] = effects[i].Grid(problem)[0]
-    nonlinear, result = OptimiseNonlinear(problem, effects, nonlinear, rows, which,
-                                          grid_rows=grid_rows)
+    nonlinear, result = OptimiseNonlinear(
+        problem, effects, nonlinear, rows, which, grid_rows=grid_rows,
+        use_grid=not (new is not None and start), max_nfev=30 if not start else 10)
     values, _ = ProjectedFit(problem, effects, nonlinear, rows)
     std = _Std(problem, effects, values, rows, result)
     return StructureFit(list(effects), values, std,
-                        CrossValidatedError(problem, effects, nonlinear, folds))
+                        CrossValidatedError(problem, effects, nonlinear, rows, folds))
 
 
 def CandidateEffects(problem, library) -> list[Effect]:

@@ -39,8 +39,9 @@ def _Armature(urdf: Path, joints: list[str]) -> np.ndarray:
             continue
         values = {}
         for child in actuator:
+            drake = child.tag.startswith("{http://drake.mit.edu}")
             tag = child.tag.split("}")[-1]
-            if tag in ("rotor_inertia", "gear_ratio"):
+            if drake and tag in ("rotor_inertia", "gear_ratio"):
                 values[tag] = float(child.get("value"))
         armature[joints.index(joint.get("name"))] = (
             values.get("rotor_inertia", 0.0) * values.get("gear_ratio", 1.0) ** 2)
@@ -132,20 +133,24 @@ class InverseProblem:
         compared: indices of the joints whose effort is measured.
         cutoff: Hz, of the zero-phase filter used on positions (and by `Smooth`).
         rows: indices of the samples the fit and the scores use.
+        segments: (start, stop) index ranges of the logs stacked in `t` (filters
+            run within each, never across); default one.
     """
 
-    def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows):
+    def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows,
+                 segments=None):
         self.t = t
+        self.segments = segments or [(0, len(t))]
         self.h = float(np.median(np.diff(t)))
         self.duration = float(t[-1] - t[0])
         self.motion = motion
+        self.cutoff = cutoff
         self.raw_effort = effort
-        self.effort = ZeroPhaseLowPass(effort, cutoff, self.h)
+        self.effort = self.Smooth(effort)
         self.model = model
         self.joints = model.joints
         self.joint_types = joint_types
         self.compared = list(compared)
-        self.cutoff = cutoff
         self.rows = rows
         speed = np.quantile(np.abs(motion.v[rows]), 0.99, axis=0)
         self.speed_scale = np.maximum(speed, 1e-6)
@@ -180,7 +185,9 @@ class InverseProblem:
         return np.tanh(v / (0.005 * self.speed_scale[j]))
 
     def Smooth(self, x: np.ndarray) -> np.ndarray:
-        return ZeroPhaseLowPass(x, self.cutoff, self.h)
+        """The zero-phase low-pass of the positions, applied log by log."""
+        return np.concatenate([ZeroPhaseLowPass(x[a:b], self.cutoff, self.h)
+                               for a, b in self.segments])
 
     def Subset(self, rows) -> Motion:
         return Motion(*(None if x is None else x[rows] for x in self.motion))

@@ -45,7 +45,8 @@ class GapSettings:
             differentiation (default: 20 Hz or a tenth of the sample rate if
             lower; robot excitation has a few Hz of bandwidth, and a higher cutoff
             lets encoder noise through twice differentiated).
-        fit_rate: Hz, the rate the fit samples rows at (the log is decimated).
+        fit_rate: Hz, the rate the fit samples rows at (the log is decimated;
+            five times the default filter cutoff).
         heldout_fraction: the tail of the log held out from fitting and selection.
         folds: contiguous blocks of the fitted part for cross-validation.
         min_improvement: a candidate must cut the held-out error by this fraction
@@ -56,13 +57,15 @@ class GapSettings:
         edge: s trimmed at both ends (filter transients; default four periods
             of the filter's cutoff).
         workers: candidate fits run in parallel on this many processes.
+        fold_guard: s of rows left out of training either side of each
+            held-out fold (the filters' reach).
         library: effect names to try (empty: the whole library).
         replay_max_nfev: replays allowed to refine the chosen structure (replay).
     """
 
     mode: str = "inverse"
     filter_cutoff: float | None = None
-    fit_rate: float = 250.0
+    fit_rate: float = 100.0
     heldout_fraction: float = 0.25
     folds: int = 4
     min_improvement: float = 0.03
@@ -71,6 +74,7 @@ class GapSettings:
     max_effects: int = 8
     edge: float | None = None
     workers: int = 1
+    fold_guard: float = 0.1
     library: tuple = ()
     replay_max_nfev: int = 12
 
@@ -133,55 +137,85 @@ def _Stack(uniform, log, joints, kind):
     return np.stack([uniform.get(f"{j}/{kind}") for j in joints], axis=1)
 
 
-def BuildInverseProblem(scenario, log: Log, settings: GapSettings, *,
-                        split=True):
-    """The inverse problem of `log` and its fit and held-out rows.
+def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
+    """The inverse problem of one log or several (stacked in time, filtered one
+    by one) and its fit and held-out rows (the held-out block is the tail of the
+    last log).
 
     Raises:
         LogError: signals the model lacks or in the wrong unit, positions or
-            efforts missing, a log too short for the held-out block.
+            efforts missing, logs of different sample rates, a log too short for
+            the held-out block.
     """
+    logs = [logs] if isinstance(logs, Log) else list(logs)
     urdf = RobotUrdf(scenario)
     joint_info = UrdfJoints(urdf)
     joints = [j for j, _ in joint_info]
     types = [k for _, k in joint_info]
-    CheckSignals(log, ModelSignals(scenario, joints, types))
     model = InverseDynamicsModel(urdf, scenario.gravity)
     if model.joints != joints:
         raise LogError(f"{urdf}: joint order differs between parsers")
-    missing = [f"{j}/position" for j in joints if not log.Has(f"{j}/position")]
-    if missing:
-        raise LogError(f"{log.path}: the inverse comparison needs {missing}")
-    compared = [i for i, j in enumerate(joints) if log.Has(f"{j}/effort")]
-    if not compared:
-        raise LogError(f"{log.path}: no '<joint>/effort' signal to compare; "
-                       f"the model's joints are {joints}")
-    uniform = _Resample(log)
-    t = uniform.t
-    h = float(np.median(np.diff(t)))
+    compared = None
+    pieces = []
+    for log in logs:
+        CheckSignals(log, ModelSignals(scenario, joints, types))
+        missing = [f"{j}/position" for j in joints if not log.Has(f"{j}/position")]
+        if missing:
+            raise LogError(f"{log.path}: the inverse comparison needs {missing}")
+        here = [i for i, j in enumerate(joints) if log.Has(f"{j}/effort")]
+        if not here:
+            raise LogError(f"{log.path}: no '<joint>/effort' signal to compare; "
+                           f"the model's joints are {joints}")
+        if compared is not None and here != compared:
+            raise LogError(f"{log.path}: measures effort on other joints than "
+                           f"{logs[0].path}")
+        compared = here
+        pieces.append((log, _Resample(log)))
+    h = float(np.median(np.diff(pieces[0][1].t)))
+    for log, uniform in pieces[1:]:
+        other = float(np.median(np.diff(uniform.t)))
+        if abs(other - h) > 1e-3 * h:
+            raise LogError(f"{log.path}: sampled every {other:.6g} s, "
+                           f"{logs[0].path} every {h:.6g} s")
     cutoff = settings.filter_cutoff or min(20.0, 0.1 / h)
-    q = _Stack(uniform, log, joints, "position")
-    motion = MotionFromPositions(t, q, cutoff, v=_Stack(uniform, log, joints, "velocity"),
-                                 a=_Stack(uniform, log, joints, "acceleration"))
-    effort = np.zeros_like(q)
-    for i in compared:
-        effort[:, i] = uniform.get(f"{joints[i]}/effort")
-    step = max(1, int(round(1.0 / (h * settings.fit_rate))))
     edge = settings.edge if settings.edge is not None else 4.0 / cutoff
-    valid = np.flatnonzero((t >= edge) & (t <= t[-1] - edge))
-    rows = valid[::step]
-    split_time = t[-1] * (1.0 - settings.heldout_fraction)
+    step = max(1, int(round(1.0 / (h * settings.fit_rate))))
+    ts, motions, efforts, rows, segments = [], [], [], [], []
+    offset, start = 0.0, 0
+    for log, uniform in pieces:
+        t = uniform.t
+        q = _Stack(uniform, log, joints, "position")
+        motions.append(MotionFromPositions(
+            t, q, cutoff, v=_Stack(uniform, log, joints, "velocity"),
+            a=_Stack(uniform, log, joints, "acceleration")))
+        effort = np.zeros_like(q)
+        for i in compared:
+            effort[:, i] = uniform.get(f"{joints[i]}/effort")
+        efforts.append(effort)
+        valid = np.flatnonzero((t >= edge) & (t <= t[-1] - edge))
+        rows.append(start + valid[::step])
+        ts.append(offset + t)
+        segments.append((start, start + len(t)))
+        offset += t[-1] + h
+        start += len(t)
+    t = np.concatenate(ts)
+    motion = Motion(*(np.concatenate([m[k] for m in motions]) for k in range(3)))
+    effort = np.concatenate(efforts)
+    rows = np.concatenate(rows)
+    last = pieces[-1][1].t
+    split_time = t[segments[-1][0]] + last[-1] * (1.0 - settings.heldout_fraction)
     fit_rows = rows[t[rows] < split_time] if split else rows
     heldout_rows = rows[t[rows] >= split_time] if split else rows[:0]
     minimum = 20 * settings.folds
     if len(fit_rows) < minimum or (split and len(heldout_rows) < 20):
         raise LogError(
-            f"{log.path}: {t[-1]:.3g} s at {1 / h:.4g} Hz is too short: the "
-            f"held-out block ({settings.heldout_fraction:.0%}) and "
+            f"{logs[-1].path}: {last[-1]:.3g} s at {1 / h:.4g} Hz is too short: "
+            f"the held-out block ({settings.heldout_fraction:.0%} of it) and "
             f"{settings.folds} folds need at least {minimum} fitted and 20 "
-            "held-out samples at the fit rate")
+            f"held-out samples at {settings.fit_rate:g} Hz after trimming "
+            f"{edge:.3g} s at each end")
     problem = InverseProblem(t, motion, effort, model, types, compared, cutoff,
-                             np.concatenate([fit_rows, heldout_rows]))
+                             np.concatenate([fit_rows, heldout_rows]), segments)
     return problem, fit_rows, heldout_rows
 
 
@@ -194,12 +228,12 @@ def _SetState(problem, fit_rows, folds, grid_rows):
 
 
 def _FitCandidate(item):
-    effects, values, candidate = item
+    effects, values, candidate, start = item
     s = _STATE
     try:
         return gapfit.FitStructure(
             s["problem"], [*effects, candidate], [*values, {}], s["rows"],
-            s["folds"], new=len(effects), grid_rows=s["grid"])
+            s["folds"], new=len(effects), grid_rows=s["grid"], start=start)
     except (np.linalg.LinAlgError, ValueError) as e:
         return str(e)
 
@@ -207,9 +241,9 @@ def _FitCandidate(item):
 def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
     """Greedy forward selection. Returns (structure, candidate table, nominal
     cross-validated error)."""
-    folds = gapfit.Folds(fit_rows, settings.folds,
-                         guard=max(1, int(0.1 / (problem.h * max(
-                             1, len(problem.t) // max(len(problem.rows), 1))))))
+    spacing = float(np.median(np.diff(problem.t[fit_rows])))
+    folds = gapfit.Folds(settings.folds, len(fit_rows),
+                         guard=max(1, int(round(settings.fold_guard / spacing))))
     grid_rows = fit_rows[::max(1, len(fit_rows) // 1500)]
     library = {k: v for k, v in EFFECTS.items()
                if not settings.library or k in settings.library}
@@ -218,10 +252,11 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
     executor = MakeExecutor(settings.workers, initializer=_SetState,
                             initargs=(problem, fit_rows, folds, grid_rows))
     _SetState(problem, fit_rows, folds, grid_rows)
-    current = gapfit.StructureFit([], [], [],
-                                  gapfit.CrossValidatedError(problem, [], [], folds))
+    current = gapfit.StructureFit(
+        [], [], [], gapfit.CrossValidatedError(problem, [], [], fit_rows, folds))
     nominal_cv = current.cv_error
     table = []
+    warm = {}  # candidate key → its θ from the previous round
     done = 0
     total = len(candidates)
     try:
@@ -229,7 +264,8 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
             remaining = [c for c in candidates if c.key not in current.keys]
             if not remaining:
                 break
-            items = [(current.effects, current.values, c) for c in remaining]
+            items = [(current.effects, current.values, c, warm.get(c.key))
+                     for c in remaining]
             fits = []
             chunk = max(1, 2 * settings.workers)
             for start in range(0, len(items), chunk):
@@ -251,6 +287,8 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
                                         improvement=improvement,
                                         parameters=result.values[-1]))
                 scored.append((result, candidate))
+                warm[candidate.key] = {n: result.values[-1][n]
+                                       for n in candidate.nonlinear_names}
             if not scored:
                 break
             best_error = min(r.cv_error for r, _ in scored)
@@ -308,10 +346,13 @@ def _Where(problem, rows, structure=None):
     return Localise(t, residual, signals, conditions)
 
 
-def RunGap(scenario: JointScenario, log: Log, settings: GapSettings = GapSettings(),
+def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
            *, heldout_logs=(), progress=None) -> GapResult:
-    """The whole workflow on one log; `heldout_logs` are scored, never fitted."""
-    problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, log, settings)
+    """The whole workflow on one log or several; `heldout_logs` are scored, never
+    fitted."""
+    logs = [logs] if isinstance(logs, Log) else list(logs)
+    log = logs[-1]
+    problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, logs, settings)
     structure, table, nominal_cv = SelectEffects(problem, fit_rows, settings,
                                                  progress=progress)
     E, V = structure.effects, structure.values
@@ -337,7 +378,7 @@ def RunGap(scenario: JointScenario, log: Log, settings: GapSettings = GapSetting
     where = _Where(problem, np.concatenate([fit_rows, heldout_rows]))
     report = dict(
         mode=settings.mode,
-        log=str(log.path),
+        logs=[str(x.path) for x in logs],
         result=NO_EFFECT if not E else ", ".join(e.key for e in E),
         where=[w.AsDict() for w in where],
         effects=_EffectReport(problem, structure),
