@@ -60,7 +60,7 @@ class GapSettings:
         fold_guard: s of rows left out of training either side of each
             held-out fold (the filters' reach).
         library: effect names to try (empty: the whole library).
-        replay_max_nfev: replays allowed to refine the chosen structure (replay).
+        replay_budget: replays allowed to refine the chosen structure (replay).
     """
 
     mode: str = "inverse"
@@ -76,7 +76,7 @@ class GapSettings:
     workers: int = 1
     fold_guard: float = 0.1
     library: tuple = ()
-    replay_max_nfev: int = 12
+    replay_budget: int = 16
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -346,6 +346,15 @@ def _Where(problem, rows, structure=None):
     return Localise(t, residual, signals, conditions)
 
 
+def _InverseErrors(problem, structure, fit_rows, heldout_rows):
+    E, V = structure.effects, structure.values
+    return dict(
+        before=gapfit.RelativeError(problem, [], [], fit_rows),
+        after=gapfit.RelativeError(problem, E, V, fit_rows),
+        heldout_before=gapfit.RelativeError(problem, [], [], heldout_rows),
+        heldout_after=gapfit.RelativeError(problem, E, V, heldout_rows))
+
+
 def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
            *, heldout_logs=(), progress=None) -> GapResult:
     """The whole workflow on one log or several; `heldout_logs` are scored, never
@@ -355,26 +364,31 @@ def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
     problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, logs, settings)
     structure, table, nominal_cv = SelectEffects(problem, fit_rows, settings,
                                                  progress=progress)
+    inverse_error = _InverseErrors(problem, structure, fit_rows, heldout_rows)
+    replay = None
+    if settings.mode == "replay":
+        from drakeloop.optimisation.gap.replay import ReplayComparison, ReplayErrors
+        split = problem.t[heldout_rows[0]] - problem.t[problem.segments[-1][0]]
+        replay = ReplayComparison(scenario, log, structure, problem, settings,
+                                  heldout_split=split)
+        for i, effect in enumerate(structure.effects):
+            structure.values[i] = replay["values"][effect.key]
+        error = replay["relative_error"]
+    else:
+        error = inverse_error
     E, V = structure.effects, structure.values
-    error = dict(
-        before=gapfit.RelativeError(problem, [], [], fit_rows),
-        after=gapfit.RelativeError(problem, E, V, fit_rows),
-        heldout_before=gapfit.RelativeError(problem, [], [], heldout_rows),
-        heldout_after=gapfit.RelativeError(problem, E, V, heldout_rows))
     others = []
     for other in heldout_logs:
         other_problem, rows, _ = BuildInverseProblem(scenario, other, settings,
                                                      split=False)
-        before = gapfit.RelativeError(other_problem, [], [], rows)
         fresh = [MakeEffect(e.name, e.target) for e in E]
-        after = gapfit.RelativeError(other_problem, fresh, V, rows)
-        others.append(dict(log=str(other.path), before=before, after=after))
-    replay = None
-    if settings.mode == "replay":
-        from drakeloop.optimisation.gap.replay import ReplayComparison
-        replay = ReplayComparison(scenario, log, structure, settings,
-                                  heldout_split=problem.t[heldout_rows[0]])
-        error = replay["relative_error"]
+        entry = dict(log=str(other.path), mode="inverse",
+                     before=gapfit.RelativeError(other_problem, [], [], rows),
+                     after=gapfit.RelativeError(other_problem, fresh, V, rows))
+        others.append(entry)
+        if settings.mode == "replay":
+            others.append(dict(log=str(other.path), mode="replay")
+                          | ReplayErrors(scenario, other, Overlay(structure)))
     where = _Where(problem, np.concatenate([fit_rows, heldout_rows]))
     report = dict(
         mode=settings.mode,
@@ -384,6 +398,10 @@ def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
         effects=_EffectReport(problem, structure),
         candidates=table,
         relative_error=error,
+        inverse_relative_error=inverse_error,
+        replay=None if replay is None else dict(
+            kind=replay["kind"], compared=replay["compared"],
+            per_signal=replay["per_signal"], replays=replay["replays"]),
         heldout_logs=others,
         cross_validated_error=dict(before=nominal_cv, after=structure.cv_error),
         settings=asdict(settings) | dict(filter_cutoff=problem.cutoff),
