@@ -25,6 +25,36 @@ def _Parser() -> argparse.ArgumentParser:
                           help="also serve the scene live on localhost")
     simulate.add_argument("--out", required=True, type=Path)
 
+    simulate.add_argument("--effects", type=Path,
+                          help="effects overlay (YAML) to add (joint scenarios)")
+
+    gap = verbs.add_parser(
+        "gap", help="find where a scenario and a measured log disagree, name the "
+                    "missing effect, add it, show the gap shrink")
+    gap.add_argument("--scenario", required=True,
+                     help="joint scenario: a name in assets/scenarios or a .yaml")
+    gap.add_argument("--log", required=True, action="append", type=Path,
+                     help="measured log (.parquet, .csv, .mat, .npz); repeat to "
+                          "fit several")
+    gap.add_argument("--sidecar", type=Path,
+                     help="sidecar YAML for the logs (default: next to each log)")
+    gap.add_argument("--heldout-log", action="append", type=Path, default=[],
+                     help="a log scored with the fitted effects, never fitted")
+    gap.add_argument("--mode", choices=["inverse", "replay"], default="inverse")
+    gap.add_argument("--effects", help="comma-separated effect names to try "
+                                       "(default: the whole library)")
+    gap.add_argument("--filter-cutoff", type=float, help="Hz (default 20)")
+    gap.add_argument("--workers", type=int, default=1,
+                     help="processes fitting candidates in parallel")
+    gap.add_argument("--out", required=True, type=Path)
+
+    demo = verbs.add_parser(
+        "demo", help="the gap workflow on a log generated with hidden friction")
+    demo.add_argument("name", choices=["gap"])
+    demo.add_argument("--seed", type=int, default=0)
+    demo.add_argument("--workers", type=int, default=2)
+    demo.add_argument("--out", required=True, type=Path)
+
     experiment = verbs.add_parser("experiment", help="run a named experiment")
     experiment.add_argument("name", choices=["contact-1d"])
     experiment.add_argument("--params", type=Path,
@@ -62,8 +92,124 @@ def _Run(scenario, args):
         input("Meshcat stays up; press Enter to quit. ")
 
 
+def _FindJointScenario(name_or_path, overlay=None):
+    from drakeloop.assets import FindAsset
+    from drakeloop.diagrams.joint_scenario import LoadJointScenario
+    from drakeloop.diagrams.scenario import ScenarioError
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        folder = Path(FindAsset("scenarios/README.md")).parent
+        path = folder / f"{name_or_path}.yaml"
+        if not path.is_file():
+            known = sorted(p.stem for p in folder.glob("*.yaml"))
+            raise ScenarioError(f"unknown scenario '{name_or_path}'; known: {known}")
+    return LoadJointScenario(path, overlay=overlay)
+
+
+def _Gap(args, logs=None, scenario=None) -> int:
+    from tqdm import tqdm
+
+    from drakeloop.logs import ReadLog
+    from drakeloop.optimisation.gap.report import WriteGapOutputs
+    from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
+    scenario = scenario or _FindJointScenario(args.scenario)
+    logs = logs or [ReadLog(p, args.sidecar) for p in args.log]
+    heldout = [ReadLog(p, args.sidecar) for p in getattr(args, "heldout_log", [])]
+    settings = GapSettings(
+        mode=getattr(args, "mode", "inverse"), workers=args.workers,
+        filter_cutoff=getattr(args, "filter_cutoff", None),
+        library=tuple(args.effects.split(",")) if getattr(args, "effects", None)
+        else ())
+    with tqdm(desc="fitting candidates", unit="fit") as bar:
+        def Progress(done, total, message):
+            bar.total = total
+            bar.set_postfix_str(message)
+            bar.update(done - bar.n)
+        result = RunGap(scenario, logs, settings, heldout_logs=heldout,
+                        progress=Progress)
+    command = "drakeloop " + " ".join(sys.argv[1:]) if sys.argv else ""
+    written = WriteGapOutputs(result, args.out, command=command)
+    e = result.report["relative_error"]
+    print(f"result: {result.report['result']}")
+    for effect in result.report["effects"]:
+        values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
+                           for k, v in effect["parameters"].items())
+        print(f"  {effect['name']} on {effect['target']}: {values}")
+    print(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
+          f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
+    for other in result.report["heldout_logs"]:
+        print(f"  held-out log {other['log']} ({other['mode']}): "
+              f"{other['before']:.3f} -> {other['after']:.3f}")
+    print(f"report: {written[-1].resolve()}")
+    return 0
+
+
+def _Demo(args) -> int:
+    from drakeloop.diagrams.gap_demo import MakeDemoLog
+    from drakeloop.logs import ReadLog
+    demo = MakeDemoLog(args.out, seed=args.seed)
+    print("hidden in the 'measured' log (the model does not know):")
+    for effect in demo.hidden:
+        print(f"  {effect.name} on {effect.target}: {effect.parameters}")
+    args.scenario = str(demo.scenario_path)
+    return _Gap(args, logs=[ReadLog(demo.log_path)])
+
+
+def _SimulateJoints(args) -> int:
+    from drakeloop.diagrams.joint_loop import (
+        CreateLoopContext,
+        MakeJointLoop,
+        MultisineReference,
+        SimulateJointLoop,
+    )
+    from drakeloop.logs import WriteLog
+    scenario = _FindJointScenario(args.scenario, overlay=args.effects)
+    if args.duration is not None:
+        scenario.duration = args.duration
+    loop = MakeJointLoop(scenario)
+    q0 = MultisineReference(scenario, len(loop.joints)).value(0.0).ravel()
+    table, columns = SimulateJointLoop(
+        loop, CreateLoopContext(loop, initial_position=q0), scenario.duration)
+    path = WriteLog(table, args.out / "log.parquet", columns)
+    print(f"log: {path.resolve()} ({len(table)} samples, effects: "
+          f"{[e.name + '@' + e.target for e in scenario.effects] or 'none'})")
+    return 0
+
+
+def _IsJointScenario(name_or_path) -> bool:
+    from drakeloop.assets import FindAsset
+    from drakeloop.diagrams.joint_scenario import IsJointScenarioFile
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = Path(FindAsset("scenarios/README.md")).parent / f"{name_or_path}.yaml"
+    return path.is_file() and IsJointScenarioFile(path)
+
+
 def main(argv=None) -> int:
     args = _Parser().parse_args(argv)
+    from drakeloop.diagrams.contact_experiment import SimulationDiverged
+    from drakeloop.diagrams.scenario import ScenarioError
+    from drakeloop.logs import LogError
+    try:
+        if args.verb == "gap":
+            return _Gap(args)
+        if args.verb == "demo":
+            return _Demo(args)
+        if args.verb == "simulate" and _IsJointScenario(args.scenario):
+            return _SimulateJoints(args)
+        if args.verb == "simulate" and args.effects is not None:
+            raise ScenarioError("--effects: only joint scenarios take effects "
+                                "overlays so far")
+    except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:
+        print(f"drakeloop: error: {e}", file=sys.stderr)
+        return 2
+    except SimulationDiverged as e:
+        print(f"drakeloop: {e}", file=sys.stderr)
+        return 3
+    return _MainContact(args)
+
+
+def _MainContact(args) -> int:
     from drakeloop.diagrams.contact_experiment import SimulationDiverged
     from drakeloop.diagrams.scenario import (
         FindScenario,
