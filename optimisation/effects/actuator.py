@@ -98,14 +98,20 @@ class EffortSaturation(Effect):
     exposed_by = "effort"
 
     def Bounds(self, problem):
-        # A limit below the median command would hold the joint at ±limit most
-        # of the time: that is not saturation but a wrong model.
-        effort = np.abs(problem.raw_effort[:, self.JointIndex(problem)])
-        return {"limit": (float(np.median(effort)), 1.05 * float(effort.max()))}
+        # The joint never gets more than the limit, so the limit is at least what
+        # the measured motion took (the nominal model's effort, less a margin for
+        # the effects it lacks).
+        j = self.JointIndex(problem)
+        command = np.abs(problem.raw_effort[:, j])
+        needed = np.quantile(np.abs(problem.BaseEffort(problem.rows)[:, j]), 0.99)
+        upper = 1.05 * float(command.max())
+        return {"limit": (min(0.8 * float(needed), upper), upper)}
 
     def Grid(self, problem):
+        lo, hi = self.Bounds(problem)["limit"]
         effort = np.abs(problem.raw_effort[:, self.JointIndex(problem)])
-        levels = np.quantile(effort, np.linspace(0.5, 0.999, 30))
+        levels = np.quantile(effort[(effort >= lo) & (effort <= hi)] if np.any(
+            (effort >= lo) & (effort <= hi)) else [hi], np.linspace(0, 1, 30))
         return [{"limit": float(level)} for level in levels]
 
     def Command(self, problem, values, effort):

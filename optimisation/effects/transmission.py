@@ -8,7 +8,9 @@ with motor-side encoders do.
 In the inverse model the link lags the measured (motor) position by the gear's
 twist δ, q_link = q_motor − δ, with δ from the torque τ_link the gear transmits
 (the link-side dynamics of the measured motion, to first order in δ):
-elasticity k·δ + c·δ̇ = τ_link (a first-order lag of τ_link/k). For backlash,
+elasticity I·δ̈ + c·δ̇ + k·δ = τ_link, I the link's inertia about the joint (the
+link's own acceleration is the motor's less δ̈; the change of gravity with δ is
+neglected). For backlash,
 when τ_link reverses the teeth separate: the link coasts at the velocity it had
 while the motor crosses the gap of width b, then the teeth meet and the link
 takes the motor's velocity again (an impact, smoothed by the same zero-phase
@@ -20,7 +22,7 @@ motor's.
 
 import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
-from scipy.signal import lfilter
+from scipy.signal import bilinear, lfilter
 
 from drakeloop.optimisation.effects.base import Effect, Parameter
 from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
@@ -117,10 +119,10 @@ class JointElasticity(_Transmission):
     def Motion(self, problem, values, motion):
         j = self.JointIndex(problem)
         k, c = values["stiffness"], values["damping"]
-        alpha = 1.0 - np.exp(-problem.h * k / c)
+        inertia = problem.model.LinkInertia(j, np.mean(motion.q, axis=0))
+        b, a = bilinear([1.0], [inertia, c, k], fs=1.0 / problem.h)
         torque = problem.LinkTorque()[:, j]
-        twist = lfilter([alpha], [1.0, alpha - 1.0], torque / k,
-                        zi=[(1 - alpha) * torque[0] / k])[0]
+        twist = torque[0] / k + lfilter(b, a, torque - torque[0])
         return self._LinkMotion(problem, values, motion, twist)
 
     def _Coupling(self, values):

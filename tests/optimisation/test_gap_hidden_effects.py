@@ -1,0 +1,143 @@
+"""Hidden-effect tests of the gap workflow (inverse mode).
+
+A "true" test stand with one effect at parameters drawn at random from a
+plausible range generates the log (a Drake simulation of the closed loop with the
+effect's block in it, plus encoder and torque noise); the workflow, not told which
+effect, must rank it first, recover its parameters within the stated tolerance and
+cut the held-out relative error at least 3×.
+"""
+
+import zlib
+
+import numpy as np
+import pytest
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
+from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
+from drakeloop.logs import ReadLog
+from drakeloop.optimisation.effects import EFFECTS
+from drakeloop.optimisation.gap import workflow as dut
+
+JOINT = "stand_joint"
+NOISE = SensorNoise(position=1e-5, effort=0.01)  # rad (≈ a 19-bit encoder), N·m
+
+
+def _Uniform(rng, lo, hi, signed=False):
+    value = float(rng.uniform(lo, hi))
+    return value * rng.choice([-1.0, 1.0]) if signed else value
+
+
+# name → (target, draw(rng) → parameters, relative tolerance per parameter,
+#         scenario change). Ranges: a small geared joint module (assets/test_stand).
+CASES = {
+    "coulomb_friction": (JOINT, lambda r: dict(force=_Uniform(r, 0.4, 1.2)),
+                         dict(force=0.10), None),
+    "viscous_friction": (JOINT, lambda r: dict(coefficient=_Uniform(r, 0.3, 1.2)),
+                         dict(coefficient=0.05), None),
+    "stribeck_friction": (
+        JOINT, lambda r: dict(coulomb=_Uniform(r, 0.3, 0.6),
+                              static_excess=_Uniform(r, 0.5, 1.0),
+                              stribeck_velocity=_Uniform(r, 0.1, 0.2)),
+        dict(coulomb=0.15, static_excess=0.3, stribeck_velocity=0.3),
+        # Slow motion, so that the joint spends time below the Stribeck velocity.
+        dict(frequencies=[0.07, 0.17, 0.41])),
+    "effort_offset": (JOINT, lambda r: dict(offset=_Uniform(r, 0.3, 1.0, True)),
+                      dict(offset=0.05), None),
+    "backlash": (JOINT, lambda r: dict(width=_Uniform(r, 0.01, 0.03)),
+                 dict(width=0.15),
+                 # Gravity along the joint axis: a gravity-loaded gear never opens.
+                 dict(gravity=[0.0, -9.81, 0.0])),
+    "actuator_delay": (JOINT, lambda r: dict(delay=_Uniform(r, 0.005, 0.02)),
+                       dict(delay=0.10), None),
+    "actuator_lag": (JOINT, lambda r: dict(time_constant=_Uniform(r, 0.005, 0.025)),
+                     dict(time_constant=0.10), None),
+    "effort_saturation": (JOINT, lambda r: dict(limit=_Uniform(r, 3.0, 4.0)),
+                          dict(limit=0.05), None),
+    "payload_mass": ("tool", lambda r: dict(mass=_Uniform(r, 0.3, 1.5)),
+                     dict(mass=0.05), None),
+    "sensor_bias": (f"{JOINT}/position",
+                    lambda r: dict(bias=_Uniform(r, 0.03, 0.08, True)),
+                    dict(bias=0.10), None),
+    "joint_elasticity": (
+        JOINT, lambda r: dict(stiffness=_Uniform(r, 80.0, 160.0),
+                              damping=_Uniform(r, 0.2, 0.5)),
+        dict(stiffness=0.10, damping=0.6),
+        # A tone near the resonance (5.6–7.9 Hz) so that the compliance shows.
+        dict(frequencies=[0.23, 0.61, 1.37, 3.9])),
+}
+
+
+def _Scenario(change=None):
+    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    change = change or {}
+    if "gravity" in change:
+        scenario.gravity = change["gravity"]
+    if "frequencies" in change:
+        scenario.reference.frequencies = change["frequencies"]
+    return scenario
+
+
+def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
+    path = WriteSyntheticLog(tmp_path / "log.parquet", scenario, hidden,
+                             noise=noise, seed=seed)
+    return dut.RunGap(scenario, ReadLog(path))
+
+
+def test_every_library_effect_has_a_case():
+    assert set(CASES) == set(EFFECTS)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_hidden_effect_is_found(tmp_path, name):
+    target, draw, tolerance, change = CASES[name]
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
+    truth = draw(rng)
+    result = _Run(tmp_path, _Scenario(change), [EffectConfig(name, target, truth)])
+    report = result.report
+    found = report["effects"]
+    assert found, f"nothing found for hidden {name} {truth}"
+    assert (found[0]["name"], found[0]["target"]) == (name, target), (
+        f"hidden {name}{truth}, ranked first {found[0]['name']}")
+    for param, rel in tolerance.items():
+        value = found[0]["parameters"][param]["value"]
+        assert value == pytest.approx(truth[param], rel=rel), (param, value, truth)
+    e = report["relative_error"]
+    assert e["heldout_after"] * 3 <= e["heldout_before"], e
+
+
+def test_clean_log_finds_no_effect(tmp_path):
+    result = _Run(tmp_path, _Scenario(), [])
+    assert result.report["result"] == dut.NO_EFFECT
+    assert result.report["effects"] == []
+    assert result.overlay == []
+
+
+def test_two_hidden_effects_are_both_found(tmp_path):
+    hidden = [EffectConfig("coulomb_friction", JOINT, {"force": 0.7}),
+              EffectConfig("payload_mass", "tool", {"mass": 0.9})]
+    report = _Run(tmp_path, _Scenario(), hidden).report
+    names = {e["name"]: e for e in report["effects"]}
+    assert {"coulomb_friction", "payload_mass"} <= set(names)
+    assert names["coulomb_friction"]["parameters"]["force"]["value"] == \
+        pytest.approx(0.7, rel=0.1)
+    assert names["payload_mass"]["parameters"]["mass"]["value"] == \
+        pytest.approx(0.9, rel=0.05)
+
+
+def test_realistic_noise_does_not_hide_friction(tmp_path):
+    """Ten times the encoder noise (1e-4 rad) and 0.05 N·m torque noise."""
+    hidden = [EffectConfig("viscous_friction", JOINT, {"coefficient": 0.6})]
+    report = _Run(tmp_path, _Scenario(), hidden,
+                  noise=SensorNoise(position=1e-4, effort=0.05)).report
+    assert report["effects"][0]["name"] == "viscous_friction"
+    assert report["effects"][0]["parameters"]["coefficient"]["value"] == \
+        pytest.approx(0.6, rel=0.05)
+
+
+def test_same_seed_same_report(tmp_path):
+    hidden = [EffectConfig("effort_offset", JOINT, {"offset": 0.5})]
+    a = _Run(tmp_path / "a", _Scenario(), hidden, seed=3).report
+    b = _Run(tmp_path / "b", _Scenario(), hidden, seed=3).report
+    assert a["effects"] == b["effects"]
+    assert a["relative_error"] == b["relative_error"]
