@@ -11,6 +11,17 @@ from drakeloop.systems.effects.first_order_lag import FirstOrderLag
 MAX_DELAY = 0.1  # s
 
 
+class _CommandEffect(Effect):
+    """An actuator effect: it acts on commands, so it can show only where the log
+    holds the commanded effort (not a torque sensor's reading)."""
+
+    stage = "command"
+
+    @classmethod
+    def Targets(cls, problem):
+        return [problem.joints[j] for j in problem.commanded]
+
+
 class _ParameterHandle:
     def __init__(self, block, setter, name):
         self._block = block
@@ -28,12 +39,11 @@ def _OneJoint(parts, joint, block, name):
     parts.AddActuatorStage(joint, block.get_input_port(0), block.get_output_port(0))
 
 
-class ActuatorDelay(Effect):
+class ActuatorDelay(_CommandEffect):
     """The joint receives the command `delay` seconds late (a bus, a drive's
     computation)."""
 
     name = "actuator_delay"
-    stage = "command"
     parameters = (Parameter("delay", "s", 0.0, MAX_DELAY),)
     signature = "high_effort_rate"
     exposed_by = "effort_rate"
@@ -57,12 +67,11 @@ class ActuatorDelay(Effect):
         return _ParameterHandle(block, "SetDelay", "delay")
 
 
-class ActuatorLag(Effect):
+class ActuatorLag(_CommandEffect):
     """The joint's effort follows the command through a first-order lag (a
     current loop of limited bandwidth)."""
 
     name = "actuator_lag"
-    stage = "command"
     parameters = (Parameter("time_constant", "s", 1e-4, 0.2, log_scale=True),)
     signature = "high_effort_rate"
     exposed_by = "effort_rate"
@@ -88,11 +97,10 @@ class ActuatorLag(Effect):
         return _ParameterHandle(block, "SetTimeConstant", "time_constant")
 
 
-class EffortSaturation(Effect):
+class EffortSaturation(_CommandEffect):
     """The joint's effort is clipped to ±limit whatever the command asks."""
 
     name = "effort_saturation"
-    stage = "command"
     parameters = (Parameter("limit", "{e}", 0.0, np.inf),)
     signature = "high_effort"
     exposed_by = "effort"

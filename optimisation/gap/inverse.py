@@ -135,10 +135,13 @@ class InverseProblem:
         rows: indices of the samples the fit and the scores use.
         segments: (start, stop) index ranges of the logs stacked in `t` (filters
             run within each, never across); default one.
+        commanded: the compared joints whose effort is the command sent to the
+            actuator (a drive's reported command), not a torque sensor's reading
+            after it; only those can show actuator effects. Default: all.
     """
 
     def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows,
-                 segments=None):
+                 segments=None, commanded=None):
         self.t = t
         self.segments = segments or [(0, len(t))]
         self.h = float(np.median(np.diff(t)))
@@ -151,6 +154,7 @@ class InverseProblem:
         self.joints = model.joints
         self.joint_types = joint_types
         self.compared = list(compared)
+        self.commanded = list(compared if commanded is None else commanded)
         self.rows = rows
         speed = np.quantile(np.abs(motion.v[rows]), 0.99, axis=0)
         self.speed_scale = np.maximum(speed, 1e-6)

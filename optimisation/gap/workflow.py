@@ -109,6 +109,7 @@ def ModelSignals(scenario: JointScenario, joints, types) -> dict[str, str]:
         p, e = ("m", "N") if kind == "prismatic" else ("rad", "N·m")
         out |= {f"{joint}/position": p, f"{joint}/velocity": f"{p}/s",
                 f"{joint}/acceleration": f"{p}/s²", f"{joint}/effort": e,
+                f"{joint}/sensed_effort": e,
                 f"{joint}/position_reference": p,
                 f"{joint}/controller_output": scenario.controller.output_unit}
     return out
@@ -162,10 +163,18 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
         missing = [f"{j}/position" for j in joints if not log.Has(f"{j}/position")]
         if missing:
             raise LogError(f"{log.path}: the inverse comparison needs {missing}")
-        here = [i for i, j in enumerate(joints) if log.Has(f"{j}/effort")]
+        both = [j for j in joints
+                if log.Has(f"{j}/effort") and log.Has(f"{j}/sensed_effort")]
+        if both:
+            raise LogError(f"{log.path}: joint(s) {both} have both an 'effort' "
+                           "(commanded) and a 'sensed_effort' column; map one")
+        here = [i for i, j in enumerate(joints)
+                if log.Has(f"{j}/effort") or log.Has(f"{j}/sensed_effort")]
         if not here:
-            raise LogError(f"{log.path}: no '<joint>/effort' signal to compare; "
-                           f"the model's joints are {joints}")
+            raise LogError(f"{log.path}: no '<joint>/effort' or "
+                           "'<joint>/sensed_effort' signal to compare; the model's "
+                           f"joints are {joints}")
+        commanded = [i for i in here if log.Has(f"{joints[i]}/effort")]
         if compared is not None and here != compared:
             raise LogError(f"{log.path}: measures effort on other joints than "
                            f"{logs[0].path}")
@@ -190,7 +199,8 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
             a=_Stack(uniform, log, joints, "acceleration")))
         effort = np.zeros_like(q)
         for i in compared:
-            effort[:, i] = uniform.get(f"{joints[i]}/effort")
+            kind = "effort" if i in commanded else "sensed_effort"
+            effort[:, i] = uniform.get(f"{joints[i]}/{kind}")
         efforts.append(effort)
         valid = np.flatnonzero((t >= edge) & (t <= t[-1] - edge))
         rows.append(start + valid[::step])
@@ -215,7 +225,8 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
             f"held-out samples at {settings.fit_rate:g} Hz after trimming "
             f"{edge:.3g} s at each end")
     problem = InverseProblem(t, motion, effort, model, types, compared, cutoff,
-                             np.concatenate([fit_rows, heldout_rows]), segments)
+                             np.concatenate([fit_rows, heldout_rows]), segments,
+                             commanded=commanded)
     return problem, fit_rows, heldout_rows
 
 
@@ -266,14 +277,15 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
                 break
             items = [(current.effects, current.values, c, warm.get(c.key))
                      for c in remaining]
-            fits = []
-            chunk = max(1, 2 * settings.workers)
-            for start in range(0, len(items), chunk):
-                fits += executor.map(_FitCandidate, items[start:start + chunk])
-                done += len(items[start:start + chunk])
+            base = done
+
+            def Report(count, base=base, round_index=round_index):
                 if progress is not None:
-                    progress(done, total * (round_index + 1),
+                    progress(base + count, total * (round_index + 1),
                              f"round {round_index + 1}")
+
+            fits = executor.map(_FitCandidate, items, progress=Report)
+            done += len(items)
             scored = []
             for candidate, result in zip(remaining, fits):
                 row = dict(round=round_index + 1, name=candidate.name,

@@ -1,0 +1,102 @@
+"""The gap workflow on real recordings in ../shared/data (read there, never
+copied): the EMPS axis and the KUKA LWR4+."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.io
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.logs import ReadLog
+from drakeloop.optimisation.gap import workflow as dut
+
+DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+EMPS = DATA / "emps"
+KUKA = DATA / "kuka_lwr4"
+# Janot, Gautier, Brunot (2019), IDIM-LS on DATA_EMPS.mat (data README).
+PUBLISHED = dict(coulomb_friction=("force", 20.3935),
+                 viscous_friction=("coefficient", 203.5034),
+                 effort_offset=("offset", -3.1648))
+
+
+def _Require(path):
+    if not path.exists():
+        pytest.skip(f"{path} is not here (the shared data folder is missing)")
+
+
+def _EmpsLog(name):
+    _Require(EMPS / name)
+    return ReadLog(EMPS / name, FindAsset("sidecars/emps.yaml"))
+
+
+def _Emps():
+    return LoadJointScenario(FindAsset("scenarios/emps.yaml"))
+
+
+def test_emps_scenario_controller_is_the_logged_one():
+    _Require(EMPS / "DATA_EMPS.mat")
+    mat = scipy.io.loadmat(EMPS / "DATA_EMPS.mat")
+    c = _Emps().controller
+    assert c.position_gain[0] == pytest.approx(mat["kp"].item())
+    assert c.velocity_gain[0] == pytest.approx(mat["kv"].item())
+    assert c.effort_gain[0] == pytest.approx(mat["gtau"].item())
+
+
+@pytest.fixture(scope="module")
+def emps_inverse():
+    return dut.RunGap(_Emps(), _EmpsLog("DATA_EMPS.mat"),
+                      heldout_logs=[_EmpsLog("DATA_EMPS_PULSES.mat")])
+
+
+def test_emps_inverse_names_the_published_effects(emps_inverse):
+    found = {e["name"]: e for e in emps_inverse.report["effects"]}
+    assert set(PUBLISHED) <= set(found)
+    for name, (param, value) in PUBLISHED.items():
+        assert found[name]["parameters"][param]["value"] == pytest.approx(
+            value, rel=0.05), name
+
+
+def test_emps_inverse_closes_the_gap(emps_inverse):
+    e = emps_inverse.report["relative_error"]
+    assert 0.6 < e["before"] < 0.8
+    assert e["after"] < 0.1
+    (held,) = emps_inverse.report["heldout_logs"]
+    assert held["log"].endswith("DATA_EMPS_PULSES.mat")
+    assert held["after"] * 4 <= held["before"]
+
+
+def test_emps_closed_loop_replay_closes_the_force_gap():
+    result = dut.RunGap(_Emps(), _EmpsLog("DATA_EMPS.mat"),
+                        dut.GapSettings(mode="replay"))
+    replay = result.report["replay"]
+    assert replay["kind"] == "closed"
+    assert replay["compared"] == ["cart_joint/effort"]
+    force = replay["per_signal"]
+    assert 0.6 < force["before"]["cart_joint/effort"] < 0.8
+    assert force["after"]["cart_joint/effort"] < 0.1
+    e = result.report["relative_error"]
+    assert e["heldout_after"] < 0.1 < e["heldout_before"]
+
+
+def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_a_third_log():
+    for i in (1, 2, 3):
+        _Require(KUKA / f"measurements_{i}.npz")
+    sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
+    logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 2, 3)]
+    scenario = LoadJointScenario(FindAsset("scenarios/kuka_lwr4.yaml"))
+    result = dut.RunGap(scenario, logs[:2], dut.GapSettings(workers=2),
+                        heldout_logs=[logs[2]])
+    report = result.report
+    frictional = [e for e in report["effects"] if e["name"] in (
+        "coulomb_friction", "viscous_friction", "stribeck_friction",
+        "effort_offset")]
+    assert len(frictional) >= 2, report["result"]
+    # The distal joints are where the nominal inverse dynamics misses most
+    # (data README); friction or offsets must be found on at least one of them.
+    assert {e["target"] for e in frictional} & {
+        "lwr_4_joint", "lwr_5_joint", "lwr_6_joint"}
+    (held,) = report["heldout_logs"]
+    assert held["after"] < 0.9 * held["before"]
+    assert np.isfinite(report["relative_error"]["after"])
