@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import pandas as pd
+import pytest
 import yaml
 
 from drakeloop import cli as dut
@@ -49,3 +50,54 @@ def test_bad_params_file_is_an_error_naming_the_field(tmp_path, capsys):
 def test_unknown_scenario_name(tmp_path, capsys):
     assert dut.main(["simulate", "nowhere", "--out", str(tmp_path)]) == 2
     assert "unknown scenario 'nowhere'" in capsys.readouterr().err
+
+
+def test_simulate_then_gap_finds_the_hidden_offset_and_the_overlay_repairs_it(
+        tmp_path, capsys):
+    """A user's loop: simulate a 'true' machine (the scenario plus a hidden
+    overlay), run `gap` on its log with the nominal scenario, then load the
+    overlay `gap` wrote and see the gap close."""
+    hidden = tmp_path / "hidden.yaml"
+    hidden.write_text(yaml.safe_dump(dict(effects=[dict(
+        name="effort_offset", target="stand_joint", parameters=dict(offset=0.6))])))
+    assert dut.main(["simulate", "test_stand", "--effects", str(hidden),
+                     "--out", str(tmp_path / "true")]) == 0
+    out = tmp_path / "gap"
+    assert dut.main(["gap", "--scenario", "test_stand", "--log",
+                     str(tmp_path / "true" / "log.parquet"), "--effects",
+                     "effort_offset,coulomb_friction,payload_mass",
+                     "--out", str(out)]) == 0
+    report = json.loads((out / "gap_report.json").read_text())
+    assert {"mode", "where", "effects", "candidates", "relative_error"} <= set(report)
+    assert set(report["relative_error"]) == {"before", "after", "heldout_before",
+                                             "heldout_after"}
+    (effect,) = report["effects"]
+    assert effect["name"] == "effort_offset"
+    assert effect["parameters"]["offset"]["value"] == \
+        pytest.approx(0.6, rel=0.02)
+    assert effect["parameters"]["offset"]["unit"] == "N·m"
+    assert {"signal", "condition", "t_start", "t_end", "share"} <= set(
+        report["where"][0])
+    html = (out / "report.html").read_text()
+    assert "data:image/png;base64" in html and "effort_offset" in html
+    # The repaired model reproduces the true machine's effort.
+    assert dut.main(["simulate", "test_stand", "--effects",
+                     str(out / "effects_overlay.yaml"),
+                     "--out", str(tmp_path / "repaired")]) == 0
+    true = pd.read_parquet(tmp_path / "true" / "log.parquet")
+    repaired = pd.read_parquet(tmp_path / "repaired" / "log.parquet")
+    nominal_gap = 0.6
+    gap = (true["stand_joint/effort"] - repaired["stand_joint/effort"]).abs().max()
+    assert gap < 0.05 * nominal_gap
+
+
+def test_gap_with_a_bad_sidecar_names_the_column(tmp_path, capsys):
+    log = tmp_path / "run.csv"
+    pd.DataFrame(dict(t=[0.0, 0.001, 0.002], q=[0.0, 0.0, 0.0])).to_csv(
+        log, index=False)
+    (tmp_path / "run.yaml").write_text(yaml.safe_dump(dict(columns=dict(
+        qq=dict(signal="stand_joint/position", unit="rad", role="measurement")))))
+    assert dut.main(["gap", "--scenario", "test_stand", "--log", str(log),
+                     "--out", str(tmp_path / "out")]) == 2
+    assert "column 'qq'" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -1,0 +1,141 @@
+"""Reading logs: formats, scaling, and a clear error for every kind of bad input.
+Input files are never written."""
+
+import hashlib
+
+import numpy as np
+import pandas as pd
+import pytest
+import scipy.io
+import yaml
+
+from drakeloop import logs as dut
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
+
+SIDECAR = dict(format="drakeloop-log/1", time="t", columns=dict(
+    q=dict(signal="stand_joint/position", unit="rad", role="measurement"),
+    tau=dict(signal="stand_joint/effort", unit="N·m", role="measurement")))
+
+
+def _Write(folder, table, sidecar=SIDECAR, name="log.csv"):
+    path = folder / name
+    if path.suffix == ".csv":
+        table.to_csv(path, index=False)
+    else:
+        table.to_parquet(path, index=False)
+    dut.SidecarPath(path).write_text(yaml.safe_dump(sidecar))
+    return path
+
+
+def _Table(n=2000, h=0.001):
+    t = np.arange(n) * h
+    return pd.DataFrame(dict(t=t, q=0.3 * np.sin(2 * t), tau=np.cos(2 * t)))
+
+
+def _Digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_csv_and_parquet_read_the_same(tmp_path):
+    a = dut.ReadLog(_Write(tmp_path, _Table(), name="a.csv"))
+    b = dut.ReadLog(_Write(tmp_path, _Table(), name="b.parquet"))
+    np.testing.assert_allclose(a.Signal("stand_joint/position"),
+                               b.Signal("stand_joint/position"))
+    assert a.columns["tau"].unit == "N·m"
+
+
+def test_mat_scale_by_a_stored_scalar(tmp_path):
+    path = tmp_path / "run.mat"
+    t = np.arange(10) * 0.01
+    scipy.io.savemat(path, dict(t=t[:, None], vir=np.ones((10, 1)),
+                                gtau=np.array([[35.0]])))
+    (tmp_path / "run.yaml").write_text(yaml.safe_dump(dict(columns=dict(
+        vir=dict(signal="cart_joint/effort", unit="N", role="measurement",
+                 scale="gtau")))))
+    log = dut.ReadLog(path)
+    np.testing.assert_allclose(log.Signal("cart_joint/effort"), 35.0)
+
+
+def test_npz_two_dimensional_arrays_become_indexed_columns(tmp_path):
+    path = tmp_path / "run.npz"
+    np.savez(path, times=np.arange(5) * 0.1, torques=np.arange(10.0).reshape(5, 2))
+    (tmp_path / "run.yaml").write_text(yaml.safe_dump(dict(time="times", columns={
+        "torques[1]": dict(signal="j/sensed_effort", unit="N m", role="measurement")})))
+    log = dut.ReadLog(path)
+    np.testing.assert_allclose(log.Signal("j/sensed_effort"), [1, 3, 5, 7, 9])
+    assert log.columns["torques[1]"].unit == "N·m"
+
+
+def test_misspelt_column_is_named_with_a_suggestion(tmp_path):
+    table = _Table().rename(columns={"tau": "taus"})
+    with pytest.raises(dut.LogError, match=r"column 'tau'.*did you mean 'taus'"):
+        dut.ReadLog(_Write(tmp_path, table))
+
+
+def test_missing_sidecar_is_named(tmp_path):
+    path = tmp_path / "x.csv"
+    _Table().to_csv(path, index=False)
+    with pytest.raises(dut.LogError, match="sidecar not found: .*x.yaml"):
+        dut.ReadLog(path)
+
+
+def test_bad_role_and_unknown_key_are_named(tmp_path):
+    bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
+    bad["columns"]["q"]["role"] = "output"
+    with pytest.raises(dut.LogError, match=r"columns.q.role must be one of"):
+        dut.ReadLog(_Write(tmp_path, _Table(), bad))
+    bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
+    bad["columns"]["q"]["units"] = "rad"
+    with pytest.raises(dut.LogError, match=r"columns.q: unknown key\(s\) \['units'\]"):
+        dut.ReadLog(_Write(tmp_path, _Table(), bad))
+
+
+@pytest.mark.parametrize("kind", ["repeated", "decreasing"])
+def test_time_that_does_not_increase_is_refused(tmp_path, kind):
+    table = _Table()
+    table.loc[500, "t"] = table.loc[499, "t"] if kind == "repeated" else 0.1
+    with pytest.raises(dut.LogError, match=f"not strictly increasing: {kind} "
+                                           "stamp at row 500"):
+        dut.ReadLog(_Write(tmp_path, table))
+
+
+def test_nan_gap_names_column_and_time(tmp_path):
+    table = _Table()
+    table.loc[700:720, "tau"] = np.nan
+    with pytest.raises(dut.LogError,
+                       match=r"column 'tau' has 21 NaN.*row 700 \(t = 0.7 s\)"):
+        dut.ReadLog(_Write(tmp_path, table))
+
+
+def test_unknown_signal_and_wrong_unit_against_the_model(tmp_path):
+    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
+    bad["columns"]["q"]["signal"] = "stand_jiont/position"
+    log = dut.ReadLog(_Write(tmp_path, _Table(), bad))
+    with pytest.raises(dut.LogError, match="'stand_jiont/position', which the model "
+                                           "does not have.*'stand_joint/position'"):
+        RunGap(scenario, log)
+    bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
+    bad["columns"]["q"]["unit"] = "deg"
+    log = dut.ReadLog(_Write(tmp_path, _Table(), bad))
+    with pytest.raises(dut.LogError, match=r"'q' \(stand_joint/position\) is in "
+                                           "'deg' but the model uses 'rad'"):
+        RunGap(scenario, log)
+
+
+def test_log_shorter_than_the_heldout_block_is_refused(tmp_path):
+    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    log = dut.ReadLog(_Write(tmp_path, _Table(n=600)))
+    with pytest.raises(dut.LogError, match="too short: the held-out block"):
+        RunGap(scenario, log, GapSettings())
+
+
+def test_reading_and_analysing_never_write_the_inputs(tmp_path):
+    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    path = _Write(tmp_path, _Table(n=6000), name="log.parquet")
+    before = {p.name: (_Digest(p), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
+    RunGap(scenario, dut.ReadLog(path), GapSettings(library=("effort_offset",)))
+    after = {p.name: (_Digest(p), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
+    assert after == before
