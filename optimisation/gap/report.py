@@ -68,18 +68,23 @@ def _OverlayPlot(result):
 
 
 def _ResidualPlot(result):
-    """Residual against the variable that exposes each found effect."""
+    """For each found effect, the residual of the repaired model without that
+    effect (its signature) and with it, against the variable that exposes it."""
     p = result.problem
     rows = np.concatenate([result.fit_rows, result.heldout_rows])
     s = result.structure
-    picks = [(e, e.exposed_by) for e in s.effects] or [(None, "velocity")]
+    picks = list(range(len(s.effects))) or [None]
     fig, axes = plt.subplots(1, len(picks), figsize=(4.2 * len(picks), 3.4),
                              squeeze=False)
-    measured, before = _Series(p, [], [], rows)
-    _, after = _Series(p, s.effects, s.values, rows)
-    for ax, (effect, variable) in zip(axes[0], picks):
+    measured, after = _Series(p, s.effects, s.values, rows)
+    for ax, i in zip(axes[0], picks):
+        effect = s.effects[i] if i is not None else None
+        others = [k for k in range(len(s.effects)) if k != i]
+        _, without = _Series(p, [s.effects[k] for k in others],
+                             [s.values[k] for k in others], rows)
         j = effect.JointIndex(p) if effect is not None else p.compared[0]
         c = p.compared.index(j)
+        variable = effect.exposed_by if effect is not None else "velocity"
         if variable in VARIABLES:
             x = getattr(p.motion, VARIABLES[variable])[rows, j]
             label = f"{p.joints[j]} {variable}"
@@ -90,12 +95,13 @@ def _ResidualPlot(result):
             label = f"{p.joints[j]} effort rate"
         else:
             x, label = p.t[rows], "t (s)"
-        ax.plot(x, measured[:, c] - before[:, c], ".", ms=1.5, color="tab:red",
-                alpha=0.5, label="before")
+        name = effect.name if effect is not None else "any effect"
+        ax.plot(x, measured[:, c] - without[:, c], ".", ms=1.5, color="tab:red",
+                alpha=0.5, label=f"without {name}")
         ax.plot(x, measured[:, c] - after[:, c], ".", ms=1.5, color="tab:blue",
-                alpha=0.5, label="after")
+                alpha=0.5, label="repaired model")
         ax.set_xlabel(label)
-        ax.set_ylabel("effort residual")
+        ax.set_ylabel(f"{p.joints[j]} effort residual")
         ax.set_title(effect.key if effect is not None else "no effect found",
                      fontsize=9)
         ax.grid(alpha=0.3)
