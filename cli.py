@@ -26,7 +26,7 @@ def _Parser() -> argparse.ArgumentParser:
     simulate.add_argument("--out", required=True, type=Path)
 
     simulate.add_argument("--effects", type=Path,
-                          help="effects overlay (YAML) to add (joint scenarios)")
+                          help="effects overlay (YAML) to add to the scenario")
 
     gap = verbs.add_parser(
         "gap", help="find where a scenario and a measured log disagree, name the "
@@ -197,9 +197,6 @@ def main(argv=None) -> int:
             return _Demo(args)
         if args.verb == "simulate" and _IsJointScenario(args.scenario):
             return _SimulateJoints(args)
-        if args.verb == "simulate" and args.effects is not None:
-            raise ScenarioError("--effects: only joint scenarios take effects "
-                                "overlays so far")
     except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:
         print(f"drakeloop: error: {e}", file=sys.stderr)
         return 2
@@ -220,6 +217,10 @@ def _MainContact(args) -> int:
     try:
         if args.verb == "simulate":
             scenario = FindScenario(args.scenario)
+            if args.effects is not None:
+                from drakeloop.diagrams.effects_overlay import LoadEffectsOverlay
+                scenario.effects = [*scenario.effects,
+                                    *LoadEffectsOverlay(args.effects)]
         else:
             scenario = FindScenario("contact_1d")
             if args.params is not None:
@@ -230,7 +231,7 @@ def _MainContact(args) -> int:
             scenario.duration = args.duration
         ValidateScenario(scenario)
         _Run(scenario, args)
-    except (ScenarioError, FileNotFoundError) as e:
+    except (ScenarioError, FileNotFoundError, ValueError) as e:
         print(f"drakeloop: error: {e}", file=sys.stderr)
         return 2
     except SimulationDiverged as e:

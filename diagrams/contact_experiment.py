@@ -13,7 +13,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop
+from drakeloop.diagrams.impedance_loop import ApplyEffects, MakeImpedanceLoop
 from drakeloop.diagrams.scenario import ROBOTS, Scenario
 from drakeloop.logs import ColumnSpec
 from drakeloop.optimisation.contact_metrics import (
@@ -101,6 +101,7 @@ def RunContact1d(scenario: Scenario, *, meshcat=None,
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
+    ApplyEffects(loop, context)
 
     failures = []
     monitor = _Monitor(loop, failures)

@@ -32,12 +32,20 @@ from pydrake.multibody.tree import (
     SpatialInertia,
 )
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Gain, RandomSource, ZeroOrderHold
+from pydrake.systems.primitives import Adder, Gain, RandomSource, ZeroOrderHold
 from pydrake.common import RandomDistribution
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.scenario import ROBOTS, WORLDS, Scenario, ValidateScenario
+from drakeloop.diagrams.effect_parts import EffectParts
+from drakeloop.diagrams.scenario import (
+    ROBOTS,
+    WORLDS,
+    Scenario,
+    ScenarioError,
+    ValidateScenario,
+)
+from drakeloop.optimisation.effects import MakeEffect
 from drakeloop.systems.actuators.joint_velocity_servo import JointVelocityServo
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.acceleration_integrator import (
@@ -106,6 +114,7 @@ class ArmStation(NamedTuple):
     geometry: ContactGeometry
     tool_mass: float         # kg, the tool and the payload the controller knows
     p_SC_S: np.ndarray       # (3,) m, their centre of mass in the sensor frame
+    effect_values: list      # (handle, values) of the scenario's effects
 
 
 def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
@@ -134,6 +143,11 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
                 payload.mass, np.asarray(payload.center_of_mass)))
         plant.WeldFrames(tool.body_frame(), payload_body.body_frame())
 
+    parts = EffectParts(builder, plant, arm, scenario.controller_period)
+    effects = [_ArmEffect(i, config) for i, config in enumerate(scenario.effects)]
+    for effect in effects:
+        effect.ModifyPlant(parts)
+
     servo_params = scenario.servo
     actuators = [JointActuatorIndex(i) for i in range(plant.num_actuators())
                  if plant.get_joint_actuator(
@@ -144,6 +158,15 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
                               d=servo_params.proportional_gain[i]))
     plant.Finalize()
     plant.set_name("plant")
+    effect_values = [(effect.Insert(parts), dict(config.parameters))
+                     for effect, config in zip(effects, scenario.effects)]
+    if parts.forces:
+        total = builder.AddNamedSystem(
+            "effect_forces", Adder(len(parts.forces), plant.num_velocities()))
+        for i, port in enumerate(parts.forces):
+            builder.Connect(port, total.get_input_port(i))
+        builder.Connect(total.get_output_port(),
+                        plant.get_applied_generalized_force_input_port())
 
     kinematics = ArmKinematics(arm_urdf, robot.tool_frame)
     geometry = _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
@@ -180,7 +203,29 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
     p_SC_S = ((tool.default_mass() * tool.default_com()
                + known_mass * np.asarray(payload.center_of_mass)) / tool_mass)
     return ArmStation(plant, scene_graph, arm, kinematics, servo, sensor,
-                      geometry, tool_mass, p_SC_S)
+                      geometry, tool_mass, p_SC_S, effect_values)
+
+
+def _ArmEffect(index, config):
+    """The effect of `config`, if it can enter the arm's contact loop: those that
+    add a generalized force or set a plant parameter (the servo's implicit PD
+    leaves no actuator path to delay or clip, and the arm has no rotors)."""
+    try:
+        effect = MakeEffect(config.name, config.target)
+    except ValueError as e:
+        raise ScenarioError(f"effects[{index}]: {e}") from None
+    if effect.stage != "load":
+        raise ScenarioError(
+            f"effects[{index}]: {config.name} cannot enter the arm's contact loop "
+            "(friction, effort offsets and payloads can)")
+    return effect
+
+
+def ApplyEffects(loop: Diagram, root_context) -> None:
+    """Sets the scenario's effect values in `root_context` (a Context of `loop`
+    or of a diagram that contains it)."""
+    for handle, values in loop.effect_values:
+        handle.Set(root_context, values)
 
 
 def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
@@ -191,7 +236,8 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
     "force_generator", "force_regulator", "acceleration_integrator",
     "cartesian_to_joint_velocity", "command_hold" (wired up); "sensor_noise" when
     the sensor is noisy. Exported outputs: see `EXPORTED_OUTPUTS`. The diagram's
-    default Context starts the tool `start_height` above the surface, at rest.
+    default Context starts the tool `start_height` above the surface, at rest;
+    `ApplyEffects(diagram, context)` puts the scenario's effect values in it.
 
     Args:
         scenario: validated here; not modified.
@@ -242,6 +288,7 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
             ContactVisualizerParams(publish_period=1 / 32, newtons_per_meter=500))
     diagram = builder.Build()
     diagram.set_name("impedance_loop")
+    diagram.effect_values = station.effect_values  # see ApplyEffects
     return diagram
 
 

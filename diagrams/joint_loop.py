@@ -22,7 +22,6 @@ import numpy as np
 import pandas as pd
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import JointActuatorIndex
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import (
@@ -36,6 +35,7 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.diagrams.contact_experiment import SimulationDiverged
+from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
 from drakeloop.diagrams.scenario import ScenarioError
 from drakeloop.logs import ColumnSpec
@@ -44,48 +44,7 @@ from drakeloop.systems.controllers.cascaded_position_controller import (
     CascadedPositionController,
 )
 
-SMOOTHING_VELOCITY = 1e-3  # m/s or rad/s, of the dry-friction blocks' tanh
 DIVERGENCE_POSITION = 1e3  # m or rad: beyond it a run is declared diverged
-
-
-class JointLoopParts:
-    """What effect hooks see while the diagram is being built."""
-
-    def __init__(self, builder, plant, model_instance, period):
-        self.builder = builder
-        self.plant = plant
-        self.model_instance = model_instance
-        self.period = period
-        self.smoothing_velocity = SMOOTHING_VELOCITY
-        self.rotors: dict[str, tuple[str, str]] = {}  # joint → (body, rotor joint)
-        self.forces = []
-        self.offsets = []
-        self.stages: dict[str, list] = {}
-
-    def TakeRotorInertia(self, joint_name: str) -> float:
-        """The joint's reflected rotor inertia (kg·m²), which it then loses: a
-        rotor body added by a transmission effect carries it instead."""
-        for i in range(self.plant.num_actuators()):
-            actuator = self.plant.get_joint_actuator(JointActuatorIndex(i))
-            if actuator.joint().name() == joint_name:
-                armature = (actuator.default_rotor_inertia()
-                            * actuator.default_gear_ratio() ** 2)
-                actuator.set_default_rotor_inertia(0.0)
-                if armature > 0:
-                    return armature
-        raise ScenarioError(
-            f"effects: joint '{joint_name}' has no rotor inertia in its URDF "
-            "(drake:rotor_inertia, drake:gear_ratio); a transmission effect "
-            "needs it")
-
-    def AddGeneralizedForce(self, port):
-        self.forces.append(port)
-
-    def AddMeasurementOffset(self, port):
-        self.offsets.append(port)
-
-    def AddActuatorStage(self, joint, input_port, output_port):
-        self.stages.setdefault(joint, []).append((input_port, output_port))
 
 
 class JointLoop(NamedTuple):
@@ -154,7 +113,7 @@ def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]
     n = len(joints)
-    parts = JointLoopParts(builder, plant, instance, scenario.controller_period)
+    parts = EffectParts(builder, plant, instance, scenario.controller_period)
     effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
     for effect in effects:
         effect.ModifyPlant(parts)

@@ -2,11 +2,8 @@
 
 The model the gap workflow compares logs with, and the machine the hidden-effect
 tests and the demo generate logs from (DESIGN.md rule 1). Loaded from YAML with
-`yaml_load_typed`; `kind: joint_loop` marks the file. An effects overlay (a YAML file
-with a list `effects`, written by `drakeloop gap`) adds effects to any scenario:
-
-    effects:
-      - {name: coulomb_friction, target: cart_joint, parameters: {force: 20.4}}
+`yaml_load_typed`; `kind: joint_loop` marks the file. An effects overlay
+(`diagrams.effects_overlay`, written by `drakeloop gap`) adds effects to it.
 """
 
 import copy
@@ -17,20 +14,16 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from drakeloop.assets import FindAsset
+from drakeloop.diagrams.effects_overlay import (  # noqa: F401 (re-exported)
+    EffectConfig,
+    LoadEffectsOverlay,
+    OverlayError,
+    WriteEffectsOverlay,
+)
 from drakeloop.diagrams.scenario import ScenarioError
-
-
-@dataclass
-class EffectConfig:
-    """One effect: its library name, what it acts on, its parameter values."""
-
-    name: str = ""
-    target: str = ""
-    parameters: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass
@@ -147,38 +140,6 @@ def ValidateJointScenario(scenario: JointScenario, num_joints: int | None = None
     return scenario
 
 
-def LoadEffectsOverlay(path) -> list[EffectConfig]:
-    """Reads an effects overlay (YAML with a list `effects`)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ScenarioError(f"effects overlay not found: {path}")
-    doc = yaml.safe_load(path.read_text()) or {}
-    if not isinstance(doc, dict) or not isinstance(doc.get("effects"), list):
-        raise ScenarioError(f"{path}: an effects overlay needs a list 'effects'")
-    effects = []
-    for i, entry in enumerate(doc["effects"]):
-        if not isinstance(entry, dict):
-            raise ScenarioError(f"{path}: effects[{i}] must be a mapping")
-        unknown = set(entry) - {"name", "target", "parameters"}
-        if unknown:
-            raise ScenarioError(f"{path}: effects[{i}]: unknown key(s) "
-                                f"{sorted(unknown)}")
-        params = entry.get("parameters") or {}
-        effects.append(EffectConfig(str(entry.get("name", "")),
-                                    str(entry.get("target", "")),
-                                    {k: float(v) for k, v in params.items()}))
-    return effects
-
-
-def WriteEffectsOverlay(effects: list[EffectConfig], path, comment="") -> Path:
-    path = Path(path)
-    doc = dict(effects=[dict(name=e.name, target=e.target,
-                             parameters=dict(e.parameters)) for e in effects])
-    header = "".join(f"# {line}\n" for line in comment.splitlines())
-    path.write_text(header + yaml.safe_dump(doc, sort_keys=False))
-    return path
-
-
 def IsJointScenarioFile(path) -> bool:
     text = Path(path).read_text()
     return re.search(r"^kind:\s*joint_loop\s*$", text, re.MULTILINE) is not None
@@ -205,7 +166,12 @@ def LoadJointScenario(source, *, overlay=None) -> JointScenario:
             extra_path = Path(extra)
             if not extra_path.is_absolute() and (path.parent / extra_path).is_file():
                 extra_path = path.parent / extra_path
-            scenario.effects = [*scenario.effects, *LoadEffectsOverlay(extra_path)]
+            try:
+                scenario.effects = [*scenario.effects,
+                                    *LoadEffectsOverlay(extra_path)]
+            except OverlayError as e:
+                raise ScenarioError(f"{path}: {e}") from e
+    scenario.effects_overlay = ""  # loaded; a copy must not load it twice
     try:
         return ValidateJointScenario(scenario)
     except ScenarioError as e:

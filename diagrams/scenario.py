@@ -15,6 +15,11 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_load_typed
 
 from drakeloop.assets import FindAsset
+from drakeloop.diagrams.effects_overlay import (
+    EffectConfig,
+    LoadEffectsOverlay,
+    OverlayError,
+)
 
 
 class ScenarioError(ValueError):
@@ -124,6 +129,11 @@ class Scenario:
     time_step: float = _Field(0.001, unit="s", positive=True)
     controller_period: float = _Field(0.002, unit="s", positive=True)
     motion_period: float = _Field(0.1, unit="s", positive=True)
+    # Effects the arm has on top of its URDF (friction, effort offsets, payloads:
+    # what enters as a generalized force or a plant parameter), and an overlay
+    # file of more (as `drakeloop gap` writes).
+    effects: list[EffectConfig] = field(default_factory=list)
+    effects_overlay: str = ""
 
 
 @dataclass(frozen=True)
@@ -230,6 +240,15 @@ def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
             schema=Scenario, filename=str(path), defaults=defaults)
     except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
         raise ScenarioError(f"{path}: {e}") from e
+    if scenario.effects_overlay:
+        overlay = Path(scenario.effects_overlay)
+        if not overlay.is_absolute() and (path.parent / overlay).is_file():
+            overlay = path.parent / overlay
+        try:
+            scenario.effects = [*scenario.effects, *LoadEffectsOverlay(overlay)]
+        except OverlayError as e:
+            raise ScenarioError(f"{path}: effects_overlay: {e}") from e
+        scenario.effects_overlay = ""  # loaded; a copy must not load it twice
     try:
         return ValidateScenario(scenario)
     except ScenarioError as e:

@@ -1,12 +1,14 @@
 """The impedance loop: wiring by name, then physics of a short contact run."""
 
+import copy
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams import contact_experiment
 from drakeloop.diagrams import impedance_loop as dut
-from drakeloop.diagrams.scenario import Scenario
+from drakeloop.diagrams.scenario import Scenario, ScenarioError
 
 SHORT = 5.0  # s: contact happens near 1.2 s and settles by about 3 s
 
@@ -123,3 +125,26 @@ def test_diverging_gains_stop_with_time_and_signal():
     assert error.value.signal in ("cartesian_velocity_command", "wrench")
     assert 0 < error.value.time < SHORT
     assert "diverged at t =" in str(error.value)
+
+
+def test_an_unknown_payload_effect_shifts_the_settled_force_by_hand():
+    """A 1 kg payload the controller does not know hangs below the sensor: the
+    sensor reads the contact force less its weight. With the impedance K = 5000 N/m
+    in series with the block k = 1e5 N/m, the settled reading drops by
+    m·g·K/(K + k) = 0.467 N."""
+    from drakeloop.diagrams.effects_overlay import EffectConfig
+    base = _Scenario()
+    base.duration = 6.0
+    loaded = copy.deepcopy(base)
+    loaded.effects = [EffectConfig("payload_mass", "probe", {"mass": 1.0})]
+    a = contact_experiment.RunContact1d(base).log["normal_force"].iloc[-1]
+    b = contact_experiment.RunContact1d(loaded).log["normal_force"].iloc[-1]
+    assert b - a == pytest.approx(-1.0 * 9.81 * 5000 / 105000, rel=0.03)
+
+
+def test_an_effect_the_arm_loop_cannot_take_is_refused():
+    from drakeloop.diagrams.effects_overlay import EffectConfig
+    scenario = _Scenario()
+    scenario.effects = [EffectConfig("actuator_delay", "elbow_joint", {"delay": 0.01})]
+    with pytest.raises(ScenarioError, match=r"effects\[0\]: actuator_delay cannot"):
+        dut.MakeImpedanceLoop(scenario)

@@ -52,3 +52,17 @@ def test_missing_asset_is_named(monkeypatch):
         urdf="worlds/ghost.urdf", surface_body="b", surface_geometry="g"))
     with pytest.raises(FileNotFoundError, match="worlds/ghost.urdf"):
         dut.ValidateScenario(dut.Scenario(world="ghost"))
+
+
+def test_an_effects_overlay_next_to_the_scenario_is_loaded(tmp_path):
+    (tmp_path / "found.yaml").write_text(
+        "effects:\n  - {name: coulomb_friction, target: elbow_joint, "
+        "parameters: {force: 3.5}}\n")
+    (tmp_path / "run.yaml").write_text("duration: 2.0\neffects_overlay: found.yaml\n")
+    scenario = dut.LoadScenario(tmp_path / "run.yaml")
+    (effect,) = scenario.effects
+    assert (effect.name, effect.target, effect.parameters) == (
+        "coulomb_friction", "elbow_joint", {"force": 3.5})
+    (tmp_path / "bad.yaml").write_text("duration: 2.0\neffects_overlay: missing.yaml\n")
+    with pytest.raises(dut.ScenarioError, match="effects overlay not found"):
+        dut.LoadScenario(tmp_path / "bad.yaml")
