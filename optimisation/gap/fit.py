@@ -31,6 +31,8 @@ class StructureFit:
     values: list[dict[str, float]]
     std: list[dict[str, float]] = field(default_factory=list)
     cv_error: float = float("nan")
+    # Relative cut of the cross-validated error when each effect was added.
+    improvements: list[float] = field(default_factory=list)
 
     @property
     def keys(self) -> list[str]:
@@ -199,8 +201,7 @@ def _Std(problem, effects, values, rows, nonlinear_result):
     r = _Residual(target, phi, beta).ravel()
     dof = max(len(r) - len(beta), 1)
     sigma2 = float(r @ r) / dof
-    std = [dict.fromkeys(e.parameters and [p.name for p in e.parameters], np.nan)
-           for e in effects]
+    std = [dict.fromkeys([p.name for p in e.parameters], np.nan) for e in effects]
     if len(beta):
         A = phi.reshape(-1, phi.shape[2])
         cov = sigma2 * np.linalg.pinv(A.T @ A)

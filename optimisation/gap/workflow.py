@@ -268,6 +268,7 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
     nominal_cv = current.cv_error
     table = []
     warm = {}  # candidate key → its θ from the previous round
+    improvements = []
     done = 0
     total = len(candidates)
     try:
@@ -308,15 +309,15 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
                      if r.cv_error <= best_error * (1 + settings.tie)]
             close.sort(key=lambda rc: (len(rc[1].parameters), order[rc[1].name],
                                        rc[0].cv_error))
-            best, chosen = close[0]
+            best, _ = close[0]
             gain = (current.cv_error - best.cv_error) / current.cv_error
             if (gain < settings.min_improvement or current.cv_error - best.cv_error
                     < settings.min_absolute):
                 break
-            refined = gapfit.FitStructure(problem, best.effects, best.values,
+            current = gapfit.FitStructure(problem, best.effects, best.values,
                                           fit_rows, folds)
-            refined.improvements = [*getattr(current, "improvements", []), gain]
-            current = refined
+            current.improvements = [*improvements, gain]
+            improvements = current.improvements
     finally:
         executor.close()
     return current, table, nominal_cv
@@ -325,8 +326,7 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
 def _EffectReport(problem, structure):
     out = []
     for effect, values, std, gain in zip(structure.effects, structure.values,
-                                         structure.std,
-                                         getattr(structure, "improvements", [])):
+                                         structure.std, structure.improvements):
         units = effect.Units(problem)
         out.append(dict(
             name=effect.name, target=effect.target,
@@ -344,10 +344,9 @@ def Overlay(structure) -> list[EffectConfig]:
             for e, values in zip(structure.effects, structure.values)]
 
 
-def _Where(problem, rows, structure=None):
-    effects = [] if structure is None else structure.effects
-    values = [] if structure is None else structure.values
-    residual, _ = gapfit.PredictionResidual(problem, effects, values, rows)
+def _Where(problem, rows):
+    """Localisation of the nominal model's residual."""
+    residual, _ = gapfit.PredictionResidual(problem, [], [], rows)
     t = problem.t[rows]
     conditions = []
     for j in problem.compared:
