@@ -55,6 +55,39 @@ def _Parser() -> argparse.ArgumentParser:
     demo.add_argument("--workers", type=int, default=2)
     demo.add_argument("--out", required=True, type=Path)
 
+    net = verbs.add_parser("actuator-net", help="collect actuator logs, train an "
+                                                "actuator net, evaluate it")
+    net_verbs = net.add_subparsers(dest="net_verb", required=True)
+    collect = net_verbs.add_parser("collect", help="log the test stand with an "
+                                                   "actuator model")
+    collect.add_argument("--actuator", default="sea",
+                         choices=["ideal", "pd", "dc_motor", "sea"])
+    collect.add_argument("--programme", default="gait",
+                         choices=["chirp", "multisine", "random_steps", "gait"])
+    collect.add_argument("--duration", type=float, default=240.0, help="s")
+    collect.add_argument("--rate", type=float, default=400.0, help="Hz")
+    collect.add_argument("--seed", type=int, default=0)
+    collect.add_argument("--out", required=True, type=Path, help="log file")
+    for sub in (net_verbs.add_parser("train", help="train on logs"),
+                net_verbs.add_parser("eval", help="evaluate a model on a log")):
+        sub.add_argument("--log", action="append", type=Path, default=[],
+                         help="actuator log (with sidecar); repeat for several")
+        sub.add_argument("--sidecar", type=Path)
+        sub.add_argument("--anymal", type=Path,
+                         help="a folder of ANYmal windows instead of --log")
+        sub.add_argument("--out", required=True, type=Path)
+        if sub.prog.endswith("train"):
+            sub.add_argument("--history", default="0,0.01,0.02",
+                             help="s, comma-separated delays")
+            sub.add_argument("--epochs", type=int, default=400)
+            sub.add_argument("--seed", type=int, default=0)
+        else:
+            sub.add_argument("--model", required=True, type=Path)
+            sub.add_argument("--tail", type=float, default=0.0,
+                             help="evaluate on this last fraction of the log only")
+            sub.add_argument("--nominal-kp", type=float, help="N·m/rad")
+            sub.add_argument("--nominal-kd", type=float, help="N·m·s/rad")
+
     experiment = verbs.add_parser("experiment", help="run a named experiment")
     experiment.add_argument("name", choices=["contact-1d"])
     experiment.add_argument("--params", type=Path,
@@ -120,7 +153,7 @@ def _Gap(args, logs=None, scenario=None) -> int:
         filter_cutoff=getattr(args, "filter_cutoff", None),
         library=tuple(args.effects.split(",")) if getattr(args, "effects", None)
         else ())
-    with tqdm(desc="fitting candidates", unit="fit") as bar:
+    with tqdm(desc="fitting candidates", unit="fit", mininterval=1.0) as bar:
         def Progress(done, total, message):
             bar.total = total
             bar.set_postfix_str(message)
@@ -176,6 +209,64 @@ def _SimulateJoints(args) -> int:
     return 0
 
 
+def _ActuatorSeries(args):
+    from drakeloop.learning.actuator_net.data import LoadAnymalWindows, SeriesFromLog
+    from drakeloop.logs import ReadLog
+    if args.anymal is not None:
+        return [LoadAnymalWindows(args.anymal)]
+    if not args.log:
+        raise ValueError("give --log (repeatable) or --anymal")
+    return [SeriesFromLog(ReadLog(p, args.sidecar)) for p in args.log]
+
+
+def _ActuatorNet(args) -> int:
+    if args.net_verb == "collect":
+        from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
+        from drakeloop.logs import WriteLog
+        table, columns = CollectStandLog(
+            MakeActuator(args.actuator, 1.0 / args.rate), programme=args.programme,
+            duration=args.duration, rate=args.rate, seed=args.seed)
+        print(f"log: {WriteLog(table, args.out, columns).resolve()}")
+        return 0
+    series = _ActuatorSeries(args)
+    if args.net_verb == "train":
+        from tqdm import tqdm
+
+        from drakeloop.learning.actuator_net.train import Train, TrainSettings
+        settings = TrainSettings(
+            history=tuple(float(x) for x in args.history.split(",")),
+            epochs=args.epochs, seed=args.seed)
+        with tqdm(total=settings.epochs, desc="training", unit="epoch",
+              mininterval=1.0) as bar:
+            def Progress(epoch, train, val):
+                bar.set_postfix_str(f"train {train:.3g}, validation {val:.3g} N·m")
+                bar.update(1)
+            model = Train(series, settings, progress=Progress)
+        folder = model.Save(args.out)
+        print(f"train RMS {model.train_rms:.4g} N·m, validation RMS "
+              f"{model.validation_rms:.4g} N·m (best epoch {model.epochs})")
+        print(f"model: {folder.resolve()}")
+        return 0
+    from drakeloop.learning.actuator_net.model import LoadModel
+    from drakeloop.learning.actuator_net.report import WriteEvaluation
+    from drakeloop.learning.actuator_net.train import Evaluate, FitLinearPd, \
+        TrainSettings
+    model = LoadModel(args.model)
+    (one,) = series[:1]
+    start = int(len(one.t) * (1 - args.tail)) if args.tail else 0
+    linear = FitLinearPd([one.Slice(start, None)],
+                         TrainSettings(validation_fraction=1e-9))
+    gains = None if args.nominal_kp is None else (args.nominal_kp,
+                                                  args.nominal_kd or 0.0)
+    evaluation = Evaluate(model, one.Slice(start, None), linear_pd=linear,
+                          nominal_gains=gains)
+    written = WriteEvaluation(evaluation, args.out, title=one.source)
+    for name, value in evaluation.rms.items():
+        print(f"  {name}: {value:.4g} N·m")
+    print(f"outputs: {', '.join(str(p.resolve()) for p in written)}")
+    return 0
+
+
 def _IsJointScenario(name_or_path) -> bool:
     from drakeloop.assets import FindAsset
     from drakeloop.diagrams.joint_scenario import IsJointScenarioFile
@@ -195,6 +286,8 @@ def main(argv=None) -> int:
             return _Gap(args)
         if args.verb == "demo":
             return _Demo(args)
+        if args.verb == "actuator-net":
+            return _ActuatorNet(args)
         if args.verb == "simulate" and _IsJointScenario(args.scenario):
             return _SimulateJoints(args)
     except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:
