@@ -14,7 +14,9 @@ its unit and its role:
       vir: {signal: cart_joint/effort, unit: N, role: measurement, scale: gtau}
 
 `scale` (optional) multiplies the column on reading: a number, or in a .mat file the
-name of a scalar stored beside the columns; `unit` is the unit after scaling.
+name of a scalar stored beside the columns; `unit` is the unit after scaling. A
+top-level `sample_period: h` (s) makes time the row index × h, for logs sampled
+uniformly whose stamps jitter (repeated or skipped by rounding).
 Signals are `<target>/<kind>`; the model that reads the log says which it knows and
 in which units (`CheckSignals`). Simulated logs are written in the same format, so
 they can stand in for measured ones. Reading never writes to the input files.
@@ -167,7 +169,8 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
         raise LogError(f"{sidecar}: not valid YAML: {e}") from e
     if not isinstance(doc, dict):
         raise LogError(f"{sidecar}: expected a mapping with 'columns'")
-    unknown = set(doc) - {"format", "time", "columns", "description"}
+    unknown = set(doc) - {"format", "time", "sample_period", "columns",
+                          "description"}
     if unknown:
         raise LogError(f"{sidecar}: unknown key(s) {sorted(unknown)}")
     if doc.get("format", FORMAT) != FORMAT:
@@ -193,7 +196,11 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
         if "/" not in str(entry["signal"]):
             raise LogError(f"{sidecar}: columns.{name}.signal must be "
                            f"'<target>/<kind>', got '{entry['signal']}'")
-    return str(doc.get("time", "t")), columns
+    period = doc.get("sample_period")
+    if period is not None and not (isinstance(period, (int, float)) and period > 0):
+        raise LogError(f"{sidecar}: sample_period must be a number > 0 (s), got "
+                       f"{period!r}")
+    return str(doc.get("time", "t")), columns, period
 
 
 def ReadLog(path, sidecar=None) -> Log:
@@ -208,9 +215,9 @@ def ReadLog(path, sidecar=None) -> Log:
     if not path.is_file():
         raise LogError(f"log not found: {path}")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries = _ParseSidecar(sidecar)
+    time_name, entries, period = _ParseSidecar(sidecar)
     raw, scalars = _ReadTable(path)
-    for name in [time_name, *entries]:
+    for name in [*([] if period else [time_name]), *entries]:
         if name not in raw.columns:
             raise LogError(f"{path}: column '{name}' named in {sidecar.name} is "
                            f"not in the log{_Near(name, raw.columns)}; columns: "
@@ -219,7 +226,8 @@ def ReadLog(path, sidecar=None) -> Log:
     repeated = sorted({s for s in signals if signals.count(s) > 1})
     if repeated:
         raise LogError(f"{sidecar}: signal(s) {repeated} mapped more than once")
-    t = raw[time_name].to_numpy(dtype=float)
+    t = (np.arange(len(raw)) * float(period) if period
+         else raw[time_name].to_numpy(dtype=float))
     table = {"t": t}
     columns = {}
     for name, entry in entries.items():
