@@ -122,9 +122,21 @@ def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
     for effect, config in zip(effects, scenario.effects):
         handles[effect.key] = effect.Insert(parts)
 
+    actuator = None
     if effort is not None:
         controller = None
         command = builder.AddSystem(TrajectorySource(effort)).get_output_port()
+    elif scenario.actuator.kind != "controller":
+        controller = None
+        if reference is None:
+            reference = MultisineReference(scenario, n)
+        source = builder.AddSystem(TrajectorySource(
+            _WithRates(reference, n)))
+        source.set_name("reference")
+        actuator = builder.AddSystem(_MakeActuator(scenario, n))
+        actuator.set_name("actuator")
+        builder.Connect(source.get_output_port(), actuator.GetInputPort("command"))
+        command = actuator.GetOutputPort("effort")
     else:
         c = scenario.controller
         if not c.position_gain:
@@ -167,6 +179,8 @@ def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
     if controller is not None:
         builder.Connect(select.get_output_port(),
                         controller.GetInputPort("estimated_state"))
+    if actuator is not None:
+        builder.Connect(select.get_output_port(), actuator.GetInputPort("state"))
 
     period = log_period or scenario.time_step
     sinks = dict(state=LogVectorOutput(select.get_output_port(), builder, period),
@@ -174,6 +188,7 @@ def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
     if controller is not None:
         sinks["controller_output"] = LogVectorOutput(
             controller.GetOutputPort("controller_output"), builder, period)
+    if effort is None:
         sinks["reference"] = LogVectorOutput(source.get_output_port(), builder,
                                              period)
     builder.ExportOutput(select.get_output_port(), "measured_state")
@@ -181,6 +196,34 @@ def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
     diagram.set_name("joint_loop")
     return JointLoop(diagram, plant, joints, types, effects, handles, controller,
                      sinks, scenario)
+
+
+def _WithRates(reference, n):
+    """[q_ref; q̇_ref; 0] (3n) from a position reference: an actuator's command."""
+    breaks = reference.get_segment_times()
+    q = np.hstack([reference.value(t) for t in breaks])
+    v = np.hstack([reference.EvalDerivative(t, 1) for t in breaks])
+    return PiecewisePolynomial.FirstOrderHold(
+        breaks, np.vstack([q, v, np.zeros((n, len(breaks)))]))
+
+
+def _MakeActuator(scenario, n):
+    from drakeloop.learning.actuator_net.model import LoadModel
+    from drakeloop.systems.actuators.actuator_net import ActuatorNet
+    from drakeloop.systems.actuators.dc_motor import DcMotor
+    from drakeloop.systems.actuators.ideal_actuator import IdealActuator
+    from drakeloop.systems.actuators.pd_actuator import PdActuator
+    from drakeloop.systems.actuators.series_elastic_actuator import (
+        SeriesElasticActuator,
+    )
+    a = scenario.actuator
+    if a.kind == "net":
+        model = LoadModel(a.model)
+        return ActuatorNet(model, n, model.sample_period)
+    if a.kind == "sea":
+        return SeriesElasticActuator(n, scenario.controller_period, **a.parameters)
+    classes = dict(ideal=IdealActuator, pd=PdActuator, dc_motor=DcMotor)
+    return classes[a.kind](n, **a.parameters)
 
 
 def _ActuatorPath(builder, command, joints, stages):
@@ -311,14 +354,16 @@ def LoopTable(loop: JointLoop, context) -> tuple[pd.DataFrame, dict]:
         signals = [("position", state.data()[i], p, "measurement"),
                    ("velocity", state.data()[n + i], f"{p}/s", "measurement"),
                    ("effort", loop.sinks["effort"].FindLog(context).data()[i], e,
-                    "measurement" if loop.controller is not None else "input")]
-        if loop.controller is not None:
-            signals += [
+                    "input" if "reference" not in loop.sinks else "measurement")]
+        if "controller_output" in loop.sinks:
+            signals.append(
                 ("controller_output",
                  loop.sinks["controller_output"].FindLog(context).data()[i],
-                 c.output_unit, "internal"),
+                 c.output_unit, "internal"))
+        if "reference" in loop.sinks:
+            signals.append(
                 ("position_reference",
-                 loop.sinks["reference"].FindLog(context).data()[i], p, "input")]
+                 loop.sinks["reference"].FindLog(context).data()[i], p, "input"))
         for kind_name, values, unit, role in signals:
             name = f"{joint}/{kind_name}"
             table[name] = values

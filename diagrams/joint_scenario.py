@@ -54,6 +54,25 @@ class ReferenceParams:
     frequencies: list[float] = field(default_factory=lambda: [0.2, 0.5, 1.1])
 
 
+ACTUATOR_KINDS = ("controller", "ideal", "pd", "dc_motor", "sea", "net")
+
+
+@dataclass
+class ActuatorParams:
+    """What turns the reference into joint effort.
+
+    `controller` (default): the cascaded controller's effort drives the joints
+    directly. Otherwise the joints are position-controlled actuators fed
+    [q_ref; q̇_ref; 0]: `ideal`, `pd`, `dc_motor`, `sea` (the models of
+    `systems/actuators`, constructor `parameters` as named there, all joints
+    alike) or `net`: an `ActuatorNet` loaded from the model folder `model`.
+    """
+
+    kind: str = "controller"
+    model: str = ""
+    parameters: dict[str, float] = field(default_factory=dict)
+
+
 @dataclass
 class JointScenario:
     kind: str = "joint_loop"
@@ -63,6 +82,7 @@ class JointScenario:
     controller: CascadedControllerParams = field(
         default_factory=CascadedControllerParams)
     reference: ReferenceParams = field(default_factory=ReferenceParams)
+    actuator: ActuatorParams = field(default_factory=ActuatorParams)
     effects: list[EffectConfig] = field(default_factory=list)
     effects_overlay: str = ""
     duration: float = 10.0
@@ -122,6 +142,11 @@ def ValidateJointScenario(scenario: JointScenario, num_joints: int | None = None
         raise ScenarioError("controller_period must be a whole multiple of "
                             "time_step")
     _CheckList(scenario.gravity, "gravity", 3)
+    if scenario.actuator.kind not in ACTUATOR_KINDS:
+        raise ScenarioError(f"actuator.kind must be one of {ACTUATOR_KINDS}, got "
+                            f"'{scenario.actuator.kind}'")
+    if scenario.actuator.kind == "net" and not scenario.actuator.model:
+        raise ScenarioError("actuator.model: a 'net' actuator needs a model folder")
     c = scenario.controller
     if c.position_gain:
         n = len(c.position_gain) if num_joints is None else num_joints
