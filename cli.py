@@ -68,6 +68,16 @@ def _Parser() -> argparse.ArgumentParser:
     collect.add_argument("--rate", type=float, default=400.0, help="Hz")
     collect.add_argument("--seed", type=int, default=0)
     collect.add_argument("--out", required=True, type=Path, help="log file")
+    fidelity = net_verbs.add_parser(
+        "fidelity", help="drive the test stand with the true SEA, the ideal "
+                         "actuator and the net; compare their joint tracking")
+    fidelity.add_argument("--model", required=True, type=Path)
+    fidelity.add_argument("--sea", action="append", default=[],
+                          help="PARAM=VALUE of the true SEA (as it was logged)")
+    fidelity.add_argument("--duration", type=float, default=10.0, help="s")
+    fidelity.add_argument("--out", required=True, type=Path)
+    collect.add_argument("--sea", action="append", default=[],
+                         help="PARAM=VALUE of the SEA (e.g. spring_stiffness=150)")
     for sub in (net_verbs.add_parser("train", help="train on logs"),
                 net_verbs.add_parser("eval", help="evaluate a model on a log")):
         sub.add_argument("--log", action="append", type=Path, default=[],
@@ -209,6 +219,17 @@ def _SimulateJoints(args) -> int:
     return 0
 
 
+def _KeyValues(pairs) -> dict[str, float]:
+    out = {}
+    for pair in pairs:
+        key, _, value = pair.partition("=")
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise ValueError(f"'{pair}' is not PARAM=NUMBER") from None
+    return out
+
+
 def _ActuatorSeries(args):
     from drakeloop.learning.actuator_net.data import LoadAnymalWindows, SeriesFromLog
     from drakeloop.logs import ReadLog
@@ -223,10 +244,33 @@ def _ActuatorNet(args) -> int:
     if args.net_verb == "collect":
         from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
         from drakeloop.logs import WriteLog
+        parameters = _KeyValues(args.sea) if args.actuator == "sea" else {}
         table, columns = CollectStandLog(
-            MakeActuator(args.actuator, 1.0 / args.rate), programme=args.programme,
-            duration=args.duration, rate=args.rate, seed=args.seed)
+            MakeActuator(args.actuator, 1.0 / args.rate, **parameters),
+            programme=args.programme, duration=args.duration, rate=args.rate,
+            seed=args.seed)
         print(f"log: {WriteLog(table, args.out, columns).resolve()}")
+        return 0
+    if args.net_verb == "fidelity":
+        from drakeloop.assets import FindAsset
+        from drakeloop.diagrams.joint_scenario import LoadJointScenario
+        from drakeloop.learning.actuator_net.fidelity import (
+            CompareActuators,
+            PlotFidelity,
+        )
+        from drakeloop.learning.actuator_net.model import LoadModel
+        period = LoadModel(args.model).sample_period
+        scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+        scenario.time_step = period / 5
+        scenario.controller_period = period
+        scenario.duration = args.duration
+        result = CompareActuators(scenario, args.model, _KeyValues(args.sea))
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "fidelity.json").write_text(json.dumps(result.rms, indent=2))
+        plot = PlotFidelity(result, args.out / "fidelity.png")
+        print(f"joint tracking against the true actuator: ideal "
+              f"{result.rms['ideal']:.4g} rad, net {result.rms['net']:.4g} rad RMS")
+        print(f"plot: {plot.resolve()}")
         return 0
     series = _ActuatorSeries(args)
     if args.net_verb == "train":

@@ -79,15 +79,15 @@ def test_block_history_and_batching_match_the_model(sea_model):
         block.GetInputPort("command").FixValue(context, command)
         block.GetInputPort("state").FixValue(context, np.concatenate(
             [np.zeros(2), sample[:, 1]]))  # q = 0, so e = q_des
-        tau = block.GetOutputPort("effort").Eval(context)
+        update = block.EvalUniquePeriodicDiscreteUpdate(context)
+        context.SetDiscreteState(update.get_vector().CopyToVector())
+        tau = block.GetOutputPort("effort").Eval(context)  # held after the sample
         if k >= 8:  # a full 20 ms history
             for j in range(2):  # each joint alone, through the model
                 X = np.array([[samples[k, j, 0], samples[k - 4, j, 0],
                                samples[k - 8, j, 0], samples[k, j, 1],
                                samples[k - 4, j, 1], samples[k - 8, j, 1]]])
                 assert tau[j] == pytest.approx(sea_model.Predict(X)[0], rel=1e-12)
-        update = block.EvalUniquePeriodicDiscreteUpdate(context)
-        context.SetDiscreteState(update.get_vector().CopyToVector())
 
 
 def test_block_refuses_another_period(sea_model):

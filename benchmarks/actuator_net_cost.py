@@ -1,0 +1,72 @@
+"""What the actuator net costs: to train, and to simulate with.
+
+Prints, measured in this one run: the time to collect and to train on the
+default log (the test stand with the series-elastic actuator, gait-like with
+disturbances, 400 Hz for 4 minutes, the seed's network), and the cost per
+simulated second of the arm6 joint diagram with its six joints driven by that
+`ActuatorNet` against the same diagram with the ideal actuator (target: at most
+1.5×).
+
+    .venv/bin/python benchmarks/actuator_net_cost.py
+"""
+
+import copy
+import tempfile
+import time
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
+from drakeloop.diagrams.joint_loop import (
+    CreateLoopContext,
+    MakeJointLoop,
+    MultisineReference,
+    SimulateJointLoop,
+)
+from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.learning.actuator_net.data import ActuatorSeries
+from drakeloop.learning.actuator_net.train import Train, TrainSettings
+
+JOINT = "stand_joint"
+
+
+def _SecondsPerSimSecond(scenario):
+    loop = MakeJointLoop(scenario)
+    q0 = MultisineReference(scenario, len(loop.joints)).value(0.0).ravel()
+    context = CreateLoopContext(loop, initial_position=q0)
+    start = time.perf_counter()
+    SimulateJointLoop(loop, context, scenario.duration)
+    return (time.perf_counter() - start) / scenario.duration
+
+
+def main():
+    start = time.perf_counter()
+    table, _ = CollectStandLog(MakeActuator("sea", 0.0025), duration=240.0)
+    collected = time.perf_counter() - start
+    series = ActuatorSeries(table["t"].to_numpy(), *(
+        table[f"{JOINT}/{k}"].to_numpy()
+        for k in ("position_command", "position", "velocity", "effort")), "sea")
+    start = time.perf_counter()
+    model = Train([series], TrainSettings())
+    trained = time.perf_counter() - start
+    print(f"collect 4 min at 400 Hz: {collected:.1f} s; train: {trained:.1f} s "
+          f"({model.epochs} epochs to the best; validation RMS "
+          f"{model.validation_rms:.3g} N·m)")
+    folder = model.Save(tempfile.mkdtemp(prefix="actuator_net_"))
+    arm = LoadJointScenario(FindAsset("scenarios/arm6_joints.yaml"))
+    arm.duration = 5.0
+    arm.time_step = 0.0005
+    arm.controller_period = 0.0025
+    costs = {}
+    for kind in ("ideal", "net"):
+        scenario = copy.deepcopy(arm)
+        scenario.actuator.kind = kind
+        scenario.actuator.model = str(folder)
+        scenario.actuator.parameters = dict(kp=50.0, kd=3.0) if kind == "ideal" else {}
+        costs[kind] = _SecondsPerSimSecond(scenario)
+        print(f"arm6, six joints, {kind:5s} actuators: {costs[kind]:.3f} s per "
+              f"simulated second")
+    print(f"net / ideal = {costs['net'] / costs['ideal']:.2f} (target <= 1.5)")
+
+
+if __name__ == "__main__":
+    main()
