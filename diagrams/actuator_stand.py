@@ -10,9 +10,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
     Adder,
-    ConstantVectorSource,
     LogVectorOutput,
-    Multiplexer,
     TrajectorySource,
 )
 from pydrake.trajectories import PiecewisePolynomial

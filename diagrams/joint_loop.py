@@ -286,15 +286,11 @@ def CreateLoopContext(loop: JointLoop, *, initial_position=None, values=None):
         plant_context = plant.GetMyMutableContextFromRoot(context)
         for name, q0 in zip(loop.joints, initial_position):
             _SetJointPosition(plant, plant_context, name, q0)
-        for name, (_, rotor) in _Rotors(loop).items():
-            _SetJointPosition(plant, plant_context, rotor,
-                              initial_position[loop.joints.index(name)])
+        for name, q0 in zip(loop.joints, initial_position):
+            rotor = f"rotor_joint_{name}"  # a transmission effect's rotor
+            if plant.HasJointNamed(rotor):
+                _SetJointPosition(plant, plant_context, rotor, q0)
     return context
-
-
-def _Rotors(loop):
-    return {name: (None, f"rotor_joint_{name}") for name in loop.joints
-            if loop.plant.HasJointNamed(f"rotor_joint_{name}")}
 
 
 def _SetJointPosition(plant, plant_context, name, value):

@@ -17,11 +17,10 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_load_typed
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.effects_overlay import (  # noqa: F401 (re-exported)
+from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
     LoadEffectsOverlay,
     OverlayError,
-    WriteEffectsOverlay,
 )
 from drakeloop.diagrams.scenario import ScenarioError
 

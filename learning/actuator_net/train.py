@@ -9,7 +9,7 @@ for `patience` epochs and keeps the best weights. Seeded: the same seed gives th
 same weights.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, NamedTuple
 
 import numpy as np

@@ -13,8 +13,6 @@ by bounded nonlinear least squares over replays (scipy `least_squares`, at most
 what the repaired model must reproduce.
 """
 
-import copy
-
 import numpy as np
 from scipy.optimize import least_squares
 from pydrake.trajectories import PiecewisePolynomial
@@ -23,8 +21,9 @@ from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     SimulateJointLoop,
+    UrdfJoints,
 )
-from drakeloop.diagrams.joint_scenario import WithEffects
+from drakeloop.diagrams.joint_scenario import RobotUrdf, WithEffects
 from drakeloop.logs import LogError
 
 
@@ -60,8 +59,6 @@ class Replayer:
     """One diagram per structure, built once; `Run(values)` replays the log."""
 
     def __init__(self, scenario, log, effects_configs):
-        from drakeloop.diagrams.joint_loop import UrdfJoints
-        from drakeloop.diagrams.joint_scenario import RobotUrdf
         joints = [j for j, _ in UrdfJoints(RobotUrdf(scenario))]
         self.kind, trajectory = ReplayInputs(scenario, log, joints)
         self.scenario = WithEffects(scenario, effects_configs)

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from drakeloop.diagrams.joint_scenario import WriteEffectsOverlay  # noqa: E402
+from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay  # noqa: E402
 from drakeloop.optimisation.gap import fit as gapfit  # noqa: E402
 
 VARIABLES = dict(velocity="v", position="q", acceleration="a")

@@ -12,7 +12,7 @@
    tail and on any held-out logs.
 """
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Callable, NamedTuple
 
 import numpy as np

@@ -1,6 +1,5 @@
 """The acceleration integrator: ẋ_cmd[k+1] = ẋ_cmd[k] + ẍ_cmd[k] T (seed eq. 2.19)."""
 
-import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem

@@ -1,6 +1,5 @@
 """The joint loop: wiring by name, then physics worked out by hand."""
 
-import copy
 import math
 
 import numpy as np
@@ -9,11 +8,11 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams import joint_loop as dut
+from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
 from drakeloop.diagrams.joint_scenario import (
     EffectConfig,
     LoadJointScenario,
     WithEffects,
-    WriteEffectsOverlay,
 )
 
 

@@ -1,8 +1,5 @@
 """The actuator models against responses worked out by hand."""
 
-import math
-
-import numpy as np
 import pytest
 
 from drakeloop.systems.actuators.dc_motor import DcMotor

@@ -2,7 +2,6 @@
 
 import math
 
-import numpy as np
 import pytest
 
 from drakeloop.systems.controllers.cascaded_position_controller import (
