@@ -3,7 +3,7 @@
 import numpy as np
 from scipy.signal import lfilter
 
-from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.systems.effects.actuator_delay import ActuatorDelay as ActuatorDelayBlock
 from drakeloop.systems.effects.effort_limit import EffortLimit
 from drakeloop.systems.effects.first_order_lag import FirstOrderLag
@@ -22,15 +22,10 @@ class _CommandEffect(Effect):
         return [problem.joints[j] for j in problem.commanded]
 
 
-class _ParameterHandle:
-    def __init__(self, block, setter, name):
-        self._block = block
-        self._setter = setter
-        self._name = name
-
-    def Set(self, root_context, values):
-        context = self._block.GetMyMutableContextFromRoot(root_context)
-        getattr(self._block, self._setter)(context, values[self._name])
+def _Setter(block, method, name):
+    """Calls `block.method(context, values[name])`."""
+    return ContextSetter(block, lambda context, values: getattr(block, method)(
+        context, values[name]))
 
 
 def _OneJoint(parts, joint, block, name):
@@ -64,7 +59,7 @@ class ActuatorDelay(_CommandEffect):
     def Insert(self, parts):
         block = parts.builder.AddSystem(ActuatorDelayBlock(1, parts.period, MAX_DELAY))
         _OneJoint(parts, self.target, block, "actuator_delay")
-        return _ParameterHandle(block, "SetDelay", "delay")
+        return _Setter(block, "SetDelay", "delay")
 
 
 class ActuatorLag(_CommandEffect):
@@ -94,7 +89,7 @@ class ActuatorLag(_CommandEffect):
     def Insert(self, parts):
         block = parts.builder.AddSystem(FirstOrderLag(1, parts.period))
         _OneJoint(parts, self.target, block, "actuator_lag")
-        return _ParameterHandle(block, "SetTimeConstant", "time_constant")
+        return _Setter(block, "SetTimeConstant", "time_constant")
 
 
 class EffortSaturation(_CommandEffect):
@@ -131,4 +126,4 @@ class EffortSaturation(_CommandEffect):
     def Insert(self, parts):
         block = parts.builder.AddSystem(EffortLimit(1))
         _OneJoint(parts, self.target, block, "effort_saturation")
-        return _ParameterHandle(block, "SetLimit", "limit")
+        return _Setter(block, "SetLimit", "limit")

@@ -120,6 +120,18 @@ class Effect:
         raise NotImplementedError(f"{self.name} cannot enter a diagram")
 
 
+class ContextSetter:
+    """The handle `Insert` returns: `Set(root_context, values)` calls
+    `set(context, values)` with `system`'s own Context in `root_context`."""
+
+    def __init__(self, system, set):
+        self._system = system
+        self._set = set
+
+    def Set(self, root_context, values):
+        self._set(self._system.GetMyMutableContextFromRoot(root_context), values)
+
+
 def JointColumn(problem, joint_index: int, values: np.ndarray) -> np.ndarray:
     """(N, n, 1) with `values` (N,) in the joint's column, zeros elsewhere."""
     out = np.zeros((len(values), len(problem.joints), 1))

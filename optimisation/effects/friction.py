@@ -2,11 +2,18 @@
 
 import numpy as np
 
-from drakeloop.optimisation.effects.base import Effect, JointColumn, Parameter
+from drakeloop.optimisation.effects.base import (
+    ContextSetter,
+    Effect,
+    JointColumn,
+    Parameter,
+)
 from drakeloop.systems.effects.joint_friction import JointFriction
 
 
-def _AddFriction(parts, joint, **kwargs):
+def _AddFriction(parts, joint, parameters):
+    """A `JointFriction` block on `joint`; `parameters(values)` maps the effect's
+    values to `SetFriction`'s keywords."""
     plant = parts.plant
     block = parts.builder.AddSystem(JointFriction(
         plant.num_positions(), plant.num_velocities(),
@@ -15,17 +22,9 @@ def _AddFriction(parts, joint, **kwargs):
     parts.builder.Connect(plant.get_state_output_port(),
                           block.get_input_port())
     parts.AddGeneralizedForce(block.get_output_port())
-    return _FrictionHandle(block, kwargs)
-
-
-class _FrictionHandle:
-    def __init__(self, block, fixed):
-        self._block = block
-        self._fixed = fixed
-
-    def Set(self, root_context, values):
-        context = self._block.GetMyMutableContextFromRoot(root_context)
-        self._block.SetFriction(context, **(self._fixed | values))
+    return ContextSetter(block, lambda context, values: block.SetFriction(
+        context, smoothing_velocity=parts.smoothing_velocity,
+        **parameters(values)))
 
 
 class CoulombFriction(Effect):
@@ -42,9 +41,8 @@ class CoulombFriction(Effect):
         return JointColumn(problem, j, problem.Sign(motion.v[:, j], j))
 
     def Insert(self, parts):
-        handle = _AddFriction(parts, self.target,
-                              smoothing_velocity=parts.smoothing_velocity)
-        return _Renamed(handle, coulomb="force")
+        return _AddFriction(parts, self.target,
+                            lambda values: dict(coulomb=values["force"]))
 
 
 class ViscousFriction(Effect):
@@ -61,17 +59,9 @@ class ViscousFriction(Effect):
         return JointColumn(problem, j, motion.v[:, j])
 
     def Insert(self, parts):
-        return _DampingHandle(parts.plant, parts.plant.GetJointByName(self.target))
-
-
-class _DampingHandle:
-    def __init__(self, plant, joint):
-        self._plant = plant
-        self._joint = joint
-
-    def Set(self, root_context, values):
-        context = self._plant.GetMyMutableContextFromRoot(root_context)
-        self._joint.SetDamping(context, values["coefficient"])
+        joint = parts.plant.GetJointByName(self.target)
+        return ContextSetter(parts.plant, lambda context, values: joint.SetDamping(
+            context, values["coefficient"]))
 
 
 class StribeckFriction(Effect):
@@ -100,29 +90,7 @@ class StribeckFriction(Effect):
                                JointColumn(problem, j, sign * peak)], axis=2)
 
     def Insert(self, parts):
-        handle = _AddFriction(parts, self.target,
-                              smoothing_velocity=parts.smoothing_velocity)
-        return _StribeckHandle(handle)
-
-
-class _StribeckHandle:
-    def __init__(self, handle):
-        self._handle = handle
-
-    def Set(self, root_context, values):
-        self._handle.Set(root_context, dict(
+        return _AddFriction(parts, self.target, lambda values: dict(
             coulomb=values["coulomb"],
             static=values["coulomb"] + values["static_excess"],
             stribeck_velocity=values["stribeck_velocity"]))
-
-
-class _Renamed:
-    """Maps effect parameter names to a block's keyword names."""
-
-    def __init__(self, handle, **names):
-        self._handle = handle
-        self._names = names
-
-    def Set(self, root_context, values):
-        self._handle.Set(root_context, {block: values[mine]
-                                        for block, mine in self._names.items()})

@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 
-from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
 
 
 class PayloadMass(Effect):
@@ -37,14 +37,6 @@ class PayloadMass(Effect):
         self._body_name = body.name()
 
     def Insert(self, parts):
-        return _MassHandle(parts.plant, parts.plant.GetBodyByName(self._body_name))
-
-
-class _MassHandle:
-    def __init__(self, plant, body):
-        self._plant = plant
-        self._body = body
-
-    def Set(self, root_context, values):
-        context = self._plant.GetMyMutableContextFromRoot(root_context)
-        self._body.SetMass(context, max(values["mass"], 1e-9))
+        body = parts.plant.GetBodyByName(self._body_name)
+        return ContextSetter(parts.plant, lambda context, values: body.SetMass(
+            context, max(values["mass"], 1e-9)))

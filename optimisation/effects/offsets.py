@@ -3,22 +3,21 @@
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drakeloop.optimisation.effects.base import Effect, JointColumn, Parameter
+from drakeloop.optimisation.effects.base import (
+    ContextSetter,
+    Effect,
+    JointColumn,
+    Parameter,
+)
 
 
-class _SourceHandle:
-    def __init__(self, source, index, size, name, sign):
-        self._source = source
-        self._index = index
-        self._size = size
-        self._name = name
-        self._sign = sign
-
-    def Set(self, root_context, values):
-        value = np.zeros(self._size)
-        value[self._index] = self._sign * values[self._name]
-        context = self._source.GetMyMutableContextFromRoot(root_context)
-        self._source.get_mutable_source_value(context).SetFromVector(value)
+def _OneEntry(source, index, size, name, sign):
+    """Sets entry `index` of a constant source of `size` to sign·values[name]."""
+    def Set(context, values):
+        value = np.zeros(size)
+        value[index] = sign * values[name]
+        source.get_mutable_source_value(context).SetFromVector(value)
+    return ContextSetter(source, Set)
 
 
 class EffortOffset(Effect):
@@ -41,7 +40,7 @@ class EffortOffset(Effect):
         source.set_name(f"effort_offset_{self.target}")
         parts.AddGeneralizedForce(source.get_output_port())
         index = plant.GetJointByName(self.target).velocity_start()
-        return _SourceHandle(source, index, n, "offset", -1.0)
+        return _OneEntry(source, index, n, "offset", -1.0)
 
 
 class SensorBias(Effect):
@@ -80,4 +79,4 @@ class SensorBias(Effect):
         source.set_name(f"sensor_bias_{self.joint}")
         parts.AddMeasurementOffset(source.get_output_port())
         index = plant.GetJointByName(self.joint).position_start()
-        return _SourceHandle(source, index, size, "bias", 1.0)
+        return _OneEntry(source, index, size, "bias", 1.0)

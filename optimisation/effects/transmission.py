@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
 from scipy.signal import bilinear, lfilter
 
-from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
@@ -74,17 +74,8 @@ class _Transmission(Effect):
         block.set_name(f"{self.name}_{self.target}")
         parts.builder.Connect(plant.get_state_output_port(), block.get_input_port())
         parts.AddGeneralizedForce(block.get_output_port())
-        return _CouplingHandle(block, self._Coupling)
-
-
-class _CouplingHandle:
-    def __init__(self, block, coupling):
-        self._block = block
-        self._coupling = coupling
-
-    def Set(self, root_context, values):
-        context = self._block.GetMyMutableContextFromRoot(root_context)
-        self._block.SetCoupling(context, **self._coupling(values))
+        return ContextSetter(block, lambda context, values: block.SetCoupling(
+            context, **self._Coupling(values)))
 
 
 class JointElasticity(_Transmission):
