@@ -136,17 +136,9 @@ def _Run(scenario, args):
 
 
 def _FindJointScenario(name_or_path, overlay=None):
-    from drakeloop.assets import FindAsset
     from drakeloop.diagrams.joint_scenario import LoadJointScenario
-    from drakeloop.diagrams.scenario import ScenarioError
-    path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
-        folder = Path(FindAsset("scenarios/README.md")).parent
-        path = folder / f"{name_or_path}.yaml"
-        if not path.is_file():
-            known = sorted(p.stem for p in folder.glob("*.yaml"))
-            raise ScenarioError(f"unknown scenario '{name_or_path}'; known: {known}")
-    return LoadJointScenario(path, overlay=overlay)
+    from drakeloop.diagrams.scenario import ScenarioPath
+    return LoadJointScenario(ScenarioPath(name_or_path), overlay=overlay)
 
 
 def _Gap(args, logs=None, scenario=None) -> int:
@@ -312,11 +304,9 @@ def _ActuatorNet(args) -> int:
 
 
 def _IsJointScenario(name_or_path) -> bool:
-    from drakeloop.assets import FindAsset
     from drakeloop.diagrams.joint_scenario import IsJointScenarioFile
-    path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
-        path = Path(FindAsset("scenarios/README.md")).parent / f"{name_or_path}.yaml"
+    from drakeloop.diagrams.scenario import ScenarioPath
+    path = ScenarioPath(name_or_path)
     return path.is_file() and IsJointScenarioFile(path)
 
 

@@ -51,6 +51,16 @@ def LoadEffectsOverlay(path) -> list[EffectConfig]:
     return effects
 
 
+def LoadOverlayOf(overlay, scenario_path) -> list[EffectConfig]:
+    """Reads an overlay a scenario file names: a relative path is looked up next
+    to the scenario file first, then as given."""
+    path = Path(overlay)
+    beside = Path(scenario_path).parent / path
+    if not path.is_absolute() and beside.is_file():
+        path = beside
+    return LoadEffectsOverlay(path)
+
+
 def WriteEffectsOverlay(effects: list[EffectConfig], path, comment="") -> Path:
     path = Path(path)
     doc = dict(effects=[dict(name=e.name, target=e.target,

@@ -19,7 +19,7 @@ from pydrake.common.yaml import yaml_load_typed
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
-    LoadEffectsOverlay,
+    LoadOverlayOf,
     OverlayError,
 )
 from drakeloop.diagrams.scenario import ScenarioError
@@ -187,12 +187,9 @@ def LoadJointScenario(source, *, overlay=None) -> JointScenario:
         scenario.robot = str((path.parent / scenario.robot).resolve())
     for extra in (scenario.effects_overlay, overlay):
         if extra:
-            extra_path = Path(extra)
-            if not extra_path.is_absolute() and (path.parent / extra_path).is_file():
-                extra_path = path.parent / extra_path
             try:
                 scenario.effects = [*scenario.effects,
-                                    *LoadEffectsOverlay(extra_path)]
+                                    *LoadOverlayOf(extra, path)]
             except OverlayError as e:
                 raise ScenarioError(f"{path}: {e}") from e
     scenario.effects_overlay = ""  # loaded; a copy must not load it twice

@@ -17,7 +17,7 @@ from pydrake.common.yaml import yaml_load_typed
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
-    LoadEffectsOverlay,
+    LoadOverlayOf,
     OverlayError,
 )
 
@@ -241,11 +241,9 @@ def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
     except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
         raise ScenarioError(f"{path}: {e}") from e
     if scenario.effects_overlay:
-        overlay = Path(scenario.effects_overlay)
-        if not overlay.is_absolute() and (path.parent / overlay).is_file():
-            overlay = path.parent / overlay
         try:
-            scenario.effects = [*scenario.effects, *LoadEffectsOverlay(overlay)]
+            scenario.effects = [*scenario.effects,
+                                *LoadOverlayOf(scenario.effects_overlay, path)]
         except OverlayError as e:
             raise ScenarioError(f"{path}: effects_overlay: {e}") from e
         scenario.effects_overlay = ""  # loaded; a copy must not load it twice
@@ -255,15 +253,21 @@ def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
         raise ScenarioError(f"{path}: {e}") from e
 
 
-def FindScenario(name_or_path: str) -> Scenario:
-    """A scenario by name (a file in assets/scenarios/) or by path."""
+def ScenarioPath(name_or_path: str) -> Path:
+    """The file of a scenario given by name (a file in assets/scenarios/) or by
+    path (.yaml, .yml)."""
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml"):
-        return LoadScenario(path)
+        return path
     folder = Path(FindAsset("scenarios/README.md")).parent
     known = sorted(p.stem for p in folder.glob("*.yaml"))
     if name_or_path not in known:
         raise ScenarioError(
             f"unknown scenario '{name_or_path}'; known: {known}, or give a "
             "path to a .yaml file")
-    return LoadScenario(folder / f"{name_or_path}.yaml")
+    return folder / f"{name_or_path}.yaml"
+
+
+def FindScenario(name_or_path: str) -> Scenario:
+    """A scenario by name (a file in assets/scenarios/) or by path."""
+    return LoadScenario(ScenarioPath(name_or_path))
