@@ -10,6 +10,7 @@ from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     MultisineReference,
+    SimulateJointLoop,
 )
 from drakeloop.diagrams.joint_scenario import JointScenario, WithEffects
 from drakeloop.logs import WriteLog
@@ -30,7 +31,6 @@ def SimulateLog(scenario: JointScenario, hidden_effects=(), *,
     Velocities are dropped from the log: like most drives' logs, it holds
     positions, references and efforts, and the workflow differentiates.
     """
-    from drakeloop.diagrams.joint_loop import SimulateJointLoop
     true = WithEffects(scenario, hidden_effects)
     loop = MakeJointLoop(true)
     reference = MultisineReference(scenario, len(loop.joints))

@@ -18,7 +18,7 @@ from drakeloop.diagrams.joint_loop import (
     SimulateJointLoop,
 )
 from drakeloop.systems.actuators.series_elastic_actuator import (
-    PARAMETERS,
+    DEFAULTS,
     SeriesElasticActuator,
 )
 
@@ -48,10 +48,8 @@ def _Run(scenario, kind, **actuator):
 def CompareActuators(scenario, model_folder, sea_parameters=None) -> Fidelity:
     """Runs `scenario` with the true SEA, the ideal actuator and the net."""
     sea_parameters = dict(sea_parameters or {})
-    defaults = dict(zip(PARAMETERS, SeriesElasticActuator(1, 1.0).CreateDefaultContext()
-                        .get_numeric_parameter(0).value()))
-    gains = dict(kp=sea_parameters.get("kp", defaults["kp"]),
-                 kd=sea_parameters.get("kd", defaults["kd"]))
+    sea = DEFAULTS | sea_parameters
+    gains = dict(kp=sea["kp"], kd=sea["kd"])
     t, true = _Run(scenario, "sea", parameters=sea_parameters)
     _, ideal = _Run(scenario, "ideal", parameters=gains)
     _, net = _Run(scenario, "net", model=str(model_folder))

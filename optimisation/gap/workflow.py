@@ -262,7 +262,6 @@ def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
     order = {name: i for i, name in enumerate(EFFECTS)}
     executor = MakeExecutor(settings.workers, initializer=_SetState,
                             initargs=(problem, fit_rows, folds, grid_rows))
-    _SetState(problem, fit_rows, folds, grid_rows)
     current = gapfit.StructureFit(
         [], [], [], gapfit.CrossValidatedError(problem, [], [], fit_rows, folds))
     nominal_cv = current.cv_error

@@ -11,6 +11,9 @@ from drakeloop.systems.actuators._command import DeclareCommandPorts, SplitComma
 # all joints alike, keeps the block small).
 PARAMETERS = ("kp", "kd", "spring_stiffness", "motor_inertia", "current_bandwidth",
               "friction", "delay", "effort_limit")
+DEFAULTS = dict(kp=50.0, kd=3.0, spring_stiffness=300.0, motor_inertia=0.05,
+                current_bandwidth=2 * math.pi * 50, friction=0.3, delay=0.0025,
+                effort_limit=40.0)
 
 
 class SeriesElasticActuator(LeafSystem):
@@ -50,10 +53,8 @@ class SeriesElasticActuator(LeafSystem):
         self._n = num_joints
         self._h = period
         self._buffer_length = max_delay_steps + 1
-        defaults = dict(kp=50.0, kd=3.0, spring_stiffness=300.0, motor_inertia=0.05,
-                        current_bandwidth=2 * math.pi * 50, friction=0.3,
-                        delay=0.0025, effort_limit=40.0) | parameters
-        self.DeclareNumericParameter(BasicVector([defaults[k] for k in PARAMETERS]))
+        values = DEFAULTS | parameters
+        self.DeclareNumericParameter(BasicVector([values[k] for k in PARAMETERS]))
         self._command, self._state = DeclareCommandPorts(self, num_joints)
         self._x = self.DeclareDiscreteState(3 * num_joints
                                             + self._buffer_length * num_joints)
