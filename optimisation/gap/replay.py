@@ -137,7 +137,8 @@ def ReplayComparison(scenario, log, structure, problem, settings, *, heldout_spl
                        for i, name in names]) / scale[:, None]
     bounds.sort(axis=1)  # a negative start flips the scaled bounds
     rows = np.flatnonzero(fit)[::max(1, int(round(len(fit) / 4000)))]
-    best = dict(cost=np.inf, x=np.sign(x0) + (x0 == 0))
+    start = np.sign(x0) + (x0 == 0)  # the inverse estimates, scaled to ±1
+    best = dict(cost=np.inf, x=start, simulated=None)
 
     def Values(x):
         values = {key: {} for key in keys}
@@ -148,20 +149,21 @@ def ReplayComparison(scenario, log, structure, problem, settings, *, heldout_spl
     def F(x):
         if repaired.count >= settings.replay_budget:
             raise _Budget
-        r, _ = repaired.Scaled(repaired.Run(Values(x)), rows)
+        simulated = repaired.Run(Values(x))
+        r, _ = repaired.Scaled(simulated, rows)
         cost = float(np.sum(r ** 2))
         if cost < best["cost"]:
-            best.update(cost=cost, x=np.array(x))
+            best.update(cost=cost, x=np.array(x), simulated=simulated)
         return r.ravel()
 
     try:
-        least_squares(F, np.sign(x0) + (x0 == 0), diff_step=1e-2, method="trf",
+        least_squares(F, start, diff_step=1e-2, method="trf",
                       bounds=(bounds[:, 0], bounds[:, 1]), x_scale=1.0,
                       max_nfev=settings.replay_budget)
     except _Budget:
         pass
     values = Values(best["x"])
-    after = repaired.Run(values)
+    after = best["simulated"]  # the best replay, not run again
     errors |= dict(after=_Relative(repaired, after, fit),
                    heldout_after=_Relative(repaired, after, held))
     per_signal = dict(before=nominal.PerSignal(before, fit),
