@@ -58,26 +58,37 @@ def _Parser() -> argparse.ArgumentParser:
     net = verbs.add_parser("actuator-net", help="collect actuator logs, train an "
                                                 "actuator net, evaluate it")
     net_verbs = net.add_subparsers(dest="net_verb", required=True)
-    collect = net_verbs.add_parser("collect", help="log the test stand with an "
-                                                   "actuator model")
+    collect = net_verbs.add_parser(
+        "collect", help="log an actuator model: on the test stand, or on every "
+                        "joint of a joint scenario's robot (--scenario)")
+    collect.add_argument("--scenario",
+                         help="joint scenario with an actuator (e.g. arm6_sea); "
+                              "default: the single-joint test stand")
     collect.add_argument("--actuator", default="sea",
-                         choices=["ideal", "pd", "dc_motor", "sea"])
-    collect.add_argument("--programme", default="gait",
-                         choices=["chirp", "multisine", "random_steps", "gait"])
+                         choices=["ideal", "pd", "dc_motor", "sea"],
+                         help="the stand's actuator (a scenario names its own)")
+    collect.add_argument("--sea", action="append", default=[],
+                         help="PARAM=VALUE of the stand's SEA (e.g. "
+                              "spring_stiffness=150)")
+    collect.add_argument("--programme",
+                         choices=["chirp", "multisine", "random_steps", "gait",
+                                  "mixed"],
+                         help="default: gait on the stand, mixed on a robot")
+    collect.add_argument("--amplitude", type=float, default=0.4,
+                         help="with --scenario: programme amplitude as a fraction "
+                              "of the scenario's reference amplitude")
     collect.add_argument("--duration", type=float, default=240.0, help="s")
     collect.add_argument("--rate", type=float, default=400.0, help="Hz")
     collect.add_argument("--seed", type=int, default=0)
     collect.add_argument("--out", required=True, type=Path, help="log file")
     fidelity = net_verbs.add_parser(
-        "fidelity", help="drive the test stand with the true SEA, the ideal "
-                         "actuator and the net; compare their joint tracking")
+        "fidelity", help="drive a robot with its true SEA, the ideal actuator and "
+                         "the net; compare their joint motion")
     fidelity.add_argument("--model", required=True, type=Path)
-    fidelity.add_argument("--sea", action="append", default=[],
-                          help="PARAM=VALUE of the true SEA (as it was logged)")
-    fidelity.add_argument("--duration", type=float, default=10.0, help="s")
+    fidelity.add_argument("--scenario", default="arm6_sea",
+                          help="joint scenario whose actuator is the true SEA")
+    fidelity.add_argument("--duration", type=float, help="s, overrides the scenario")
     fidelity.add_argument("--out", required=True, type=Path)
-    collect.add_argument("--sea", action="append", default=[],
-                         help="PARAM=VALUE of the SEA (e.g. spring_stiffness=150)")
     for sub in (net_verbs.add_parser("train", help="train on logs"),
                 net_verbs.add_parser("eval", help="evaluate a model on a log")):
         sub.add_argument("--log", action="append", type=Path, default=[],
@@ -89,10 +100,15 @@ def _Parser() -> argparse.ArgumentParser:
         if sub.prog.endswith("train"):
             sub.add_argument("--history", default="0,0.01,0.02",
                              help="s, comma-separated delays")
+            sub.add_argument("--hidden", default="32,32,32",
+                             help="units per hidden layer, comma-separated")
             sub.add_argument("--epochs", type=int, default=400)
+            sub.add_argument("--batch-size", type=int, default=256)
             sub.add_argument("--seed", type=int, default=0)
         else:
             sub.add_argument("--model", required=True, type=Path)
+            sub.add_argument("--joint", help="the joint to evaluate in a log of "
+                                             "several")
             sub.add_argument("--tail", type=float, default=0.0,
                              help="evaluate on this last fraction of the log only")
             sub.add_argument("--nominal-kp", type=float, help="N·m/rad")
@@ -223,45 +239,69 @@ def _KeyValues(pairs) -> dict[str, float]:
 
 
 def _ActuatorSeries(args):
-    from drakeloop.learning.actuator_net.data import LoadAnymalWindows, SeriesFromLog
+    from drakeloop.learning.actuator_net.data import JointSeries, LoadAnymalWindows
     from drakeloop.logs import ReadLog
     if args.anymal is not None:
         return [LoadAnymalWindows(args.anymal)]
     if not args.log:
         raise ValueError("give --log (repeatable) or --anymal")
-    return [SeriesFromLog(ReadLog(p, args.sidecar)) for p in args.log]
+    return [series for p in args.log for series in JointSeries(ReadLog(p, args.sidecar))]
+
+
+def _Collect(args):
+    if args.scenario is None:
+        from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
+        parameters = _KeyValues(args.sea) if args.actuator == "sea" else {}
+        return CollectStandLog(
+            MakeActuator(args.actuator, 1.0 / args.rate, **parameters),
+            programme=args.programme or "gait", duration=args.duration,
+            rate=args.rate, seed=args.seed)
+    if args.sea:
+        raise ValueError("--sea sets the stand's SEA; a scenario's actuator is "
+                         "set in its file (actuator.parameters)")
+    from drakeloop.diagrams.actuator_excitation import ExciteJoints
+    from drakeloop.diagrams.joint_scenario import LoadJointScenario
+    from drakeloop.diagrams.scenario import ScenarioPath
+    return ExciteJoints(LoadJointScenario(ScenarioPath(args.scenario)),
+                        programme=args.programme or "mixed", duration=args.duration,
+                        rate=args.rate, seed=args.seed, amplitude=args.amplitude)
+
+
+def _OneSeries(series, joint):
+    names = [s.source.rsplit(":", 1)[-1] for s in series]
+    if joint is None and len(series) == 1:
+        return series[0]
+    if joint in names:
+        return series[names.index(joint)]
+    raise ValueError(f"--joint: give one of {names}")
 
 
 def _ActuatorNet(args) -> int:
     if args.net_verb == "collect":
-        from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
         from drakeloop.logs import WriteLog
-        parameters = _KeyValues(args.sea) if args.actuator == "sea" else {}
-        table, columns = CollectStandLog(
-            MakeActuator(args.actuator, 1.0 / args.rate, **parameters),
-            programme=args.programme, duration=args.duration, rate=args.rate,
-            seed=args.seed)
+        table, columns = _Collect(args)
         print(f"log: {WriteLog(table, args.out, columns).resolve()}")
         return 0
     if args.net_verb == "fidelity":
-        from drakeloop.assets import FindAsset
         from drakeloop.diagrams.joint_scenario import LoadJointScenario
+        from drakeloop.diagrams.scenario import ScenarioPath
         from drakeloop.learning.actuator_net.fidelity import (
             CompareActuators,
             PlotFidelity,
         )
-        from drakeloop.learning.actuator_net.model import LoadModel
-        period = LoadModel(args.model).sample_period
-        scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
-        scenario.time_step = period / 5
-        scenario.controller_period = period
-        scenario.duration = args.duration
-        result = CompareActuators(scenario, args.model, _KeyValues(args.sea))
+        scenario = LoadJointScenario(ScenarioPath(args.scenario))
+        if args.duration is not None:
+            scenario.duration = args.duration
+        result = CompareActuators(scenario, args.model)
         args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "fidelity.json").write_text(json.dumps(result.rms, indent=2))
+        (args.out / "fidelity.json").write_text(json.dumps(dict(
+            rms=result.rms, joints=result.joints,
+            joint_rms={k: v.tolist() for k, v in result.joint_rms.items()}),
+            indent=2))
         plot = PlotFidelity(result, args.out / "fidelity.png")
-        print(f"joint tracking against the true actuator: ideal "
-              f"{result.rms['ideal']:.4g} rad, net {result.rms['net']:.4g} rad RMS")
+        print(f"joint motion against the true actuator: ideal "
+              f"{result.rms['ideal']:.4g} rad, net {result.rms['net']:.4g} rad RMS "
+              f"({result.rms['ideal'] / result.rms['net']:.2g}× closer)")
         print(f"plot: {plot.resolve()}")
         return 0
     series = _ActuatorSeries(args)
@@ -271,7 +311,8 @@ def _ActuatorNet(args) -> int:
         from drakeloop.learning.actuator_net.train import Train, TrainSettings
         settings = TrainSettings(
             history=tuple(float(x) for x in args.history.split(",")),
-            epochs=args.epochs, seed=args.seed)
+            hidden=tuple(int(x) for x in args.hidden.split(",")),
+            epochs=args.epochs, batch_size=args.batch_size, seed=args.seed)
         with tqdm(total=settings.epochs, desc="training", unit="epoch",
               mininterval=1.0) as bar:
             def Progress(epoch, train, val):
@@ -288,7 +329,7 @@ def _ActuatorNet(args) -> int:
     from drakeloop.learning.actuator_net.train import Evaluate, FitLinearPd, \
         TrainSettings
     model = LoadModel(args.model)
-    (one,) = series[:1]
+    one = _OneSeries(series, args.joint)
     start = int(len(one.t) * (1 - args.tail)) if args.tail else 0
     linear = FitLinearPd([one.Slice(start, None)],
                          TrainSettings(validation_fraction=1e-9))

@@ -58,7 +58,18 @@ def SeriesFromLog(log: Log, joint: str | None = None) -> ActuatorSeries:
     if np.max(np.abs(steps - np.median(steps))) > 1e-3 * np.median(steps):
         raise LogError(f"{log.path}: not uniformly sampled; the net's history is in "
                        "samples")
-    return ActuatorSeries(t, *(log.Signal(s) for s in needed), str(log.path))
+    return ActuatorSeries(t, *(log.Signal(s) for s in needed), f"{log.path}:{joint}")
+
+
+def JointSeries(log: Log) -> list[ActuatorSeries]:
+    """One series per joint of a log (a robot's log pools all its actuators, as
+    the seed pooled ANYmal's legs)."""
+    joints = sorted({s.split("/")[0] for s in log.Signals()
+                     if s.endswith("/position_command")})
+    if not joints:
+        raise LogError(f"{log.path}: no '<joint>/position_command' column; an "
+                       "actuator log needs the commanded position")
+    return [SeriesFromLog(log, joint) for joint in joints]
 
 
 def LoadAnymalWindows(folder) -> ActuatorSeries:

@@ -68,16 +68,36 @@ def DisturbancePulses(t, rng, *, magnitude=5.0, rate_per_s=0.5, width=0.05):
     return tau
 
 
-PROGRAMMES = ("chirp", "multisine", "random_steps", "gait")
+PROGRAMMES = ("chirp", "multisine", "random_steps", "gait", "mixed")
+SINGLE = PROGRAMMES[:4]
 
 
-def Programme(name, duration, rate, rng, offset=0.0):
+def Programme(name, duration, rate, rng, offset=0.0, amplitude=None):
+    """`name`'s positions; `amplitude` (rad) replaces the programme's default."""
+    scale = {} if amplitude is None else dict(amplitude=amplitude)
     if name == "chirp":
-        return Chirp(duration, rate, offset=offset)
+        return Chirp(duration, rate, offset=offset, **scale)
     if name == "multisine":
-        return Multisine(duration, rate, rng, offset=offset)
+        return Multisine(duration, rate, rng, offset=offset, **scale)
     if name == "random_steps":
-        return RandomSteps(duration, rate, rng, offset=offset)
+        return RandomSteps(duration, rate, rng, offset=offset, **scale)
     if name == "gait":
-        return GaitLike(duration, rate, rng, offset=offset)
+        return GaitLike(duration, rate, rng, offset=offset, **scale)
+    if name == "mixed":
+        return Mixed(duration, rate, rng, offset=offset, **scale)
     raise ValueError(f"unknown programme '{name}'; known: {PROGRAMMES}")
+
+
+def Mixed(duration, rate, rng, *, amplitude=0.4, offset=0.0, blocks=8):
+    """`blocks` equal blocks, each one of the four programmes, in a random order
+    (each programme twice for the default 8): a log whose contiguous tail still
+    holds more than one kind of motion. The joins are steps, as in random_steps."""
+    t = _Time(duration, rate)
+    names = rng.permutation(np.repeat(SINGLE, -(-blocks // len(SINGLE))))[:blocks]
+    edges = np.linspace(0, len(t), blocks + 1).astype(int)
+    q = np.empty_like(t)
+    for name, a, b in zip(names, edges[:-1], edges[1:]):
+        _, piece = Programme(name, (b - a + 1) / rate, rate, rng, offset=offset,
+                             amplitude=amplitude)
+        q[a:b] = piece[:b - a]
+    return t, q
