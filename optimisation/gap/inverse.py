@@ -10,13 +10,14 @@ accelerations from the log or from zero-phase filtering and differentiation), th
 measured effort, which joints are compared, and the rows the fit uses.
 """
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from scipy.signal import butter, sosfiltfilt
+
+from drakeloop.optimisation.robot_dynamics import ReflectedInertia
 
 
 class Motion(NamedTuple):
@@ -27,25 +28,6 @@ class Motion(NamedTuple):
     v: np.ndarray
     a: np.ndarray
     a_motor: np.ndarray | None = None
-
-
-def _Armature(urdf: Path, joints: list[str]) -> np.ndarray:
-    armature = np.zeros(len(joints))
-    root = ET.parse(urdf).getroot()
-    for transmission in root.iter("transmission"):
-        joint = transmission.find("joint")
-        actuator = transmission.find("actuator")
-        if joint is None or actuator is None or joint.get("name") not in joints:
-            continue
-        values = {}
-        for child in actuator:
-            drake = child.tag.startswith("{http://drake.mit.edu}")
-            tag = child.tag.split("}")[-1]
-            if drake and tag in ("rotor_inertia", "gear_ratio"):
-                values[tag] = float(child.get("value"))
-        armature[joints.index(joint.get("name"))] = (
-            values.get("rotor_inertia", 0.0) * values.get("gear_ratio", 1.0) ** 2)
-    return armature
 
 
 class InverseDynamicsModel:
@@ -63,7 +45,7 @@ class InverseDynamicsModel:
         self.joints = [name for name in list(self.model.names)[1:]]
         if self.model.nq != len(self.joints) or self.model.nv != len(self.joints):
             raise ValueError(f"{urdf}: only one-DoF joints are supported")
-        self.armature = _Armature(urdf, self.joints)
+        self.armature = ReflectedInertia(urdf, self.joints)
         self._point_mass_models = {}
 
     def _Rnea(self, model, data, motion: Motion) -> np.ndarray:
