@@ -1,0 +1,210 @@
+"""Operational-space control of a torque-controlled arm as one QP per step."""
+
+from typing import NamedTuple
+
+import numpy as np
+import proxsuite
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+
+SOLVED, FALLBACK = 0.0, 1.0
+FREE = 1e9  # bound on the task slack (free)
+
+
+class QpWeights(NamedTuple):
+    task: float = 1.0  # on ‖s‖², s the task-acceleration error (m/s², rad/s²)
+    posture: float = 1e-3  # on ‖q̈ − q̈_posture‖²
+    effort: float = 1e-6  # on ‖τ‖²
+
+
+class OperationalSpaceQpController(LeafSystem):
+    """Task-space impedance for a torque-controlled arm, one QP every `period`.
+
+    Decision variables z = [q̈ (n); τ (n); s (6)]; with the task frame T's
+    Jacobian J ([v; ω] in W) and drift J̇q̇ (pinocchio), mass matrix M and bias
+    h = C q̇ + g (pinocchio, rotor inertia added), at every step it solves
+
+        min  w_t ‖s‖² + w_p ‖q̈ − q̈_p‖² + w_τ ‖τ‖²
+        s.t. M q̈ − τ = −h + Jᵀ f_ext          (rigid-body dynamics)
+             J q̈ − s = ẍ_des − J̇q̇             (the task, s its slack)
+             −τ_max ≤ τ ≤ τ_max,  a_lo ≤ q̈ ≤ a_hi
+
+    with the impedance law ẍ_des = Λ_d⁻¹ (w_des − c·w_int) (Λ_d the virtual mass
+    and inertia, w_des = K e + D ė the desired wrench of `ForceGenerator`, w_int
+    the measured interaction wrench the tool applies on its surroundings, c the
+    force-feedback switch), f_ext = −w_int, q̈_p = K_n (q_n − q) − D_n q̇ a posture
+    law, and acceleration bounds from the joint velocity and position limits
+    (`AccelerationBounds`). proxsuite's dense solver, warm-started from the previous step (the
+    fast path, DESIGN.md); the warm start lives in this object, not the Context:
+    it changes iterations, not results beyond the solver tolerance.
+
+    A solve that fails or reaches its iteration limit gives the safe command
+    "hold with damping", τ = clip(g(q) − M D_n q̇), and `status` = 1 (0: solved).
+
+    .. pydrake_system::
+
+        name: OperationalSpaceQpController
+        input_ports:
+        - estimated_state
+        - desired_wrench
+        - interaction_wrench
+        output_ports:
+        - actuation
+        - status
+        - solve_time
+
+    `actuation` (n) N·m, held between steps; `solve_time` (1) s, proxsuite's.
+
+    Args:
+        robot: the arm's dynamics (its URDF's limits are the defaults).
+        frame: the task frame (e.g. the tool centre point).
+        period: s.
+        virtual_mass: (6,) kg, kg·m² of Λ_d.
+        force_feedback: 1 to feed the measured wrench back, 0 not to.
+        posture: (n,) rad, q_n.
+        posture_gains: (K_n 1/s², D_n 1/s).
+        effort_limit, acceleration_limit: (n,) N·m, rad/s².
+        lookahead: s, horizon of the position-limit bound.
+        max_iterations: of proxsuite.
+
+    Parameters (Context): virtual_mass, force_feedback, posture, posture_gains,
+    effort_limit (numeric parameters in that order).
+    """
+
+    def __init__(self, robot: PinocchioRobot, frame: str, period: float, *,
+                 virtual_mass=(2.0,) * 3 + (0.2,) * 3, force_feedback=1.0,
+                 posture=None, posture_gains=(25.0, 10.0), effort_limit=None,
+                 acceleration_limit=None, lookahead=0.05, weights=QpWeights(),
+                 max_iterations=100):
+        super().__init__()
+        self._robot = robot
+        self._frame = robot.FrameId(frame)
+        n = self._n = robot.n
+        self._period = period
+        self._lookahead = lookahead
+        self._weights = weights
+        self._acceleration_limit = np.broadcast_to(
+            np.inf if acceleration_limit is None else acceleration_limit, n).copy()
+        self._p = dict(
+            virtual_mass=self.DeclareNumericParameter(BasicVector(
+                np.asarray(virtual_mass, float))),
+            force_feedback=self.DeclareNumericParameter(BasicVector([force_feedback])),
+            posture=self.DeclareNumericParameter(BasicVector(
+                np.zeros(n) if posture is None else np.asarray(posture, float))),
+            posture_gains=self.DeclareNumericParameter(BasicVector(
+                np.asarray(posture_gains, float))),
+            effort_limit=self.DeclareNumericParameter(BasicVector(
+                robot.effort_limit if effort_limit is None else
+                np.broadcast_to(effort_limit, n).astype(float))))
+        self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
+        self._desired = self.DeclareVectorInputPort("desired_wrench", 6)
+        self._interaction = self.DeclareVectorInputPort("interaction_wrench", 6)
+        self._x = self.DeclareDiscreteState(n + 2)  # τ, status, solve time
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
+        self.DeclareVectorOutputPort(
+            "actuation", n, lambda c, o: o.SetFromVector(self._Held(c)[:n]),
+            {self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "status", 1, lambda c, o: o.SetFromVector(self._Held(c)[n:n + 1]),
+            {self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "solve_time", 1, lambda c, o: o.SetFromVector(self._Held(c)[n + 1:]),
+            {self.xd_ticket()})
+        self._qp = None
+        nz = 2 * n + 6
+        self._H = np.zeros((nz, nz))
+        w = weights
+        self._H[np.arange(n), np.arange(n)] = 2 * w.posture
+        self._H[np.arange(n, 2 * n), np.arange(n, 2 * n)] = 2 * w.effort
+        self._H[np.arange(2 * n, nz), np.arange(2 * n, nz)] = 2 * w.task
+        self._max_iterations = max_iterations
+
+    def _Held(self, context):
+        return context.get_discrete_state(self._x).value()
+
+    def Parameter(self, context, name) -> np.ndarray:
+        return context.get_numeric_parameter(self._p[name]).value()
+
+    def SetParameter(self, context, name, value):
+        context.get_mutable_numeric_parameter(self._p[name]).SetFromVector(
+            np.broadcast_to(value, len(self.Parameter(context, name))))
+
+    def AccelerationBounds(self, q, v) -> tuple[np.ndarray, np.ndarray]:
+        """(a_lo, a_hi) rad/s²: the velocity limits over one period, and the
+        position limits as a critically damped approach of time constant T (the
+        lookahead): a ≤ 2(q_max − q)/T² − 2√2·v/T, so that a joint driven into
+        its limit settles on it instead of overshooting (a plain constant-
+        acceleration lookahead, q + vT + aT²/2 ≤ q_max, overshoots by ~4 %).
+        The position bound wins a conflict."""
+        r, h, T = self._robot, self._period, self._lookahead
+        a_max = self._acceleration_limit
+        damping = 2 * np.sqrt(2) * v / T
+        position_hi = 2 * (r.upper - q) / T ** 2 - damping
+        position_lo = 2 * (r.lower - q) / T ** 2 - damping
+        lo = np.maximum.reduce([-a_max, (-r.velocity_limit - v) / h, position_lo])
+        hi = np.minimum.reduce([a_max, (r.velocity_limit - v) / h, position_hi])
+        lo = np.where(position_hi < lo, hi, lo)
+        hi = np.where(position_lo > hi, lo, hi)
+        return lo, hi
+
+    def Problem(self, context, q, v) -> dict:
+        """The step's QP in proxsuite's dense form: H, g, A, b, l_box, u_box over
+        z = [q̈; τ; s] (`qp_crosscheck` hands the same to other solvers)."""
+        n, r = self._n, self._robot
+        M = r.MassMatrix(q)
+        h = r.Bias(q, v)
+        _, J, drift = r.FrameKinematics(self._frame, q, v)
+        interaction = self._interaction.Eval(context)
+        feedback = self.Parameter(context, "force_feedback")[0]
+        xdd = (self._desired.Eval(context) - feedback * interaction) / self.Parameter(
+            context, "virtual_mass")
+        k_n, d_n = self.Parameter(context, "posture_gains")
+        qdd_posture = k_n * (self.Parameter(context, "posture") - q) - d_n * v
+        g = np.zeros(2 * n + 6)
+        g[:n] = -2 * self._weights.posture * qdd_posture
+        A = np.zeros((n + 6, 2 * n + 6))
+        A[:n, :n], A[:n, n:2 * n] = M, -np.eye(n)
+        A[n:, :n], A[n:, 2 * n:] = J, -np.eye(6)
+        b = np.concatenate([-h - J.T @ interaction, xdd - drift])
+        a_lo, a_hi = self.AccelerationBounds(q, v)
+        tau_max = self.Parameter(context, "effort_limit")
+        return dict(H=self._H, g=g, A=A, b=b,
+                    l_box=np.concatenate([a_lo, -tau_max, np.full(6, -FREE)]),
+                    u_box=np.concatenate([a_hi, tau_max, np.full(6, FREE)]))
+
+    def Solve(self, context, q, v) -> tuple[np.ndarray, float, float]:
+        """(τ, status, solve time s) for the inputs in `context` at state (q, v)."""
+        n = self._n
+        problem = self.Problem(context, q, v)
+        if self._qp is None:
+            self._qp = proxsuite.proxqp.dense.QP(2 * n + 6, n + 6, 0, True)
+            self._qp.settings.max_iter = self._max_iterations
+            self._qp.init(**problem)
+            self._qp.solve()
+            # only now: warm-starting before a first result crashes proxsuite 0.8
+            self._qp.settings.initial_guess = \
+                proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        else:
+            self._qp.update(**problem)
+            self._qp.solve()
+        info = self._qp.results.info
+        tau = self._qp.results.x[n:2 * n]
+        if (info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+                and np.all(np.isfinite(tau))):
+            return tau.copy(), SOLVED, info.solve_time * 1e-6
+        return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6
+
+    def SafeCommand(self, context, q, v) -> np.ndarray:
+        """Hold with damping: τ = clip(g(q) − M·D_n·q̇), N·m."""
+        r = self._robot
+        d_n = self.Parameter(context, "posture_gains")[1]
+        tau_max = self.Parameter(context, "effort_limit")
+        return np.clip(r.Bias(q, np.zeros(self._n)) - r.MassMatrix(q) @ (d_n * v),
+                       -tau_max, tau_max)
+
+    def _Update(self, context, discrete_state):
+        x = self._state.Eval(context)
+        tau, status, seconds = self.Solve(context, x[:self._n], x[self._n:])
+        discrete_state.get_mutable_vector(self._x).SetFromVector(
+            np.concatenate([tau, [status, seconds]]))
