@@ -53,7 +53,8 @@ class Contact1dRun(NamedTuple):
 def _Monitor(diagram, failures: list):
     """A simulator monitor on the loop `diagram` that stops the run when a signal
     blows up, appending the `SimulationDiverged` to `failures`."""
-    twist_port = diagram.GetOutputPort("cartesian_velocity_command")
+    twist_port = diagram.GetOutputPort("cartesian_velocity_command") \
+        if diagram.HasOutputPort("cartesian_velocity_command") else None
     wrench_port = diagram.GetOutputPort("wrench")
     state_port = diagram.GetOutputPort("state")
 
@@ -65,9 +66,10 @@ def _Monitor(diagram, failures: list):
         state = state_port.Eval(context)
         if not np.all(np.isfinite(state)):
             return Fail(context.get_time(), "state", float("nan"))
-        twist = np.max(np.abs(twist_port.Eval(context)))
-        if not twist < DIVERGENCE_LIMITS["cartesian_velocity_command"]:
-            return Fail(context.get_time(), "cartesian_velocity_command", twist)
+        if twist_port is not None:
+            twist = np.max(np.abs(twist_port.Eval(context)))
+            if not twist < DIVERGENCE_LIMITS["cartesian_velocity_command"]:
+                return Fail(context.get_time(), "cartesian_velocity_command", twist)
         force = np.linalg.norm(wrench_port.Eval(context)[:3])
         if not force < DIVERGENCE_LIMITS["wrench"]:
             return Fail(context.get_time(), "wrench", force)
@@ -76,13 +78,22 @@ def _Monitor(diagram, failures: list):
     return Check
 
 
+CONTROLLERS = ("impedance", "qp")
+LOGGED = ("state", "wrench", "interaction_wrench", "joint_velocity_command",
+          "cartesian_velocity_command", "brake_factor", "actuation", "qp_status",
+          "solve_time")
+
+
 def RunContact1d(scenario: Scenario, *, meshcat=None,
                  weights: CostWeights = CostWeights(),
-                 progress: Callable[[float], None] | None = None) -> Contact1dRun:
+                 progress: Callable[[float], None] | None = None,
+                 controller: str = "impedance") -> Contact1dRun:
     """Builds the loop, runs the experiment and computes its metrics and cost.
 
     Args:
-        scenario: the run (validated by `MakeImpedanceLoop`; not modified).
+        scenario: the run (validated by the loop's maker; not modified).
+        controller: "impedance" (the seed's loop on the velocity-controlled arm)
+            or "qp" (the operational-space QP on the torque-controlled arm).
         meshcat: drawn and recorded there if given (the caller publishes).
         weights: of the cost, eq. 3.1.
         progress: called with the simulated time every 0.25 s.
@@ -90,14 +101,16 @@ def RunContact1d(scenario: Scenario, *, meshcat=None,
     Raises:
         SimulationDiverged: with the time and the signal that blew up.
     """
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
+    from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
+    make = MakeImpedanceLoop if controller == "impedance" else MakeQpContactLoop
     builder = DiagramBuilder()
-    loop = builder.AddNamedSystem(
-        "impedance_loop", MakeImpedanceLoop(scenario, meshcat=meshcat))
+    loop = builder.AddNamedSystem(f"{controller}_loop",
+                                  make(scenario, meshcat=meshcat))
     period = scenario.controller_period
     loggers = {name: LogVectorOutput(loop.GetOutputPort(name), builder, period)
-               for name in ("state", "wrench", "interaction_wrench",
-                            "joint_velocity_command",
-                            "cartesian_velocity_command", "brake_factor")}
+               for name in LOGGED if loop.HasOutputPort(name)}
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
@@ -145,8 +158,12 @@ def _LogTable(scenario, logs):
         Add(f"q_{joint}", state[i], f"{joint}/position", "rad", "measurement")
         Add(f"v_{joint}", state[n + i], f"{joint}/velocity", "rad/s",
             "measurement")
-        Add(f"vcmd_{joint}", logs["joint_velocity_command"].data()[i],
-            f"{joint}/velocity_command", "rad/s", "input")
+        if "joint_velocity_command" in logs:
+            Add(f"vcmd_{joint}", logs["joint_velocity_command"].data()[i],
+                f"{joint}/velocity_command", "rad/s", "input")
+        if "actuation" in logs:
+            Add(f"tau_{joint}", logs["actuation"].data()[i], f"{joint}/effort",
+                "N·m", "input")
     p_WT = np.array([kinematics.ToolState(state[:n, k], state[n:, k]).p_WF
                      for k in range(len(t))]).T
     for i, axis in enumerate("xyz"):
@@ -159,12 +176,19 @@ def _LogTable(scenario, logs):
         Add(f"interaction_{label}", logs["interaction_wrench"].data()[i],
             f"controller/interaction_wrench_{label}", unit, "internal")
     twist_labels = ("vx", "vy", "vz", "wx", "wy", "wz")
-    for i, label in enumerate(twist_labels):
+    for i, label in enumerate(twist_labels if "cartesian_velocity_command" in logs
+                              else ()):
         Add(f"xdot_cmd_{label}", logs["cartesian_velocity_command"].data()[i],
             f"controller/cartesian_velocity_command_{label}",
             "m/s" if i < 3 else "rad/s", "internal")
-    Add("brake_factor", logs["brake_factor"].data()[0],
-        "controller/brake_factor", "1", "internal")
+    if "brake_factor" in logs:
+        Add("brake_factor", logs["brake_factor"].data()[0],
+            "controller/brake_factor", "1", "internal")
+    if "qp_status" in logs:
+        Add("qp_status", logs["qp_status"].data()[0], "controller/qp_status", "1",
+            "internal")
+        Add("qp_solve_time", logs["solve_time"].data()[0],
+            "controller/qp_solve_time", "s", "internal")
     Add("normal_force", -logs["interaction_wrench"].data()[2],
         "controller/normal_force", "N", "internal")
     # A discrete plant's sampled outputs (the reaction forces the sensor reads)

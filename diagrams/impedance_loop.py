@@ -109,7 +109,7 @@ class ArmStation(NamedTuple):
     scene_graph: object
     arm: object              # the arm's ModelInstanceIndex
     kinematics: ArmKinematics
-    servo: JointVelocityServo
+    servo: JointVelocityServo | None  # None: torque-controlled
     sensor: ForceTorqueSensor
     geometry: ContactGeometry
     tool_mass: float         # kg, the tool and the payload the controller knows
@@ -117,10 +117,12 @@ class ArmStation(NamedTuple):
     effect_values: list      # (handle, values) of the scenario's effects
 
 
-def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
+def AddArmStation(builder: DiagramBuilder, scenario: Scenario, *,
+                  torque_controlled=False) -> ArmStation:
     """Adds the arm and world ("plant", "scene_graph"), the joint velocity servo
     ("servo") and the force-torque sensor ("ft_sensor"), wired together; the
-    servo's `velocity_command` input is left for the caller."""
+    servo's `velocity_command` input is left for the caller. `torque_controlled`:
+    no servo, the plant's actuation input (N·m) is left for the caller."""
     robot, world = ROBOTS[scenario.robot], WORLDS[scenario.world]
     plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=scenario.time_step, contact_model="point",
@@ -152,7 +154,7 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
     actuators = [JointActuatorIndex(i) for i in range(plant.num_actuators())
                  if plant.get_joint_actuator(
                      JointActuatorIndex(i)).model_instance() == arm]
-    for i, index in enumerate(actuators):
+    for i, index in enumerate([] if torque_controlled else actuators):
         plant.get_mutable_joint_actuator(index).set_controller_gains(
             PdControllerGains(p=servo_params.integral_gain[i],
                               d=servo_params.proportional_gain[i]))
@@ -173,18 +175,20 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario) -> ArmStation:
                           scenario.start_height)
     plant.SetDefaultPositions(arm, geometry.q0)
 
-    servo = builder.AddNamedSystem("servo", JointVelocityServo(
-        kinematics, scenario.time_step,
-        windup_limit=kinematics.effort_limits / np.asarray(
-            servo_params.integral_gain),
-        initial_position=geometry.q0,
-        gravity_feedforward=servo_params.gravity_feedforward))
-    builder.Connect(plant.get_state_output_port(arm),
-                    servo.GetInputPort("estimated_state"))
-    builder.Connect(servo.GetOutputPort("desired_state"),
-                    plant.get_desired_state_input_port(arm))
-    builder.Connect(servo.GetOutputPort("actuation"),
-                    plant.get_actuation_input_port(arm))
+    servo = None
+    if not torque_controlled:
+        servo = builder.AddNamedSystem("servo", JointVelocityServo(
+            kinematics, scenario.time_step,
+            windup_limit=kinematics.effort_limits / np.asarray(
+                servo_params.integral_gain),
+            initial_position=geometry.q0,
+            gravity_feedforward=servo_params.gravity_feedforward))
+        builder.Connect(plant.get_state_output_port(arm),
+                        servo.GetInputPort("estimated_state"))
+        builder.Connect(servo.GetOutputPort("desired_state"),
+                        plant.get_desired_state_input_port(arm))
+        builder.Connect(servo.GetOutputPort("actuation"),
+                        plant.get_actuation_input_port(arm))
 
     sensor = builder.AddNamedSystem("ft_sensor", ForceTorqueSensor(
         plant, robot.sensor_joint, bias=scenario.sensor.bias))

@@ -60,6 +60,25 @@ class ImpedanceParams:
 
 
 @dataclass
+class QpParams:
+    """The operational-space QP baseline (`OperationalSpaceQpController`); its
+    impedance uses `ImpedanceParams.stiffness` and `damping`. The virtual mass
+    keeps the damping pole D/Λ_d within reach of the controller period (at
+    2 ms, Λ_d ≥ 20 kg for D = 5000 N·s/m). The measured force is fed back along
+    the surface normal only (z): fed back along the surface, where the tool
+    sticks, it drives a stick-slip instability within a second of contact."""
+
+    virtual_mass: list[float] = _Field(
+        [25.0, 25.0, 25.0, 0.5, 0.5, 0.5], unit="kg, kg·m²", positive=True,
+        length=6)
+    force_feedback: list[float] = _Field(
+        [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], unit="1", minimum=0.0, length=6)
+    posture_gains: list[float] = _Field([25.0, 10.0], unit="1/s², 1/s",
+                                        minimum=0.0, length=2)
+    lookahead: float = _Field(0.05, unit="s", positive=True)
+
+
+@dataclass
 class FilterParams:
     """One Euro filter of the force signal; bypassed for clean simulated signals."""
 
@@ -117,6 +136,7 @@ class Scenario:
     world: str = "wood_block_table"
     fused_controller: bool = True
     impedance: ImpedanceParams = field(default_factory=ImpedanceParams)
+    qp: QpParams = field(default_factory=QpParams)
     filter: FilterParams = field(default_factory=FilterParams)
     servo: ServoParams = field(default_factory=ServoParams)
     sensor: SensorParams = field(default_factory=SensorParams)

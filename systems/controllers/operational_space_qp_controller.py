@@ -26,18 +26,26 @@ class OperationalSpaceQpController(LeafSystem):
     h = C q̇ + g (pinocchio, rotor inertia added), at every step it solves
 
         min  w_t ‖s‖² + w_p ‖q̈ − q̈_p‖² + w_τ ‖τ‖²
-        s.t. M q̈ − τ = −h + Jᵀ f_ext          (rigid-body dynamics)
+        s.t. M q̈ − τ = −h − Jᵀ (c ⊙ w_des)     (rigid-body dynamics)
              J q̈ − s = ẍ_des − J̇q̇             (the task, s its slack)
              −τ_max ≤ τ ≤ τ_max,  a_lo ≤ q̈ ≤ a_hi
 
-    with the impedance law ẍ_des = Λ_d⁻¹ (w_des − c·w_int) (Λ_d the virtual mass
-    and inertia, w_des = K e + D ė the desired wrench of `ForceGenerator`, w_int
-    the measured interaction wrench the tool applies on its surroundings, c the
-    force-feedback switch), f_ext = −w_int, q̈_p = K_n (q_n − q) − D_n q̇ a posture
-    law, and acceleration bounds from the joint velocity and position limits
-    (`AccelerationBounds`). proxsuite's dense solver, warm-started from the previous step (the
-    fast path, DESIGN.md); the warm start lives in this object, not the Context:
-    it changes iterations, not results beyond the solver tolerance.
+    with the impedance law ẍ_des = Λ_d⁻¹ (w_des − c ⊙ w_int): Λ_d the virtual
+    mass and inertia, w_des = K e + D ė the desired wrench of `ForceGenerator`,
+    w_int the measured interaction wrench the tool applies on its surroundings,
+    c the per-axis force-feedback selection (1 where the force is regulated, as
+    along a surface normal; 0 where motion is: hybrid force/motion control).
+    Along the force axes the dynamics expect the surroundings to push back with
+    the desired wrench, so the torque carries it as a feed-forward and the
+    measured wrench closes a proportional force loop of gain ≈ Λ/Λ_d < 1
+    (feeding the measured wrench into the dynamics instead amplifies its delay:
+    in the contact experiment that drove a stick-slip instability within a
+    second of contact). q̈_p = K_n (q_n − q) − D_n q̇ is a posture law; the
+    acceleration bounds come from the joint velocity and position limits
+    (`AccelerationBounds`). proxsuite's dense solver, warm-started from the
+    previous step (the fast path, DESIGN.md); the warm start lives in this
+    object, not the Context: it changes iterations, not results beyond the
+    solver tolerance.
 
     A solve that fails or reaches its iteration limit gives the safe command
     "hold with damping", τ = clip(g(q) − M D_n q̇), and `status` = 1 (0: solved).
@@ -61,7 +69,8 @@ class OperationalSpaceQpController(LeafSystem):
         frame: the task frame (e.g. the tool centre point).
         period: s.
         virtual_mass: (6,) kg, kg·m² of Λ_d.
-        force_feedback: 1 to feed the measured wrench back, 0 not to.
+        force_feedback: (6,) or scalar, 1 to feed the measured wrench back on
+            that axis ([f; τ] in W), 0 not to.
         posture: (n,) rad, q_n.
         posture_gains: (K_n 1/s², D_n 1/s).
         effort_limit, acceleration_limit: (n,) N·m, rad/s².
@@ -89,7 +98,8 @@ class OperationalSpaceQpController(LeafSystem):
         self._p = dict(
             virtual_mass=self.DeclareNumericParameter(BasicVector(
                 np.asarray(virtual_mass, float))),
-            force_feedback=self.DeclareNumericParameter(BasicVector([force_feedback])),
+            force_feedback=self.DeclareNumericParameter(BasicVector(
+                np.broadcast_to(np.asarray(force_feedback, float), 6).copy())),
             posture=self.DeclareNumericParameter(BasicVector(
                 np.zeros(n) if posture is None else np.asarray(posture, float))),
             posture_gains=self.DeclareNumericParameter(BasicVector(
@@ -156,9 +166,10 @@ class OperationalSpaceQpController(LeafSystem):
         h = r.Bias(q, v)
         _, J, drift = r.FrameKinematics(self._frame, q, v)
         interaction = self._interaction.Eval(context)
-        feedback = self.Parameter(context, "force_feedback")[0]
-        xdd = (self._desired.Eval(context) - feedback * interaction) / self.Parameter(
-            context, "virtual_mass")
+        feedback = self.Parameter(context, "force_feedback")
+        desired = self._desired.Eval(context)
+        xdd = (desired - feedback * interaction) / self.Parameter(context,
+                                                                   "virtual_mass")
         k_n, d_n = self.Parameter(context, "posture_gains")
         qdd_posture = k_n * (self.Parameter(context, "posture") - q) - d_n * v
         g = np.zeros(2 * n + 6)
@@ -166,7 +177,7 @@ class OperationalSpaceQpController(LeafSystem):
         A = np.zeros((n + 6, 2 * n + 6))
         A[:n, :n], A[:n, n:2 * n] = M, -np.eye(n)
         A[n:, :n], A[n:, 2 * n:] = J, -np.eye(6)
-        b = np.concatenate([-h - J.T @ interaction, xdd - drift])
+        b = np.concatenate([-h - J.T @ (feedback * desired), xdd - drift])
         a_lo, a_hi = self.AccelerationBounds(q, v)
         tau_max = self.Parameter(context, "effort_limit")
         return dict(H=self._H, g=g, A=A, b=b,
@@ -180,6 +191,7 @@ class OperationalSpaceQpController(LeafSystem):
         if self._qp is None:
             self._qp = proxsuite.proxqp.dense.QP(2 * n + 6, n + 6, 0, True)
             self._qp.settings.max_iter = self._max_iterations
+            self._qp.settings.compute_timings = True
             self._qp.init(**problem)
             self._qp.solve()
             # only now: warm-starting before a first result crashes proxsuite 0.8
@@ -192,7 +204,10 @@ class OperationalSpaceQpController(LeafSystem):
         tau = self._qp.results.x[n:2 * n]
         if (info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
                 and np.all(np.isfinite(tau))):
-            return tau.copy(), SOLVED, info.solve_time * 1e-6
+            # the solver meets the bounds to its tolerance (~1e-5); the limit is
+            # a hard one, so the command is projected onto it
+            tau_max = problem["u_box"][n:2 * n]
+            return np.clip(tau, -tau_max, tau_max), SOLVED, info.solve_time * 1e-6
         return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6
 
     def SafeCommand(self, context, q, v) -> np.ndarray:

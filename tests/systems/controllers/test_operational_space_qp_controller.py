@@ -23,6 +23,7 @@ V = np.array([0.2, -0.1, 0.3, 0.1, -0.2, 0.4])
 DESIRED = np.array([5.0, -3.0, 8.0, 0.2, -0.1, 0.3])  # N, N·m
 INTERACTION = np.array([1.0, 0.5, -2.0, 0.05, 0.0, -0.02])
 MASS = np.array([2.0, 2.0, 2.0, 0.2, 0.2, 0.2])
+NORMAL = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # force regulated along z
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +33,8 @@ def robot():
 
 def _Controller(robot, **kwargs):
     controller = OperationalSpaceQpController(robot, "tcp", 0.002,
-                                              virtual_mass=MASS, **kwargs)
+                                              virtual_mass=MASS,
+                                              force_feedback=NORMAL, **kwargs)
     context = controller.CreateDefaultContext()
     controller.GetInputPort("estimated_state").FixValue(context, np.concatenate([Q, V]))
     controller.GetInputPort("desired_wrench").FixValue(context, DESIRED)
@@ -67,11 +69,11 @@ def test_unconstrained_equals_the_closed_form_operational_space_solution(robot):
     tau, status, _ = controller.Solve(context, Q, V)
     assert status == SOLVED
     M, h, J, drift = _DrakeDynamics()
-    xdd = (DESIRED - INTERACTION) / MASS
-    # square, full-rank J: the task is met exactly; τ from the dynamics with
-    # the measured external wrench f_ext = −interaction
+    xdd = (DESIRED - NORMAL * INTERACTION) / MASS
+    # square, full-rank J: the task is met exactly; τ from the dynamics with the
+    # environment expected to push back with the desired wrench along z
     qdd = np.linalg.solve(J, xdd - drift)
-    expected = M @ qdd + h + J.T @ INTERACTION
+    expected = M @ qdd + h + J.T @ (NORMAL * DESIRED)
     np.testing.assert_allclose(tau, expected, rtol=1e-4, atol=1e-4)
 
 

@@ -1,0 +1,108 @@
+"""The arm, torque-controlled, under the operational-space QP baseline.
+
+    motion_generator ─► force_generator ─► qp_controller ─► plant ─► ft_sensor ─┐
+                              ▲                 ▲ ▲            │                │
+                              └── tool_state ◄──┼─┴── state ───┘                │
+                                  payload_compensator ◄─ force_filter ◄─────────┘
+
+The same station (plant, world, sensor), reference and sensor chain as the
+impedance loop; the desired wrench is the same `ForceGenerator` law with the
+scenario's stiffness and damping, so the two controllers are compared on equal
+terms. `MakeQpContactLoop` runs the 1-D contact experiment; `MakeQpTrackingLoop`
+tracks a joint trajectory (e.g. a toppra-timed path) with its tool pose.
+"""
+
+import numpy as np
+from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.trajectories import PiecewisePose
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.impedance_loop import AddArmStation
+from drakeloop.diagrams.scenario import ROBOTS, Scenario, ValidateScenario
+from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.controllers.force_generator import ForceGenerator
+from drakeloop.systems.controllers.motion_generator import MotionGenerator
+from drakeloop.systems.controllers.operational_space_qp_controller import (
+    OperationalSpaceQpController,
+)
+from drakeloop.systems.controllers.payload_compensator import PayloadCompensator
+from drakeloop.systems.sensors.one_euro_filter import OneEuroFilter
+from drakeloop.systems.sensors.tool_state_sensor import ToolStateSensor
+
+EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
+                    "actuation", "qp_status", "solve_time")
+
+
+def _AddQpController(builder, scenario, station, trajectory):
+    plant, arm, kinematics = station.plant, station.arm, station.kinematics
+    robot = ROBOTS[scenario.robot]
+    g, f, p = scenario.impedance, scenario.filter, scenario.qp
+    period = scenario.controller_period
+    motion = builder.AddNamedSystem("motion_generator", MotionGenerator(
+        trajectory, scenario.motion_period))
+    force_filter = builder.AddNamedSystem("force_filter", OneEuroFilter(
+        6, period, f.min_cutoff, f.beta, f.derivative_cutoff, f.bypass))
+    tool_state = builder.AddNamedSystem("tool_state", ToolStateSensor(kinematics))
+    X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
+            .inverse())
+    compensator = builder.AddNamedSystem("payload_compensator", PayloadCompensator(
+        X_TS.translation(), station.tool_mass, station.p_SC_S, np.zeros(3)))
+    generator = builder.AddNamedSystem("force_generator", ForceGenerator(
+        g.stiffness, g.damping))
+    controller = builder.AddNamedSystem("qp_controller", OperationalSpaceQpController(
+        PinocchioRobot(FindAsset(robot.urdf)), robot.tool_frame, period,
+        virtual_mass=p.virtual_mass, force_feedback=p.force_feedback,
+        posture=station.geometry.q0, posture_gains=p.posture_gains,
+        lookahead=p.lookahead))
+    state = plant.get_state_output_port(arm)
+    builder.Connect(station.sensor.GetOutputPort("wrench"),
+                    force_filter.GetInputPort("u"))
+    builder.Connect(state, tool_state.GetInputPort("estimated_state"))
+    builder.Connect(force_filter.GetOutputPort("y"), compensator.GetInputPort("wrench"))
+    for name in ("pose", "velocity"):
+        builder.Connect(tool_state.GetOutputPort(name), compensator.GetInputPort(name))
+        builder.Connect(tool_state.GetOutputPort(name), generator.GetInputPort(name))
+    builder.Connect(motion.GetOutputPort("desired_pose"),
+                    generator.GetInputPort("desired_pose"))
+    builder.Connect(motion.GetOutputPort("desired_velocity"),
+                    generator.GetInputPort("desired_velocity"))
+    builder.Connect(state, controller.GetInputPort("estimated_state"))
+    builder.Connect(generator.GetOutputPort("desired_wrench"),
+                    controller.GetInputPort("desired_wrench"))
+    builder.Connect(compensator.GetOutputPort("interaction_wrench"),
+                    controller.GetInputPort("interaction_wrench"))
+    builder.Connect(controller.GetOutputPort("actuation"),
+                    plant.get_actuation_input_port(arm))
+    exported = dict(
+        state=state, wrench=station.sensor.GetOutputPort("wrench"),
+        interaction_wrench=compensator.GetOutputPort("interaction_wrench"),
+        desired_pose=motion.GetOutputPort("desired_pose"),
+        actuation=controller.GetOutputPort("actuation"),
+        qp_status=controller.GetOutputPort("status"),
+        solve_time=controller.GetOutputPort("solve_time"))
+    for name in EXPORTED_OUTPUTS:
+        builder.ExportOutput(exported[name], name)
+
+
+def MakeQpContactLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
+    """The 1-D contact experiment's arm under the QP: the tool starts
+    `start_height` above the surface, the reference is held `reference_depth`
+    inside it. Exported outputs: `EXPORTED_OUTPUTS`."""
+    ValidateScenario(scenario)
+    builder = DiagramBuilder()
+    station = AddArmStation(builder, scenario, torque_controlled=True)
+    X0 = station.geometry.X_WT0
+    X_ref = RigidTransform(X0.rotation(), X0.translation() - [
+        0, 0, scenario.start_height + scenario.reference_depth])
+    _AddQpController(builder, scenario, station,
+                     PiecewisePose.MakeLinear([0.0, 1.0], [X_ref, X_ref]))
+    if meshcat is not None:
+        MeshcatVisualizer.AddToBuilder(
+            builder, station.scene_graph, meshcat,
+            MeshcatVisualizerParams(publish_period=1 / 32))
+    diagram = builder.Build()
+    diagram.set_name("qp_contact_loop")
+    diagram.effect_values = station.effect_values  # see impedance_loop.ApplyEffects
+    return diagram
