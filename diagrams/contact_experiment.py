@@ -50,7 +50,7 @@ class Contact1dRun(NamedTuple):
     cost: float
 
 
-def _Monitor(diagram, failures: list):
+def DivergenceMonitor(diagram, failures: list):
     """A simulator monitor on the loop `diagram` that stops the run when a signal
     blows up, appending the `SimulationDiverged` to `failures`."""
     twist_port = diagram.GetOutputPort("cartesian_velocity_command") \
@@ -80,8 +80,8 @@ def _Monitor(diagram, failures: list):
 
 CONTROLLERS = ("impedance", "qp")
 LOGGED = ("state", "wrench", "interaction_wrench", "joint_velocity_command",
-          "cartesian_velocity_command", "brake_factor", "actuation", "qp_status",
-          "solve_time")
+          "cartesian_velocity_command", "brake_factor", "net_actuation",
+          "qp_status", "solve_time")
 
 
 def RunContact1d(scenario: Scenario, *, meshcat=None,
@@ -117,7 +117,7 @@ def RunContact1d(scenario: Scenario, *, meshcat=None,
     ApplyEffects(loop, context)
 
     failures = []
-    monitor = _Monitor(loop, failures)
+    monitor = DivergenceMonitor(loop, failures)
     simulator.set_monitor(lambda root: monitor(loop.GetMyContextFromRoot(root)))
     if meshcat is not None:
         meshcat.StartRecording(set_visualizations_while_recording=False)
@@ -161,9 +161,8 @@ def _LogTable(scenario, logs):
         if "joint_velocity_command" in logs:
             Add(f"vcmd_{joint}", logs["joint_velocity_command"].data()[i],
                 f"{joint}/velocity_command", "rad/s", "input")
-        if "actuation" in logs:
-            Add(f"tau_{joint}", logs["actuation"].data()[i], f"{joint}/effort",
-                "N·m", "input")
+        Add(f"tau_{joint}", logs["net_actuation"].data()[i], f"{joint}/effort",
+            "N·m", "input")
     p_WT = np.array([kinematics.ToolState(state[:n, k], state[n:, k]).p_WF
                      for k in range(len(t))]).T
     for i, axis in enumerate("xyz"):

@@ -68,7 +68,7 @@ from drakeloop.systems.sensors.tool_state_sensor import ToolStateSensor
 # Ports the loop exports, each from the named subsystem's port.
 EXPORTED_OUTPUTS = (
     "state", "wrench", "interaction_wrench", "joint_velocity_command",
-    "cartesian_velocity_command", "brake_factor", "desired_pose",
+    "cartesian_velocity_command", "brake_factor", "desired_pose", "net_actuation",
 )
 
 
@@ -232,7 +232,17 @@ def ApplyEffects(loop: Diagram, root_context) -> None:
         handle.Set(root_context, values)
 
 
-def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
+def ContactReference(scenario: Scenario, geometry: ContactGeometry) -> PiecewisePose:
+    """The contact experiment's reference: the start pose held
+    `start_height + reference_depth` lower, inside the surface."""
+    X0 = geometry.X_WT0
+    X_ref = RigidTransform(X0.rotation(), X0.translation() - [
+        0, 0, scenario.start_height + scenario.reference_depth])
+    return PiecewisePose.MakeLinear([0.0, 1.0], [X_ref, X_ref])
+
+
+def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None,
+                      trajectory: PiecewisePose | None = None) -> Diagram:
     """Builds the arm, world, servo, sensor and impedance controller of a scenario.
 
     Subsystems: "plant", "scene_graph", "servo", "ft_sensor", "motion_generator",
@@ -246,6 +256,8 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
     Args:
         scenario: validated here; not modified.
         meshcat: if given, the scene (and contact forces) are drawn there.
+        trajectory: the tool's reference pose over time (default: the contact
+            experiment's, `ContactReference`).
     """
     ValidateScenario(scenario)
     builder = DiagramBuilder()
@@ -254,13 +266,8 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
     geometry, kinematics = station.geometry, station.kinematics
     robot = ROBOTS[scenario.robot]
 
-    X_WT_ref = RigidTransform(
-        geometry.X_WT0.rotation(),
-        geometry.X_WT0.translation()
-        - [0, 0, scenario.start_height + scenario.reference_depth])
     motion = builder.AddNamedSystem("motion_generator", MotionGenerator(
-        PiecewisePose.MakeLinear([0.0, 1.0], [X_WT_ref, X_WT_ref]),
-        scenario.motion_period))
+        trajectory or ContactReference(scenario, geometry), scenario.motion_period))
 
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
             .inverse())  # the tool frame's body is the sensor frame S
@@ -277,6 +284,7 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
                     station.servo.GetInputPort("velocity_command"))
 
     exported.update(
+        net_actuation=plant.get_net_actuation_output_port(arm),
         state=plant.get_state_output_port(arm),
         wrench=sensor.GetOutputPort("wrench"),
         desired_pose=motion.GetOutputPort("desired_pose"))

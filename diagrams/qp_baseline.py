@@ -8,18 +8,17 @@
 The same station (plant, world, sensor), reference and sensor chain as the
 impedance loop; the desired wrench is the same `ForceGenerator` law with the
 scenario's stiffness and damping, so the two controllers are compared on equal
-terms. `MakeQpContactLoop` runs the 1-D contact experiment; `MakeQpTrackingLoop`
-tracks a joint trajectory (e.g. a toppra-timed path) with its tool pose.
+terms. `MakeQpContactLoop` runs the 1-D contact experiment, or tracks any tool
+trajectory from the same start (`diagrams.tracking_experiment`).
 """
 
 import numpy as np
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
-from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import AddArmStation
+from drakeloop.diagrams.impedance_loop import AddArmStation, ContactReference
 from drakeloop.diagrams.scenario import ROBOTS, Scenario, ValidateScenario
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers.force_generator import ForceGenerator
@@ -32,7 +31,7 @@ from drakeloop.systems.sensors.one_euro_filter import OneEuroFilter
 from drakeloop.systems.sensors.tool_state_sensor import ToolStateSensor
 
 EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
-                    "actuation", "qp_status", "solve_time")
+                    "actuation", "qp_status", "solve_time", "net_actuation")
 
 
 def _AddQpController(builder, scenario, station, trajectory):
@@ -81,23 +80,23 @@ def _AddQpController(builder, scenario, station, trajectory):
         desired_pose=motion.GetOutputPort("desired_pose"),
         actuation=controller.GetOutputPort("actuation"),
         qp_status=controller.GetOutputPort("status"),
-        solve_time=controller.GetOutputPort("solve_time"))
+        solve_time=controller.GetOutputPort("solve_time"),
+        net_actuation=plant.get_net_actuation_output_port(arm))
     for name in EXPORTED_OUTPUTS:
         builder.ExportOutput(exported[name], name)
 
 
-def MakeQpContactLoop(scenario: Scenario, *, meshcat=None) -> Diagram:
-    """The 1-D contact experiment's arm under the QP: the tool starts
-    `start_height` above the surface, the reference is held `reference_depth`
-    inside it. Exported outputs: `EXPORTED_OUTPUTS`."""
+def MakeQpContactLoop(scenario: Scenario, *, meshcat=None,
+                      trajectory: PiecewisePose | None = None) -> Diagram:
+    """The contact experiment's arm under the QP: the tool starts
+    `start_height` above the surface; by default the reference is held
+    `reference_depth` inside it (`ContactReference`), or follows `trajectory`.
+    Exported outputs: `EXPORTED_OUTPUTS`."""
     ValidateScenario(scenario)
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario, torque_controlled=True)
-    X0 = station.geometry.X_WT0
-    X_ref = RigidTransform(X0.rotation(), X0.translation() - [
-        0, 0, scenario.start_height + scenario.reference_depth])
     _AddQpController(builder, scenario, station,
-                     PiecewisePose.MakeLinear([0.0, 1.0], [X_ref, X_ref]))
+                     trajectory or ContactReference(scenario, station.geometry))
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(
             builder, station.scene_graph, meshcat,

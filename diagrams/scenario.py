@@ -68,6 +68,7 @@ class QpParams:
     the surface normal only (z): fed back along the surface, where the tool
     sticks, it drives a stick-slip instability within a second of contact."""
 
+
     virtual_mass: list[float] = _Field(
         [25.0, 25.0, 25.0, 0.5, 0.5, 0.5], unit="kg, kg·m²", positive=True,
         length=6)

@@ -26,7 +26,7 @@ class OperationalSpaceQpController(LeafSystem):
     h = C q̇ + g (pinocchio, rotor inertia added), at every step it solves
 
         min  w_t ‖s‖² + w_p ‖q̈ − q̈_p‖² + w_τ ‖τ‖²
-        s.t. M q̈ − τ = −h − Jᵀ (c ⊙ w_des)     (rigid-body dynamics)
+        s.t. M q̈ − τ = −h − Jᵀ (c ⊙ w_int)     (rigid-body dynamics)
              J q̈ − s = ẍ_des − J̇q̇             (the task, s its slack)
              −τ_max ≤ τ ≤ τ_max,  a_lo ≤ q̈ ≤ a_hi
 
@@ -35,11 +35,12 @@ class OperationalSpaceQpController(LeafSystem):
     w_int the measured interaction wrench the tool applies on its surroundings,
     c the per-axis force-feedback selection (1 where the force is regulated, as
     along a surface normal; 0 where motion is: hybrid force/motion control).
-    Along the force axes the dynamics expect the surroundings to push back with
-    the desired wrench, so the torque carries it as a feed-forward and the
-    measured wrench closes a proportional force loop of gain ≈ Λ/Λ_d < 1
-    (feeding the measured wrench into the dynamics instead amplifies its delay:
-    in the contact experiment that drove a stick-slip instability within a
+    Along the force axes the dynamics carry the measured wrench (the torque
+    cancels it and adds Λ ẍ_des, so the contact force settles at w_des; feeding
+    w_des forward instead passes its damping D·ẋ straight to the torque, a
+    velocity gain the 2 ms step cannot hold, and the torque chatters); along
+    the motion axes they do not (fed back there, the delayed measurement of a
+    sticking tangential contact drove a stick-slip instability within a
     second of contact). q̈_p = K_n (q_n − q) − D_n q̇ is a posture law; the
     acceleration bounds come from the joint velocity and position limits
     (`AccelerationBounds`). proxsuite's dense solver, warm-started from the
@@ -177,7 +178,7 @@ class OperationalSpaceQpController(LeafSystem):
         A = np.zeros((n + 6, 2 * n + 6))
         A[:n, :n], A[:n, n:2 * n] = M, -np.eye(n)
         A[n:, :n], A[n:, 2 * n:] = J, -np.eye(6)
-        b = np.concatenate([-h - J.T @ (feedback * desired), xdd - drift])
+        b = np.concatenate([-h - J.T @ (feedback * interaction), xdd - drift])
         a_lo, a_hi = self.AccelerationBounds(q, v)
         tau_max = self.Parameter(context, "effort_limit")
         return dict(H=self._H, g=g, A=A, b=b,

@@ -43,3 +43,12 @@ def test_every_step_solved_within_its_limits(qp_run):
     effort = log[[c for c in log.columns if c.startswith("tau_")]].to_numpy()
     assert np.all(np.isfinite(effort))
     assert np.all(np.abs(effort) <= np.array([150, 150, 150, 28, 28, 28]) + 1e-6)
+
+
+def test_torque_is_smooth_in_free_space(qp_run):
+    """No chatter at the controller's period before contact (after the first
+    steps take up gravity)."""
+    log = qp_run.log
+    free = log[(log["t"] > 0.02) & (log["t"] < 1.0)]
+    effort = free[[c for c in log.columns if c.startswith("tau_")]].to_numpy()
+    assert np.max(np.abs(np.diff(effort, axis=0))) < 2.0  # N·m per 2 ms

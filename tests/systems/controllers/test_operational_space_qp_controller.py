@@ -71,9 +71,9 @@ def test_unconstrained_equals_the_closed_form_operational_space_solution(robot):
     M, h, J, drift = _DrakeDynamics()
     xdd = (DESIRED - NORMAL * INTERACTION) / MASS
     # square, full-rank J: the task is met exactly; τ from the dynamics with the
-    # environment expected to push back with the desired wrench along z
+    # measured external wrench (−interaction) along the force axis z
     qdd = np.linalg.solve(J, xdd - drift)
-    expected = M @ qdd + h + J.T @ (NORMAL * DESIRED)
+    expected = M @ qdd + h + J.T @ (NORMAL * INTERACTION)
     np.testing.assert_allclose(tau, expected, rtol=1e-4, atol=1e-4)
 
 
