@@ -114,6 +114,16 @@ def _Parser() -> argparse.ArgumentParser:
             sub.add_argument("--nominal-kp", type=float, help="N·m/rad")
             sub.add_argument("--nominal-kd", type=float, help="N·m·s/rad")
 
+    compare = verbs.add_parser(
+        "compare", help="the impedance loop against the QP baseline: contact "
+                        "experiment and tracking task")
+    compare.add_argument("name", choices=["contact-1d"])
+    compare.add_argument("--controllers", default="impedance,qp",
+                         help="comma-separated: impedance, qp")
+    compare.add_argument("--duration", type=float,
+                         help="s, of the contact experiment (default 15)")
+    compare.add_argument("--out", required=True, type=Path)
+
     experiment = verbs.add_parser("experiment", help="run a named experiment")
     experiment.add_argument("name", choices=["contact-1d"])
     experiment.add_argument("--params", type=Path,
@@ -344,6 +354,25 @@ def _ActuatorNet(args) -> int:
     return 0
 
 
+def _Compare(args) -> int:
+    from drakeloop.diagrams.controller_comparison import (
+        CompareControllers,
+        MarkdownTable,
+        WriteComparison,
+    )
+    from drakeloop.diagrams.scenario import FindScenario
+    scenario = FindScenario("contact_1d")
+    if args.duration is not None:
+        scenario.duration = args.duration
+    results = CompareControllers(
+        scenario, [c.strip() for c in args.controllers.split(",")],
+        progress=lambda message: print(message, flush=True))
+    written = WriteComparison(results, args.out)
+    print(MarkdownTable({name: r.Row() for name, r in results.items()}))
+    print(f"outputs: {', '.join(str(p.resolve()) for p in written)}")
+    return 0
+
+
 def _IsJointScenario(name_or_path) -> bool:
     from drakeloop.diagrams.joint_scenario import IsJointScenarioFile
     from drakeloop.diagrams.scenario import ScenarioPath
@@ -363,6 +392,8 @@ def main(argv=None) -> int:
             return _Demo(args)
         if args.verb == "actuator-net":
             return _ActuatorNet(args)
+        if args.verb == "compare":
+            return _Compare(args)
         if args.verb == "simulate" and _IsJointScenario(args.scenario):
             return _SimulateJoints(args)
     except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:

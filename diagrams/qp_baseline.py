@@ -1,9 +1,10 @@
 """The arm, torque-controlled, under the operational-space QP baseline.
 
     motion_generator ─► force_generator ─► qp_controller ─► plant ─► ft_sensor ─┐
-                              ▲                 ▲ ▲            │                │
-                              └── tool_state ◄──┼─┴── state ───┘                │
+                              ▲                 ▲ ▲ │          │                │
+                              └── tool_state ◄──┼─┴─┼─ state ──┘                │
                                   payload_compensator ◄─ force_filter ◄─────────┘
+                                  (tool acceleration ◄┘ from the QP's solution)
 
 The same station (plant, world, sensor), reference and sensor chain as the
 impedance loop; the desired wrench is the same `ForceGenerator` law with the
@@ -54,7 +55,7 @@ def _AddQpController(builder, scenario, station, trajectory):
         PinocchioRobot(FindAsset(robot.urdf)), robot.tool_frame, period,
         virtual_mass=p.virtual_mass, force_feedback=p.force_feedback,
         posture=station.geometry.q0, posture_gains=p.posture_gains,
-        lookahead=p.lookahead))
+        lookahead=p.lookahead, acceleration_frame=robot.tool_body))
     state = plant.get_state_output_port(arm)
     builder.Connect(station.sensor.GetOutputPort("wrench"),
                     force_filter.GetInputPort("u"))
@@ -74,6 +75,8 @@ def _AddQpController(builder, scenario, station, trajectory):
                     controller.GetInputPort("interaction_wrench"))
     builder.Connect(controller.GetOutputPort("actuation"),
                     plant.get_actuation_input_port(arm))
+    builder.Connect(controller.GetOutputPort("frame_acceleration"),
+                    compensator.GetInputPort("acceleration"))
     exported = dict(
         state=state, wrench=station.sensor.GetOutputPort("wrench"),
         interaction_wrench=compensator.GetOutputPort("interaction_wrench"),

@@ -55,6 +55,7 @@ class PinocchioRobot:
         self.upper = self.model.upperPositionLimit.copy()
         self.velocity_limit = self.model.velocityLimit.copy()
         self.effort_limit = self.model.effortLimit.copy()
+        self._lower_triangle = np.tril_indices(self.n, -1)
 
     @property
     def n(self) -> int:
@@ -65,9 +66,11 @@ class PinocchioRobot:
         return pin.rnea(self.model, self.data, q, v, a) + self.armature * a
 
     def MassMatrix(self, q) -> np.ndarray:
-        M = pin.crba(self.model, self.data, q)
-        M = np.triu(M) + np.triu(M, 1).T
-        return M + np.diag(self.armature)
+        M = pin.crba(self.model, self.data, q).copy()  # upper triangle filled
+        lower = self._lower_triangle
+        M[lower] = M.T[lower]
+        M[np.diag_indices(self.n)] += self.armature
+        return M
 
     def Bias(self, q, v) -> np.ndarray:
         """C(q, v)·v + g(q), N·m."""

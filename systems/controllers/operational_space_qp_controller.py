@@ -1,5 +1,7 @@
 """Operational-space control of a torque-controlled arm as one QP per step."""
 
+import atexit
+import weakref
 from typing import NamedTuple
 
 import numpy as np
@@ -9,6 +11,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 
 SOLVED, FALLBACK = 0.0, 1.0
+_CONTROLLERS = weakref.WeakSet()  # their solvers are released at exit
 FREE = 1e9  # bound on the task slack (free)
 
 
@@ -62,8 +65,12 @@ class OperationalSpaceQpController(LeafSystem):
         - actuation
         - status
         - solve_time
+        - frame_acceleration
 
-    `actuation` (n) N·m, held between steps; `solve_time` (1) s, proxsuite's.
+    `actuation` (n) N·m, held between steps; `solve_time` (1) s, proxsuite's;
+    `frame_acceleration` (6) [a; ω̇] in W of `acceleration_frame` as the step's
+    solution q̈ moves it (what a payload compensator needs to remove the tool's
+    inertial wrench from a force reading).
 
     Args:
         robot: the arm's dynamics (its URDF's limits are the defaults).
@@ -77,6 +84,7 @@ class OperationalSpaceQpController(LeafSystem):
         effort_limit, acceleration_limit: (n,) N·m, rad/s².
         lookahead: s, horizon of the position-limit bound.
         max_iterations: of proxsuite.
+        acceleration_frame: the frame of `frame_acceleration` (default `frame`).
 
     Parameters (Context): virtual_mass, force_feedback, posture, posture_gains,
     effort_limit (numeric parameters in that order).
@@ -86,10 +94,11 @@ class OperationalSpaceQpController(LeafSystem):
                  virtual_mass=(2.0,) * 3 + (0.2,) * 3, force_feedback=1.0,
                  posture=None, posture_gains=(25.0, 10.0), effort_limit=None,
                  acceleration_limit=None, lookahead=0.05, weights=QpWeights(),
-                 max_iterations=100):
+                 max_iterations=100, acceleration_frame=None):
         super().__init__()
         self._robot = robot
         self._frame = robot.FrameId(frame)
+        self._acceleration_frame = robot.FrameId(acceleration_frame or frame)
         n = self._n = robot.n
         self._period = period
         self._lookahead = lookahead
@@ -111,7 +120,7 @@ class OperationalSpaceQpController(LeafSystem):
         self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._desired = self.DeclareVectorInputPort("desired_wrench", 6)
         self._interaction = self.DeclareVectorInputPort("interaction_wrench", 6)
-        self._x = self.DeclareDiscreteState(n + 2)  # τ, status, solve time
+        self._x = self.DeclareDiscreteState(n + 8)  # τ, status, solve time, [a; ω̇]
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self.DeclareVectorOutputPort(
             "actuation", n, lambda c, o: o.SetFromVector(self._Held(c)[:n]),
@@ -120,9 +129,13 @@ class OperationalSpaceQpController(LeafSystem):
             "status", 1, lambda c, o: o.SetFromVector(self._Held(c)[n:n + 1]),
             {self.xd_ticket()})
         self.DeclareVectorOutputPort(
-            "solve_time", 1, lambda c, o: o.SetFromVector(self._Held(c)[n + 1:]),
+            "solve_time", 1, lambda c, o: o.SetFromVector(self._Held(c)[n + 1:n + 2]),
             {self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "frame_acceleration", 6,
+            lambda c, o: o.SetFromVector(self._Held(c)[n + 2:]), {self.xd_ticket()})
         self._qp = None
+        _CONTROLLERS.add(self)
         nz = 2 * n + 6
         self._H = np.zeros((nz, nz))
         w = weights
@@ -130,6 +143,13 @@ class OperationalSpaceQpController(LeafSystem):
         self._H[np.arange(n, 2 * n), np.arange(n, 2 * n)] = 2 * w.effort
         self._H[np.arange(2 * n, nz), np.arange(2 * n, nz)] = 2 * w.task
         self._max_iterations = max_iterations
+        self._g = np.zeros(nz)
+        self._A = np.zeros((n + 6, nz))
+        self._A[:n, n:2 * n] = -np.eye(n)
+        self._A[n:, 2 * n:] = -np.eye(6)
+        self._b = np.zeros(n + 6)
+        self._l_box = np.full(nz, -FREE)
+        self._u_box = np.full(nz, FREE)
 
     def _Held(self, context):
         return context.get_discrete_state(self._x).value()
@@ -149,12 +169,13 @@ class OperationalSpaceQpController(LeafSystem):
         acceleration lookahead, q + vT + aT²/2 ≤ q_max, overshoots by ~4 %).
         The position bound wins a conflict."""
         r, h, T = self._robot, self._period, self._lookahead
-        a_max = self._acceleration_limit
-        damping = 2 * np.sqrt(2) * v / T
-        position_hi = 2 * (r.upper - q) / T ** 2 - damping
-        position_lo = 2 * (r.lower - q) / T ** 2 - damping
-        lo = np.maximum.reduce([-a_max, (-r.velocity_limit - v) / h, position_lo])
-        hi = np.minimum.reduce([a_max, (r.velocity_limit - v) / h, position_hi])
+        damping = (2 * np.sqrt(2) / T) * v
+        position_hi = (2 / T ** 2) * (r.upper - q) - damping
+        position_lo = (2 / T ** 2) * (r.lower - q) - damping
+        lo = np.maximum(np.maximum(-self._acceleration_limit,
+                                   (-r.velocity_limit - v) / h), position_lo)
+        hi = np.minimum(np.minimum(self._acceleration_limit,
+                                   (r.velocity_limit - v) / h), position_hi)
         lo = np.where(position_hi < lo, hi, lo)
         hi = np.where(position_lo > hi, lo, hi)
         return lo, hi
@@ -162,6 +183,10 @@ class OperationalSpaceQpController(LeafSystem):
     def Problem(self, context, q, v) -> dict:
         """The step's QP in proxsuite's dense form: H, g, A, b, l_box, u_box over
         z = [q̈; τ; s] (`qp_crosscheck` hands the same to other solvers)."""
+        return {key: value.copy() for key, value in self._Fill(context, q, v).items()}
+
+    def _Fill(self, context, q, v) -> dict:
+        """`Problem` in preallocated arrays (valid until the next call)."""
         n, r = self._n, self._robot
         M = r.MassMatrix(q)
         h = r.Bias(q, v)
@@ -173,22 +198,23 @@ class OperationalSpaceQpController(LeafSystem):
                                                                    "virtual_mass")
         k_n, d_n = self.Parameter(context, "posture_gains")
         qdd_posture = k_n * (self.Parameter(context, "posture") - q) - d_n * v
-        g = np.zeros(2 * n + 6)
+        g, A, b = self._g, self._A, self._b  # preallocated; only blocks change
         g[:n] = -2 * self._weights.posture * qdd_posture
-        A = np.zeros((n + 6, 2 * n + 6))
-        A[:n, :n], A[:n, n:2 * n] = M, -np.eye(n)
-        A[n:, :n], A[n:, 2 * n:] = J, -np.eye(6)
-        b = np.concatenate([-h - J.T @ (feedback * interaction), xdd - drift])
+        A[:n, :n] = M
+        A[n:, :n] = J
+        b[:n] = -h - J.T @ (feedback * interaction)
+        b[n:] = xdd - drift
         a_lo, a_hi = self.AccelerationBounds(q, v)
         tau_max = self.Parameter(context, "effort_limit")
-        return dict(H=self._H, g=g, A=A, b=b,
-                    l_box=np.concatenate([a_lo, -tau_max, np.full(6, -FREE)]),
-                    u_box=np.concatenate([a_hi, tau_max, np.full(6, FREE)]))
+        self._l_box[:n], self._u_box[:n] = a_lo, a_hi
+        self._l_box[n:2 * n], self._u_box[n:2 * n] = -tau_max, tau_max
+        return dict(H=self._H, g=g, A=A, b=b, l_box=self._l_box, u_box=self._u_box)
 
     def Solve(self, context, q, v) -> tuple[np.ndarray, float, float]:
-        """(τ, status, solve time s) for the inputs in `context` at state (q, v)."""
+        """(τ, status, solve time s) for the inputs in `context` at state (q, v);
+        the solution's q̈ is kept in `self.acceleration`."""
         n = self._n
-        problem = self.Problem(context, q, v)
+        problem = self._Fill(context, q, v)
         if self._qp is None:
             self._qp = proxsuite.proxqp.dense.QP(2 * n + 6, n + 6, 0, True)
             self._qp.settings.max_iter = self._max_iterations
@@ -208,7 +234,9 @@ class OperationalSpaceQpController(LeafSystem):
             # the solver meets the bounds to its tolerance (~1e-5); the limit is
             # a hard one, so the command is projected onto it
             tau_max = problem["u_box"][n:2 * n]
+            self.acceleration = self._qp.results.x[:n].copy()
             return np.clip(tau, -tau_max, tau_max), SOLVED, info.solve_time * 1e-6
+        self.acceleration = np.zeros(n)
         return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6
 
     def SafeCommand(self, context, q, v) -> np.ndarray:
@@ -221,6 +249,17 @@ class OperationalSpaceQpController(LeafSystem):
 
     def _Update(self, context, discrete_state):
         x = self._state.Eval(context)
-        tau, status, seconds = self.Solve(context, x[:self._n], x[self._n:])
+        q, v = x[:self._n], x[self._n:]
+        tau, status, seconds = self.Solve(context, q, v)
+        _, J, drift = self._robot.FrameKinematics(self._acceleration_frame, q, v)
         discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([tau, [status, seconds]]))
+            np.concatenate([tau, [status, seconds], J @ self.acceleration + drift]))
+
+
+@atexit.register
+def _ReleaseSolvers():
+    """Drake never frees Python LeafSystems (DESIGN.md), so their proxsuite
+    solvers would outlive the interpreter and nanobind would report each one as
+    a leak at exit; release them first."""
+    for controller in list(_CONTROLLERS):
+        controller._qp = None
