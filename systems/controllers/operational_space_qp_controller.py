@@ -1,7 +1,5 @@
 """Operational-space control of a torque-controlled arm as one QP per step."""
 
-import atexit
-import weakref
 from typing import NamedTuple
 
 import numpy as np
@@ -9,9 +7,9 @@ import proxsuite
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.controllers._solver_release import ReleaseAtExit
 
 SOLVED, FALLBACK = 0.0, 1.0
-_CONTROLLERS = weakref.WeakSet()  # their solvers are released at exit
 FREE = 1e9  # bound on the task slack (free)
 
 
@@ -135,7 +133,7 @@ class OperationalSpaceQpController(LeafSystem):
             "frame_acceleration", 6,
             lambda c, o: o.SetFromVector(self._Held(c)[n + 2:]), {self.xd_ticket()})
         self._qp = None
-        _CONTROLLERS.add(self)
+        ReleaseAtExit(self)
         nz = 2 * n + 6
         self._H = np.zeros((nz, nz))
         w = weights
@@ -255,11 +253,3 @@ class OperationalSpaceQpController(LeafSystem):
         discrete_state.get_mutable_vector(self._x).SetFromVector(
             np.concatenate([tau, [status, seconds], J @ self.acceleration + drift]))
 
-
-@atexit.register
-def _ReleaseSolvers():
-    """Drake never frees Python LeafSystems (DESIGN.md), so their proxsuite
-    solvers would outlive the interpreter and nanobind would report each one as
-    a leak at exit; release them first."""
-    for controller in list(_CONTROLLERS):
-        controller._qp = None
