@@ -357,6 +357,7 @@ def _ActuatorNet(args) -> int:
 def _Compare(args) -> int:
     from drakeloop.diagrams.controller_comparison import (
         CompareControllers,
+        IkTable,
         MarkdownTable,
         WriteComparison,
     )
@@ -364,11 +365,15 @@ def _Compare(args) -> int:
     scenario = FindScenario("contact_1d")
     if args.duration is not None:
         scenario.duration = args.duration
+    from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk
     results = CompareControllers(
         scenario, [c.strip() for c in args.controllers.split(",")],
         progress=lambda message: print(message, flush=True))
-    written = WriteComparison(results, args.out)
+    print("velocity IK: a 1 m/s line with 1 rad/s joint limits", flush=True)
+    ik = CompareVelocityIk(scenario, speed=1.0, duration=0.4)
+    written = WriteComparison(results, args.out, ik)
     print(MarkdownTable({name: r.Row() for name, r in results.items()}))
+    print(IkTable(ik))
     print(f"outputs: {', '.join(str(p.resolve()) for p in written)}")
     return 0
 

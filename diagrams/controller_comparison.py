@@ -1,7 +1,8 @@
 """The seed's impedance loop against the QP baseline, on equal terms: the 1-D
 contact experiment (the five metrics and the cost of eq. 3.1) and the free-space
 tracking task (tool position RMSE), with peak joint torques and, for the QP, its
-solve times. `WriteComparison` writes the table (JSON and Markdown) and the
+solve times. `WriteComparison` writes the table (JSON and Markdown, with the
+velocity-level IK comparison of `velocity_ik_comparison` when given) and the
 overlaid force and tracking plots."""
 
 import json
@@ -84,7 +85,21 @@ def MarkdownTable(rows: dict[str, dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def WriteComparison(results: dict[str, ControllerResult], out: Path) -> list[Path]:
+def IkTable(runs: dict) -> str:
+    """Markdown table of `velocity_ik_comparison.CompareVelocityIk`."""
+    lines = ["| velocity IK | progress (mm) | off the line (mm) | twist error RMS | "
+             "max q̇ / limit | step (µs) |", "|---|---|---|---|---|---|"]
+    for name, r in runs.items():
+        lines.append(f"| {name} | {1e3 * r.progress:.1f} | {1e3 * r.deviation:.2f} | "
+                     f"{r.twist_error:.3f} | {r.speed_ratio:.3f} | "
+                     f"{1e6 * r.step_time:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def WriteComparison(results: dict[str, ControllerResult], out: Path,
+                    ik: dict | None = None) -> list[Path]:
+    """Writes comparison.json and .md (with the velocity-IK table when `ik` is
+    given), contact_force.png and tracking.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -93,8 +108,16 @@ def WriteComparison(results: dict[str, ControllerResult], out: Path) -> list[Pat
     rows = {name: r.Row() for name, r in results.items()}
     written = [out / "comparison.json", out / "comparison.md",
                out / "contact_force.png", out / "tracking.png"]
-    written[0].write_text(json.dumps(rows, indent=2))
-    written[1].write_text(MarkdownTable(rows))
+    document = dict(rows)
+    table = MarkdownTable(rows)
+    if ik is not None:
+        document["velocity_ik"] = {name: dict(
+            progress=r.progress, deviation=r.deviation, twist_error=r.twist_error,
+            speed_ratio=r.speed_ratio, step_time=r.step_time)
+            for name, r in ik.items()}
+        table += "\n" + IkTable(ik)
+    written[0].write_text(json.dumps(document, indent=2))
+    written[1].write_text(table)
     fig, (ax, ax_zoom) = plt.subplots(1, 2, figsize=(11, 4),
                                       gridspec_kw=dict(width_ratios=(3, 2)))
     touch = min(float(r.contact.log["t"][r.contact.log["normal_force"] > 2.0].min())

@@ -40,11 +40,13 @@ def test_compare_cli_writes_the_table_and_plots(tmp_path):
     out = tmp_path / "compare"
     assert main(["compare", "contact-1d", "--duration", "3", "--out", str(out)]) == 0
     rows = json.loads((out / "comparison.json").read_text())
-    assert set(rows) == {"impedance", "qp"}
+    assert set(rows) == {"impedance", "qp", "velocity_ik"}
+    assert set(rows.pop("velocity_ik")) == {"pseudo_inverse", "qp", "drake_diff_ik"}
     for row in rows.values():
         assert row["peak_force"] > 10.0 and row["tracking_rmse"] > 0.0
     assert rows["qp"]["fallbacks"] == 0 and "solve_time_median" not in rows["impedance"]
     table = (out / "comparison.md").read_text()
     assert "tracking RMSE (mm)" in table and "QP solve p95 (µs)" in table
+    assert "drake_diff_ik" in table
     for png in ("contact_force.png", "tracking.png"):
         assert (out / png).stat().st_size > 10_000
