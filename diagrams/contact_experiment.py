@@ -84,60 +84,122 @@ LOGGED = ("state", "wrench", "interaction_wrench", "joint_velocity_command",
           "qp_status", "solve_time")
 
 
-def RunContact1d(scenario: Scenario, *, meshcat=None,
-                 weights: CostWeights = CostWeights(),
-                 progress: Callable[[float], None] | None = None,
-                 controller: str = "impedance") -> Contact1dRun:
-    """Builds the loop, runs the experiment and computes its metrics and cost.
+TUNABLE = dict(
+    impedance=("stiffness", "damping", "force_gain", "brake_gain",
+               "brake_release_factor"),
+    qp=("stiffness", "damping", "virtual_mass"))
+
+
+class ContactExperiment:
+    """The experiment's diagram, built once; each `Run` only changes its Context
+    (DESIGN.md rule 2): gains (`TUNABLE[controller]`) and the noise seed.
 
     Args:
         scenario: the run (validated by the loop's maker; not modified).
         controller: "impedance" (the seed's loop on the velocity-controlled arm)
             or "qp" (the operational-space QP on the torque-controlled arm).
         meshcat: drawn and recorded there if given (the caller publishes).
-        weights: of the cost, eq. 3.1.
-        progress: called with the simulated time every 0.25 s.
-
-    Raises:
-        SimulationDiverged: with the time and the signal that blew up.
     """
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
-    from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
-    make = MakeImpedanceLoop if controller == "impedance" else MakeQpContactLoop
-    builder = DiagramBuilder()
-    loop = builder.AddNamedSystem(f"{controller}_loop",
-                                  make(scenario, meshcat=meshcat))
-    period = scenario.controller_period
-    loggers = {name: LogVectorOutput(loop.GetOutputPort(name), builder, period)
-               for name in LOGGED if loop.HasOutputPort(name)}
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    context = simulator.get_mutable_context()
-    ApplyEffects(loop, context)
 
-    failures = []
-    monitor = DivergenceMonitor(loop, failures)
-    simulator.set_monitor(lambda root: monitor(loop.GetMyContextFromRoot(root)))
-    if meshcat is not None:
-        meshcat.StartRecording(set_visualizations_while_recording=False)
-    simulator.Initialize()
-    t = 0.0
-    while t < scenario.duration - 1e-12:
-        t = min(t + 0.25, scenario.duration)
-        status = simulator.AdvanceTo(t)
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            raise failures[-1]
-        if progress is not None:
-            progress(t)
-    if meshcat is not None:
-        meshcat.StopRecording()
-        meshcat.PublishRecording()
+    def __init__(self, scenario: Scenario, controller: str = "impedance", *,
+                 meshcat=None):
+        if controller not in CONTROLLERS:
+            raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
+        from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
+        make = MakeImpedanceLoop if controller == "impedance" else MakeQpContactLoop
+        self.scenario, self.controller, self._meshcat = scenario, controller, meshcat
+        builder = DiagramBuilder()
+        self._loop = builder.AddNamedSystem(f"{controller}_loop",
+                                            make(scenario, meshcat=meshcat))
+        period = scenario.controller_period
+        self._loggers = {
+            name: LogVectorOutput(self._loop.GetOutputPort(name), builder, period)
+            for name in LOGGED if self._loop.HasOutputPort(name)}
+        self._diagram = builder.Build()
+        self._simulator = Simulator(self._diagram)
+        self._failures = []
+        monitor = DivergenceMonitor(self._loop, self._failures)
+        self._simulator.set_monitor(
+            lambda root: monitor(self._loop.GetMyContextFromRoot(root)))
+        self._initial = self._diagram.CreateDefaultContext()
 
-    logs = {name: logger.FindLog(context) for name, logger in loggers.items()}
-    log, columns = _LogTable(scenario, logs)
-    metrics = ComputeContactMetrics(log["t"], log["normal_force"])
-    return Contact1dRun(log, columns, metrics, ContactCost(metrics, weights))
+    def SetGains(self, context, gains: dict):
+        """Puts `gains` (name → value, names from `TUNABLE`) in the loop's part
+        of `context`."""
+        unknown = set(gains) - set(TUNABLE[self.controller])
+        if unknown:
+            raise ValueError(f"not tunable for '{self.controller}': {sorted(unknown)}; "
+                             f"tunable: {TUNABLE[self.controller]}")
+        if self.controller == "impedance":
+            controller = self._loop.GetSubsystemByName("controller")
+            sub = controller.GetMyMutableContextFromRoot(context)
+            for i, name in enumerate(TUNABLE["impedance"][:4]):
+                if name in gains:
+                    sub.get_mutable_numeric_parameter(i).SetFromVector(gains[name])
+            if "brake_release_factor" in gains:
+                sub.get_mutable_numeric_parameter(4).SetAtIndex(
+                    0, float(gains["brake_release_factor"]))
+            return
+        generator = self._loop.GetSubsystemByName("force_generator")
+        sub = generator.GetMyMutableContextFromRoot(context)
+        for name, index in (("stiffness", generator.stiffness_parameter_index()),
+                            ("damping", generator.damping_parameter_index())):
+            if name in gains:
+                sub.get_mutable_numeric_parameter(index).SetFromVector(gains[name])
+        if "virtual_mass" in gains:
+            qp = self._loop.GetSubsystemByName("qp_controller")
+            qp.SetParameter(qp.GetMyMutableContextFromRoot(context), "virtual_mass",
+                            gains["virtual_mass"])
+
+    def Run(self, gains: dict | None = None, *, seed: int | None = None,
+            weights: CostWeights = CostWeights(),
+            progress: Callable[[float], None] | None = None) -> Contact1dRun:
+        """One run from the start pose with `gains`; `seed` draws the sensor
+        noise (the scenario's seed when None).
+
+        Raises:
+            SimulationDiverged: with the time and the signal that blew up.
+        """
+        from pydrake.common import RandomGenerator
+        context = self._initial.Clone()
+        # first: it also resets every parameter without randomness to its default
+        self._diagram.SetRandomContext(context, RandomGenerator(
+            self.scenario.seed if seed is None else seed))
+        ApplyEffects(self._loop, context)
+        self.SetGains(context, gains or {})
+        self._simulator.reset_context(context)
+        self._failures.clear()
+        duration = self.scenario.duration
+        meshcat = self._meshcat
+        if meshcat is not None:
+            meshcat.StartRecording(set_visualizations_while_recording=False)
+        self._simulator.Initialize()
+        t = 0.0
+        while t < duration - 1e-12:
+            t = min(t + 0.25, duration)
+            status = self._simulator.AdvanceTo(t)
+            if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+                raise self._failures[-1]
+            if progress is not None:
+                progress(t)
+        if meshcat is not None:
+            meshcat.StopRecording()
+            meshcat.PublishRecording()
+        context = self._simulator.get_context()
+        logs = {name: logger.FindLog(context) for name, logger in self._loggers.items()}
+        log, columns = _LogTable(self.scenario, logs)
+        metrics = ComputeContactMetrics(log["t"], log["normal_force"])
+        return Contact1dRun(log, columns, metrics, ContactCost(metrics, weights))
+
+
+def RunContact1d(scenario: Scenario, *, meshcat=None,
+                 weights: CostWeights = CostWeights(),
+                 progress: Callable[[float], None] | None = None,
+                 controller: str = "impedance") -> Contact1dRun:
+    """Builds the loop, runs the experiment once with the scenario's gains and
+    computes its metrics and cost (see `ContactExperiment`)."""
+    return ContactExperiment(scenario, controller, meshcat=meshcat).Run(
+        weights=weights, progress=progress)
 
 
 def _LogTable(scenario, logs):
