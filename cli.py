@@ -124,6 +124,29 @@ def _Parser() -> argparse.ArgumentParser:
                          help="s, of the contact experiment (default 15)")
     compare.add_argument("--out", required=True, type=Path)
 
+    tune = verbs.add_parser(
+        "tune", help="Bayesian-optimisation tuning of the contact experiment's gains")
+    tune.add_argument("name", choices=["contact-1d"])
+    tune.add_argument("--controller", default="impedance", choices=["impedance", "qp"])
+    tune.add_argument("--budget", type=int, default=30, help="evaluations")
+    tune.add_argument("--initial", type=int, default=10, help="Sobol points first")
+    tune.add_argument("--batch", type=int, default=1, help="points per round")
+    tune.add_argument("--repeats", type=int, default=1, help="evaluations per point")
+    tune.add_argument("--acquisition", default="ucb", choices=["ucb", "qlognei"])
+    tune.add_argument("--beta", type=float, default=2.0, help="UCB's β")
+    tune.add_argument("--seed", type=int, default=0)
+    tune.add_argument("--backend", default="local", choices=["local", "ray"])
+    tune.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
+                                        "local one)")
+    tune.add_argument("--workers", type=int, default=1,
+                      help="local processes (or Ray CPUs of a local cluster)")
+    tune.add_argument("--duration", type=float, help="s per run (default 15)")
+    tune.add_argument("--recheck", type=int, default=5,
+                      help="fresh seeds to re-check the best point on")
+    tune.add_argument("--resume", action="store_true",
+                      help="continue the run stored in --out")
+    tune.add_argument("--out", required=True, type=Path)
+
     experiment = verbs.add_parser("experiment", help="run a named experiment")
     experiment.add_argument("name", choices=["contact-1d"])
     experiment.add_argument("--params", type=Path,
@@ -354,6 +377,37 @@ def _ActuatorNet(args) -> int:
     return 0
 
 
+def _Tune(args) -> int:
+    from tqdm import tqdm
+
+    from drakeloop.optimisation.bayes_tuner import TunerSettings
+    from drakeloop.optimisation.tuning_run import TuneContact
+    settings = TunerSettings(budget=args.budget, initial=args.initial,
+                             batch=args.batch, repeats=args.repeats,
+                             acquisition=args.acquisition, beta=args.beta,
+                             seed=args.seed)
+    settings.Check()
+    with tqdm(total=args.budget, desc="tuning", unit="eval") as bar:
+        def Progress(record):
+            cost = "failed" if record["status"] != "ok" else f"{record['cost']:.0f}"
+            bar.set_postfix_str(f"last {cost}")
+            bar.update(1)
+        summary = TuneContact(
+            args.out, controller=args.controller, settings=settings,
+            backend=args.backend, workers=args.workers, address=args.address,
+            duration=args.duration, resume=args.resume, recheck=args.recheck,
+            progress=Progress)
+    best, check, default = (summary["best"], summary["recheck"],
+                            summary["default_gains"])
+    print(f"best: mean cost {best['mean_cost']:.1f} (evaluations "
+          f"{summary['evaluations']}, failed {summary['failed']})")
+    print(f"re-check over {check['runs']} fresh seeds: {check['mean']:.1f} ± "
+          f"{check['std']:.1f}; default gains on the same seeds: "
+          f"{default['mean']:.1f} ± {default['std']:.1f}")
+    print(f"outputs: {args.out.resolve()}")
+    return 0
+
+
 def _Compare(args) -> int:
     from drakeloop.diagrams.controller_comparison import (
         CompareControllers,
@@ -399,6 +453,8 @@ def main(argv=None) -> int:
             return _ActuatorNet(args)
         if args.verb == "compare":
             return _Compare(args)
+        if args.verb == "tune":
+            return _Tune(args)
         if args.verb == "simulate" and _IsJointScenario(args.scenario):
             return _SimulateJoints(args)
     except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:

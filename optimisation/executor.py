@@ -1,15 +1,26 @@
 """One small interface for parallel work (DESIGN.md rule 5).
 
-`MakeExecutor(workers)` gives an object with `map(fn, items, progress=None)`
-(results in the order of `items`; `progress(done)` after each) and `close()`:
-inline for one worker, a local process pool otherwise (forked, so large
-read-only inputs set by `initializer` are inherited, not pickled; one BLAS thread
-per worker, so two workers on two cores do not fight). Other back ends (a Ray
-cluster) implement the same two methods.
+`MakeExecutor(workers)` gives an object with `map(fn, items, progress=None,
+on_result=None)` (results in the order of `items`; `progress(done)` and
+`on_result(index, result)` as each finishes) and `close()`: inline for one
+worker, a local process pool otherwise (forked, so large read-only inputs set by
+`initializer` are inherited, not pickled; one BLAS thread per worker, so two
+workers on two cores do not fight), or Ray tasks on a cluster (`RayExecutor`).
 """
 
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor, as_completed
+
+
+def _Finished(out, index, result, progress, on_result):
+    out[index] = result
+    if on_result is not None:
+        on_result(index, result)
+    if progress is not None:
+        progress(sum(1 for x in out if x is not _PENDING))
+
+
+_PENDING = object()
 
 
 class SerialExecutor:
@@ -17,12 +28,11 @@ class SerialExecutor:
         if initializer is not None:
             initializer(*initargs)
 
-    def map(self, fn, items, progress=None):
-        out = []
-        for item in items:
-            out.append(fn(item))
-            if progress is not None:
-                progress(len(out))
+    def map(self, fn, items, progress=None, on_result=None):
+        items = list(items)
+        out = [_PENDING] * len(items)
+        for i, item in enumerate(items):
+            _Finished(out, i, fn(item), progress, on_result)
         return out
 
     def close(self):
@@ -45,17 +55,54 @@ class ProcessExecutor:
             max_workers=workers, mp_context=multiprocessing.get_context("fork"),
             initializer=_OneThread, initargs=(initializer, initargs))
 
-    def map(self, fn, items, progress=None):
+    def map(self, fn, items, progress=None, on_result=None):
         futures = {self._pool.submit(fn, item): i for i, item in enumerate(items)}
-        out = [None] * len(futures)
-        for done, future in enumerate(as_completed(futures), start=1):
-            out[futures[future]] = future.result()
-            if progress is not None:
-                progress(done)
+        out = [_PENDING] * len(futures)
+        for future in as_completed(futures):
+            _Finished(out, futures[future], future.result(), progress, on_result)
         return out
 
     def close(self):
         self._pool.shutdown()
+
+
+class RayExecutor:
+    """Ray tasks on the cluster at `address` ("HOST:PORT"), or on a local one
+    started here when None. Each task runs `initializer(*initargs)` once per
+    worker process before its first item, like the pool's initializer."""
+
+    def __init__(self, address=None, initializer=None, initargs=(), workers=None):
+        import ray
+        if not ray.is_initialized():
+            ray.init(address=address, num_cpus=None if address else workers,
+                     include_dashboard=False, log_to_driver=False,
+                     configure_logging=False)
+        self._ray = ray
+        self._remote = ray.remote(num_cpus=1)(_RayTask)
+        self._init = (initializer, initargs)
+
+    def map(self, fn, items, progress=None, on_result=None):
+        ray = self._ray
+        pending = {self._remote.remote(fn, item, *self._init): i
+                   for i, item in enumerate(items)}
+        out = [_PENDING] * len(pending)
+        while pending:
+            (ready,), _ = ray.wait(list(pending), num_returns=1)
+            _Finished(out, pending.pop(ready), ray.get(ready), progress, on_result)
+        return out
+
+    def close(self):
+        self._ray.shutdown()
+
+
+_RAY_INITIALISED = []
+
+
+def _RayTask(fn, item, initializer, initargs):
+    if not _RAY_INITIALISED:
+        _OneThread(initializer, initargs)
+        _RAY_INITIALISED.append(True)
+    return fn(item)
 
 
 def MakeExecutor(workers: int = 1, *, initializer=None, initargs=()):

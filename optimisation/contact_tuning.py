@@ -1,0 +1,80 @@
+"""The tuning objective: the 1-D contact experiment's cost (eq. 3.1).
+
+Each worker process builds the experiment's diagram once (`ContactExperiment`,
+DESIGN.md rule 2) and every trial only changes gains and the noise seed in its
+Context. The tuning scenario is the contact experiment with a noisy force sensor
+(`SENSOR_NOISE`) read through the One Euro filter, so that repeats of a point
+differ as runs on a robot do and the GP has noise to learn.
+"""
+
+import copy
+import math
+import time
+
+from drakeloop.diagrams.contact_experiment import ContactExperiment, SimulationDiverged
+from drakeloop.diagrams.scenario import FindScenario, Scenario
+
+SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
+_CONFIG = {}
+_EXPERIMENTS = {}
+
+
+def TuningScenario(duration: float | None = None) -> Scenario:
+    scenario = FindScenario("contact_1d")
+    scenario.sensor.noise_std = list(SENSOR_NOISE)
+    scenario.filter.bypass = False
+    if duration is not None:
+        scenario.duration = duration
+    return scenario
+
+
+def Configure(scenario: Scenario, controller: str):
+    """Sets what `EvaluateContactTask` runs in this process (an executor's
+    initializer)."""
+    _CONFIG.update(scenario=copy.deepcopy(scenario), controller=controller)
+
+
+def EvaluateContactTask(task: dict) -> dict:
+    """{status, cost, metrics, reason, duration} of one run with task["gains"]
+    and task["seed"]; a diverged or failed simulation is status "failed" with
+    its reason, never a cost."""
+    key = id(_CONFIG.get("scenario")), _CONFIG.get("controller")
+    if key not in _EXPERIMENTS:
+        if not _CONFIG:
+            raise RuntimeError("Configure(scenario, controller) first")
+        _EXPERIMENTS[key] = ContactExperiment(_CONFIG["scenario"],
+                                              _CONFIG["controller"])
+    start = time.perf_counter()
+    try:
+        run = _EXPERIMENTS[key].Run(task["gains"], seed=task["seed"])
+    except (SimulationDiverged, RuntimeError) as e:
+        return dict(status="failed", cost=None, metrics=None, reason=str(e),
+                    duration=time.perf_counter() - start)
+    if not math.isfinite(run.cost):
+        return dict(status="failed", cost=None, metrics=run.metrics.AsDict(),
+                    reason=f"cost is {run.cost}", duration=time.perf_counter() - start)
+    result = dict(status="ok", cost=float(run.cost), metrics=run.metrics.AsDict(),
+                  reason=None, duration=time.perf_counter() - start)
+    if task.get("keep_force"):  # for plots: the normal force trace
+        result["force"] = [run.log["t"].tolist(), run.log["normal_force"].tolist()]
+    return result
+
+
+def DefaultGains(scenario: Scenario, controller: str) -> dict:
+    """The scenario's own gains, as `ContactExperiment.SetGains` takes them."""
+    g = scenario.impedance
+    if controller == "impedance":
+        return dict(stiffness=g.stiffness, damping=g.damping, force_gain=g.force_gain,
+                    brake_gain=g.brake_gain, brake_release_factor=g.brake_release_factor)
+    return dict(stiffness=g.stiffness, damping=g.damping,
+                virtual_mass=scenario.qp.virtual_mass)
+
+
+def GainsAsParams(gains: dict, controller: str) -> dict:
+    """Gains as a scenario-fields file (`drakeloop experiment --params`)."""
+    gains = {k: (list(map(float, v)) if isinstance(v, (list, tuple)) else float(v))
+             for k, v in gains.items()}
+    if controller == "impedance":
+        return dict(impedance=gains)
+    return dict(impedance=dict(stiffness=gains["stiffness"], damping=gains["damping"]),
+                qp=dict(virtual_mass=gains["virtual_mass"]))

@@ -1,0 +1,202 @@
+"""`drakeloop tune contact-1d`: a Bayesian-optimisation run of the contact
+experiment's gains, its outputs and its re-check.
+
+The output folder gets `trials.jsonl` (every proposal and evaluation, as they
+happen), `run.json` (the settings; a resumed run must match them), `best.yaml`
+(the best point's gains as scenario fields, for `drakeloop experiment --params`),
+`summary.json` (best point, its re-check over fresh seeds, the default gains over
+the same seeds), `best_so_far.png`, `best_forces.png` (the force traces of the
+successive best-so-far points, as figure 3.5 of the thesis) and `table.md`
+(iteration, cost and the five metrics of those points, as table 3.2).
+"""
+
+import json
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import yaml
+
+from drakeloop.optimisation.bayes_tuner import (
+    BestPoint,
+    EvaluationSeed,
+    Tuner,
+    TunerSettings,
+)
+from drakeloop.optimisation.contact_tuning import (
+    Configure,
+    DefaultGains,
+    EvaluateContactTask,
+    GainsAsParams,
+    TuningScenario,
+)
+from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
+from drakeloop.optimisation.parametrisation import SPACES
+from drakeloop.optimisation.trial_store import TrialStore
+
+BACKENDS = ("local", "ray")
+RECHECK_STREAM = 2 ** 31 - 1  # the "round" of the re-check's seeds
+METRICS = ("peak_force", "settling_time", "contact_loss_time", "transient_quality",
+           "settling_quality")
+
+
+def MakeTuningExecutor(backend, workers, address, scenario, controller):
+    if backend not in BACKENDS:
+        raise ValueError(f"--backend '{backend}': use one of {BACKENDS}")
+    Configure(scenario, controller)  # for the serial executor, in this process
+    if backend == "ray":
+        return RayExecutor(address, Configure, (scenario, controller), workers)
+    return MakeExecutor(workers, initializer=Configure,
+                        initargs=(scenario, controller))
+
+
+def _CheckRun(out: Path, run: dict, resume: bool):
+    path = out / "run.json"
+    if resume and path.exists():
+        before = json.loads(path.read_text())
+        changed = {k: (before.get(k), v) for k, v in run.items()
+                   if k not in ("backend", "budget") and before.get(k) != v}
+        if changed:
+            raise ValueError(f"{path}: --resume with other settings than the run "
+                             f"had: {changed}")
+    out.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(run, indent=2))
+
+
+def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
+                backend="local", workers=1, address=None, duration=None,
+                resume=False, recheck=5,
+                progress: Callable[[dict], None] | None = None) -> dict:
+    """Runs (or resumes) the tuning and writes its outputs; returns the summary."""
+    out = Path(out)
+    if controller not in SPACES:
+        raise ValueError(f"--controller '{controller}': use one of {sorted(SPACES)}")
+    settings.Check()
+    if backend not in BACKENDS:
+        raise ValueError(f"--backend '{backend}': use one of {BACKENDS}")
+    scenario = TuningScenario(duration)
+    space = SPACES[controller]()
+    store = TrialStore(out, resume=resume)
+    _CheckRun(out, dict(controller=controller, duration=scenario.duration,
+                        backend=backend, **vars(settings)), resume)
+    executor = MakeTuningExecutor(backend, workers, address, scenario, controller)
+    try:
+        Tuner(space, settings, executor, EvaluateContactTask, store, progress).Run()
+        best = BestPoint(store.Trials(), settings.repeats)
+        if best is None:
+            raise RuntimeError(f"{store.path}: no point had all its repeats succeed")
+        summary = _Summarise(out, store, best, space, settings, scenario, controller,
+                             executor, recheck)
+    finally:
+        executor.close()
+    return summary
+
+
+def _Summarise(out, store, best, space, settings, scenario, controller, executor,
+               recheck):
+    round_, candidate, mean, group = best
+    gains = group[0]["gains"]
+    (out / "best.yaml").write_text(yaml.safe_dump(
+        GainsAsParams(gains, controller), sort_keys=False, default_flow_style=None))
+    default = DefaultGains(scenario, controller)
+    # fresh seeds: a stream no round uses; the same for the best and the defaults
+    tasks = [dict(gains=g, seed=EvaluationSeed(settings.seed, RECHECK_STREAM, 0, r))
+             for g in (gains, default) for r in range(recheck)]
+    results = executor.map(EvaluateContactTask, tasks)
+
+    def Stats(part):
+        costs = [r["cost"] for r in part if r["status"] == "ok"]
+        return dict(mean=float(np.mean(costs)) if costs else None,
+                    std=float(np.std(costs)) if costs else None,
+                    succeeded=len(costs), runs=len(part))
+
+    trials = store.Trials()
+    summary = dict(
+        controller=controller, evaluations=len(trials),
+        failed=sum(t["status"] != "ok" for t in trials),
+        best=dict(round=round_, candidate=candidate, mean_cost=mean,
+                  theta=dict(zip(space.names, group[0]["theta"])), gains=gains),
+        recheck=Stats(results[:recheck]), default_gains=Stats(results[recheck:]))
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    history = BestSoFar(trials, settings.repeats)
+    forces = executor.map(EvaluateContactTask, [
+        dict(gains=h["gains"], seed=h["seed"], keep_force=True) for h in history])
+    _PlotBestSoFar(out / "best_so_far.png", trials, history)
+    _PlotForces(out / "best_forces.png", history, forces)
+    (out / "table.md").write_text(_Table(history))
+    return summary
+
+
+def BestSoFar(trials: list[dict], repeats: int) -> list[dict]:
+    """The points that became the best (lowest mean over all their repeats), in
+    order: evaluation count when they did, mean cost and metrics, gains, seed."""
+    groups, history, best = {}, [], None
+    for count, t in enumerate(trials, start=1):
+        key = (t["round"], t["candidate"])
+        groups.setdefault(key, []).append(t)
+        group = groups[key]
+        if len(group) < repeats or any(g["status"] != "ok" for g in group):
+            continue
+        mean = float(np.mean([g["cost"] for g in group]))
+        if best is None or mean < best:
+            best = mean
+            metrics = {m: float(np.mean([g["metrics"][m] for g in group]))
+                       for m in METRICS}
+            history.append(dict(iteration=count, cost=mean, metrics=metrics,
+                                gains=group[0]["gains"], seed=group[0]["seed"]))
+    return history
+
+
+def _Table(history) -> str:
+    lines = ["| iteration | cost | PF (N) | ST (ms) | LCT (ms) | QC (N²) | QS (N²) |",
+             "|---|---|---|---|---|---|---|"]
+    for h in history:
+        m = h["metrics"]
+        lines.append(f"| {h['iteration']} | {h['cost']:.1f} | {m['peak_force']:.1f} | "
+                     f"{1e3 * m['settling_time']:.0f} | "
+                     f"{1e3 * m['contact_loss_time']:.0f} | "
+                     f"{m['transient_quality']:.2f} | {m['settling_quality']:.4f} |")
+    return "\n".join(lines) + "\n"
+
+
+def _PlotBestSoFar(path, trials, history):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ok = [(i, t["cost"]) for i, t in enumerate(trials, start=1) if t["status"] == "ok"]
+    failed = [i for i, t in enumerate(trials, start=1) if t["status"] != "ok"]
+    if ok:
+        ax.plot(*zip(*ok), "o", ms=3, color="0.6", label="evaluations")
+    steps = [(h["iteration"], h["cost"]) for h in history]
+    x = [s[0] for s in steps] + [len(trials)]
+    y = [s[1] for s in steps] + [steps[-1][1]]
+    ax.step(x, y, where="post", color="tab:blue", label="best so far (mean)")
+    if failed:
+        top = max(c for _, c in ok) if ok else 1.0
+        ax.plot(failed, [top] * len(failed), "x", color="tab:red", label="failed")
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("cost (eq. 3.1)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _PlotForces(path, history, forces):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(len(history), 1, figsize=(8, 1.6 * len(history) + 0.6),
+                             sharex=True, squeeze=False)
+    for ax, h, f in zip(axes[:, 0], history, forces):
+        if f["status"] == "ok":
+            ax.plot(*f["force"], lw=0.8)
+        ax.set_ylabel("N")
+        ax.set_title(f"evaluation {h['iteration']}: cost {h['cost']:.0f}", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
