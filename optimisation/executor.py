@@ -72,7 +72,11 @@ class RayExecutor:
     worker process before its first item, like the pool's initializer."""
 
     def __init__(self, address=None, initializer=None, initargs=(), workers=None):
-        import ray
+        try:
+            import ray
+        except ImportError:
+            raise ValueError("--backend ray needs Ray: pip install "
+                             "'drakeloop[ray]'") from None
         if not ray.is_initialized():
             ray.init(address=address, num_cpus=None if address else workers,
                      include_dashboard=False, log_to_driver=False,

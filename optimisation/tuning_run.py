@@ -121,7 +121,8 @@ def _Summarise(out, store, best, space, settings, scenario, controller, executor
     history = BestSoFar(trials, settings.repeats)
     forces = executor.map(EvaluateContactTask, [
         dict(gains=h["gains"], seed=h["seed"], keep_force=True) for h in history])
-    _PlotBestSoFar(out / "best_so_far.png", trials, history)
+    _PlotBestSoFar(out / "best_so_far.png", trials, history,
+                   summary["default_gains"]["mean"])
     _PlotForces(out / "best_forces.png", history, forces)
     (out / "table.md").write_text(_Table(history))
     return summary
@@ -159,7 +160,7 @@ def _Table(history) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _PlotBestSoFar(path, trials, history):
+def _PlotBestSoFar(path, trials, history, default_cost):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -172,6 +173,9 @@ def _PlotBestSoFar(path, trials, history):
     x = [s[0] for s in steps] + [len(trials)]
     y = [s[1] for s in steps] + [steps[-1][1]]
     ax.step(x, y, where="post", color="tab:blue", label="best so far (mean)")
+    if default_cost is not None:
+        ax.axhline(default_cost, color="k", ls="--", lw=0.8,
+                   label="default gains (re-check seeds)")
     if failed:
         top = max(c for _, c in ok) if ok else 1.0
         ax.plot(failed, [top] * len(failed), "x", color="tab:red", label="failed")
