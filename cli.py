@@ -152,6 +152,9 @@ def _Parser() -> argparse.ArgumentParser:
     experiment.add_argument("--params", type=Path,
                             help="YAML of scenario fields to override")
     experiment.add_argument("--duration", type=float, help="s (default 15)")
+    experiment.add_argument("--controller", default="impedance",
+                            choices=["impedance", "qp"],
+                            help="the seed's impedance loop or the QP baseline")
     experiment.add_argument("--no-braking", action="store_true",
                             help="the vanilla regulator of eq. 2.17")
     experiment.add_argument("--meshcat", action="store_true",
@@ -173,7 +176,8 @@ def _Run(scenario, args):
     with tqdm(total=scenario.duration, unit="sim s", desc="contact-1d",
               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}]") as bar:
         run = RunContact1d(
-            scenario, meshcat=meshcat,
+            scenario, meshcat=meshcat, controller=getattr(args, "controller",
+                                                          "impedance"),
             progress=lambda t: bar.update(t - bar.n))
     written = WriteContactOutputs(run, args.out, meshcat=meshcat)
     print(json.dumps(run.metrics.AsDict() | {"cost": run.cost}, indent=2))

@@ -12,7 +12,8 @@ from drakeloop.logs import WriteLog  # noqa: E402
 
 
 def PlotForce(run, path: Path, title: str = "1-D contact experiment") -> Path:
-    """Normal force and brake factor against time, with the metrics marked."""
+    """Normal force and brake factor (QP: joint torques) against time, with the
+    metrics marked."""
     log, m = run.log, run.metrics
     fig, (ax, ax_brake) = plt.subplots(
         2, 1, sharex=True, figsize=(9, 5.5), height_ratios=[3, 1])
@@ -29,8 +30,13 @@ def PlotForce(run, path: Path, title: str = "1-D contact experiment") -> Path:
     ax.set_title(f"{title}: cost {run.cost:.1f}")
     ax.legend(loc="lower right", fontsize=8)
     ax.grid(alpha=0.3)
-    ax_brake.plot(log["t"], log["brake_factor"], color="purple", lw=1.0)
-    ax_brake.set_ylabel("brake α")
+    if "brake_factor" in log:
+        ax_brake.plot(log["t"], log["brake_factor"], color="purple", lw=1.0)
+        ax_brake.set_ylabel("brake α")
+    else:  # the QP baseline: its torques instead
+        for column in [c for c in log.columns if c.startswith("tau_")]:
+            ax_brake.plot(log["t"], log[column], lw=0.8)
+        ax_brake.set_ylabel("torque [N·m]")
     ax_brake.set_xlabel("t [s]")
     ax_brake.grid(alpha=0.3)
     fig.tight_layout()

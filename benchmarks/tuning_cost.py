@@ -1,0 +1,63 @@
+"""What a tuning run costs: parallel evaluations and the tuner's own overhead.
+
+Prints, measured in this one run on the tuning scenario (the contact experiment
+with a noisy sensor, 15 s per run): the time of one evaluation; the wall time of
+a batch of 4 evaluations with 1 and 2 local workers and with Ray (a local
+cluster of 2 CPUs), each as a speed-up over 4 × one evaluation; and the
+tuner's overhead per round (GP fit and acquisition, q = 1 and q = 2 after 20
+evaluations) relative to one evaluation.
+
+    .venv/bin/python benchmarks/tuning_cost.py
+"""
+
+import time
+
+import numpy as np
+
+from drakeloop.optimisation.bayes_tuner import ProposeBatch, TunerSettings
+from drakeloop.optimisation.contact_tuning import (
+    Configure,
+    DefaultGains,
+    EvaluateContactTask,
+    TuningScenario,
+)
+from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
+
+
+def main():
+    scenario = TuningScenario()
+    Configure(scenario, "impedance")
+    gains = DefaultGains(scenario, "impedance")
+    EvaluateContactTask(dict(gains=gains, seed=0))  # builds the diagram
+    start = time.perf_counter()
+    EvaluateContactTask(dict(gains=gains, seed=1))
+    one = time.perf_counter() - start
+    print(f"one evaluation: {one:.2f} s")
+    tasks = [dict(gains=gains, seed=seed) for seed in range(2, 6)]
+    for name, make in (
+            ("1 local worker", lambda: MakeExecutor(1)),
+            ("2 local workers", lambda: MakeExecutor(
+                2, initializer=Configure, initargs=(scenario, "impedance"))),
+            ("Ray, 2 CPUs", lambda: RayExecutor(None, Configure,
+                                                (scenario, "impedance"), 2))):
+        executor = make()
+        executor.map(EvaluateContactTask, tasks[:2])  # warm: workers build once
+        start = time.perf_counter()
+        executor.map(EvaluateContactTask, tasks)
+        wall = time.perf_counter() - start
+        executor.close()
+        print(f"batch of 4, {name}: {wall:.1f} s, speed-up {4 * one / wall:.2f}×")
+    rng = np.random.default_rng(0)
+    X = rng.uniform(size=(20, 7))
+    costs = 1000 + 500 * np.sum((X - 0.4) ** 2, axis=1) + rng.normal(0, 30, 20)
+    ProposeBatch(X, costs, np.zeros((0, 7)), 1, TunerSettings(), seed=1)  # imports
+    for q in (1, 2):
+        start = time.perf_counter()
+        ProposeBatch(X, costs, np.zeros((0, 7)), q, TunerSettings(), seed=0)
+        overhead = time.perf_counter() - start
+        print(f"tuner round (GP fit + acquisition, q = {q}, 20 points): "
+              f"{overhead:.2f} s = {overhead / one:.2f} evaluations")
+
+
+if __name__ == "__main__":
+    main()
