@@ -232,6 +232,11 @@ def ApplyEffects(loop: Diagram, root_context) -> None:
         handle.Set(root_context, values)
 
 
+def StartGeometry(scenario: Scenario) -> ContactGeometry:
+    """Where the scenario's runs start (from a station built for the purpose)."""
+    return AddArmStation(DiagramBuilder(), scenario, torque_controlled=True).geometry
+
+
 def ContactReference(scenario: Scenario, geometry: ContactGeometry) -> PiecewisePose:
     """The contact experiment's reference: the start pose held
     `start_height + reference_depth` lower, inside the surface."""

@@ -8,6 +8,7 @@ sampled every 10 ms, is the tool's reference. The run lasts the path and
 `SETTLE` more seconds; the score is the tool's position error to the timed path.
 """
 
+import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -20,7 +21,7 @@ from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_experiment import CONTROLLERS, DivergenceMonitor
-from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
+from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop, StartGeometry
 from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
 from drakeloop.diagrams.scenario import ROBOTS, Scenario
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
@@ -51,8 +52,7 @@ def TrackingPath(scenario: Scenario) -> tuple[TimedPath, PiecewisePose]:
     robot_spec = ROBOTS[scenario.robot]
     urdf = FindAsset(robot_spec.urdf)
     kinematics = ArmKinematics(urdf, robot_spec.tool_frame)
-    start = AddArmStation(DiagramBuilder(), scenario,
-                          torque_controlled=True).geometry
+    start = StartGeometry(scenario)
     q = [start.q0]
     R = start.X_WT0.rotation().matrix()
     for offset in OFFSETS[1:]:
@@ -75,8 +75,8 @@ def RunTracking(scenario: Scenario, controller: str = "impedance") -> TrackingRu
     if controller not in CONTROLLERS:
         raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
     timed, reference = TrackingPath(scenario)
-    run = Scenario(**{**vars(scenario), "motion_period": scenario.controller_period,
-                      "duration": timed.duration + SETTLE})
+    run = dataclasses.replace(scenario, motion_period=scenario.controller_period,
+                              duration=timed.duration + SETTLE)
     make = MakeImpedanceLoop if controller == "impedance" else MakeQpContactLoop
     builder = DiagramBuilder()
     loop = builder.AddNamedSystem(f"{controller}_loop",

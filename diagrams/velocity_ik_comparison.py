@@ -19,10 +19,9 @@ from pydrake.multibody.inverse_kinematics import (
     DifferentialInverseKinematicsStatus,
     DoDifferentialInverseKinematics,
 )
-from pydrake.systems.framework import DiagramBuilder
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import AddArmStation
+from drakeloop.diagrams.impedance_loop import StartGeometry
 from drakeloop.diagrams.scenario import ROBOTS, Scenario
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._impedance_math import DampedPseudoInverseVelocity
@@ -75,7 +74,7 @@ def RunVelocityIk(method: str, scenario: Scenario, *, direction=(0.0, 1.0, 0.0),
     spec = ROBOTS[scenario.robot]
     robot = PinocchioRobot(FindAsset(spec.urdf))
     frame = robot.FrameId(spec.tool_frame)
-    start = AddArmStation(DiagramBuilder(), scenario, torque_controlled=True).geometry
+    start = StartGeometry(scenario)
     h = scenario.controller_period
     limit = np.full(robot.n, velocity_limit)
     line = np.asarray(direction, float) / np.linalg.norm(direction)
