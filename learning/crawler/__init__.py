@@ -1,0 +1,1 @@
+"""drakeloop.learning.crawler: the magnetic crawler's velocity-control learning."""

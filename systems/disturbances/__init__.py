@@ -1,0 +1,1 @@
+"""drakeloop.systems.disturbances: forces from the outside world."""
