@@ -1,0 +1,21 @@
+"""The explicit package list in pyproject.toml names every package folder, so a
+regular (wheel) install has all of them."""
+
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_every_package_folder_is_listed():
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())
+                 ["tool"]["setuptools"]["packages"])
+    found = {"drakeloop"}
+    for init in ROOT.rglob("__init__.py"):
+        relative = init.parent.relative_to(ROOT)
+        if relative.parts and relative.parts[0] in ("tests", "build", "benchmarks") \
+                or any(p.startswith(".") for p in relative.parts):
+            continue
+        if relative.parts:
+            found.add(".".join(("drakeloop", *relative.parts)))
+    assert found - listed == set(), f"not in pyproject.toml: {sorted(found - listed)}"
