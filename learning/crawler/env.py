@@ -1,0 +1,116 @@
+"""The crawler's velocity-tracking task as a gymnasium environment (crawler
+seed, section 4.3), a thin wrapper of our own around the Drake diagram.
+
+Observation [v̂, ω̂, v_cmd, ω_cmd] (the measured base velocity and the command);
+action the two wheel speeds in [−1, 1], scaled to ±8 rad/s; 20 Hz control; a new
+command, v ∈ [−0.2, 0.2] m/s and ω ∈ [−1, 1] rad/s, every 250 steps; a random
+heading and caster angle at reset; the Gaussian-mixture reward of eq. 4.3 on the
+measured velocity, as the seed computes it; 3000 steps (150 s at 20 Hz; the
+seed's 3000 steps at its 20 Hz) then truncated. A simulator failure ends the
+episode as terminated, with the reason in `info["failure"]`.
+
+Not `pydrake.gym.DrakeGymEnv`: it never calls `info_handler` and reports a
+solver failure as truncation (DESIGN.md). The diagram is built once; `reset`
+makes a fresh Context (the sensor noise seeded from `reset`'s seed).
+"""
+
+import gymnasium as gym
+import numpy as np
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import Simulator
+
+from drakeloop.diagrams.crawler_loop import CrawlerParams, MakeCrawlerLoop, StartPose
+from drakeloop.learning.crawler.reward import GaussianMixtureReward
+
+WHEEL_SPEED = 8.0  # rad/s at action ±1 (0.2 m/s at r = 2.5 cm)
+NOISE = dict(noise_std=[0.005, 0.02], bias_amplitude=[0.005, 0.02], bias_period=10.0)
+# The seed gives the kinds, not the sizes, of noise and tether forces: ours.
+VARIANTS = {
+    "ideal": CrawlerParams(),
+    "noisy": CrawlerParams(**NOISE),
+    "wall-noisy": CrawlerParams(surface="wall", **NOISE),
+    "tether-constant": CrawlerParams(surface="wall", tether="constant",
+                                     tether_force=20.0, tether_anchor=[0.0, 0.0, 0.0],
+                                     **NOISE),
+    "tether-impulse": CrawlerParams(surface="wall", tether="impulse",
+                                    tether_force=40.0, tether_anchor=[0.0, 0.0, 0.0],
+                                    **NOISE),
+    "tether-sinusoidal": CrawlerParams(surface="wall", tether="sinusoidal",
+                                       tether_force=20.0,
+                                       tether_anchor=[0.0, 0.0, 0.0], **NOISE),
+}
+
+
+def EnvId(variant: str) -> str:
+    return f"drakeloop/Crawler-{variant}-v0"
+
+
+class CrawlerEnv(gym.Env):
+    metadata = {"render_modes": []}
+
+    def __init__(self, variant="ideal", episode_steps=3000, command_every=250):
+        if variant not in VARIANTS:
+            raise ValueError(f"variant '{variant}': known are {sorted(VARIANTS)}")
+        self.variant, self.params = variant, VARIANTS[variant]
+        self._episode_steps, self._command_every = episode_steps, command_every
+        self._loop = MakeCrawlerLoop(self.params, wheel_speed_input=True)
+        self._simulator = Simulator(self._loop.diagram)
+        self._input = self._loop.diagram.GetInputPort("wheel_speed_command")
+        self._measured = self._loop.diagram.GetOutputPort("measured_velocity")
+        high = np.array([1.0, 5.0, 0.2, 1.0], dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+
+    def _NewCommand(self):
+        self._command = np.array([self.np_random.uniform(-0.2, 0.2),
+                                  self.np_random.uniform(-1.0, 1.0)])
+
+    def _Observation(self):
+        measured = self._measured.Eval(self._simulator.get_context())
+        return np.clip(np.concatenate([measured, self._command]),
+                       self.observation_space.low,
+                       self.observation_space.high).astype(np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        diagram, plant = self._loop.diagram, self._loop.plant
+        context = diagram.CreateDefaultContext()
+        diagram.SetRandomContext(context, RandomGenerator(
+            int(self.np_random.integers(0, 2 ** 31 - 1))))
+        plant_context = plant.GetMyMutableContextFromRoot(context)
+        heading = self.np_random.uniform(-np.pi, np.pi)
+        plant.SetFreeBodyPose(plant_context, self._loop.base,
+                              StartPose(self.params, heading))
+        plant.GetJointByName("caster_swivel_joint").set_angle(
+            plant_context, self.np_random.uniform(-np.pi, np.pi))
+        self._input.FixValue(context, np.zeros(2))
+        self._simulator.reset_context(context)
+        self._simulator.Initialize()
+        self._steps = 0
+        self._NewCommand()
+        return self._Observation(), {"heading": heading}
+
+    def step(self, action):
+        context = self._simulator.get_mutable_context()
+        wheel_speeds = WHEEL_SPEED * np.clip(np.asarray(action, float), -1.0, 1.0)
+        self._input.FixValue(context, wheel_speeds)
+        try:
+            self._simulator.AdvanceTo(context.get_time() + self.params.control_period)
+        except RuntimeError as e:
+            return (np.zeros(4, np.float32), 0.0, True, False,
+                    {"failure": f"simulator failed at t = {context.get_time():.3f} s: "
+                                f"{e}"})
+        observation = self._Observation()
+        reward = float(GaussianMixtureReward(observation[0] - self._command[0],
+                                             observation[1] - self._command[1]))
+        self._steps += 1
+        if self._steps % self._command_every == 0:
+            self._NewCommand()
+            observation = self._Observation()
+        truncated = self._steps >= self._episode_steps
+        return observation, reward, False, truncated, {}
+
+
+for _variant in VARIANTS:
+    gym.register(id=EnvId(_variant), entry_point=CrawlerEnv,
+                 kwargs=dict(variant=_variant))
