@@ -134,8 +134,12 @@ class Tuner:
         if round_ == 0:
             sobol = SobolEngine(d, scramble=True, seed=self.settings.seed)
             return sobol.draw(count, dtype=torch.float64).numpy()
-        ok = [t for t in self.store.Trials() if t["status"] == "ok"]
-        failed = [t for t in self.store.Trials() if t["status"] != "ok"]
+        # in a fixed order, whatever order parallel evaluations finished in, so
+        # that a resumed run proposes exactly what an uninterrupted one did
+        trials = sorted(self.store.Trials(),
+                        key=lambda t: (t["round"], t["candidate"], t["repeat"]))
+        ok = [t for t in trials if t["status"] == "ok"]
+        failed = [t for t in trials if t["status"] != "ok"]
         if len(ok) < 2:  # nothing to model yet: more of the Sobol sequence
             sobol = SobolEngine(d, scramble=True, seed=self.settings.seed)
             sobol.fast_forward(self._Planned(self.store.Rounds())
