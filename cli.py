@@ -147,6 +147,29 @@ def _Parser() -> argparse.ArgumentParser:
                       help="continue the run stored in --out")
     tune.add_argument("--out", required=True, type=Path)
 
+    crawler = verbs.add_parser("crawler", help="the magnetic crawler: PPO velocity "
+                                               "control and its evaluation")
+    crawler_verbs = crawler.add_subparsers(dest="crawler_verb", required=True)
+    train = crawler_verbs.add_parser("train", help="train PPO (resumes from the "
+                                                   "latest checkpoint in --out)")
+    train.add_argument("--env", default="ideal",
+                       help="variant: ideal, noisy, wall-noisy, tether-constant, "
+                            "tether-impulse, tether-sinusoidal")
+    train.add_argument("--residual", action="store_true",
+                       help="learn a correction to IVK")
+    train.add_argument("--steps", type=int, required=True, help="environment steps")
+    train.add_argument("--workers", type=int, default=2, help="subprocess envs")
+    train.add_argument("--checkpoint-every", type=int, default=10_000)
+    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--out", required=True, type=Path)
+    evaluate = crawler_verbs.add_parser("eval", help="RMSE over a grid of commands")
+    evaluate.add_argument("--policy", required=True, help="a trained folder or 'ivk'")
+    evaluate.add_argument("--env", default="ideal")
+    evaluate.add_argument("--grid", type=int, default=21)
+    evaluate.add_argument("--settle", type=int, default=50)
+    evaluate.add_argument("--steps", type=int, default=200)
+    evaluate.add_argument("--out", required=True, type=Path)
+
     experiment = verbs.add_parser("experiment", help="run a named experiment")
     experiment.add_argument("name", choices=["contact-1d"])
     experiment.add_argument("--params", type=Path,
@@ -381,6 +404,33 @@ def _ActuatorNet(args) -> int:
     return 0
 
 
+def _Crawler(args) -> int:
+    from drakeloop.learning.crawler.env import VARIANTS
+    if args.env not in VARIANTS:
+        raise ValueError(f"--env '{args.env}': known are {sorted(VARIANTS)}")
+    if args.crawler_verb == "train":
+        from tqdm import tqdm
+
+        from drakeloop.learning.crawler.ppo import Train
+        with tqdm(total=args.steps, desc="training", unit="step") as bar:
+            model = Train(args.env, args.out, args.steps, residual=args.residual,
+                          workers=args.workers, seed=args.seed,
+                          checkpoint_every=args.checkpoint_every,
+                          progress=lambda n: bar.update(n - bar.n))
+        print(f"policy after {model.num_timesteps} steps: "
+              f"{(args.out / 'policy.zip').resolve()}")
+        return 0
+    from drakeloop.learning.crawler.ppo import EvaluateGrid, Policy, WriteEvaluation
+    result = EvaluateGrid(Policy(args.policy), args.env, grid=args.grid,
+                          settle=args.settle, steps=args.steps)
+    written = WriteEvaluation(result, args.out, f"{args.policy} on {args.env}")
+    summary = json.loads(written[0].read_text())
+    print(f"RMSE over the grid: linear {summary['rmse_v']:.4g} m/s, angular "
+          f"{summary['rmse_w']:.4g} rad/s")
+    print(f"outputs: {', '.join(str(p.resolve()) for p in written)}")
+    return 0
+
+
 def _Tune(args) -> int:
     from tqdm import tqdm
 
@@ -459,6 +509,8 @@ def main(argv=None) -> int:
             return _Compare(args)
         if args.verb == "tune":
             return _Tune(args)
+        if args.verb == "crawler":
+            return _Crawler(args)
         if args.verb == "simulate" and _IsJointScenario(args.scenario):
             return _SimulateJoints(args)
     except (ScenarioError, LogError, FileNotFoundError, ValueError) as e:

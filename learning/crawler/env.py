@@ -5,9 +5,11 @@ Observation [v̂, ω̂, v_cmd, ω_cmd] (the measured base velocity and the comma
 action the two wheel speeds in [−1, 1], scaled to ±8 rad/s; 20 Hz control; a new
 command, v ∈ [−0.2, 0.2] m/s and ω ∈ [−1, 1] rad/s, every 250 steps; a random
 heading and caster angle at reset; the Gaussian-mixture reward of eq. 4.3 on the
-measured velocity, as the seed computes it; 3000 steps (150 s at 20 Hz; the
-seed's 3000 steps at its 20 Hz) then truncated. A simulator failure ends the
-episode as terminated, with the reason in `info["failure"]`.
+measured velocity, as the seed computes it; 3000 steps (150 s at 20 Hz: the
+seed gives 3000 steps and 50 s, which disagree at 20 Hz) then truncated. A simulator failure ends the
+episode as terminated, with the reason in `info["failure"]`; otherwise
+`info["velocity"]` is the true [v, ω]. `reset(options={"command": [v, ω]})` holds
+one command for the episode (evaluation).
 
 Not `pydrake.gym.DrakeGymEnv`: it never calls `info_handler` and reports a
 solver failure as truncation (DESIGN.md). The diagram is built once; `reset`
@@ -87,7 +89,11 @@ class CrawlerEnv(gym.Env):
         self._simulator.reset_context(context)
         self._simulator.Initialize()
         self._steps = 0
-        self._NewCommand()
+        self._fixed = options is not None and "command" in options
+        if self._fixed:  # an evaluation: one command, held
+            self._command = np.asarray(options["command"], float)
+        else:
+            self._NewCommand()
         return self._Observation(), {"heading": heading}
 
     def step(self, action):
@@ -104,11 +110,13 @@ class CrawlerEnv(gym.Env):
         reward = float(GaussianMixtureReward(observation[0] - self._command[0],
                                              observation[1] - self._command[1]))
         self._steps += 1
-        if self._steps % self._command_every == 0:
+        if not self._fixed and self._steps % self._command_every == 0:
             self._NewCommand()
             observation = self._Observation()
         truncated = self._steps >= self._episode_steps
-        return observation, reward, False, truncated, {}
+        true = self._loop.diagram.GetOutputPort("velocity").Eval(
+            self._simulator.get_context())
+        return observation, reward, False, truncated, {"velocity": true.copy()}
 
 
 for _variant in VARIANTS:

@@ -1,0 +1,173 @@
+"""PPO velocity control of the crawler (Stable-Baselines3), its residual variant,
+and the evaluation over a grid of commands (crawler seed, sections 4.4, 5.3).
+
+Defaults from the seed's appendix B: an actor-critic MLP of [256, 256, 128] ReLU
+units, γ 0.99, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus,
+gradient norm 1.0, 8 epochs per update. The seed's horizon of 32 steps suits its
+1024 parallel actors; with a few CPU workers we collect 512 steps per worker per
+update. Observations are not normalised (they are O(1) already).
+
+The residual policy acts through `ResidualIvk`: action = IVK(command) / 8 rad/s +
+`RESIDUAL_SCALE` · policy output, clipped to [−1, 1], so it starts as IVK and
+learns a correction.
+"""
+
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from drakeloop.learning.crawler.env import WHEEL_SPEED, CrawlerEnv
+from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
+
+RESIDUAL_SCALE = 0.25
+PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
+                    gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
+                    max_grad_norm=1.0)
+
+
+def IvkAction(observation) -> np.ndarray:
+    """The IVK baseline as an action in [−1, 1] from an observation."""
+    return np.clip(WheelSpeeds(observation[2], observation[3]) / WHEEL_SPEED, -1, 1)
+
+
+class ResidualIvk(gym.Wrapper):
+    def __init__(self, env):
+        super().__init__(env)
+        self._observation = None
+
+    def reset(self, **kwargs):
+        self._observation, info = self.env.reset(**kwargs)
+        return self._observation, info
+
+    def step(self, action):
+        total = np.clip(IvkAction(self._observation)
+                        + RESIDUAL_SCALE * np.asarray(action, float), -1.0, 1.0)
+        self._observation, *rest = self.env.step(total)
+        return (self._observation, *rest)
+
+
+def MakeEnv(variant: str, residual: bool, **kwargs):
+    env = CrawlerEnv(variant, **kwargs)
+    return ResidualIvk(env) if residual else env
+
+
+def _Checkpoints(out: Path) -> list[Path]:
+    return sorted((out / "checkpoints").glob("ppo_*_steps.zip"),
+                  key=lambda p: int(p.stem.split("_")[1]))
+
+
+def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
+          checkpoint_every=10_000, progress=None):
+    """Trains (or resumes from the latest checkpoint in `out`) to `steps` total
+    environment steps; writes `policy.zip` and `policy.json`."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    vec = make_vec_env(MakeEnv, n_envs=workers, seed=seed,
+                       env_kwargs=dict(variant=variant, residual=residual),
+                       vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    checkpoints = _Checkpoints(out)
+    if checkpoints:
+        model = PPO.load(checkpoints[-1], env=vec)
+    else:
+        model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
+            net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU), **PPO_DEFAULTS)
+
+    class Progress(BaseCallback):
+        def _on_step(self):
+            if progress is not None:
+                progress(self.num_timesteps)
+            return True
+
+    done = model.num_timesteps
+    if steps > done:
+        model.learn(steps - done, reset_num_timesteps=False, callback=[
+            CheckpointCallback(max(checkpoint_every // workers, 1),
+                               str(out / "checkpoints"), name_prefix="ppo"),
+            Progress()])
+    vec.close()
+    model.save(out / "policy.zip")
+    (out / "policy.json").write_text(json.dumps(dict(
+        variant=variant, residual=residual, steps=int(model.num_timesteps),
+        seed=seed), indent=2))
+    return model
+
+
+class Policy:
+    """A trained policy folder, or "ivk": observation → action in [−1, 1]."""
+
+    def __init__(self, source):
+        self.residual = False
+        self._model = None
+        if str(source) != "ivk":
+            from stable_baselines3 import PPO
+            meta = json.loads((Path(source) / "policy.json").read_text())
+            self.residual = meta["residual"]
+            self._model = PPO.load(Path(source) / "policy.zip", device="cpu")
+
+    def __call__(self, observation) -> np.ndarray:
+        if self._model is None:
+            return IvkAction(observation)
+        action, _ = self._model.predict(observation, deterministic=True)
+        if self.residual:
+            return np.clip(IvkAction(observation) + RESIDUAL_SCALE * action, -1, 1)
+        return action
+
+
+def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
+                 seed=0) -> dict:
+    """For each of grid × grid commands (v ∈ [−0.2, 0.2] m/s, ω ∈ [−1, 1] rad/s),
+    `settle` steps then `steps` scored: RMSE of the true base velocity to the
+    command, and the mean velocities (the seed's section 5.3)."""
+    env = CrawlerEnv(variant, episode_steps=settle + steps)
+    vs, ws = np.linspace(-0.2, 0.2, grid), np.linspace(-1.0, 1.0, grid)
+    shape = (grid, grid)
+    result = {k: np.zeros(shape) for k in ("rmse_v", "rmse_w", "mean_v", "mean_w")}
+    for i, v in enumerate(vs):
+        for j, w in enumerate(ws):
+            observation, _ = env.reset(seed=seed + i * grid + j,
+                                       options=dict(command=[v, w]))
+            true = []
+            for k in range(settle + steps):
+                observation, _, terminated, _, info = env.step(policy(observation))
+                if terminated:
+                    raise RuntimeError(f"command ({v}, {w}): {info['failure']}")
+                if k >= settle:
+                    true.append(info["velocity"])
+            true = np.array(true)
+            result["rmse_v"][i, j] = np.sqrt(np.mean((true[:, 0] - v) ** 2))
+            result["rmse_w"][i, j] = np.sqrt(np.mean((true[:, 1] - w) ** 2))
+            result["mean_v"][i, j], result["mean_w"][i, j] = true.mean(axis=0)
+    return dict(v=vs, w=ws, **result)
+
+
+def WriteEvaluation(result: dict, out, title: str) -> list[Path]:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    summary = dict(title=title, rmse_v=float(np.sqrt(np.mean(result["rmse_v"] ** 2))),
+                   rmse_w=float(np.sqrt(np.mean(result["rmse_w"] ** 2))),
+                   grid={k: np.asarray(v).tolist() for k, v in result.items()})
+    (out / "evaluation.json").write_text(json.dumps(summary, indent=2))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    extent = [result["w"][0], result["w"][-1], result["v"][0], result["v"][-1]]
+    for ax, key, label in ((axes[0], "rmse_v", "linear RMSE (m/s)"),
+                           (axes[1], "rmse_w", "angular RMSE (rad/s)")):
+        image = ax.imshow(result[key], origin="lower", extent=extent, aspect="auto")
+        fig.colorbar(image, ax=ax, label=label)
+        ax.set_xlabel("commanded ω (rad/s)")
+        ax.set_ylabel("commanded v (m/s)")
+        ax.set_title(f"{title}: {label.split()[0]} {summary[key]:.3g}")
+    fig.tight_layout()
+    fig.savefig(out / "heatmaps.png", dpi=110)
+    plt.close(fig)
+    return [out / "evaluation.json", out / "heatmaps.png"]

@@ -1,0 +1,46 @@
+"""Crawler PPO: the residual action, resumable training, the grid evaluation."""
+
+import json
+
+import numpy as np
+
+from drakeloop.cli import main
+from drakeloop.learning.crawler.env import CrawlerEnv
+from drakeloop.learning.crawler.ppo import RESIDUAL_SCALE, IvkAction, ResidualIvk
+
+
+def test_residual_action_is_ivk_plus_the_scaled_correction():
+    env = ResidualIvk(CrawlerEnv("ideal", episode_steps=5))
+    observation, _ = env.reset(seed=0, options=dict(command=[0.1, 0.5]))
+    sent = []
+    env.env.step = lambda action: (sent.append(action) or (observation, 0.0, False,
+                                                           False, {}))
+    env.step(np.array([0.4, -0.4]))
+    # IVK: (0.1/0.025 ∓ 0.14·0.5/0.05) / 8 = (4 ∓ 1.4) / 8
+    expected = np.array([2.6, 5.4]) / 8 + RESIDUAL_SCALE * np.array([0.4, -0.4])
+    np.testing.assert_allclose(sent[0], expected)
+    np.testing.assert_allclose(IvkAction(observation), [2.6 / 8, 5.4 / 8])
+
+
+def test_training_resumes_from_its_checkpoint(tmp_path):
+    out = tmp_path / "ppo"
+    common = ["crawler", "train", "--env", "ideal", "--workers", "1",
+              "--checkpoint-every", "256", "--out", str(out)]
+    assert main([*common, "--steps", "512"]) == 0
+    assert json.loads((out / "policy.json").read_text())["steps"] == 512
+    assert main([*common, "--steps", "1024"]) == 0  # continues, does not restart
+    assert json.loads((out / "policy.json").read_text())["steps"] == 1024
+    steps = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("*.zip"))
+    assert steps == [256, 512, 768, 1024]
+
+
+def test_ivk_grid_evaluation(tmp_path):
+    assert main(["crawler", "eval", "--policy", "ivk", "--env", "ideal", "--grid", "3",
+                 "--settle", "10", "--steps", "20", "--out", str(tmp_path)]) == 0
+    result = json.loads((tmp_path / "evaluation.json").read_text())
+    rmse_v, rmse_w = np.array(result["grid"]["rmse_v"]), np.array(result["grid"]["rmse_w"])
+    assert rmse_v[1, 1] < 0.005 and rmse_w[1, 1] < 0.01  # standing still
+    # the corners ask 8 ± 2.8 rad/s of the wheels: past their 8 rad/s limit, so
+    # IVK misses the yaw rate there (the seed's IVK weakness)
+    assert rmse_w[0, 0] > 0.3 and rmse_w[2, 2] > 0.3
+    assert (tmp_path / "heatmaps.png").stat().st_size > 10_000
