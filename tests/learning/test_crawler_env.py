@@ -9,8 +9,10 @@ from drakeloop.learning.crawler.env import VARIANTS, WHEEL_SPEED, CrawlerEnv, En
 from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
 
 
-def test_passes_gymnasium_checks():
+def test_passes_gymnasium_and_stable_baselines3_checks():
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
     check_env(CrawlerEnv("noisy", episode_steps=50), skip_render_check=True)
+    sb3_check_env(CrawlerEnv("tether-sinusoidal", episode_steps=50))
 
 
 def test_the_same_seed_gives_the_same_100_step_rollout():
