@@ -5,11 +5,11 @@ Observation [v̂, ω̂, v_cmd, ω_cmd] (the measured base velocity and the comma
 action the two wheel speeds in [−1, 1], scaled to ±8 rad/s; 20 Hz control; a new
 command, v ∈ [−0.2, 0.2] m/s and ω ∈ [−1, 1] rad/s, every 250 steps; a random
 heading and caster angle at reset; the Gaussian-mixture reward of eq. 4.3 on the
-measured velocity, as the seed computes it; 3000 steps (150 s at 20 Hz: the
-seed gives 3000 steps and 50 s, which disagree at 20 Hz) then truncated. A simulator failure ends the
-episode as terminated, with the reason in `info["failure"]`; otherwise
-`info["velocity"]` is the true [v, ω]. `reset(options={"command": [v, ω]})` holds
-one command for the episode (evaluation).
+measured velocity, as the seed computes it; truncated after 3000 steps (150 s at
+20 Hz; the seed's "3000 steps, 50 s" disagree at 20 Hz). A simulator failure
+ends the episode as terminated, with the reason in `info["failure"]`; otherwise
+`info["velocity"]` is the true [v, ω]. `reset(options={"command": [v, ω]})`
+holds one command for the episode (evaluation).
 
 Not `pydrake.gym.DrakeGymEnv`: it never calls `info_handler` and reports a
 solver failure as truncation (DESIGN.md). The diagram is built once; `reset`
