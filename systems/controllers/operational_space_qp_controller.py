@@ -7,7 +7,7 @@ import proxsuite
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
-from drakeloop.systems.controllers._solver_release import ReleaseAtExit
+from drakeloop.systems.controllers._warm_qp import WarmStartedQp
 
 SOLVED, FALLBACK = 0.0, 1.0
 FREE = 1e9  # bound on the task slack (free)
@@ -132,15 +132,14 @@ class OperationalSpaceQpController(LeafSystem):
         self.DeclareVectorOutputPort(
             "frame_acceleration", 6,
             lambda c, o: o.SetFromVector(self._Held(c)[n + 2:]), {self.xd_ticket()})
-        self._qp = None
-        ReleaseAtExit(self)
+        self._solver = WarmStartedQp(2 * n + 6, n + 6, max_iterations=max_iterations,
+                                     timings=True)
         nz = 2 * n + 6
         self._H = np.zeros((nz, nz))
         w = weights
         self._H[np.arange(n), np.arange(n)] = 2 * w.posture
         self._H[np.arange(n, 2 * n), np.arange(n, 2 * n)] = 2 * w.effort
         self._H[np.arange(2 * n, nz), np.arange(2 * n, nz)] = 2 * w.task
-        self._max_iterations = max_iterations
         self._g = np.zeros(nz)
         self._A = np.zeros((n + 6, nz))
         self._A[:n, n:2 * n] = -np.eye(n)
@@ -213,26 +212,15 @@ class OperationalSpaceQpController(LeafSystem):
         the solution's q̈ is kept in `self.acceleration`."""
         n = self._n
         problem = self._Fill(context, q, v)
-        if self._qp is None:
-            self._qp = proxsuite.proxqp.dense.QP(2 * n + 6, n + 6, 0, True)
-            self._qp.settings.max_iter = self._max_iterations
-            self._qp.settings.compute_timings = True
-            self._qp.init(**problem)
-            self._qp.solve()
-            # only now: warm-starting before a first result crashes proxsuite 0.8
-            self._qp.settings.initial_guess = \
-                proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        else:
-            self._qp.update(**problem)
-            self._qp.solve()
-        info = self._qp.results.info
-        tau = self._qp.results.x[n:2 * n]
+        results = self._solver.Solve(problem)
+        info = results.info
+        tau = results.x[n:2 * n]
         if (info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
                 and np.all(np.isfinite(tau))):
             # the solver meets the bounds to its tolerance (~1e-5); the limit is
             # a hard one, so the command is projected onto it
             tau_max = problem["u_box"][n:2 * n]
-            self.acceleration = self._qp.results.x[:n].copy()
+            self.acceleration = results.x[:n].copy()
             return np.clip(tau, -tau_max, tau_max), SOLVED, info.solve_time * 1e-6
         self.acceleration = np.zeros(n)
         return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6

@@ -5,7 +5,7 @@ import proxsuite
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
-from drakeloop.systems.controllers._solver_release import ReleaseAtExit
+from drakeloop.systems.controllers._warm_qp import WarmStartedQp
 
 
 class VelocityQpController(LeafSystem):
@@ -55,8 +55,7 @@ class VelocityQpController(LeafSystem):
         self._state = self.DeclareVectorInputPort("estimated_state", 2 * robot.n)
         self.DeclareVectorOutputPort("joint_velocity_command", robot.n,
                                      self._CalcJointVelocity)
-        self._qp = None
-        ReleaseAtExit(self)
+        self._solver = WarmStartedQp(robot.n, 0)
 
     def Bounds(self, q) -> tuple[np.ndarray, np.ndarray]:
         r = self._robot
@@ -72,19 +71,10 @@ class VelocityQpController(LeafSystem):
 
     def Solve(self, q, twist, damping) -> np.ndarray:
         problem = self.Problem(q, twist, damping)
-        if self._qp is None:
-            self._qp = proxsuite.proxqp.dense.QP(self._n, 0, 0, True)
-            self._qp.init(**problem)
-            self._qp.solve()
-            # only now: warm-starting before a first result crashes proxsuite 0.8
-            self._qp.settings.initial_guess = \
-                proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        else:
-            self._qp.update(**problem)
-            self._qp.solve()
-        if self._qp.results.info.status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED:
+        results = self._solver.Solve(problem)
+        if results.info.status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED:
             return np.zeros(self._n)  # stop: always within the limits
-        return np.clip(self._qp.results.x, problem["l_box"], problem["u_box"])
+        return np.clip(results.x, problem["l_box"], problem["u_box"])
 
     def _CalcJointVelocity(self, context, output):
         q = self._state.Eval(context)[:self._n]
