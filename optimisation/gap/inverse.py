@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.signal import butter, sosfiltfilt
 
-from drakeloop.optimisation.robot_dynamics import ReflectedInertia
+from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 
 
 class Motion(NamedTuple):
@@ -39,13 +39,9 @@ class InverseDynamicsModel:
     """
 
     def __init__(self, urdf: Path, gravity=(0.0, 0.0, -9.81)):
-        self.model = pin.buildModelFromUrdf(str(urdf))
-        self.model.gravity.linear = np.asarray(gravity, float)
-        self.data = self.model.createData()
-        self.joints = [name for name in list(self.model.names)[1:]]
-        if self.model.nq != len(self.joints) or self.model.nv != len(self.joints):
-            raise ValueError(f"{urdf}: only one-DoF joints are supported")
-        self.armature = ReflectedInertia(urdf, self.joints)
+        robot = PinocchioRobot(urdf, gravity)
+        self.model, self.data = robot.model, robot.data
+        self.joints, self.armature = robot.joints, robot.armature
         self._point_mass_models = {}
 
     def _Rnea(self, model, data, motion: Motion) -> np.ndarray:
