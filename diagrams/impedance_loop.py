@@ -339,30 +339,28 @@ def _AddFusedController(builder, scenario, kinematics, plant, arm, sensor,
         "interaction_wrench", "brake_factor")}
 
 
-def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
-                        motion, payload_args):
-    k = _ControllerKwargs(scenario)
-    period = k["period"]
-    state = plant.get_state_output_port(arm)
+class ForceSensing(NamedTuple):
+    tool_state: ToolStateSensor
+    compensator: PayloadCompensator
+    generator: ForceGenerator
+
+
+def AddForceSensing(builder, scenario, kinematics, state, sensor, motion,
+                    payload_args) -> ForceSensing:
+    """The force-sensing chain both controllers share, wired up: the sensor's
+    wrench through the One Euro filter ("force_filter") into the payload
+    compensator ("payload_compensator", with the tool state of "tool_state"), and
+    the force generator ("force_generator") of the motion generator's reference."""
+    f, g = scenario.filter, scenario.impedance
     force_filter = builder.AddNamedSystem("force_filter", OneEuroFilter(
-        6, period, k["min_cutoff"], k["beta"], k["derivative_cutoff"],
-        k["bypass"]))
+        6, scenario.controller_period, f.min_cutoff, f.beta, f.derivative_cutoff,
+        f.bypass))
     tool_state = builder.AddNamedSystem("tool_state", ToolStateSensor(kinematics))
     compensator = builder.AddNamedSystem("payload_compensator", PayloadCompensator(
         payload_args["p_TS_T"], payload_args["payload_mass"],
         payload_args["p_SC_S"], payload_args["inertia_C_S"]))
     generator = builder.AddNamedSystem("force_generator", ForceGenerator(
-        k["stiffness"], k["damping"]))
-    regulator = builder.AddNamedSystem("force_regulator", ForceRegulator(
-        period, k["force_gain"], k["brake_gain"], k["release_factor"],
-        k["contact_on_force"], k["contact_off_force"], k["use_braking"]))
-    integrator = builder.AddNamedSystem(
-        "acceleration_integrator", AccelerationIntegrator(6, period))
-    ik = builder.AddNamedSystem("cartesian_to_joint_velocity",
-                                CartesianToJointVelocity(kinematics, k["ik_damping"]))
-    hold = builder.AddNamedSystem(
-        "command_hold", ZeroOrderHold(period, kinematics.num_joints))
-
+        g.stiffness, g.damping))
     builder.Connect(sensor.GetOutputPort("wrench"), force_filter.GetInputPort("u"))
     builder.Connect(state, tool_state.GetInputPort("estimated_state"))
     builder.Connect(force_filter.GetOutputPort("y"),
@@ -376,6 +374,26 @@ def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
                     generator.GetInputPort("desired_pose"))
     builder.Connect(motion.GetOutputPort("desired_velocity"),
                     generator.GetInputPort("desired_velocity"))
+    return ForceSensing(tool_state, compensator, generator)
+
+
+def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
+                        motion, payload_args):
+    k = _ControllerKwargs(scenario)
+    period = k["period"]
+    state = plant.get_state_output_port(arm)
+    tool_state, compensator, generator = AddForceSensing(
+        builder, scenario, kinematics, state, sensor, motion, payload_args)
+    regulator = builder.AddNamedSystem("force_regulator", ForceRegulator(
+        period, k["force_gain"], k["brake_gain"], k["release_factor"],
+        k["contact_on_force"], k["contact_off_force"], k["use_braking"]))
+    integrator = builder.AddNamedSystem(
+        "acceleration_integrator", AccelerationIntegrator(6, period))
+    ik = builder.AddNamedSystem("cartesian_to_joint_velocity",
+                                CartesianToJointVelocity(kinematics, k["ik_damping"]))
+    hold = builder.AddNamedSystem(
+        "command_hold", ZeroOrderHold(period, kinematics.num_joints))
+
     builder.Connect(generator.GetOutputPort("desired_wrench"),
                     regulator.GetInputPort("desired_wrench"))
     builder.Connect(compensator.GetOutputPort("interaction_wrench"),

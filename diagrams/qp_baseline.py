@@ -19,17 +19,17 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import AddArmStation, ContactReference
+from drakeloop.diagrams.impedance_loop import (
+    AddArmStation,
+    AddForceSensing,
+    ContactReference,
+)
 from drakeloop.diagrams.scenario import ROBOTS, Scenario, ValidateScenario
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
-from drakeloop.systems.controllers.force_generator import ForceGenerator
 from drakeloop.systems.controllers.motion_generator import MotionGenerator
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     OperationalSpaceQpController,
 )
-from drakeloop.systems.controllers.payload_compensator import PayloadCompensator
-from drakeloop.systems.sensors.one_euro_filter import OneEuroFilter
-from drakeloop.systems.sensors.tool_state_sensor import ToolStateSensor
 
 EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
                     "actuation", "qp_status", "solve_time", "net_actuation")
@@ -38,36 +38,22 @@ EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
 def _AddQpController(builder, scenario, station, trajectory):
     plant, arm, kinematics = station.plant, station.arm, station.kinematics
     robot = ROBOTS[scenario.robot]
-    g, f, p = scenario.impedance, scenario.filter, scenario.qp
+    p = scenario.qp
     period = scenario.controller_period
     motion = builder.AddNamedSystem("motion_generator", MotionGenerator(
         trajectory, scenario.motion_period))
-    force_filter = builder.AddNamedSystem("force_filter", OneEuroFilter(
-        6, period, f.min_cutoff, f.beta, f.derivative_cutoff, f.bypass))
-    tool_state = builder.AddNamedSystem("tool_state", ToolStateSensor(kinematics))
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
             .inverse())
-    compensator = builder.AddNamedSystem("payload_compensator", PayloadCompensator(
-        X_TS.translation(), station.tool_mass, station.p_SC_S, np.zeros(3)))
-    generator = builder.AddNamedSystem("force_generator", ForceGenerator(
-        g.stiffness, g.damping))
+    state = plant.get_state_output_port(arm)
+    _, compensator, generator = AddForceSensing(
+        builder, scenario, kinematics, state, station.sensor, motion,
+        dict(p_TS_T=X_TS.translation(), payload_mass=station.tool_mass,
+             p_SC_S=station.p_SC_S, inertia_C_S=np.zeros(3)))
     controller = builder.AddNamedSystem("qp_controller", OperationalSpaceQpController(
         PinocchioRobot(FindAsset(robot.urdf)), robot.tool_frame, period,
         virtual_mass=p.virtual_mass, force_feedback=p.force_feedback,
         posture=station.geometry.q0, posture_gains=p.posture_gains,
         lookahead=p.lookahead, acceleration_frame=robot.tool_body))
-    state = plant.get_state_output_port(arm)
-    builder.Connect(station.sensor.GetOutputPort("wrench"),
-                    force_filter.GetInputPort("u"))
-    builder.Connect(state, tool_state.GetInputPort("estimated_state"))
-    builder.Connect(force_filter.GetOutputPort("y"), compensator.GetInputPort("wrench"))
-    for name in ("pose", "velocity"):
-        builder.Connect(tool_state.GetOutputPort(name), compensator.GetInputPort(name))
-        builder.Connect(tool_state.GetOutputPort(name), generator.GetInputPort(name))
-    builder.Connect(motion.GetOutputPort("desired_pose"),
-                    generator.GetInputPort("desired_pose"))
-    builder.Connect(motion.GetOutputPort("desired_velocity"),
-                    generator.GetInputPort("desired_velocity"))
     builder.Connect(state, controller.GetInputPort("estimated_state"))
     builder.Connect(generator.GetOutputPort("desired_wrench"),
                     controller.GetInputPort("desired_wrench"))
