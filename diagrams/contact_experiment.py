@@ -131,14 +131,11 @@ class ContactExperiment:
             raise ValueError(f"not tunable for '{self.controller}': {sorted(unknown)}; "
                              f"tunable: {TUNABLE[self.controller]}")
         if self.controller == "impedance":
+            if not self._loop.HasSubsystemNamed("controller"):
+                raise ValueError("gains are set on the fused impedance controller: "
+                                 "the scenario needs fused_controller: true")
             controller = self._loop.GetSubsystemByName("controller")
-            sub = controller.GetMyMutableContextFromRoot(context)
-            for i, name in enumerate(TUNABLE["impedance"][:4]):
-                if name in gains:
-                    sub.get_mutable_numeric_parameter(i).SetFromVector(gains[name])
-            if "brake_release_factor" in gains:
-                sub.get_mutable_numeric_parameter(4).SetAtIndex(
-                    0, float(gains["brake_release_factor"]))
+            controller.SetGains(controller.GetMyMutableContextFromRoot(context), **gains)
             return
         generator = self._loop.GetSubsystemByName("force_generator")
         sub = generator.GetMyMutableContextFromRoot(context)

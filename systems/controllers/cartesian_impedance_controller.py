@@ -121,6 +121,22 @@ class CartesianImpedanceController(LeafSystem):
             lambda c, o: o.SetAtIndex(0, self._State(c)[self._slices["alpha"]]),
             prerequisites_of_calc=state_ticket)
 
+    def SetGains(self, context, **gains):
+        """Sets any of stiffness, damping, force_gain, brake_gain (6 each) and
+        brake_release_factor in this controller's `context`."""
+        vectors = dict(stiffness=self._stiffness_index, damping=self._damping_index,
+                       force_gain=self._force_gain_index,
+                       brake_gain=self._brake_gain_index)
+        unknown = set(gains) - set(vectors) - {"brake_release_factor"}
+        if unknown:
+            raise ValueError(f"unknown gain(s) {sorted(unknown)}")
+        for name, index in vectors.items():
+            if name in gains:
+                context.get_mutable_numeric_parameter(index).SetFromVector(gains[name])
+        if "brake_release_factor" in gains:
+            context.get_mutable_numeric_parameter(self._switching_index).SetAtIndex(
+                0, float(gains["brake_release_factor"]))
+
     def _State(self, context):
         return context.get_discrete_state(self._state_index).value()
 
