@@ -2,8 +2,8 @@
 
 Prints, measured in this one run: environment steps per second with 1 and 2
 subprocess workers (Stable-Baselines3's SubprocVecEnv, random actions), and the
-ratio of one wrapped `step` to the bare `Simulator.AdvanceTo` of 50 ms it
-contains (target: wrapper overhead at most 20 %).
+ratio of one wrapped `step` to the `Simulator.AdvanceTo` of 50 ms inside it,
+timed in the same steps (target: wrapper overhead at most 20 %).
 
     .venv/bin/python benchmarks/crawler_env_cost.py
 """
@@ -14,7 +14,7 @@ import numpy as np
 
 from drakeloop.learning.crawler.env import CrawlerEnv
 
-STEPS = 400
+STEPS = 1000
 
 
 def _StepsPerSecond(workers):
@@ -33,25 +33,36 @@ def _StepsPerSecond(workers):
     return rate
 
 
+class _TimedSimulator:
+    """The environment's Simulator, adding up the time its AdvanceTo takes."""
+
+    def __init__(self, simulator):
+        self._simulator, self.seconds = simulator, 0.0
+
+    def AdvanceTo(self, t):
+        start = time.perf_counter()
+        self._simulator.AdvanceTo(t)
+        self.seconds += time.perf_counter() - start
+
+    def __getattr__(self, name):
+        return getattr(self._simulator, name)
+
+
 def main():
     for workers in (1, 2):
         print(f"{workers} worker(s): {_StepsPerSecond(workers):.0f} env steps/s")
     env = CrawlerEnv("tether-constant")
     env.reset(seed=0)
+    env._simulator = _TimedSimulator(env._simulator)  # the same simulator, timed
     rng = np.random.default_rng(0)
     start = time.perf_counter()
     for _ in range(STEPS):
         env.step(rng.uniform(-1, 1, 2))
     wrapped = (time.perf_counter() - start) / STEPS
-    simulator = env._simulator  # the same simulator, advanced bare
-    context = simulator.get_mutable_context()
-    start = time.perf_counter()
-    for _ in range(STEPS):
-        simulator.AdvanceTo(context.get_time() + env.params.control_period)
-    bare = (time.perf_counter() - start) / STEPS
-    print(f"one step {1e3 * wrapped:.2f} ms, its bare AdvanceTo {1e3 * bare:.2f} ms: "
-          f"wrapper overhead {100 * (wrapped / bare - 1):.1f} % (target <= 20 %)")
-
+    bare = env._simulator.seconds / STEPS
+    print(f"one step {1e3 * wrapped:.2f} ms, the AdvanceTo of 50 ms inside it "
+          f"{1e3 * bare:.2f} ms: wrapper overhead {100 * (wrapped / bare - 1):.1f} % "
+          f"(target <= 20 %)")
 
 if __name__ == "__main__":
     main()

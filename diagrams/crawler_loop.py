@@ -29,7 +29,10 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Gain, MatrixGain, RandomSource
 
 from drakeloop.assets import FindAsset
-from drakeloop.systems.actuators.wheel_velocity_servo import WheelVelocityServo
+from drakeloop.systems.actuators.wheel_velocity_servo import (
+    SetServoGains,
+    WheelVelocityServo,
+)
 from drakeloop.systems.controllers.inverse_velocity_kinematics import (
     WHEEL_RADIUS,
     InverseVelocityKinematics,
@@ -55,7 +58,11 @@ class CrawlerParams:
     bias_amplitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
     bias_period: float = 10.0  # s
     control_period: float = 0.05  # s, the policy's 20 Hz
-    time_step: float = 0.001  # s
+    time_step: float = 0.005  # s
+    # SAP's default 1.0 regularises the stiff wheel contacts by an amount that
+    # grows with the step (at 5 ms the wheels crept 17 % slower than at 1 ms);
+    # at 0.1 the speeds agree at 1 and 5 ms (measured, floor and wall)
+    sap_near_rigid_threshold: float = 0.1
 
 
 class CrawlerLoop(NamedTuple):
@@ -101,23 +108,28 @@ def MakeCrawlerLoop(params: CrawlerParams = CrawlerParams(), *,
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=params.time_step, contact_model="point",
-        discrete_contact_approximation="sap"), builder)
+        discrete_contact_approximation="sap",
+        sap_near_rigid_threshold=params.sap_near_rigid_threshold), builder)
     (crawler,) = Parser(plant).AddModels(str(FindAsset("crawler/crawler.urdf")))
     normal = _Surface(plant, params)
+    wheels = [plant.GetJointByName(f"{w}_joint", crawler) for w in WHEELS[:2]]
+    actuators = [plant.GetJointActuatorByName(f"{w}_motor", crawler)
+                 for w in WHEELS[:2]]  # the desired-state port's order
+    SetServoGains(plant, actuators)
     plant.Finalize()
     base = plant.GetBodyByName("base", crawler)
     plant.SetDefaultFloatingBaseBodyPose(base, StartPose(params))
 
     servo = builder.AddNamedSystem("wheel_servo", WheelVelocityServo(
-        period=params.time_step))
-    wheels = [plant.GetJointByName(f"{w}_joint", crawler) for w in WHEELS[:2]]
+        period=params.time_step, torque_limit=actuators[0].effort_limit()))
     select = np.zeros((2, plant.num_multibody_states()))
     for i, joint in enumerate(wheels):
-        select[i, plant.num_positions() + joint.velocity_start()] = 1.0
-    speeds = builder.AddNamedSystem("wheel_speeds", MatrixGain(select))
-    builder.Connect(plant.get_state_output_port(), speeds.get_input_port())
-    builder.Connect(speeds.get_output_port(), servo.GetInputPort("wheel_speed"))
-    builder.Connect(servo.GetOutputPort("torque"), plant.get_actuation_input_port(crawler))
+        select[i, joint.position_start()] = 1.0
+    angles = builder.AddNamedSystem("wheel_angles", MatrixGain(select))
+    builder.Connect(plant.get_state_output_port(), angles.get_input_port())
+    builder.Connect(angles.get_output_port(), servo.GetInputPort("wheel_position"))
+    builder.Connect(servo.GetOutputPort("desired_state"),
+                    plant.get_desired_state_input_port(crawler))
     if wheel_speed_input:
         builder.ExportInput(servo.GetInputPort("wheel_speed_command"),
                             "wheel_speed_command")

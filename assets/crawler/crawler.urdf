@@ -28,8 +28,7 @@
       <material name="black"><color rgba="0.1 0.1 0.1 1"/></material>
     </visual>
     <collision>
-      <origin rpy="1.5708 0 0"/>
-      <geometry><cylinder radius="0.025" length="0.055"/></geometry>
+      <geometry><sphere radius="0.025"/></geometry>
     </collision>
   </link>
   <link name="right_wheel">
@@ -43,8 +42,7 @@
       <material name="black"><color rgba="0.1 0.1 0.1 1"/></material>
     </visual>
     <collision>
-      <origin rpy="1.5708 0 0"/>
-      <geometry><cylinder radius="0.025" length="0.055"/></geometry>
+      <geometry><sphere radius="0.025"/></geometry>
     </collision>
   </link>
   <link name="caster_swivel">
@@ -65,8 +63,7 @@
       <material name="grey"><color rgba="0.4 0.4 0.4 1"/></material>
     </visual>
     <collision>
-      <origin rpy="1.5708 0 0"/>
-      <geometry><cylinder radius="0.02" length="0.04"/></geometry>
+      <geometry><sphere radius="0.02"/></geometry>
     </collision>
   </link>
   <joint name="left_wheel_joint" type="continuous">

@@ -1,46 +1,70 @@
 """A wheel's velocity servo, as a Roboclaw motor controller runs it: PI on the
-wheel speed, torque-limited, with anti-windup."""
+wheel speed, torque-limited, with anti-windup; the torque computed implicitly
+by the plant's own PD actuation (SAP), so the servo stays stable at the plant's
+step whatever the wheels' inertia."""
 
 import numpy as np
+from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 
 class WheelVelocityServo(LeafSystem):
-    """Per wheel, every `period`: e = φ̇_cmd − φ̇, I ← clip(I + h e, ±τ_max / K_i),
-    τ = clip(K_p e + K_i I, ±τ_max) (N·m), held between updates.
+    """PI on the wheel speed, written as PD on a ramping position reference: the
+    integral of the speed error ∫(φ̇_cmd − φ̇) dt is φ_ref − φ with
+    φ_ref = ∫φ̇_cmd dt, so
+
+        τ = K_p (φ̇_cmd − φ̇) + K_i (φ_ref − φ),  clipped to ±τ_max,
+
+    which is the plant's PD actuation with position gain K_i and velocity gain
+    K_p on the desired state [φ_ref, φ̇_cmd] (`SetServoGains`). This system
+    keeps φ_ref: every `period`, φ_ref ← φ_ref + h φ̇_cmd, then clipped to
+    φ ± τ_max / K_i (anti-windup: the integral term alone never asks more than
+    the torque limit).
 
     .. pydrake_system::
 
         name: WheelVelocityServo
         input_ports:
         - wheel_speed_command
-        - wheel_speed
+        - wheel_position
         output_ports:
-        - torque
+        - desired_state
 
-    Parameters (Context): K_p (N·m·s/rad), K_i (N·m/rad), τ_max (N·m).
-    State: the integrals (n) and the held torques (n).
+    Parameters (Context): [K_i (N·m/rad), τ_max (N·m)], for the anti-windup
+    band; the gains that act are the plant's (`SetServoGains`).
+    State: φ_ref (n, rad).
+
+    Args:
+        period: h, s (the plant's step).
     """
 
-    def __init__(self, num_wheels=2, period=0.001, kp=0.5, ki=5.0, torque_limit=2.0):
+    def __init__(self, num_wheels=2, period=0.001, ki=5.0, torque_limit=2.0):
         super().__init__()
         self._n, self._h = num_wheels, period
-        self.DeclareNumericParameter(BasicVector([kp, ki, torque_limit]))
+        self.DeclareNumericParameter(BasicVector([ki, torque_limit]))
         self._command = self.DeclareVectorInputPort("wheel_speed_command", num_wheels)
-        self._speed = self.DeclareVectorInputPort("wheel_speed", num_wheels)
-        self._x = self.DeclareDiscreteState(2 * num_wheels)
+        self._position = self.DeclareVectorInputPort("wheel_position", num_wheels)
+        self._x = self.DeclareDiscreteState(num_wheels)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
-        self.DeclareVectorOutputPort(
-            "torque", num_wheels,
-            lambda c, o: o.SetFromVector(c.get_discrete_state(self._x).value()[
-                self._n:]), {self.xd_ticket()})
+        self.DeclareVectorOutputPort("desired_state", 2 * num_wheels, self._Desired)
+
+    def _Desired(self, context, output):
+        output.SetFromVector(np.concatenate([
+            context.get_discrete_state(self._x).value(), self._command.Eval(context)]))
 
     def _Update(self, context, discrete_state):
-        kp, ki, limit = context.get_numeric_parameter(0).value()
-        x = context.get_discrete_state(self._x).value()
-        error = self._command.Eval(context) - self._speed.Eval(context)
-        windup = limit / ki if ki > 0 else np.inf
-        integral = np.clip(x[:self._n] + self._h * error, -windup, windup)
-        torque = np.clip(kp * error + ki * integral, -limit, limit)
+        ki, limit = context.get_numeric_parameter(0).value()
+        band = limit / ki if ki > 0 else np.inf
+        position = self._position.Eval(context)
+        reference = context.get_discrete_state(self._x).value() \
+            + self._h * self._command.Eval(context)
         discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([integral, torque]))
+            np.clip(reference, position - band, position + band))
+
+
+def SetServoGains(plant, actuators, kp=0.5, ki=5.0):
+    """Gives each of `actuators` (JointActuators of a not yet finalised plant) the
+    servo's PI gains as PD gains: position gain K_i (N·m/rad), velocity gain K_p
+    (N·m·s/rad). The torque limit is each actuator's effort limit."""
+    for actuator in actuators:
+        actuator.set_controller_gains(PdControllerGains(p=ki, d=kp))

@@ -28,7 +28,8 @@ class MagneticAdhesion(LeafSystem):
             [force, *(normal / np.linalg.norm(normal))]))
         self.DeclareAbstractOutputPort(
             "spatial_forces",
-            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]), self._Calc)
+            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]), self._Calc,
+            {self.all_parameters_ticket()})  # computed once, not every step
 
     def _Calc(self, context, output):
         force, *normal = context.get_numeric_parameter(0).value()
