@@ -158,10 +158,15 @@ def _Parser() -> argparse.ArgumentParser:
     train.add_argument("--residual", action="store_true",
                        help="learn a correction to IVK")
     train.add_argument("--steps", type=int, required=True, help="environment steps")
-    train.add_argument("--workers", type=int, default=2, help="subprocess envs")
+    train.add_argument("--workers", type=int, default=1,
+                       help="subprocess envs (on 2 cores one is faster: benchmarks/"
+                            "crawler_env_cost.py)")
     train.add_argument("--checkpoint-every", type=int, default=10_000)
     train.add_argument("--seed", type=int, default=0)
     train.add_argument("--out", required=True, type=Path)
+    export = crawler_verbs.add_parser("export", help="write a trained policy's actor "
+                                                     "as policy.onnx in its folder")
+    export.add_argument("--policy", required=True, type=Path)
     evaluate = crawler_verbs.add_parser("eval", help="RMSE over a grid of commands")
     evaluate.add_argument("--policy", required=True, help="a trained folder or 'ivk'")
     evaluate.add_argument("--env", default="ideal")
@@ -406,6 +411,12 @@ def _ActuatorNet(args) -> int:
 
 def _Crawler(args) -> int:
     from drakeloop.learning.crawler.env import VARIANTS
+    if args.crawler_verb == "export":
+        from drakeloop.learning.crawler.ppo import ExportOnnx
+        if not (args.policy / "policy.zip").is_file():
+            raise FileNotFoundError(f"--policy {args.policy}: no policy.zip in it")
+        print(f"wrote {ExportOnnx(args.policy).resolve()}")
+        return 0
     if args.env not in VARIANTS:
         raise ValueError(f"--env '{args.env}': known are {sorted(VARIANTS)}")
     if args.crawler_verb == "train":

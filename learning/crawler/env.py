@@ -25,6 +25,7 @@ from drakeloop.diagrams.crawler_loop import CrawlerParams, MakeCrawlerLoop, Star
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
 
 WHEEL_SPEED = 8.0  # rad/s at action ±1 (0.2 m/s at r = 2.5 cm)
+OBSERVATION_HIGH = np.array([1.0, 5.0, 0.2, 1.0])  # the observation is clipped to ±
 NOISE = dict(noise_std=[0.005, 0.02], bias_amplitude=[0.005, 0.02], bias_period=10.0)
 # The seed gives the kinds, not the sizes, of noise and tether forces: ours.
 VARIANTS = {
@@ -59,7 +60,7 @@ class CrawlerEnv(gym.Env):
         self._simulator = Simulator(self._loop.diagram)
         self._input = self._loop.diagram.GetInputPort("wheel_speed_command")
         self._measured = self._loop.diagram.GetOutputPort("measured_velocity")
-        high = np.array([1.0, 5.0, 0.2, 1.0], dtype=np.float32)
+        high = OBSERVATION_HIGH.astype(np.float32)
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
 
@@ -83,8 +84,8 @@ class CrawlerEnv(gym.Env):
         heading = self.np_random.uniform(-np.pi, np.pi)
         plant.SetFreeBodyPose(plant_context, self._loop.base,
                               StartPose(self.params, heading))
-        plant.GetJointByName("caster_swivel_joint").set_angle(
-            plant_context, self.np_random.uniform(-np.pi, np.pi))
+        caster = self.np_random.uniform(-np.pi, np.pi)
+        plant.GetJointByName("caster_swivel_joint").set_angle(plant_context, caster)
         self._input.FixValue(context, np.zeros(2))
         self._simulator.reset_context(context)
         self._simulator.Initialize()
@@ -94,7 +95,7 @@ class CrawlerEnv(gym.Env):
             self._command = np.asarray(options["command"], float)
         else:
             self._NewCommand()
-        return self._Observation(), {"heading": heading}
+        return self._Observation(), {"heading": heading, "caster": caster}
 
     def step(self, action):
         context = self._simulator.get_mutable_context()

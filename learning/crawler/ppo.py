@@ -1,5 +1,6 @@
 """PPO velocity control of the crawler (Stable-Baselines3), its residual variant,
-and the evaluation over a grid of commands (crawler seed, sections 4.4, 5.3).
+the evaluation over a grid of commands (crawler seed, sections 4.4, 5.3), and
+the export of a trained actor to ONNX.
 
 Defaults from the seed's appendix B: an actor-critic MLP of [256, 256, 128] ReLU
 units, γ 0.99, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus,
@@ -97,7 +98,29 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     (out / "policy.json").write_text(json.dumps(dict(
         variant=variant, residual=residual, steps=int(model.num_timesteps),
         seed=seed), indent=2))
+    ExportOnnx(model, out / "policy.onnx")
     return model
+
+
+def ExportOnnx(source, path=None) -> Path:
+    """Writes the deterministic actor of a trained policy folder (or a PPO model)
+    as ONNX: observation (batch, 4) float32 → the action mean (batch, 2), before
+    the clip to [−1, 1] and, for a residual policy, before IVK is added (both
+    are done by `diagrams.crawler_policy_loop`, as `Policy` does them). Default
+    path: `policy.onnx` in the folder."""
+    import torch
+    from stable_baselines3 import PPO
+    model = source if isinstance(source, PPO) else PPO.load(
+        Path(source) / "policy.zip", device="cpu")
+    if path is None:
+        path = Path(source) / "policy.onnx"
+    policy = model.policy
+    actor = torch.nn.Sequential(policy.features_extractor, policy.mlp_extractor.policy_net,
+                                policy.action_net).eval()
+    example = torch.zeros(1, policy.observation_space.shape[0])
+    torch.onnx.export(actor, (example,), str(path), input_names=["observation"],
+                      output_names=["action"], dynamo=True, verbose=False)
+    return Path(path)
 
 
 class Policy:

@@ -1,0 +1,83 @@
+"""The crawler policy exported to ONNX and run in a Drake diagram gives the torch
+policy's actions, and drives the crawler as the environment does (but for one
+plant step of delay)."""
+
+import json
+
+import numpy as np
+import pytest
+import torch
+from pydrake.systems.analysis import Simulator
+
+from drakeloop.diagrams.crawler_loop import StartPose
+from drakeloop.diagrams.crawler_policy_loop import MakeCrawlerPolicyLoop
+from drakeloop.learning.crawler.env import CrawlerEnv
+from drakeloop.learning.crawler.ppo import ExportOnnx, MakeEnv, Policy
+
+
+def _RandomPolicy(folder, residual):
+    """An untrained PPO policy whose weights are scrambled, so its actions are
+    O(1) and differ between observations (fresh ones are ≈ 0)."""
+    from stable_baselines3 import PPO
+    model = PPO("MlpPolicy", MakeEnv("ideal", residual, episode_steps=10), seed=0,
+                policy_kwargs=dict(net_arch=[16, 16], activation_fn=torch.nn.ReLU))
+    generator = torch.Generator().manual_seed(1)
+    with torch.no_grad():
+        for parameter in model.policy.parameters():
+            parameter.copy_(0.3 * torch.randn(parameter.shape, generator=generator))
+    folder.mkdir()
+    model.save(folder / "policy.zip")
+    (folder / "policy.json").write_text(json.dumps(dict(residual=residual)))
+    ExportOnnx(folder)
+    return folder
+
+
+@pytest.mark.parametrize("residual", [False, True])
+def test_onnx_actions_equal_the_torch_policy(tmp_path, residual):
+    folder = _RandomPolicy(tmp_path / "policy", residual)
+    torch_policy = Policy(folder)
+    loop = MakeCrawlerPolicyLoop(CrawlerEnv("ideal").params, folder)
+    rng = np.random.default_rng(0)
+    observations = rng.uniform([-0.3, -2.0, -0.2, -1.0], [0.3, 2.0, 0.2, 1.0], (200, 4))
+    onnx_actions = np.array([loop.policy.Act(o) for o in observations])
+    raw = torch_policy._model.predict(observations.astype(np.float32),
+                                      deterministic=True)[0]
+    np.testing.assert_allclose(onnx_actions, raw, atol=1e-5)
+    assert np.ptp(onnx_actions) > 1.0  # the actions do vary: not a trivial match
+    assert np.mean(np.abs(onnx_actions) == 1.0) < 0.9  # and are not all clipped
+
+
+@pytest.mark.parametrize("residual", [False, True])
+def test_the_onnx_diagram_drives_the_crawler_as_the_environment_does(tmp_path,
+                                                                     residual):
+    folder = _RandomPolicy(tmp_path / "policy", residual)
+    policy, command, steps = Policy(folder), [0.1, 0.4], 30
+    env = CrawlerEnv("ideal", episode_steps=steps)
+    observation, start = env.reset(seed=3, options=dict(command=command))
+    expected = []
+    for _ in range(steps):
+        observation, _, _, _, info = env.step(policy(observation))
+        expected.append(info["velocity"])
+
+    loop = MakeCrawlerPolicyLoop(env.params, folder)
+    simulator = Simulator(loop.diagram)
+    context = simulator.get_mutable_context()
+    plant, base = loop.crawler.plant, loop.crawler.base
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetFreeBodyPose(plant_context, base, StartPose(env.params, start["heading"]))
+    plant.GetJointByName("caster_swivel_joint").set_angle(plant_context,
+                                                          start["caster"])
+    loop.diagram.GetInputPort("command").FixValue(context, command)
+    velocity = loop.diagram.GetOutputPort("velocity")
+    actual = []
+    for k in range(1, steps + 1):
+        simulator.AdvanceTo(k * env.params.control_period)
+        actual.append(velocity.Eval(context).copy())
+    expected, actual = np.array(expected), np.array(actual)
+    assert np.ptp(expected[:, 1]) > 0.05  # the policy does move it about
+    # The diagram's servo takes each new action one plant step (5 ms) after the
+    # policy computes it (all discrete updates at one instant read the state
+    # before it); the environment applies it at once. So close, not equal.
+    difference = np.abs(actual - expected)
+    assert np.max(difference[:, 0]) < 0.005 and np.max(difference[:, 1]) < 0.06
+    assert np.sqrt(np.mean(difference ** 2, axis=0)) == pytest.approx(0, abs=0.012)
