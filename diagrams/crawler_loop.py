@@ -58,6 +58,11 @@ class CrawlerParams:
     bias_amplitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
     bias_period: float = 10.0  # s
     control_period: float = 0.05  # s, the policy's 20 Hz
+    # N·m, the wheel servo's integral limit ("IMax"), ours: climbing, a wheel
+    # needs up to 1.1 N·m (gravity and a 20 N tether), so it holds its speed on
+    # the floor but not on the wall (0.066 m/s for 0.1 up, 0.124 down), as the
+    # seed's operators see their crawler do (section 1.2)
+    servo_integral_limit: float = 0.5
     time_step: float = 0.005  # s
     # SAP's default 1.0 regularises the stiff wheel contacts by an amount that
     # grows with the step (at 5 ms the wheels crept 17 % slower than at 1 ms);
@@ -121,7 +126,8 @@ def MakeCrawlerLoop(params: CrawlerParams = CrawlerParams(), *,
     plant.SetDefaultFloatingBaseBodyPose(base, StartPose(params))
 
     servo = builder.AddNamedSystem("wheel_servo", WheelVelocityServo(
-        period=params.time_step, torque_limit=actuators[0].effort_limit()))
+        period=params.time_step, torque_limit=actuators[0].effort_limit(),
+        integral_limit=params.servo_integral_limit))
     select = np.zeros((2, plant.num_multibody_states()))
     for i, joint in enumerate(wheels):
         select[i, joint.position_start()] = 1.0

@@ -23,6 +23,9 @@ from drakeloop.learning.crawler.env import WHEEL_SPEED, CrawlerEnv
 from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
 
 RESIDUAL_SCALE = 0.25
+# The residual's exploration starts at std e^−1 ≈ 0.37 (0.09 of the wheel
+# range after the scale) rather than SB3's 1: its corrections are small.
+RESIDUAL_LOG_STD = -1.0
 PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
                     gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
                     max_grad_norm=1.0)
@@ -69,6 +72,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     vec = make_vec_env(MakeEnv, n_envs=workers, seed=seed,
@@ -79,7 +83,8 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         model = PPO.load(checkpoints[-1], env=vec)
     else:
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
-            net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU), **PPO_DEFAULTS)
+            net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
+            log_std_init=RESIDUAL_LOG_STD if residual else 0.0), **PPO_DEFAULTS)
 
     class Progress(BaseCallback):
         def _on_step(self):

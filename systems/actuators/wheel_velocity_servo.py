@@ -18,8 +18,9 @@ class WheelVelocityServo(LeafSystem):
     which is the plant's PD actuation with position gain K_i and velocity gain
     K_p on the desired state [φ_ref, φ̇_cmd] (`SetServoGains`). This system
     keeps φ_ref: every `period`, φ_ref ← φ_ref + h φ̇_cmd, then clipped to
-    φ ± τ_max / K_i (anti-windup: the integral term alone never asks more than
-    the torque limit).
+    φ ± τ_I / K_i: the integral term never gives more than τ_I = min(τ_max,
+    integral limit) (anti-windup, and the Roboclaw's integral limit "IMax": a
+    sustained load above it is carried by the P term alone, with a speed error).
 
     .. pydrake_system::
 
@@ -30,18 +31,20 @@ class WheelVelocityServo(LeafSystem):
         output_ports:
         - desired_state
 
-    Parameters (Context): [K_i (N·m/rad), τ_max (N·m)], for the anti-windup
-    band; the gains that act are the plant's (`SetServoGains`).
+    Parameters (Context): [K_i (N·m/rad), τ_max (N·m), integral limit (N·m)],
+    for the anti-windup band; the gains that act are the plant's
+    (`SetServoGains`).
     State: φ_ref (n, rad).
 
     Args:
         period: h, s (the plant's step).
     """
 
-    def __init__(self, num_wheels=2, period=0.001, ki=5.0, torque_limit=2.0):
+    def __init__(self, num_wheels=2, period=0.001, ki=5.0, torque_limit=2.0,
+                 integral_limit=np.inf):
         super().__init__()
         self._n, self._h = num_wheels, period
-        self.DeclareNumericParameter(BasicVector([ki, torque_limit]))
+        self.DeclareNumericParameter(BasicVector([ki, torque_limit, integral_limit]))
         self._command = self.DeclareVectorInputPort("wheel_speed_command", num_wheels)
         self._position = self.DeclareVectorInputPort("wheel_position", num_wheels)
         self._x = self.DeclareDiscreteState(num_wheels)
@@ -53,8 +56,8 @@ class WheelVelocityServo(LeafSystem):
             context.get_discrete_state(self._x).value(), self._command.Eval(context)]))
 
     def _Update(self, context, discrete_state):
-        ki, limit = context.get_numeric_parameter(0).value()
-        band = limit / ki if ki > 0 else np.inf
+        ki, limit, integral_limit = context.get_numeric_parameter(0).value()
+        band = min(limit, integral_limit) / ki if ki > 0 else np.inf
         position = self._position.Eval(context)
         reference = context.get_discrete_state(self._x).value() \
             + self._h * self._command.Eval(context)

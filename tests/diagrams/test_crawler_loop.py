@@ -108,11 +108,27 @@ def test_ivk_turns_on_the_spot():
 
 
 def test_the_magnets_hold_it_on_the_wall_and_without_them_it_falls():
-    velocity, pose = _Drive(CrawlerParams(surface="wall"), [0.1, 0.0])
+    velocity, pose = _Drive(CrawlerParams(surface="wall",
+                                          servo_integral_limit=np.inf), [0.1, 0.0])
     assert pose.translation()[0] == pytest.approx(0.053, abs=0.005)  # on the wall
     assert pose.translation()[2] > 1.25  # drove up from 1 m at ≈ 0.1 m/s
     _, fallen = _Drive(CrawlerParams(surface="wall", adhesion=0.0), [0.1, 0.0], 1.0)
     assert fallen.translation()[2] < 0.5  # free fall: ½ g t² ≈ 4.9 m in 1 s
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_the_servo_integral_limit_lets_gravity_slow_the_climb(direction):
+    """Above its integral limit τ_I the P term carries the rest of the load: each
+    wheel carries L = m g r / 2 (7 kg) up the wall, so the crawler falls short by
+    r (L − τ_I) / K_p, climbing or descending. The band is held one step behind
+    the wheel, which moves the integral by K_i h v / r: solved for v,
+    v = (v_cmd − r (L − τ_I) / K_p) / (1 + K_i h / K_p)."""
+    velocity, _ = _Drive(CrawlerParams(surface="wall", servo_integral_limit=0.3),
+                         [0.1 * direction, 0.0])
+    r, kp, ki, h = 0.025, 0.5, 5.0, 0.005
+    load = 7.0 * 9.81 * r / 2
+    expected = (0.1 * direction - r * (load - 0.3) / kp) / (1 + ki * h / kp)
+    assert np.mean(velocity[10:, 0]) == pytest.approx(expected, rel=0.02)
 
 
 def test_a_tether_pulling_down_the_wall_slows_the_climb():
