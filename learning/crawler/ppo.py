@@ -14,6 +14,7 @@ learns a correction.
 """
 
 import json
+import time
 from pathlib import Path
 
 import gymnasium as gym
@@ -62,10 +63,30 @@ def _Checkpoints(out: Path) -> list[Path]:
                   key=lambda p: int(p.stem.split("_")[1]))
 
 
+def _LastWallTime(file: Path) -> float:
+    """The wall time a resumed run starts from (the last row of training.csv)."""
+    rows = file.read_text().strip().splitlines()
+    return float(rows[-1].split(",")[1]) if len(rows) > 1 else 0.0
+
+
+def StepsToReward(file, threshold=0.9):
+    """(steps, wall s) of the first rollout in `training.csv` whose mean reward
+    reaches `threshold`, or None."""
+    import pandas as pd
+    table = pd.read_csv(file)
+    reached = table[table["mean_reward"] >= threshold]
+    if reached.empty:
+        return None
+    return int(reached["steps"].iloc[0]), float(reached["wall_s"].iloc[0])
+
+
 def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
           checkpoint_every=10_000, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`) to `steps` total
-    environment steps; writes `policy.zip` and `policy.json`."""
+    environment steps; writes `policy.zip`, `policy.json`, `policy.onnx` and,
+    row by row, `training.csv` (steps, wall time, mean reward per rollout).
+    Resuming drops the rows past the checkpoint it resumes from (those
+    rollouts are run again)."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
@@ -81,16 +102,39 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     checkpoints = _Checkpoints(out)
     if checkpoints:
         model = PPO.load(checkpoints[-1], env=vec)
+        log = out / "training.csv"
+        if log.exists():
+            rows = log.read_text().strip().splitlines()
+            kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
+            log.write_text("\n".join([rows[0], *kept]) + "\n")
     else:
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
             log_std_init=RESIDUAL_LOG_STD if residual else 0.0), **PPO_DEFAULTS)
 
     class Progress(BaseCallback):
+        """Reports the step count, and appends one row per rollout to
+        `training.csv`: total steps, wall seconds, the rollout's mean reward."""
+
+        def _on_training_start(self):
+            self._rewards, self._start = [], time.perf_counter()
+            self._file = out / "training.csv"
+            if not self._file.exists():
+                self._file.write_text("steps,wall_s,mean_reward\n")
+            self._wall0 = _LastWallTime(self._file)
+
         def _on_step(self):
+            self._rewards.append(float(np.mean(self.locals["rewards"])))
             if progress is not None:
                 progress(self.num_timesteps)
             return True
+
+        def _on_rollout_end(self):
+            wall = self._wall0 + time.perf_counter() - self._start
+            with self._file.open("a") as f:
+                f.write(f"{self.num_timesteps},{wall:.1f},"
+                        f"{np.mean(self._rewards):.5f}\n")
+            self._rewards = []
 
     done = model.num_timesteps
     if steps > done:

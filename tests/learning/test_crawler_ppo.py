@@ -32,6 +32,10 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     assert json.loads((out / "policy.json").read_text())["steps"] == 1024
     steps = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("*.zip"))
     assert steps == [256, 512, 768, 1024]
+    rows = (out / "training.csv").read_text().splitlines()
+    assert rows[0] == "steps,wall_s,mean_reward"  # one row per 512-step rollout
+    assert [int(r.split(",")[0]) for r in rows[1:]] == [512, 1024]
+    assert (out / "policy.onnx").stat().st_size > 1000
 
 
 def test_ivk_grid_evaluation(tmp_path):
