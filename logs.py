@@ -17,6 +17,15 @@ its unit and its role:
 name of a scalar stored beside the columns; `unit` is the unit after scaling. A
 top-level `sample_period: h` (s) makes time the row index × h, for logs sampled
 uniformly whose stamps jitter (repeated or skipped by rounding).
+
+A measurement that exists only at some instants (a pose measured at the start
+and the end of a run) names an element of a short vector and `at: first` or
+`at: last`: its signal is NaN at every other row (`Log.Instants`), and one signal
+may be given by several such columns. `over: preceding` says a column's value is
+its mean over the interval that ends at its stamp (a speed differenced from
+encoder counts), not a value held until the next stamp (the default).
+A top-level `record: NAME` reads a MATLAB struct array NAME, one run per element
+(its fields the columns): `ReadRuns`.
 Signals are `<target>/<kind>`; the model that reads the log says which it knows and
 in which units (`CheckSignals`). Simulated logs are written in the same format, so
 they can stand in for measured ones. Reading never writes to the input files.
@@ -36,12 +45,18 @@ ROLES = ("input", "measurement", "reference", "internal")
 TABLE_SUFFIXES = (".parquet", ".csv", ".mat", ".npz")
 
 
+AT = ("first", "last")
+OVER = ("held", "preceding")
+
+
 @dataclass(frozen=True)
 class ColumnSpec:
     signal: str
     unit: str
     role: str
     scale: float | str = 1.0
+    at: str | None = None  # "first" | "last": a value at that row only
+    over: str = "held"  # "preceding": the mean over the interval before the stamp
 
 
 class LogError(ValueError):
@@ -61,7 +76,8 @@ class Log:
         return self.table["t"].to_numpy()
 
     def Column(self, signal: str) -> str:
-        """The column that holds `signal`; LogError when none does."""
+        """The column that holds `signal` (the first, for a signal given at
+        instants by several); LogError when none does."""
         for name, spec in self.columns.items():
             if spec.signal == signal:
                 return name
@@ -71,7 +87,19 @@ class Log:
         return any(spec.signal == signal for spec in self.columns.values())
 
     def Signal(self, signal: str) -> np.ndarray:
-        return self.table[self.Column(signal)].to_numpy()
+        """The signal's values, NaN where it was not measured."""
+        names = [n for n, spec in self.columns.items() if spec.signal == signal]
+        if len(names) <= 1:
+            return self.table[self.Column(signal)].to_numpy()
+        values = np.full(len(self.table), np.nan)
+        for name in names:
+            column = self.table[name].to_numpy()
+            values = np.where(np.isfinite(column), column, values)
+        return values
+
+    def Instants(self, signal: str) -> np.ndarray:
+        """The rows at which `signal` was measured."""
+        return np.flatnonzero(np.isfinite(self.Signal(signal)))
 
     def Signals(self, role: str | None = None) -> list[str]:
         return [s.signal for s in self.columns.values()
@@ -170,7 +198,7 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
     if not isinstance(doc, dict):
         raise LogError(f"{sidecar}: expected a mapping with 'columns'")
     unknown = set(doc) - {"format", "time", "sample_period", "columns",
-                          "description"}
+                          "description", "record"}
     if unknown:
         raise LogError(f"{sidecar}: unknown key(s) {sorted(unknown)}")
     if doc.get("format", FORMAT) != FORMAT:
@@ -186,13 +214,20 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
         for key in ("signal", "unit", "role"):
             if key not in entry:
                 raise LogError(f"{sidecar}: columns.{name} has no '{key}'")
-        extra = set(entry) - {"signal", "unit", "role", "scale", "description"}
+        extra = set(entry) - {"signal", "unit", "role", "scale", "description",
+                              "at", "over"}
         if extra:
             raise LogError(f"{sidecar}: columns.{name}: unknown key(s) "
                            f"{sorted(extra)}")
         if entry["role"] not in ROLES:
             raise LogError(f"{sidecar}: columns.{name}.role must be one of "
                            f"{ROLES}, got '{entry['role']}'")
+        if entry.get("at", AT[0]) not in AT:
+            raise LogError(f"{sidecar}: columns.{name}.at must be one of {AT}, got "
+                           f"'{entry['at']}'")
+        if entry.get("over", OVER[0]) not in OVER:
+            raise LogError(f"{sidecar}: columns.{name}.over must be one of {OVER}, "
+                           f"got '{entry['over']}'")
         if "/" not in str(entry["signal"]):
             raise LogError(f"{sidecar}: columns.{name}.signal must be "
                            f"'<target>/<kind>', got '{entry['signal']}'")
@@ -200,7 +235,26 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
     if period is not None and not (isinstance(period, (int, float)) and period > 0):
         raise LogError(f"{sidecar}: sample_period must be a number > 0 (s), got "
                        f"{period!r}")
-    return str(doc.get("time", "t")), columns, period
+    return str(doc.get("time", "t")), columns, period, doc.get("record")
+
+
+def _Vectors(fields: dict, where: str) -> tuple[pd.DataFrame, dict[str, float]]:
+    """The columns of one table: vectors as columns (one length), short vectors
+    also as `name[i]` elements, scalars aside."""
+    scalars = {k: float(v.item()) for k, v in fields.items() if v.size == 1}
+    vectors = {k: v.ravel().astype(float) for k, v in fields.items()
+               if v.size > 1 and (v.ndim == 1 or min(v.shape) == 1)}
+    if not vectors:
+        raise LogError(f"{where}: no vector to read as a column")
+    length = max(len(v) for v in vectors.values())
+    columns, elements = {}, {}
+    for k, v in vectors.items():
+        if len(v) == length:
+            columns[k] = v
+        else:
+            elements |= {f"{k}[{i}]": x for i, x in enumerate(v)}
+    table = pd.DataFrame(columns)
+    return table, scalars | elements
 
 
 def ReadLog(path, sidecar=None) -> Log:
@@ -215,21 +269,67 @@ def ReadLog(path, sidecar=None) -> Log:
     if not path.is_file():
         raise LogError(f"log not found: {path}")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries, period = _ParseSidecar(sidecar)
-    raw, scalars = _ReadTable(path)
-    for name in [*([] if period else [time_name]), *entries]:
-        if name not in raw.columns:
-            raise LogError(f"{path}: column '{name}' named in {sidecar.name} is "
-                           f"not in the log{_Near(name, raw.columns)}; columns: "
-                           f"{sorted(raw.columns)}")
-    signals = [e["signal"] for e in entries.values()]
-    repeated = sorted({s for s in signals if signals.count(s) > 1})
+    time_name, entries, period, record = _ParseSidecar(sidecar)
+    if record is not None:
+        raise LogError(f"{sidecar}: 'record: {record}' holds several runs; read "
+                       "them with ReadRuns")
+    return _Log(path, sidecar, *_ReadTable(path), time_name, entries, period)
+
+
+def ReadRuns(path, sidecar=None) -> list[Log]:
+    """The runs of a MATLAB struct array (the sidecar's `record`), one Log each
+    (its `path` is `file.mat[k]`), or [ReadLog(...)] without a `record`."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"log not found: {path}")
+    sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
+    time_name, entries, period, record = _ParseSidecar(sidecar)
+    if record is None:
+        return [ReadLog(path, sidecar)]
+    if path.suffix != ".mat":
+        raise LogError(f"{sidecar}: 'record' needs a .mat file, not {path.name}")
+    from scipy.io import loadmat
+    content = loadmat(str(path))
+    if record not in content:
+        raise LogError(f"{path}: no variable '{record}' (named by {sidecar.name}'s "
+                       f"record){_Near(record, content)}")
+    array = np.asarray(content[record]).ravel()
+    if array.dtype.names is None:
+        raise LogError(f"{path}: '{record}' is not a struct array")
+    runs = []
+    for k, element in enumerate(array):
+        where = Path(f"{path}[{k}]")
+        fields = {n: np.asarray(element[n], dtype=float) for n in array.dtype.names}
+        runs.append(_Log(where, sidecar, *_Vectors(fields, str(where)), time_name,
+                         entries, period))
+    return runs
+
+
+def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
+    signals = [e["signal"] for e in entries.values() if "at" not in e]
+    instants = [(e["signal"], e["at"]) for e in entries.values() if "at" in e]
+    repeated = sorted({s for s in signals if signals.count(s) > 1}
+                      | {s for s, _ in instants if s in signals}
+                      | {f"{s} (at {a})" for s, a in instants
+                         if instants.count((s, a)) > 1})
     if repeated:
         raise LogError(f"{sidecar}: signal(s) {repeated} mapped more than once")
     t = (np.arange(len(raw)) * float(period) if period
          else raw[time_name].to_numpy(dtype=float))
     table = {"t": t}
     columns = {}
+    elements = {}
+    for name, entry in entries.items():
+        if "at" in entry:
+            if name not in scalars:
+                raise LogError(f"{path}: columns.{name} (at: {entry['at']}) must "
+                               "name one element, e.g. 'pose[0]', of a short vector")
+            elements[name] = scalars.pop(name)
+    for name in [*([] if period else [time_name]), *entries]:
+        if name not in raw.columns and name not in elements:
+            raise LogError(f"{path}: column '{name}' named in {sidecar.name} is "
+                           f"not in the log{_Near(name, raw.columns)}; columns: "
+                           f"{sorted(raw.columns)}")
     for name, entry in entries.items():
         scale = entry.get("scale", 1.0)
         if isinstance(scale, str):
@@ -240,11 +340,18 @@ def ReadLog(path, sidecar=None) -> Log:
             factor = scalars[scale]
         else:
             factor = float(scale)
-        values = raw[name].to_numpy(dtype=float) * factor
+        if name in elements:
+            values = np.full(len(t), np.nan)
+            values[0 if entry["at"] == "first" else -1] = elements[name] * factor
+        else:
+            values = raw[name].to_numpy(dtype=float) * factor
         table[name] = values
         columns[name] = ColumnSpec(str(entry["signal"]), NormalUnit(entry["unit"]),
-                                   entry["role"], scale)
+                                   entry["role"], scale, entry.get("at"),
+                                   entry.get("over", "held"))
     for name, values in table.items():
+        if name in elements:
+            continue
         bad = ~np.isfinite(values)
         if bad.any():
             first = int(np.argmax(bad))

@@ -17,6 +17,7 @@ from drakeloop.optimisation.effects.friction import (
     ViscousFriction,
 )
 from drakeloop.optimisation.effects.inertial import PayloadMass
+from drakeloop.optimisation.effects.mobile import MOBILE_EFFECTS
 from drakeloop.optimisation.effects.offsets import EffortOffset, SensorBias
 from drakeloop.optimisation.effects.transmission import Backlash, JointElasticity
 
@@ -32,7 +33,7 @@ def RegisterEffect(cls: type[Effect]) -> type[Effect]:
 
 for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
              Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
-             SensorBias, JointElasticity):
+             SensorBias, JointElasticity, *MOBILE_EFFECTS):
     RegisterEffect(_cls)
 
 

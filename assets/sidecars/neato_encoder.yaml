@@ -1,0 +1,17 @@
+# The Neato runs of ../shared/data/neato_diffdrive/data_nov12_milli.mat, encoder
+# wheel speeds: `drakeloop gap --scenario neato --log .../data_nov12_milli.mat
+# --sidecar <this>`. The speeds are encoder differences (their rare pairs of
+# spikes, a mis-stamped reading, cancel when each is taken over the interval
+# before its stamp); the pose (a motion-capture fix) only at the start and end.
+format: drakeloop-log/1
+record: dataEncVel
+time: tArray
+columns:
+  vlArray: {signal: left_wheel/ground_speed, unit: m/s, role: measurement, over: preceding}
+  vrArray: {signal: right_wheel/ground_speed, unit: m/s, role: measurement, over: preceding}
+  startPose[0]: {signal: base/x, unit: m, role: measurement, at: first}
+  startPose[1]: {signal: base/y, unit: m, role: measurement, at: first}
+  startPose[2]: {signal: base/yaw, unit: rad, role: measurement, at: first}
+  finalPose[0]: {signal: base/x, unit: m, role: measurement, at: last}
+  finalPose[1]: {signal: base/y, unit: m, role: measurement, at: last}
+  finalPose[2]: {signal: base/yaw, unit: rad, role: measurement, at: last}
