@@ -32,7 +32,8 @@ def _Parser() -> argparse.ArgumentParser:
         "gap", help="find where a scenario and a measured log disagree, name the "
                     "missing effect, add it, show the gap shrink")
     gap.add_argument("--scenario", required=True,
-                     help="joint scenario: a name in assets/scenarios or a .yaml")
+                     help="joint or diff-drive scenario: a name in assets/scenarios "
+                          "or a .yaml")
     gap.add_argument("--log", required=True, action="append", type=Path,
                      help="measured log (.parquet, .csv, .mat, .npz); repeat to "
                           "fit several")
@@ -164,6 +165,13 @@ def _Parser() -> argparse.ArgumentParser:
     train.add_argument("--checkpoint-every", type=int, default=10_000)
     train.add_argument("--seed", type=int, default=0)
     train.add_argument("--out", required=True, type=Path)
+    log = crawler_verbs.add_parser("log", help="drive the crawler under IVK through "
+                                               "random commands and log it")
+    log.add_argument("--env", default="tether-constant",
+                     help="the variant whose crawler drives (its tether, noise...)")
+    log.add_argument("--duration", type=float, default=120.0, help="s")
+    log.add_argument("--seed", type=int, default=0)
+    log.add_argument("--out", required=True, type=Path, help=".csv or .parquet")
     export = crawler_verbs.add_parser("export", help="write a trained policy's actor "
                                                      "as policy.onnx in its folder")
     export.add_argument("--policy", required=True, type=Path)
@@ -222,12 +230,51 @@ def _FindJointScenario(name_or_path, overlay=None):
     return LoadJointScenario(ScenarioPath(name_or_path), overlay=overlay)
 
 
+def _DiffDriveGap(args, path) -> int:
+    from drakeloop.diagrams.diff_drive_scenario import LoadDiffDriveScenario
+    from drakeloop.logs import ReadRuns
+    from drakeloop.optimisation.gap.diff_drive import RunDiffDriveGap
+    from drakeloop.optimisation.gap.diff_drive_report import WriteDiffDriveOutputs
+    from drakeloop.optimisation.gap.workflow import GapSettings
+    if args.heldout_log or args.mode != "inverse":
+        raise ValueError("--heldout-log and --mode are for joint scenarios; a "
+                         "diff-drive gap holds out its last runs or its log's tail")
+    scenario = LoadDiffDriveScenario(path)
+    logs = [run for p in args.log for run in ReadRuns(p, args.sidecar)]
+    settings = GapSettings(library=tuple(args.effects.split(","))
+                           if args.effects else ())
+    result = RunDiffDriveGap(scenario, logs, settings)
+    command = "drakeloop " + " ".join(sys.argv[1:]) if sys.argv else ""
+    written = WriteDiffDriveOutputs(result, args.out, command=command)
+    report = result.report
+    print(f"result: {report['result']}")
+    for effect in report["effects"]:
+        values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
+                           for k, v in effect["parameters"].items())
+        print(f"  {effect['name']} on {effect['target']}: {values}")
+    e = report["relative_error"]
+    print(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
+          f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
+    if "final_pose_error" in report:
+        f = report["final_pose_error"]["heldout"]
+        print(f"held-out runs ({f['before']['runs']}): final position error "
+              f"{f['before']['position']:.3f} -> {f['after']['position']:.3f} m, "
+              f"yaw {f['before']['yaw']:.4f} -> {f['after']['yaw']:.4f} rad")
+    print(f"report: {written[-1].resolve()}")
+    return 0
+
+
 def _Gap(args, logs=None, scenario=None) -> int:
     from tqdm import tqdm
 
     from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.report import WriteGapOutputs
     from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
+    if scenario is None:
+        from drakeloop.diagrams.diff_drive_scenario import IsDiffDriveScenario
+        from drakeloop.diagrams.scenario import ScenarioPath
+        if IsDiffDriveScenario(ScenarioPath(args.scenario)):
+            return _DiffDriveGap(args, ScenarioPath(args.scenario))
     scenario = scenario or _FindJointScenario(args.scenario)
     logs = logs or [ReadLog(p, args.sidecar) for p in args.log]
     heldout = [ReadLog(p, args.sidecar) for p in getattr(args, "heldout_log", [])]
@@ -419,6 +466,15 @@ def _Crawler(args) -> int:
         return 0
     if args.env not in VARIANTS:
         raise ValueError(f"--env '{args.env}': known are {sorted(VARIANTS)}")
+    if args.crawler_verb == "log":
+        from drakeloop.diagrams.crawler_log import DriveCrawler
+        if args.out.exists():
+            raise FileExistsError(f"--out {args.out} exists; not overwriting it")
+        path = DriveCrawler(VARIANTS[args.env], args.out, duration=args.duration,
+                            seed=args.seed)
+        print(f"wrote {path.resolve()} (and its sidecar); compare it with "
+              f"'drakeloop gap --scenario crawler_wall --log {path}'")
+        return 0
     if args.crawler_verb == "train":
         from tqdm import tqdm
 

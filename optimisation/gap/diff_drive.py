@@ -286,14 +286,15 @@ def _Bounds(effects):
     return np.array(lower), np.array(upper)
 
 
-def Fit(problem, effects, selection, starts=None) -> list[dict]:
+def Fit(problem, effects, selection, starts=None, previous=()) -> list[dict]:
     """Bounded least squares of all the structure's parameters on `selection`,
-    from every start (default: each effect's `Start` and, for the newest
-    effect, each of its `Starts`); the best wins."""
+    from every start (default: the effects already fitted at their `previous`
+    values, the others at their `Start`, the newest also from each of its
+    `Starts`); the best wins."""
     if not effects:
         return []
     if starts is None:
-        base = [e.Start(problem) for e in effects]
+        base = [*previous, *(e.Start(problem) for e in effects[len(previous):])]
         starts = [[*base[:-1], base[-1] | extra]
                   for extra in effects[-1].Starts(problem)]
     lower, upper = _Bounds(effects)
@@ -393,7 +394,7 @@ def SelectEffects(problem, fit, settings: GapSettings, progress=None):
             if candidate.key in {e.key for e in effects}:
                 continue
             trial = [*effects, candidate]
-            trial_values = Fit(problem, trial, fit)
+            trial_values = Fit(problem, trial, fit, previous=values)
             error = CrossValidatedError(problem, trial, trial_values, fit, folds)
             table.append(dict(round=round_index + 1, name=candidate.name,
                               target=candidate.target, score=error,
@@ -459,7 +460,9 @@ def RunDiffDriveGap(scenario, logs, settings: GapSettings = GapSettings(), *,
                  for e, v in zip(effects, values)],
         candidates=table, relative_error=error,
         cross_validated_error=dict(before=nominal, after=cv),
-        reference_speed=problem.reference_speed)
+        reference_speed=problem.reference_speed,
+        repaired_spikes=[dict(log=r.name, times=list(r.repaired))
+                         for r in problem.runs if r.repaired])
     if problem.has_pose:
         report["final_pose_error"] = dict(
             fitted=dict(before=_PoseErrors(problem, [], [], fit),

@@ -26,7 +26,7 @@ def _Series(problem, effects, values, rows):
     return measured * scale, (measured - residual) * scale
 
 
-def _Png(fig) -> bytes:
+def Png(fig) -> bytes:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -64,7 +64,7 @@ def _OverlayPlot(result):
     axes[0, 0].set_title(f"{title}; dashed: start of the held-out block")
     axes[0, 0].legend(loc="upper right", fontsize=8, ncol=3)
     axes[-1, 0].set_xlabel("t (s)")
-    return _Png(fig)
+    return Png(fig)
 
 
 def _ResidualPlot(result):
@@ -107,10 +107,10 @@ def _ResidualPlot(result):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, markerscale=6)
     fig.tight_layout()
-    return _Png(fig)
+    return Png(fig)
 
 
-def _CandidatePlot(report):
+def CandidatePlot(report):
     rounds = sorted({c["round"] for c in report["candidates"]})
     fig, axes = plt.subplots(1, len(rounds), figsize=(5.5 * len(rounds), 4),
                              squeeze=False) if len(rounds) <= 3 else \
@@ -126,14 +126,14 @@ def _CandidatePlot(report):
         ax.set_title(f"round {k}", fontsize=9)
         ax.tick_params(axis="y", labelsize=7)
     fig.tight_layout()
-    return _Png(fig)
+    return Png(fig)
 
 
-def _Json(value):
+def JsonReady(value):
     if isinstance(value, dict):
-        return {str(k): _Json(v) for k, v in value.items()}
+        return {str(k): JsonReady(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_Json(v) for v in value]
+        return [JsonReady(v) for v in value]
     if isinstance(value, (np.floating, float)):
         return None if not np.isfinite(value) else float(value)
     if isinstance(value, np.integer):
@@ -141,7 +141,7 @@ def _Json(value):
     return value
 
 
-def _Table(rows, keys):
+def HtmlTable(rows, keys):
     head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
     body = ""
     for row in rows:
@@ -157,7 +157,7 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
     """Writes the report files into `out` (created); returns their paths."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    report = _Json(result.report)
+    report = JsonReady(result.report)
     paths = [out / "gap_report.json", out / "effects_overlay.yaml",
              out / "overlay.png", out / "residual.png", out / "candidates.png",
              out / "report.html"]
@@ -165,7 +165,7 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
     WriteEffectsOverlay(result.overlay, paths[1], comment=(
         "Effects found by drakeloop gap; load with a scenario's effects_overlay\n"
         f"field or --effects. {report['result']}."))
-    images = [_OverlayPlot(result), _ResidualPlot(result), _CandidatePlot(report)]
+    images = [_OverlayPlot(result), _ResidualPlot(result), CandidatePlot(report)]
     for path, image in zip(paths[2:5], images):
         path.write_bytes(image)
     e = report["relative_error"]
@@ -191,13 +191,13 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
 <p>Relative error ‖measured − model‖/‖measured‖: fitted part
 {e['before']:.4f} → {e['after']:.4f}; held-out block {e['heldout_before']:.4f} →
 {e['heldout_after']:.4f}.</p>
-<h2>Effects</h2>{_Table(effects, ['name', 'target', 'parameters', 'heldout_improvement'])}
-<h2>Held-out logs</h2>{_Table(report['heldout_logs'], ['log', 'mode', 'before', 'after'])}
+<h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement'])}
+<h2>Held-out logs</h2>{HtmlTable(report['heldout_logs'], ['log', 'mode', 'before', 'after'])}
 <h2>Where the nominal model disagrees</h2>
-{_Table(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction', 'lift'])}
+{HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction', 'lift'])}
 <h2>Plots</h2>{embedded}
 <h2>Every candidate tried</h2>
-{_Table(report['candidates'], ['round', 'name', 'target', 'score', 'improvement'])}
+{HtmlTable(report['candidates'], ['round', 'name', 'target', 'score', 'improvement'])}
 </body></html>"""
     paths[5].write_text(page)
     return paths
