@@ -139,3 +139,63 @@ def test_reading_and_analysing_never_write_the_inputs(tmp_path):
     RunGap(scenario, dut.ReadLog(path), GapSettings(library=("effort_offset",)))
     after = {p.name: (_Digest(p), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
     assert after == before
+
+
+def _Runs(folder, runs, extra_columns=None):
+    """A .mat struct array `runs` of (t, vl, vr, start pose, final pose) and its
+    sidecar (record, at, over)."""
+    dtype = [("tArray", object), ("vlArray", object), ("vrArray", object),
+             ("startPose", object), ("finalPose", object)]
+    array = np.empty((1, len(runs)), dtype=dtype)
+    for k, run in enumerate(runs):
+        array[0, k] = tuple(run)
+    path = folder / "runs.mat"
+    scipy.io.savemat(path, {"data": array})
+    pose = {f"{end}Pose[{i}]": dict(signal=f"base/{n}", unit=u, role="measurement",
+                                    at=at)
+            for end, at in (("start", "first"), ("final", "last"))
+            for i, (n, u) in enumerate((("x", "m"), ("y", "m"), ("yaw", "rad")))}
+    columns = dict(
+        vlArray=dict(signal="left_wheel/ground_speed", unit="m/s", role="measurement",
+                     over="preceding"),
+        vrArray=dict(signal="right_wheel/ground_speed", unit="m/s",
+                     role="measurement", over="preceding"), **pose)
+    sidecar = dict(format="drakeloop-log/1", record="data", time="tArray",
+                   columns=columns | (extra_columns or {}))
+    (folder / "runs.yaml").write_text(yaml.safe_dump(sidecar))
+    return path
+
+
+def test_struct_array_runs_with_a_pose_at_two_instants(tmp_path):
+    t = np.linspace(0.0, 2.0, 21)
+    runs = [(t + 100 * k, np.full(21, 0.1 * k), np.full(21, 0.2), np.array([k, 0, 0.5]),
+             np.array([k + 1.0, 2.0, 1.5])) for k in range(3)]
+    path = _Runs(tmp_path, runs)
+    before = _Digest(path)
+    logs = dut.ReadRuns(path)
+    assert len(logs) == 3 and str(logs[2].path).endswith("runs.mat[2]")
+    x = logs[2].Signal("base/x")
+    assert x[0] == 2.0 and x[-1] == 3.0 and np.isnan(x[1:-1]).all()
+    np.testing.assert_array_equal(logs[1].Instants("base/yaw"), [0, 20])
+    np.testing.assert_allclose(logs[1].Signal("left_wheel/ground_speed"), 0.1)
+    assert logs[0].columns["vlArray"].over == "preceding"
+    assert _Digest(path) == before  # never written
+    with pytest.raises(dut.LogError, match="holds several runs; read them with "
+                                           "ReadRuns"):
+        dut.ReadLog(path)
+
+
+def test_bad_instant_and_interval_keys_are_named(tmp_path):
+    t = np.linspace(0.0, 2.0, 21)
+    run = (t, np.zeros(21), np.zeros(21), np.zeros(3), np.ones(3))
+    path = _Runs(tmp_path, [run], dict(
+        tArray=dict(signal="base/stamp", unit="s", role="measurement", at="middle")))
+    with pytest.raises(dut.LogError, match=r"columns.tArray.at must be one of "
+                                           r"\('first', 'last'\), got 'middle'"):
+        dut.ReadRuns(path)
+    path = _Runs(tmp_path, [run], dict(
+        vlArray=dict(signal="left_wheel/ground_speed", unit="m/s",
+                     role="measurement", at="first")))
+    with pytest.raises(dut.LogError, match=r"columns.vlArray \(at: first\) must name "
+                                           "one element"):
+        dut.ReadRuns(path)

@@ -100,3 +100,30 @@ def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_a_third_log():
     (held,) = report["heldout_logs"]
     assert held["after"] < 0.9 * held["before"]
     assert np.isfinite(report["relative_error"]["after"])
+
+
+NEATO = DATA / "neato_diffdrive" / "data_nov12_milli.mat"
+
+
+@pytest.mark.parametrize("speeds", ["encoder", "commanded"])
+def test_neato_slip_found_on_some_runs_shrinks_the_final_pose_error_of_the_others(
+        speeds):
+    """30 runs of a real Neato, pose fixed (motion capture) only at the start and
+    the end: fitted on the first 22, scored on the last 8 (encoder speeds: the
+    spike pairs of mis-stamped readings merged first)."""
+    from drakeloop.diagrams.diff_drive_scenario import LoadDiffDriveScenario
+    from drakeloop.logs import ReadRuns
+    from drakeloop.optimisation.gap.diff_drive import RunDiffDriveGap
+    _Require(NEATO)
+    runs = ReadRuns(NEATO, FindAsset(f"sidecars/neato_{speeds}.yaml"))
+    result = RunDiffDriveGap(LoadDiffDriveScenario(FindAsset("scenarios/neato.yaml")),
+                             runs)
+    report = result.report
+    assert report["result"] == "wheel_slip@base"
+    found = {k: v["value"] for k, v in report["effects"][0]["parameters"].items()}
+    assert 0.98 < found["ratio"] < 1.0  # the ground a few tenths of % slower
+    heldout = report["final_pose_error"]["heldout"]
+    assert heldout["before"]["runs"] == 8
+    assert heldout["after"]["position"] < 0.75 * heldout["before"]["position"]
+    if speeds == "encoder":
+        assert len(report["repaired_spikes"]) >= 10  # runs with spikes merged
