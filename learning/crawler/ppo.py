@@ -24,9 +24,13 @@ from drakeloop.learning.crawler.env import WHEEL_SPEED, CrawlerEnv
 from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
 
 RESIDUAL_SCALE = 0.25
-# The residual's exploration starts at std e^−1 ≈ 0.37 (0.09 of the wheel
-# range after the scale) rather than SB3's 1: its corrections are small.
+# Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
+# ±1 wheel actions: measured over 20k steps in the ideal variant, the
+# deterministic policy's reward on five held commands rose from 0.04 (wheels
+# still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
+# of the wheel range after its scale.
 RESIDUAL_LOG_STD = -1.0
+LOG_STD = -1.0
 PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
                     gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
                     max_grad_norm=1.0)
@@ -110,7 +114,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     else:
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
-            log_std_init=RESIDUAL_LOG_STD if residual else 0.0), **PPO_DEFAULTS)
+            log_std_init=RESIDUAL_LOG_STD if residual else LOG_STD), **PPO_DEFAULTS)
 
     class Progress(BaseCallback):
         """Reports the step count, and appends one row per rollout to
