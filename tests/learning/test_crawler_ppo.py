@@ -6,7 +6,7 @@ import numpy as np
 
 from drakeloop.cli import main
 from drakeloop.learning.crawler.env import CrawlerEnv
-from drakeloop.learning.crawler.ppo import RESIDUAL_SCALE, IvkAction, ResidualIvk
+from drakeloop.learning.crawler.ppo import RESIDUAL_SCALE, IvkAction, Policy, ResidualIvk
 
 
 def test_residual_action_is_ivk_plus_the_scaled_correction():
@@ -48,3 +48,30 @@ def test_ivk_grid_evaluation(tmp_path):
     # IVK misses the yaw rate there (the seed's IVK weakness)
     assert rmse_w[0, 0] > 0.3 and rmse_w[2, 2] > 0.3
     assert (tmp_path / "heatmaps.png").stat().st_size > 10_000
+
+
+def _HeldCommandReward(policy, env):
+    """Mean reward of `policy` on five held commands, 40 steps each after 20."""
+    rewards = []
+    for i, command in enumerate([(0.1, 0.0), (-0.1, 0.3), (0.05, -0.5), (0.15, 0.2),
+                                 (0.0, 0.6)]):
+        observation, _ = env.reset(seed=i, options=dict(command=command))
+        for k in range(60):
+            observation, reward, *_ = env.step(policy(observation))
+            if k >= 20:
+                rewards.append(reward)
+    return float(np.mean(rewards))
+
+
+def test_a_short_ppo_run_raises_the_reward_in_the_ideal_variant(tmp_path):
+    """20k steps (about a minute): the deterministic policy, which starts with
+    its wheels nearly still (the zero action earns 0.04 here), earns at least
+    three times that."""
+    assert main(["crawler", "train", "--env", "ideal", "--steps", "20480",
+                 "--out", str(tmp_path)]) == 0
+    env = CrawlerEnv("ideal", episode_steps=60)
+    still = _HeldCommandReward(lambda observation: np.zeros(2), env)
+    trained = _HeldCommandReward(Policy(tmp_path), env)
+    assert trained > 3 * still
+    rewards = np.loadtxt(tmp_path / "training.csv", delimiter=",", skiprows=1)[:, 2]
+    assert np.mean(rewards[-8:]) > np.mean(rewards[:8])  # and so does training's
