@@ -488,9 +488,15 @@ def _Crawler(args) -> int:
               f"{(args.out / 'policy.zip').resolve()}")
         return 0
     from drakeloop.learning.crawler.ppo import EvaluateGrid, Policy, WriteEvaluation
-    result = EvaluateGrid(Policy(args.policy), args.env, grid=args.grid,
-                          settle=args.settle, steps=args.steps)
-    written = WriteEvaluation(result, args.out, f"{args.policy} on {args.env}")
+    policy = Policy(args.policy)
+    result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
+                          steps=args.steps)
+    name = "ivk" if policy.variant is None else f"PPO ({policy.variant})"
+    if policy.variant not in (None, args.env):  # the seed's section 5.3.3
+        name = f"PPO trained on {policy.variant}, cross-evaluated"
+    written = WriteEvaluation(result, args.out, f"{name} on {args.env}",
+                              dict(policy=str(args.policy), env=args.env,
+                                   trained_on=policy.variant))
     summary = json.loads(written[0].read_text())
     print(f"RMSE over the grid: linear {summary['rmse_v']:.4g} m/s, angular "
           f"{summary['rmse_w']:.4g} rad/s")

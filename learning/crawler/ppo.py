@@ -180,12 +180,16 @@ class Policy:
     """A trained policy folder, or "ivk": observation → action in [−1, 1]."""
 
     def __init__(self, source):
-        self.residual = False
+        self.residual, self.variant = False, None  # variant: trained on
         self._model = None
         if str(source) != "ivk":
             from stable_baselines3 import PPO
-            meta = json.loads((Path(source) / "policy.json").read_text())
-            self.residual = meta["residual"]
+            meta_file = Path(source) / "policy.json"
+            if not meta_file.is_file():
+                raise FileNotFoundError(f"{meta_file} does not exist: not a policy "
+                                        "trained by 'drakeloop crawler train'")
+            meta = json.loads(meta_file.read_text())
+            self.residual, self.variant = meta["residual"], meta.get("variant")
             self._model = PPO.load(Path(source) / "policy.zip", device="cpu")
 
     def __call__(self, observation) -> np.ndarray:
@@ -224,13 +228,14 @@ def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
     return dict(v=vs, w=ws, **result)
 
 
-def WriteEvaluation(result: dict, out, title: str) -> list[Path]:
+def WriteEvaluation(result: dict, out, title: str, about=None) -> list[Path]:
+    """evaluation.json (`about`, the grid RMSEs and every cell) and heatmaps.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    summary = dict(title=title, rmse_v=float(np.sqrt(np.mean(result["rmse_v"] ** 2))),
+    summary = dict(title=title, **(about or {}), rmse_v=float(np.sqrt(np.mean(result["rmse_v"] ** 2))),
                    rmse_w=float(np.sqrt(np.mean(result["rmse_w"] ** 2))),
                    grid={k: np.asarray(v).tolist() for k, v in result.items()})
     (out / "evaluation.json").write_text(json.dumps(summary, indent=2))
