@@ -4,7 +4,8 @@ from typing import NamedTuple
 
 import numpy as np
 import proxsuite
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._warm_qp import WarmStartedQp
@@ -115,6 +116,13 @@ class OperationalSpaceQpController(LeafSystem):
             effort_limit=self.DeclareNumericParameter(BasicVector(
                 robot.effort_limit if effort_limit is None else
                 np.broadcast_to(effort_limit, n).astype(float))))
+        # all of them, read once per change of the Context's parameters
+        self._parameters = self.DeclareCacheEntry(
+            "parameters", ValueProducer(
+                allocate=lambda: AbstractValue.Make(dict()),
+                calc=lambda context, value: value.set_value(
+                    {k: self.Parameter(context, k).copy() for k in self._p})),
+            {self.all_parameters_ticket()})
         self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._desired = self.DeclareVectorInputPort("desired_wrench", 6)
         self._interaction = self.DeclareVectorInputPort("interaction_wrench", 6)
@@ -169,10 +177,10 @@ class OperationalSpaceQpController(LeafSystem):
         damping = (2 * np.sqrt(2) / T) * v
         position_hi = (2 / T ** 2) * (r.upper - q) - damping
         position_lo = (2 / T ** 2) * (r.lower - q) - damping
+        velocity_hi = (r.velocity_limit - v) / h
         lo = np.maximum(np.maximum(-self._acceleration_limit,
-                                   (-r.velocity_limit - v) / h), position_lo)
-        hi = np.minimum(np.minimum(self._acceleration_limit,
-                                   (r.velocity_limit - v) / h), position_hi)
+                                   velocity_hi - 2 * r.velocity_limit / h), position_lo)
+        hi = np.minimum(np.minimum(self._acceleration_limit, velocity_hi), position_hi)
         lo = np.where(position_hi < lo, hi, lo)
         hi = np.where(position_lo > hi, lo, hi)
         return lo, hi
@@ -188,13 +196,14 @@ class OperationalSpaceQpController(LeafSystem):
         M = r.MassMatrix(q)
         h = r.Bias(q, v)
         _, J, drift = r.FrameKinematics(self._frame, q, v)
+        self._kinematics = (J, drift)  # for `_Update`, when the frames agree
+        p = self._parameters.Eval(context)
         interaction = self._interaction.Eval(context)
-        feedback = self.Parameter(context, "force_feedback")
+        feedback = p["force_feedback"]
         desired = self._desired.Eval(context)
-        xdd = (desired - feedback * interaction) / self.Parameter(context,
-                                                                   "virtual_mass")
-        k_n, d_n = self.Parameter(context, "posture_gains")
-        qdd_posture = k_n * (self.Parameter(context, "posture") - q) - d_n * v
+        xdd = (desired - feedback * interaction) / p["virtual_mass"]
+        k_n, d_n = p["posture_gains"]
+        qdd_posture = k_n * (p["posture"] - q) - d_n * v
         g, A, b = self._g, self._A, self._b  # preallocated; only blocks change
         g[:n] = -2 * self._weights.posture * qdd_posture
         A[:n, :n] = M
@@ -202,7 +211,7 @@ class OperationalSpaceQpController(LeafSystem):
         b[:n] = -h - J.T @ (feedback * interaction)
         b[n:] = xdd - drift
         a_lo, a_hi = self.AccelerationBounds(q, v)
-        tau_max = self.Parameter(context, "effort_limit")
+        tau_max = p["effort_limit"]
         self._l_box[:n], self._u_box[:n] = a_lo, a_hi
         self._l_box[n:2 * n], self._u_box[n:2 * n] = -tau_max, tau_max
         return dict(H=self._H, g=g, A=A, b=b, l_box=self._l_box, u_box=self._u_box)
@@ -237,7 +246,10 @@ class OperationalSpaceQpController(LeafSystem):
         x = self._state.Eval(context)
         q, v = x[:self._n], x[self._n:]
         tau, status, seconds = self.Solve(context, q, v)
-        _, J, drift = self._robot.FrameKinematics(self._acceleration_frame, q, v)
+        if self._acceleration_frame == self._frame:
+            J, drift = self._kinematics
+        else:
+            _, J, drift = self._robot.FrameKinematics(self._acceleration_frame, q, v)
         discrete_state.get_mutable_vector(self._x).SetFromVector(
             np.concatenate([tau, [status, seconds], J @ self.acceleration + drift]))
 
