@@ -488,9 +488,12 @@ def _Crawler(args) -> int:
               f"{(args.out / 'policy.zip').resolve()}")
         return 0
     from drakeloop.learning.crawler.ppo import EvaluateGrid, Policy, WriteEvaluation
+    from tqdm import tqdm
     policy = Policy(args.policy)
-    result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
-                          steps=args.steps)
+    with tqdm(total=args.grid ** 2, desc="commands", unit="pair") as bar:
+        result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
+                              steps=args.steps,
+                              progress=lambda done, total: bar.update(done - bar.n))
     name = "ivk" if policy.variant is None else f"PPO ({policy.variant})"
     if policy.variant not in (None, args.env):  # the seed's section 5.3.3
         name = f"PPO trained on {policy.variant}, cross-evaluated"

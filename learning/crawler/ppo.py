@@ -202,7 +202,7 @@ class Policy:
 
 
 def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
-                 seed=0) -> dict:
+                 seed=0, progress=None) -> dict:
     """For each of grid × grid commands (v ∈ [−0.2, 0.2] m/s, ω ∈ [−1, 1] rad/s),
     `settle` steps then `steps` scored: RMSE of the true base velocity to the
     command, and the mean velocities (the seed's section 5.3)."""
@@ -225,6 +225,8 @@ def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
             result["rmse_v"][i, j] = np.sqrt(np.mean((true[:, 0] - v) ** 2))
             result["rmse_w"][i, j] = np.sqrt(np.mean((true[:, 1] - w) ** 2))
             result["mean_v"][i, j], result["mean_w"][i, j] = true.mean(axis=0)
+            if progress is not None:
+                progress(i * grid + j + 1, grid * grid)
     return dict(v=vs, w=ws, **result)
 
 
