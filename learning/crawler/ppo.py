@@ -183,7 +183,9 @@ class Policy:
         self.residual, self.variant = False, None  # variant: trained on
         self._model = None
         if str(source) != "ivk":
+            import torch
             from stable_baselines3 import PPO
+            torch.set_num_threads(1)  # one observation at a time: 0.7 ms, not 3
             meta_file = Path(source) / "policy.json"
             if not meta_file.is_file():
                 raise FileNotFoundError(f"{meta_file} does not exist: not a policy "
