@@ -120,7 +120,7 @@ def MakeCrawlerLoop(params: CrawlerParams = CrawlerParams(), *,
     wheels = [plant.GetJointByName(f"{w}_joint", crawler) for w in WHEELS[:2]]
     actuators = [plant.GetJointActuatorByName(f"{w}_motor", crawler)
                  for w in WHEELS[:2]]  # the desired-state port's order
-    SetServoGains(plant, actuators)
+    SetServoGains(actuators)
     plant.Finalize()
     base = plant.GetBodyByName("base", crawler)
     plant.SetDefaultFloatingBaseBodyPose(base, StartPose(params))

@@ -7,6 +7,8 @@ import numpy as np
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+KP, KI = 0.5, 5.0  # N·m·s/rad, N·m/rad: the crawler's wheel servo (ours)
+
 
 class WheelVelocityServo(LeafSystem):
     """PI on the wheel speed, written as PD on a ramping position reference: the
@@ -40,7 +42,7 @@ class WheelVelocityServo(LeafSystem):
         period: h, s (the plant's step).
     """
 
-    def __init__(self, num_wheels=2, period=0.001, ki=5.0, torque_limit=2.0,
+    def __init__(self, num_wheels=2, period=0.001, ki=KI, torque_limit=2.0,
                  integral_limit=np.inf):
         super().__init__()
         self._n, self._h = num_wheels, period
@@ -65,7 +67,7 @@ class WheelVelocityServo(LeafSystem):
             np.clip(reference, position - band, position + band))
 
 
-def SetServoGains(plant, actuators, kp=0.5, ki=5.0):
+def SetServoGains(actuators, kp=KP, ki=KI):
     """Gives each of `actuators` (JointActuators of a not yet finalised plant) the
     servo's PI gains as PD gains: position gain K_i (N·m/rad), velocity gain K_p
     (N·m·s/rad). The torque limit is each actuator's effort limit."""

@@ -54,7 +54,7 @@ def _ServoedWheel(load):
     joint = plant.AddJoint(RevoluteJoint("spin", plant.world_frame(),
                                          wheel.body_frame(), [0.0, 0.0, 1.0]))
     actuator = plant.AddJointActuator("motor", joint, effort_limit=2.0)
-    SetServoGains(plant, [actuator], kp=0.5, ki=5.0)
+    SetServoGains([actuator], kp=0.5, ki=5.0)
     plant.Finalize()
     servo = builder.AddSystem(WheelVelocityServo(num_wheels=1, period=0.005))
     angle = builder.AddSystem(MatrixGain(np.array([[1.0, 0.0]])))
