@@ -478,7 +478,7 @@ def _Crawler(args) -> int:
     if args.crawler_verb == "train":
         from tqdm import tqdm
 
-        from drakeloop.learning.crawler.ppo import Train
+        from drakeloop.learning.crawler.ppo import StepsToReward, Train
         with tqdm(total=args.steps, desc="training", unit="step") as bar:
             model = Train(args.env, args.out, args.steps, residual=args.residual,
                           workers=args.workers, seed=args.seed,
@@ -486,6 +486,10 @@ def _Crawler(args) -> int:
                           progress=lambda n: bar.update(n - bar.n))
         print(f"policy after {model.num_timesteps} steps: "
               f"{(args.out / 'policy.zip').resolve()}")
+        reached = StepsToReward(args.out / "training.csv", 0.9)
+        print("mean reward 0.9 " + (f"first reached after {reached[0]} steps, "
+                                    f"{reached[1]:.0f} s" if reached else
+                                    "not reached (training.csv has each rollout's)"))
         return 0
     from drakeloop.learning.crawler.ppo import EvaluateGrid, Policy, WriteEvaluation
     from tqdm import tqdm

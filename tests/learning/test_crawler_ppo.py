@@ -6,7 +6,13 @@ import numpy as np
 
 from drakeloop.cli import main
 from drakeloop.learning.crawler.env import CrawlerEnv
-from drakeloop.learning.crawler.ppo import RESIDUAL_SCALE, IvkAction, Policy, ResidualIvk
+from drakeloop.learning.crawler.ppo import (
+    RESIDUAL_SCALE,
+    IvkAction,
+    Policy,
+    ResidualIvk,
+    StepsToReward,
+)
 
 
 def test_residual_action_is_ivk_plus_the_scaled_correction():
@@ -75,3 +81,11 @@ def test_a_short_ppo_run_raises_the_reward_in_the_ideal_variant(tmp_path):
     assert trained > 3 * still
     rewards = np.loadtxt(tmp_path / "training.csv", delimiter=",", skiprows=1)[:, 2]
     assert np.mean(rewards[-8:]) > np.mean(rewards[:8])  # and so does training's
+
+
+def test_steps_to_reward_is_the_first_rollout_at_the_threshold(tmp_path):
+    log = tmp_path / "training.csv"
+    log.write_text("steps,wall_s,mean_reward\n512,2.0,0.5\n1024,4.1,0.91\n"
+                   "1536,6.0,0.85\n2048,8.2,0.95\n")
+    assert StepsToReward(log, 0.9) == (1024, 4.1)
+    assert StepsToReward(log, 0.99) is None
