@@ -38,9 +38,10 @@ class MobileEffect(Effect):
         return {p.name: p.unit for p in self.parameters}
 
     def Start(self, problem) -> dict[str, float]:
-        """Where a fit starts: linear parameters at 0, the others mid-range."""
-        return {p.name: 0.0 if p.linear else 0.5 * (p.lower + p.upper)
-                for p in self.parameters}
+        """Where a fit starts: linear parameters just inside their lower bound
+        (least squares started on a bound stays there), the others mid-range."""
+        return {p.name: p.lower + 1e-3 * (p.upper - p.lower) if p.linear
+                else 0.5 * (p.lower + p.upper) for p in self.parameters}
 
     def Starts(self, problem) -> list[dict[str, float]]:
         """Extra starting points for the nonlinear parameters (a grid)."""

@@ -18,7 +18,9 @@ from drakeloop.diagrams.diff_drive_scenario import (
     LoadDiffDriveScenario,
 )
 from drakeloop.learning.crawler.env import VARIANTS
-from drakeloop.logs import ColumnSpec, Log, LogError, ReadLog
+from drakeloop.logs import ColumnSpec, Log, LogError, ReadLog, WriteLog
+from drakeloop.optimisation.effects import EFFECTS
+from drakeloop.optimisation.effects.mobile import MobileEffect
 from drakeloop.optimisation.gap import diff_drive as dut
 from drakeloop.optimisation.gap.workflow import NO_EFFECT
 
@@ -136,3 +138,38 @@ def test_a_clean_wall_log_gives_no_effect(crawler_logs):
     scenario = LoadDiffDriveScenario(FindAsset("scenarios/crawler_wall.yaml"))
     result = dut.RunDiffDriveGap(scenario, [ReadLog(crawler_logs["wall-noisy"])])
     assert result.report["result"] == NO_EFFECT
+
+
+# Each diff-drive effect hidden in a log: wheel_slip (synthetic runs, above),
+# tether_force (the simulated tether, above), and these two added to the wheel
+# torques of the clean wall drive: c against the motion (its sign, smoothed as
+# the effect's model is), or Δm (v̇ − g·ĥ) of a mass the model lacks.
+HIDDEN_IN_TORQUES = {
+    "rolling_resistance": ("force", 8.0,
+                           lambda log, v, a, heading: np.tanh(v / 0.005)),
+    "base_payload": ("mass", 1.5,
+                     lambda log, v, a, heading: a + 9.81 * np.cos(heading)),
+}
+
+
+def test_every_diff_drive_effect_has_a_hidden_case():
+    mobile = {name for name, cls in EFFECTS.items() if issubclass(cls, MobileEffect)}
+    assert mobile == {"wheel_slip", "tether_force", *HIDDEN_IN_TORQUES}
+
+
+@pytest.mark.parametrize("name", sorted(HIDDEN_IN_TORQUES))
+def test_a_load_hidden_in_the_wheel_torques_is_named(crawler_logs, tmp_path, name):
+    parameter, value, column = HIDDEN_IN_TORQUES[name]
+    log = ReadLog(crawler_logs["wall-noisy"])
+    table = log.table.copy()
+    v = log.Signal("base/linear_velocity")
+    a = dut._Derivative(log.t, v)
+    force = value * column(log, v, a, log.Signal("base/yaw"))  # N along the heading
+    for wheel in ("left_torque", "right_torque"):
+        table[wheel] += 0.025 * force / 2  # each wheel pushes half, r = 2.5 cm
+    path = WriteLog(table, tmp_path / "hidden.csv", log.columns)
+    scenario = LoadDiffDriveScenario(FindAsset("scenarios/crawler_wall.yaml"))
+    report = dut.RunDiffDriveGap(scenario, [ReadLog(path)]).report
+    assert report["result"] == f"{name}@base"
+    found = report["effects"][0]["parameters"][parameter]["value"]
+    assert found == pytest.approx(value, rel=0.1)

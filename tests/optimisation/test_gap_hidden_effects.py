@@ -17,6 +17,7 @@ from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
 from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.effects import EFFECTS
+from drakeloop.optimisation.effects.mobile import MobileEffect
 from drakeloop.optimisation.gap import workflow as dut
 
 JOINT = "stand_joint"
@@ -84,8 +85,10 @@ def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
     return dut.RunGap(scenario, ReadLog(path))
 
 
-def test_every_library_effect_has_a_case():
-    assert set(CASES) == set(EFFECTS)
+def test_every_joint_library_effect_has_a_case():
+    """(The diff-drive effects have theirs in test_gap_diff_drive.py.)"""
+    assert set(CASES) == {name for name, cls in EFFECTS.items()
+                          if not issubclass(cls, MobileEffect)}
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
