@@ -172,7 +172,8 @@ def ExportOnnx(source, path=None) -> Path:
                                 policy.action_net).eval()
     example = torch.zeros(1, policy.observation_space.shape[0])
     torch.onnx.export(actor, (example,), str(path), input_names=["observation"],
-                      output_names=["action"], dynamo=True, verbose=False)
+                      output_names=["action"], dynamo=True, external_data=False,
+                      verbose=False)
     return Path(path)
 
 
