@@ -6,7 +6,8 @@ Defaults from the seed's appendix B: an actor-critic MLP of [256, 256, 128] ReLU
 units, γ 0.99, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus,
 gradient norm 1.0, 8 epochs per update. The seed's horizon of 32 steps suits its
 1024 parallel actors; with a few CPU workers we collect 512 steps per worker per
-update. Observations are not normalised (they are O(1) already).
+update. Observations are scaled to the units of their range
+(`features.ScaledObservation`, inside the network).
 
 The residual policy acts through `ResidualIvk`: action = IVK(command) / 8 rad/s +
 `RESIDUAL_SCALE` · policy output, clipped to [−1, 1], so it starts as IVK and
@@ -31,6 +32,9 @@ RESIDUAL_SCALE = 0.25
 # of the wheel range after its scale.
 RESIDUAL_LOG_STD = -1.0
 LOG_STD = -1.0
+# The residual's discount (ours, not the seed's 0.99): its reward answers the
+# action within a step, and a 10-step horizon keeps the advantages' variance low.
+RESIDUAL_GAMMA = 0.9
 PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
                     gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
                     max_grad_norm=1.0)
@@ -97,6 +101,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    from drakeloop.learning.crawler.features import ScaledObservation
     torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -112,9 +117,11 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
             kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
             log.write_text("\n".join([rows[0], *kept]) + "\n")
     else:
+        settings = PPO_DEFAULTS | (dict(gamma=RESIDUAL_GAMMA) if residual else {})
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
-            log_std_init=RESIDUAL_LOG_STD if residual else LOG_STD), **PPO_DEFAULTS)
+            features_extractor_class=ScaledObservation,
+            log_std_init=RESIDUAL_LOG_STD if residual else LOG_STD), **settings)
 
     class Progress(BaseCallback):
         """Reports the step count, and appends one row per rollout to

@@ -12,6 +12,7 @@ from pydrake.systems.analysis import Simulator
 from drakeloop.diagrams.crawler_loop import StartPose
 from drakeloop.diagrams.crawler_policy_loop import MakeCrawlerPolicyLoop
 from drakeloop.learning.crawler.env import CrawlerEnv
+from drakeloop.learning.crawler.features import ScaledObservation
 from drakeloop.learning.crawler.ppo import ExportOnnx, MakeEnv, Policy
 
 
@@ -20,7 +21,8 @@ def _RandomPolicy(folder, residual):
     O(1) and differ between observations (fresh ones are ≈ 0)."""
     from stable_baselines3 import PPO
     model = PPO("MlpPolicy", MakeEnv("ideal", residual, episode_steps=10), seed=0,
-                policy_kwargs=dict(net_arch=[16, 16], activation_fn=torch.nn.ReLU))
+                policy_kwargs=dict(net_arch=[16, 16], activation_fn=torch.nn.ReLU,
+                                   features_extractor_class=ScaledObservation))
     generator = torch.Generator().manual_seed(1)
     with torch.no_grad():
         for parameter in model.policy.parameters():
