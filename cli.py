@@ -181,6 +181,8 @@ def _Parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--grid", type=int, default=21)
     evaluate.add_argument("--settle", type=int, default=50)
     evaluate.add_argument("--steps", type=int, default=200)
+    evaluate.add_argument("--against", type=Path,
+                          help="another eval's folder: comparison.png on shared scales")
     evaluate.add_argument("--out", required=True, type=Path)
 
     experiment = verbs.add_parser("experiment", help="run a named experiment")
@@ -491,7 +493,12 @@ def _Crawler(args) -> int:
                                     f"{reached[1]:.0f} s" if reached else
                                     "not reached (training.csv has each rollout's)"))
         return 0
-    from drakeloop.learning.crawler.ppo import EvaluateGrid, Policy, WriteEvaluation
+    from drakeloop.learning.crawler.ppo import (
+        EvaluateGrid,
+        Policy,
+        WriteComparison,
+        WriteEvaluation,
+    )
     from tqdm import tqdm
     policy = Policy(args.policy)
     with tqdm(total=args.grid ** 2, desc="commands", unit="pair") as bar:
@@ -507,6 +514,14 @@ def _Crawler(args) -> int:
     summary = json.loads(written[0].read_text())
     print(f"RMSE over the grid: linear {summary['rmse_v']:.4g} m/s, angular "
           f"{summary['rmse_w']:.4g} rad/s")
+    if args.against is not None:
+        other = json.loads((args.against / "evaluation.json").read_text())
+        if other["grid"]["v"] != summary["grid"]["v"] or \
+                other["grid"]["w"] != summary["grid"]["w"]:
+            raise ValueError(f"--against {args.against}: another grid of commands")
+        written.append(WriteComparison([other, summary], args.out))
+        print(f"{other['title']}: linear {other['rmse_v']:.4g} m/s, angular "
+              f"{other['rmse_w']:.4g} rad/s")
     print(f"outputs: {', '.join(str(p.resolve()) for p in written)}")
     return 0
 

@@ -264,3 +264,30 @@ def WriteEvaluation(result: dict, out, title: str, about=None) -> list[Path]:
     fig.savefig(out / "heatmaps.png", dpi=110)
     plt.close(fig)
     return [out / "evaluation.json", out / "heatmaps.png"]
+
+
+def WriteComparison(evaluations: list[dict], out) -> Path:
+    """comparison.png: the RMSE heat maps of several `evaluation.json` contents,
+    one row each, on shared colour scales."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    keys = (("rmse_v", "linear RMSE (m/s)"), ("rmse_w", "angular RMSE (rad/s)"))
+    top = {k: max(np.max(e["grid"][k]) for e in evaluations) for k, _ in keys}
+    fig, axes = plt.subplots(len(evaluations), 2, figsize=(10, 3.9 * len(evaluations)),
+                             squeeze=False)
+    for row, e in zip(axes, evaluations):
+        g = e["grid"]
+        extent = [g["w"][0], g["w"][-1], g["v"][0], g["v"][-1]]
+        for ax, (key, label) in zip(row, keys):
+            image = ax.imshow(np.asarray(g[key]), origin="lower", extent=extent,
+                              aspect="auto", vmin=0.0, vmax=top[key])
+            fig.colorbar(image, ax=ax, label=label)
+            ax.set_xlabel("commanded ω (rad/s)")
+            ax.set_ylabel("commanded v (m/s)")
+            ax.set_title(f"{e['title']}: {e[key]:.4g}", fontsize=9)
+    fig.tight_layout()
+    path = Path(out) / "comparison.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

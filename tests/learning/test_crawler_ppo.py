@@ -54,6 +54,11 @@ def test_ivk_grid_evaluation(tmp_path):
     # IVK misses the yaw rate there (the seed's IVK weakness)
     assert rmse_w[0, 0] > 0.3 and rmse_w[2, 2] > 0.3
     assert (tmp_path / "heatmaps.png").stat().st_size > 10_000
+    against = tmp_path / "again"
+    assert main(["crawler", "eval", "--policy", "ivk", "--env", "ideal", "--grid", "3",
+                 "--settle", "10", "--steps", "20", "--against", str(tmp_path),
+                 "--out", str(against)]) == 0
+    assert (against / "comparison.png").stat().st_size > 10_000
 
 
 def _HeldCommandReward(policy, env):
