@@ -233,24 +233,35 @@ class Selection(NamedTuple):
     masks: list
 
 
+def ModelTwist(problem, effects, values, run):
+    """(v, ω) of the base, (N,) each: the wheels' kinematics through the effects."""
+    v, w = problem.WheelTwist(run)
+    for effect, value in zip(effects, values):
+        v, w = effect.Twist(problem, value, v, w)
+    return v, w
+
+
+def ModelDrive(problem, effects, values, run) -> np.ndarray:
+    """(N,) N: the drive force M (v̇ − g·ĥ) plus each load effect's."""
+    model = problem.mass * (run.acceleration - run.heading @ problem.gravity)
+    for effect, value in zip(effects, values):
+        linear = [value[n] for n in effect.linear_names]
+        if linear:
+            model = model + effect.DriveColumns(problem, run, value) @ np.asarray(linear)
+    return model
+
+
 def _Residual(problem, effects, values, selection) -> np.ndarray:
     parts = []
     for run, mask in zip(problem.runs, selection.masks):
         if not mask.any():
             continue
-        v, w = problem.WheelTwist(run)
-        for effect, value in zip(effects, values):
-            v, w = effect.Twist(problem, value, v, w)
+        v, w = ModelTwist(problem, effects, values, run)
         if problem.has_twist:
             error = (np.column_stack([v, w]) - run.twist)[mask]
             parts.append((error / problem.spread["twist"]).ravel())
         if problem.has_drive:
-            model = problem.mass * (run.acceleration - run.heading @ problem.gravity)
-            for effect, value in zip(effects, values):
-                columns = effect.DriveColumns(problem, run, value)
-                linear = [value[n] for n in effect.linear_names]
-                if linear:
-                    model = model + columns @ np.asarray(linear)
+            model = ModelDrive(problem, effects, values, run)
             parts.append(((model - run.drive)[mask]) / problem.spread["drive"])
         if problem.has_pose:
             fixes = run.fixes[1:][mask[run.fixes[1:]]]
@@ -425,10 +436,7 @@ def _PoseErrors(problem, effects, values, selection):
     for run, mask in zip(problem.runs, selection.masks):
         if not mask.any():
             continue
-        v, w = problem.WheelTwist(run)
-        for effect, value in zip(effects, values):
-            v, w = effect.Twist(problem, value, v, w)
-        pose = IntegratePose(run, v, w)
+        pose = IntegratePose(run, *ModelTwist(problem, effects, values, run))
         last = run.fixes[-1]
         position.append(np.linalg.norm(pose[last, :2] - run.pose[last, :2]))
         yaw.append(abs(_Wrap(pose[last, 2] - run.pose[last, 2])))

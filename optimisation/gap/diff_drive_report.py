@@ -11,35 +11,22 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 from drakeloop.diagrams.effects_overlay import (  # noqa: E402
     EffectConfig,
     WriteEffectsOverlay,
 )
-from drakeloop.optimisation.gap.diff_drive import IntegratePose  # noqa: E402
+from drakeloop.optimisation.gap.diff_drive import (  # noqa: E402
+    IntegratePose,
+    ModelDrive,
+    ModelTwist,
+)
 from drakeloop.optimisation.gap.report import (  # noqa: E402
     CandidatePlot,
     HtmlTable,
     JsonReady,
     Png,
 )
-
-
-def _Twist(problem, effects, values, run):
-    v, w = problem.WheelTwist(run)
-    for effect, value in zip(effects, values):
-        v, w = effect.Twist(problem, value, v, w)
-    return v, w
-
-
-def _Drive(problem, effects, values, run):
-    model = problem.mass * (run.acceleration - run.heading @ problem.gravity)
-    for effect, value in zip(effects, values):
-        linear = [value[n] for n in effect.linear_names]
-        if linear:
-            model = model + effect.DriveColumns(problem, run, value) @ np.asarray(linear)
-    return model
 
 
 def _FitPlot(result):
@@ -49,7 +36,7 @@ def _FitPlot(result):
         fig, ax = plt.subplots(figsize=(8, 7))
         for i, run in enumerate(runs):
             before = IntegratePose(run, *p.WheelTwist(run))
-            after = IntegratePose(run, *_Twist(p, E, V, run))
+            after = IntegratePose(run, *ModelTwist(p, E, V, run))
             labels = ("model before", "model after", "measured fixes") if i == 0 \
                 else (None, None, None)
             ax.plot(before[:, 0], before[:, 1], color="tab:red", lw=0.9,
@@ -70,12 +57,12 @@ def _FitPlot(result):
     run, mask = p.runs[index], result.heldout.masks[index]
     panels = []
     if p.has_twist:
-        before, after = p.WheelTwist(run), _Twist(p, E, V, run)
+        before, after = p.WheelTwist(run), ModelTwist(p, E, V, run)
         panels += [("v (m/s)", run.twist[:, 0], before[0], after[0]),
                    ("ω (rad/s)", run.twist[:, 1], before[1], after[1])]
     if p.has_drive:
-        panels.append(("drive force (N)", run.drive, _Drive(p, [], [], run),
-                       _Drive(p, E, V, run)))
+        panels.append(("drive force (N)", run.drive, ModelDrive(p, [], [], run),
+                       ModelDrive(p, E, V, run)))
     fig, axes = plt.subplots(len(panels), 1, figsize=(11, 2.6 * len(panels) + 0.6),
                              squeeze=False, sharex=True)
     t = run.t[mask]
