@@ -2,7 +2,6 @@
 effects_overlay.yaml, fit.png (the held-out part, measured against the model
 before and after), candidates.png and a self-contained report.html."""
 
-import base64
 import html
 import json
 from pathlib import Path
@@ -23,6 +22,8 @@ from drakeloop.optimisation.gap.diff_drive import (  # noqa: E402
 )
 from drakeloop.optimisation.gap.report import (  # noqa: E402
     CandidatePlot,
+    EmbeddedImages,
+    HtmlPage,
     HtmlTable,
     JsonReady,
     Png,
@@ -113,15 +114,8 @@ def WriteDiffDriveOutputs(result, out: Path, *, command="") -> list[Path]:
         f"<li>{html.escape(r['log'])}: t = "
         f"{', '.join(f'{t:.2f}' for t in r['times'])} s</li>"
         for r in report["repaired_spikes"])
-    embedded = "".join(
-        f'<p><img src="data:image/png;base64,{base64.b64encode(i).decode()}" '
-        'style="max-width:100%"></p>' for i in images)
-    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
-<title>drakeloop gap report</title><style>
-body{{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}}
-table{{border-collapse:collapse;margin:1em 0;font-size:90%}}
-td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
-.big{{font-size:130%}}</style></head><body>
+    embedded = EmbeddedImages(images)
+    page = HtmlPage(f"""
 <h1>Gap report: differential drive ({html.escape(report['scenario'])})</h1>
 <p>{html.escape(command)}</p>
 <p>{len(report['logs'])} run(s); compared through: {', '.join(report['channels'])}.</p>
@@ -134,6 +128,6 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
 <h2>Plots</h2>{embedded}
 <h2>Every candidate tried</h2>
 {HtmlTable(report['candidates'], ['round', 'name', 'target', 'score', 'improvement'])}
-</body></html>"""
+""")
     paths[4].write_text(page)
     return paths

@@ -153,6 +153,24 @@ def HtmlTable(rows, keys):
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
+def EmbeddedImages(images) -> str:
+    """PNG bytes as <img> elements carrying their data (a self-contained page)."""
+    return "".join(
+        f'<p><img src="data:image/png;base64,{base64.b64encode(i).decode()}" '
+        'style="max-width:100%"></p>' for i in images)
+
+
+def HtmlPage(body: str) -> str:
+    """A gap report page around `body` (HTML)."""
+    return f"""<!DOCTYPE html><html><head><meta charset="utf-8">
+<title>drakeloop gap report</title><style>
+body{{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}}
+table{{border-collapse:collapse;margin:1em 0;font-size:90%}}
+td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
+.big{{font-size:130%}}</style></head><body>
+{body}</body></html>"""
+
+
 def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
     """Writes the report files into `out` (created); returns their paths."""
     out = Path(out)
@@ -175,15 +193,8 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
                         for k, v in x["parameters"].items()),
                     heldout_improvement=x["heldout_improvement"])
                for x in report["effects"]]
-    embedded = "".join(
-        f'<p><img src="data:image/png;base64,{base64.b64encode(i).decode()}" '
-        'style="max-width:100%"></p>' for i in images)
-    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
-<title>drakeloop gap report</title><style>
-body{{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}}
-table{{border-collapse:collapse;margin:1em 0;font-size:90%}}
-td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
-.big{{font-size:130%}}</style></head><body>
+    embedded = EmbeddedImages(images)
+    page = HtmlPage(f"""
 <h1>Gap report</h1>
 <p>{html.escape(command)}</p>
 <p>Mode <b>{report['mode']}</b>; logs {html.escape(', '.join(report['logs']))}.</p>
@@ -198,6 +209,6 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}
 <h2>Plots</h2>{embedded}
 <h2>Every candidate tried</h2>
 {HtmlTable(report['candidates'], ['round', 'name', 'target', 'score', 'improvement'])}
-</body></html>"""
+""")
     paths[5].write_text(page)
     return paths
