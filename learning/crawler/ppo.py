@@ -30,7 +30,6 @@ RESIDUAL_SCALE = 0.25
 # deterministic policy's reward on five held commands rose from 0.04 (wheels
 # still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
 # of the wheel range after its scale.
-RESIDUAL_LOG_STD = -1.0
 LOG_STD = -1.0
 # The residual's discount (ours, not the seed's 0.99): its reward answers the
 # action within a step, and a 10-step horizon keeps the advantages' variance low.
@@ -121,7 +120,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
             features_extractor_class=ScaledObservation,
-            log_std_init=RESIDUAL_LOG_STD if residual else LOG_STD), **settings)
+            log_std_init=LOG_STD), **settings)
 
     class Progress(BaseCallback):
         """Reports the step count, and appends one row per rollout to
