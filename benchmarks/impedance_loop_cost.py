@@ -1,10 +1,13 @@
 """Cost of the impedance loop in steady contact, against the plant and servo alone.
 
 Runs the contact experiment's scenario until the contact has settled (3 s), then
-times 5 more simulated seconds of (a) the loop with the fused controller, (b) the
-loop with the wired-up blocks, (c) the plant and servo alone, started in the same
-settled state and holding it (zero velocity command). Prints the real-time
-factors and the ratios of wall time per simulated second, measured in this run.
+times (a) the loop with the fused controller, (b) the loop with the wired-up
+blocks, (c) the plant and servo alone, started in the same settled state and
+holding it (zero velocity command), in 5 interleaved rounds of 1 simulated s
+each. Prints the real-time factors and the ratios of wall time per simulated
+second from the fastest round of each (this machine is shared: a round's time
+varies by up to 2× with its neighbours' load; the fastest is the least
+disturbed), and the median round's ratio beside it.
 
     .venv/bin/python benchmarks/impedance_loop_cost.py
 """
@@ -19,7 +22,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
 from drakeloop.diagrams.scenario import Scenario
 
-SETTLE, MEASURE = 3.0, 5.0
+SETTLE, ROUND, ROUNDS = 3.0, 1.0, 5
 
 
 def _Timed(simulator, duration):
@@ -59,9 +62,11 @@ def main():
     fused_diagram, fused = _SettledLoop(True)
     _, wired = _SettledLoop(False)
     base_diagram, base = _PlantAndServo(fused_diagram, fused.get_context())
-    costs = dict(
-        fused=_Timed(fused, MEASURE), wired=_Timed(wired, MEASURE),
-        plant_and_servo=_Timed(base, MEASURE))
+    simulators = dict(fused=fused, wired=wired, plant_and_servo=base)
+    rounds = {name: [] for name in simulators}
+    for _ in range(ROUNDS):
+        for name, simulator in simulators.items():
+            rounds[name].append(_Timed(simulator, ROUND))
     force = -fused_diagram.GetOutputPort("interaction_wrench").Eval(
         fused.get_context())[2]
     wrench = base_diagram.GetSubsystemByName("ft_sensor").GetOutputPort(
@@ -69,14 +74,16 @@ def main():
                        .GetMyContextFromRoot(base.get_context()))
     print(f"steady contact: normal force {force:.1f} N (loop), "
           f"{abs(wrench[2]):.1f} N sensor z (plant and servo alone)")
-    for name, cost in costs.items():
-        print(f"{name:>16}: real-time factor {1 / cost:6.2f}  "
-              f"({1e3 * cost:6.1f} ms per simulated s)")
-    base_cost = costs["plant_and_servo"]
-    print(f"fused controller / plant and servo alone: "
-          f"{costs['fused'] / base_cost:.2f}x (target <= 1.5x)")
-    print(f"wired-up blocks  / plant and servo alone: "
-          f"{costs['wired'] / base_cost:.2f}x")
+    for name, costs in rounds.items():
+        print(f"{name:>16}: real-time factor {1 / min(costs):6.2f}  "
+              f"({1e3 * min(costs):6.1f} ms per simulated s; rounds "
+              + ", ".join(f"{1e3 * c:.0f}" for c in costs) + ")")
+    base_costs = np.array(rounds["plant_and_servo"])
+    for name, label in (("fused", "fused controller"), ("wired", "wired-up blocks ")):
+        costs = np.array(rounds[name])
+        print(f"{label} / plant and servo alone: {costs.min() / base_costs.min():.2f}x"
+              f" fastest rounds, {np.median(costs / base_costs):.2f}x median round"
+              + (" (target <= 1.5x)" if name == "fused" else ""))
 
 
 if __name__ == "__main__":

@@ -60,18 +60,15 @@ class ArmKinematics:
         return pin.computeFrameJacobian(
             self.model, self._data, q, fid, pin.LOCAL_WORLD_ALIGNED)
 
-    def ToolStateAndJacobian(self, q, v, frame_id=None):
-        """`ToolState` and `ToolJacobian` from one kinematics pass."""
+    def ToolPoseAndJacobian(self, q, frame_id=None):
+        """(R_WF (3, 3), p_WF (3,) m, `ToolJacobian`) from one kinematics pass;
+        the frame's twist is J v."""
         fid = self.tool_frame_id if frame_id is None else frame_id
         pin.computeJointJacobians(self.model, self._data, q)
-        pin.forwardKinematics(self.model, self._data, q, v)
         X = pin.updateFramePlacement(self.model, self._data, fid)
-        V = pin.getFrameVelocity(
-            self.model, self._data, fid, pin.LOCAL_WORLD_ALIGNED)
         J = pin.getFrameJacobian(
             self.model, self._data, fid, pin.LOCAL_WORLD_ALIGNED)
-        return FrameState(X.rotation.copy(), X.translation.copy(),
-                          np.concatenate([V.linear, V.angular])), J
+        return X.rotation, X.translation, J
 
     def Gravity(self, q) -> np.ndarray:
         """(n,) N·m, the generalized gravity forces g(q) (to be cancelled)."""

@@ -1,16 +1,99 @@
 """The arithmetic of the Cartesian impedance loop (seed chapter 2, section 2.3).
 
 Pure functions shared by the one-block-per-stage systems and the fused
-`CartesianImpedanceController`, so both compute exactly the same numbers. They
-work on numpy arrays of float or of pydrake AutoDiffXd (dtype=object), so the
-systems that use them are scalar-convertible.
+`CartesianImpedanceController`, so both compute the same numbers. They work on
+numpy arrays of float or of pydrake AutoDiffXd (dtype=object), so the systems
+that use them are scalar-convertible, and of casadi SX symbols, from which the
+fused controller traces its tick once into a casadi Function. Branches go through
+`Select`, which serves all three.
 
 Conventions: a pose is (7,) [x, y, z, qw, qx, qy, qz] (eq. 2.7), a twist (6,)
 [vx, vy, vz, ωx, ωy, ωz] (eq. 2.8), a wrench (6,) [fx, fy, fz, τx, τy, τz]
 (eq. 2.9), all expressed in the world frame W unless a name says otherwise.
 """
 
+import casadi
 import numpy as np
+
+
+class Symbol:
+    """A casadi SX scalar that numpy arrays can hold: in mixed arithmetic it
+    leaves arrays to numpy, so `symbol * array` stays an array of Symbols (a bare
+    SX would swallow the array into one SX matrix). The fused controller traces
+    these functions on Symbols to build its casadi Function."""
+
+    __slots__ = ("sx",)
+
+    def __init__(self, sx):
+        self.sx = sx
+
+    def sqrt(self):
+        return Symbol(casadi.sqrt(self.sx))
+
+    def arccos(self):
+        return Symbol(casadi.acos(self.sx))
+
+    def __abs__(self):
+        return Symbol(casadi.fabs(self.sx))
+
+    def __neg__(self):
+        return Symbol(-self.sx)
+
+
+def Sx(value):
+    """The casadi expression of a Symbol, or a float as it is."""
+    return value.sx if isinstance(value, Symbol) else value
+
+
+def _SymbolOperator(operator, reflected=False):
+    def Apply(self, other):
+        if isinstance(other, np.ndarray):
+            return NotImplemented
+        a, b = (Sx(other), self.sx) if reflected else (self.sx, Sx(other))
+        return Symbol(operator(a, b))
+    return Apply
+
+
+for _name, _operator in dict(
+        add=lambda a, b: a + b, sub=lambda a, b: a - b, mul=lambda a, b: a * b,
+        truediv=lambda a, b: a / b).items():
+    setattr(Symbol, f"__{_name}__", _SymbolOperator(_operator))
+    setattr(Symbol, f"__r{_name}__", _SymbolOperator(_operator, reflected=True))
+for _name, _operator in dict(
+        lt=lambda a, b: a < b, gt=lambda a, b: a > b).items():
+    setattr(Symbol, f"__{_name}__", _SymbolOperator(_operator))
+
+
+def Select(condition, if_true, if_false):
+    """`if_true if condition else if_false`, for a bool condition (float and
+    AutoDiffXd arithmetic) or a Symbol (an if_else node). The branches are
+    scalars or equally shaped arrays; both are computed, so neither may divide
+    by zero."""
+    if not isinstance(condition, Symbol):
+        return if_true if condition else if_false
+    if isinstance(if_true, np.ndarray):
+        return np.array([Select(condition, a, b)
+                         for a, b in zip(if_true, if_false)])
+    return Symbol(casadi.if_else(condition.sx, Sx(if_true), Sx(if_false)))
+
+
+def Largest(values):
+    """The largest entry of a (k,) array, through `Select`."""
+    largest = values[0]
+    for value in values[1:]:
+        largest = Select(value > largest, value, largest)
+    return largest
+
+
+def Solve(A, b):
+    """x with A x = b for a small square A: LAPACK for floats, casadi's
+    symbolic QR for Symbols."""
+    if A.dtype != object:
+        return np.linalg.solve(A, b)
+    x = casadi.solve(
+        casadi.vertcat(*[casadi.horzcat(*map(Sx, row)) for row in A]),
+        casadi.vertcat(*map(Sx, b)))
+    return np.array([Symbol(x[i]) for i in range(x.shape[0])])
 
 
 def _Items(a):
@@ -47,16 +130,14 @@ def OrientationError(q_ref, q_act):
     """
     q_conj = np.array([q_act[0], -q_act[1], -q_act[2], -q_act[3]])
     q_delta = QuaternionMultiply(q_ref, q_conj)
-    if q_delta[0] < 0:
-        q_delta = -q_delta
+    q_delta = q_delta * Select(q_delta[0] < 0, -1.0, 1.0)
     v = q_delta[1:]
     norm_squared = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
-    if norm_squared < 1e-24:
-        # acos(w) / |v| → 1 as the rotation vanishes.
-        return v * 1.0
-    norm = np.sqrt(norm_squared)
-    w = q_delta[0] if q_delta[0] < 1.0 else q_delta[0] * 0.0 + 1.0
-    return v * (np.arccos(w) / norm)
+    vanishing = norm_squared < 1e-24
+    norm = np.sqrt(Select(vanishing, 1.0, norm_squared))
+    w = Select(q_delta[0] < 1.0, q_delta[0], q_delta[0] * 0.0 + 1.0)
+    # acos(w) / |v| → 1 as the rotation vanishes.
+    return v * Select(vanishing, 1.0, np.arccos(w) / norm)
 
 
 def DesiredWrench(pose, velocity, pose_ref, velocity_ref, stiffness, damping):
@@ -91,18 +172,14 @@ def NextContactState(
     """
     f = wrench_actual[:3]
     force = np.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
-    if force > contact_on_force:
-        contact_next = 1.0
-    elif force < contact_off_force:
-        contact_next = 0.0
-    else:
-        contact_next = 1.0 if in_contact > 0.5 else 0.0
-    if use_braking < 0.5:
-        return brake_factor * 0.0, contact_next
-    if contact_next > 0.5 and in_contact < 0.5:
-        return brake_factor * 0.0 + 1.0, contact_next
+    contact_next = Select(
+        force > contact_on_force, 1.0, Select(
+            force < contact_off_force, 0.0, Select(in_contact > 0.5, 1.0, 0.0)))
     released = brake_factor - release_factor
-    return (released if released > 0.0 else released * 0.0), contact_next
+    released = Select(released > 0.0, released, released * 0.0)
+    starts = Select(in_contact < 0.5, brake_factor * 0.0 + 1.0, released)
+    braked = Select(contact_next > 0.5, starts, released)
+    return Select(use_braking < 0.5, brake_factor * 0.0, braked), contact_next
 
 
 def _SmoothingFactor(period, cutoff):
@@ -186,6 +263,6 @@ def DampedPseudoInverseVelocity(J, twist, damping, velocity_limits):
     direction of the Cartesian motion.
     """
     JJt = J @ J.T + (damping * damping) * np.eye(J.shape[0])
-    qdot = J.T @ np.linalg.solve(JJt, twist)
-    ratio = np.max(np.abs(qdot) / velocity_limits)
-    return qdot / ratio if ratio > 1.0 else qdot
+    qdot = J.T @ Solve(JJt, twist)
+    ratio = Largest(np.abs(qdot) / velocity_limits)
+    return qdot / Select(ratio > 1.0, ratio, 1.0)

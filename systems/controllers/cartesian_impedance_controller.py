@@ -1,7 +1,10 @@
 """The whole impedance controller of seed section 2.3 in one callback, for speed."""
 
+import casadi
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+import pinocchio as pin
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers._impedance_math import (
@@ -11,8 +14,10 @@ from drakeloop.systems.controllers._impedance_math import (
     InteractionWrench,
     NextContactState,
     OneEuroStep,
+    Select,
+    Sx,
+    Symbol,
 )
-from drakeloop.systems.sensors.tool_state_sensor import PoseVector
 
 
 class CartesianImpedanceController(LeafSystem):
@@ -38,7 +43,9 @@ class CartesianImpedanceController(LeafSystem):
     AccelerationIntegrator → CartesianToJointVelocity → ZeroOrderHold, see
     `diagrams.impedance_loop`), so both give the same trajectory to round-off; it
     computes the tool kinematics once per tick with pinocchio instead of once per
-    block. Every `period` s it updates, from the values before the tick: the
+    block, and runs the arithmetic as one casadi Function traced from
+    `_impedance_math` at construction (~4 µs a tick instead of ~110 µs of numpy
+    calls; numpy has no fused kernel for it). Every `period` s it updates, from the values before the tick: the
     filter, the contact state [α, in_contact], ẋ_cmd, and the held joint command
     q̇_cmd = IK(ẋ_cmd, q) (a one-tick computational delay, as on the robot).
 
@@ -91,31 +98,41 @@ class CartesianImpedanceController(LeafSystem):
         self._payload_index = Parameter(
             np.concatenate([[payload_mass], p_SC_S, inertia_C_S]))
         self._ik_damping_index = Parameter([ik_damping])
+        self._parameter_indices = (
+            self._stiffness_index, self._damping_index, self._force_gain_index,
+            self._brake_gain_index, self._switching_index, self._filter_index,
+            self._payload_index, self._ik_damping_index)
+        self._parameter_sizes = (6, 6, 6, 6, 4, 4, 7, 1)
+        self._parameters = self.DeclareCacheEntry(
+            "parameters", ValueProducer(
+                allocate=lambda: AbstractValue.Make(
+                    np.zeros(sum(self._parameter_sizes))),
+                calc=self._CalcParameters),
+            {self.all_parameters_ticket()})
 
         self._state_port = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._wrench_port = self.DeclareVectorInputPort("wrench", 6)
         self._desired_pose_port = self.DeclareVectorInputPort("desired_pose", 7)
         self._desired_velocity_port = self.DeclareVectorInputPort(
             "desired_velocity", 6)
-        # State layout: x̂ (6), ẋ̂ (6), initialised (1), α (1), in_contact (1),
-        # ẋ_cmd (6), q̇_cmd (n).
+        # State: the memory x̂ (6), ẋ̂ (6), initialised (1), α (1), in_contact
+        # (1), ẋ_cmd (6); and the held command q̇_cmd (n) in a group of its own,
+        # so that its output port needs no Python callback.
         self._slices = dict(
             x_hat=slice(0, 6), dx_hat=slice(6, 12), initialised=12, alpha=13,
-            in_contact=14, twist=slice(15, 21), qdot=slice(21, 21 + n))
-        self._state_index = self.DeclareDiscreteState(21 + n)
+            in_contact=14, twist=slice(15, 21))
+        self._state_index = self.DeclareDiscreteState(21)
+        self._command_index = self.DeclareDiscreteState(n)
+        self._TraceTick()
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         state_ticket = {self.discrete_state_ticket(self._state_index)}
-        self.DeclareVectorOutputPort(
-            "joint_velocity_command", n,
-            lambda c, o: o.SetFromVector(self._State(c)[self._slices["qdot"]]),
-            prerequisites_of_calc=state_ticket)
+        self.DeclareStateOutputPort("joint_velocity_command", self._command_index)
         self.DeclareVectorOutputPort(
             "cartesian_velocity_command", 6,
             lambda c, o: o.SetFromVector(self._State(c)[self._slices["twist"]]),
             prerequisites_of_calc=state_ticket)
         self.DeclareVectorOutputPort(
-            "interaction_wrench", 6,
-            lambda c, o: o.SetFromVector(self._InteractionWrench(c)[0]))
+            "interaction_wrench", 6, self._CalcInteractionWrench)
         self.DeclareVectorOutputPort(
             "brake_factor", 1,
             lambda c, o: o.SetAtIndex(0, self._State(c)[self._slices["alpha"]]),
@@ -140,61 +157,112 @@ class CartesianImpedanceController(LeafSystem):
     def _State(self, context):
         return context.get_discrete_state(self._state_index).value()
 
-    def _Parameter(self, context, index):
-        return context.get_numeric_parameter(index).value()
+    def _CalcParameters(self, context, value):
+        value.set_value(np.concatenate([
+            context.get_numeric_parameter(index).value()
+            for index in self._parameter_indices]))
 
-    def _InteractionWrench(self, context):
-        """ft_act and the tool kinematics it was computed from."""
+    def _Tick(self, context):
+        """Runs the traced tick on this context's inputs: fills `self._inputs`,
+        leaving the next state in `self._next_state` and `self._next_command`,
+        and ft_act in `self._interaction`."""
         x = self._state_port.Eval(context)
-        tool, J = self._kinematics.ToolStateAndJacobian(
-            x[:self._n], x[self._n:])
-        raw = self._wrench_port.Eval(context)
-        bypass = self._Parameter(context, self._filter_index)[3]
-        filtered = raw if bypass > 0.5 else self._State(context)[
-            self._slices["x_hat"]]
-        wrench = InteractionWrench(
-            filtered, tool.R_WF, tool.p_WF, tool.V_WF, np.zeros(6),
-            self._p_TS_T, self._Parameter(context, self._payload_index),
-            self._gravity)
-        return wrench, tool, J, raw
+        R_WF, p_WF, J = self._kinematics.ToolPoseAndJacobian(x[:self._n])
+        u, at = self._inputs, self._input_slices
+        u[at["state"]] = self._State(context)
+        u[at["v"]] = x[self._n:]
+        u[at["R_WF"]] = R_WF.ravel()
+        u[at["p_WF"]] = p_WF
+        u[at["quaternion_xyzw"]] = pin.Quaternion(R_WF).coeffs()
+        u[at["J"]] = J.ravel()
+        u[at["wrench"]] = self._wrench_port.Eval(context)
+        u[at["desired_pose"]] = self._desired_pose_port.Eval(context)
+        u[at["desired_velocity"]] = self._desired_velocity_port.Eval(context)
+        u[at["parameters"]] = self._parameters.Eval(context)
+        self._run_tick()
 
     def _Update(self, context, discrete_state):
-        s = self._slices
-        state = self._State(context)
-        wrench_actual, tool, J, raw = self._InteractionWrench(context)
-        param = lambda index: self._Parameter(context, index)  # noqa: E731
+        self._Tick(context)
+        discrete_state.get_mutable_vector(self._state_index).SetFromVector(
+            self._next_state)
+        discrete_state.get_mutable_vector(self._command_index).SetFromVector(
+            self._next_command)
 
+    def _CalcInteractionWrench(self, context, output):
+        self._Tick(context)
+        output.SetFromVector(self._interaction)
+
+    def _TraceTick(self):
+        """Traces `_TickMath` once on casadi SX symbols into a Function and
+        binds it to preallocated arrays through casadi's buffer interface: a
+        call costs ~4 µs where the same arithmetic on numpy arrays took ~110 µs
+        (most of the loop's cost at 500 Hz; benchmarks/impedance_loop_cost.py)."""
+        n = self._n
+        sizes = dict(state=21, v=n, R_WF=9, p_WF=3, quaternion_xyzw=4,
+                     J=6 * n, wrench=6,
+                     desired_pose=7, desired_velocity=6,
+                     parameters=sum(self._parameter_sizes))
+        self._input_slices, start = {}, 0
+        for name, size in sizes.items():
+            self._input_slices[name] = slice(start, start + size)
+            start += size
+        symbols = casadi.SX.sym("inputs", start)
+        flat = np.array([Symbol(symbols[i]) for i in range(start)])
+        inputs = {name: flat[at] for name, at in self._input_slices.items()}
+        inputs["R_WF"] = inputs["R_WF"].reshape(3, 3)
+        inputs["J"] = inputs["J"].reshape(6, n)
+        results = self._TickMath(**inputs)
+        self._tick_function = casadi.Function(
+            "impedance_tick", [symbols],
+            [casadi.vertcat(*map(Sx, result)) for result in results])
+        self._inputs = np.zeros(start)
+        self._next_state, self._next_command, self._interaction = (
+            np.zeros(21), np.zeros(n), np.zeros(6))
+        self._tick_buffer, self._run_tick = self._tick_function.buffer()
+        self._tick_buffer.set_arg(0, memoryview(self._inputs))
+        for i, array in enumerate((
+                self._next_state, self._next_command, self._interaction)):
+            self._tick_buffer.set_res(i, memoryview(array))
+
+    def _TickMath(self, state, v, R_WF, p_WF, quaternion_xyzw, J, wrench,
+                  desired_pose, desired_velocity, parameters):
+        """One tick from the values before it: (next memory, next q̇_cmd,
+        ft_act)."""
+        s = self._slices
+        V_WF = J @ v
+        x, y, z, w = quaternion_xyzw
+        pose = np.array([*p_WF, w, x, y, z])  # the sign of q is immaterial here
+        (stiffness, damping, force_gain, brake_gain, switching, filter_,
+         payload, ik_damping) = np.split(
+            parameters, np.cumsum(self._parameter_sizes)[:-1])
+        release, f_on, f_off, use_braking = switching
+        min_cutoff, beta, d_cutoff, bypass = filter_
+
+        filtered = Select(bypass > 0.5, wrench, state[s["x_hat"]])
+        wrench_actual = InteractionWrench(
+            filtered, R_WF, p_WF, V_WF, np.zeros(6), self._p_TS_T, payload,
+            self._gravity)
         wrench_desired = DesiredWrench(
-            PoseVector(tool.R_WF, tool.p_WF), tool.V_WF,
-            self._desired_pose_port.Eval(context),
-            self._desired_velocity_port.Eval(context),
-            param(self._stiffness_index), param(self._damping_index))
+            pose, V_WF, desired_pose, desired_velocity, stiffness, damping)
         alpha = state[s["alpha"]]
         acceleration = CommandedAcceleration(
-            alpha, param(self._brake_gain_index), param(self._force_gain_index),
-            wrench_desired, wrench_actual, tool.V_WF)
-        release, f_on, f_off, use_braking = param(self._switching_index)
+            alpha, brake_gain, force_gain, wrench_desired, wrench_actual, V_WF)
         alpha_next, contact_next = NextContactState(
             alpha, state[s["in_contact"]], wrench_actual, use_braking, release,
             f_on, f_off)
-        min_cutoff, beta, d_cutoff, _ = param(self._filter_index)
-        if state[s["initialised"]] < 0.5:
-            x_hat, dx_hat = raw, np.zeros(6)
-        else:
-            x_hat, dx_hat = OneEuroStep(
-                raw, state[s["x_hat"]], state[s["dx_hat"]], self._period,
-                min_cutoff, beta, d_cutoff)
+        x_hat, dx_hat = OneEuroStep(
+            wrench, state[s["x_hat"]], state[s["dx_hat"]], self._period,
+            min_cutoff, beta, d_cutoff)
+        first = state[s["initialised"]] < 0.5
         twist = state[s["twist"]]
         qdot = DampedPseudoInverseVelocity(
-            J, twist, param(self._ik_damping_index)[0], self._velocity_limits)
+            J, twist, ik_damping[0], self._velocity_limits)
 
         next_state = np.empty_like(state)
-        next_state[s["x_hat"]] = x_hat
-        next_state[s["dx_hat"]] = dx_hat
+        next_state[s["x_hat"]] = Select(first, wrench, x_hat)
+        next_state[s["dx_hat"]] = Select(first, wrench * 0.0, dx_hat)
         next_state[s["initialised"]] = 1.0
         next_state[s["alpha"]] = alpha_next
         next_state[s["in_contact"]] = contact_next
         next_state[s["twist"]] = twist + acceleration * self._period
-        next_state[s["qdot"]] = qdot
-        discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            next_state)
+        return next_state, qdot, wrench_actual

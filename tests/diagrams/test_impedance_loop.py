@@ -114,7 +114,10 @@ def test_fused_controller_matches_the_wired_up_blocks():
             diagram.GetOutputPort(name).Eval(context) for name in (
                 "state", "interaction_wrench", "cartesian_velocity_command",
                 "joint_velocity_command", "brake_factor")])
-    np.testing.assert_allclose(runs[True], runs[False], rtol=1e-9, atol=1e-9)
+    # The fused tick (casadi, traced from the same functions) differs from the
+    # blocks' numpy in the last bits (a QR solve for LU, another order of
+    # operations); 800 ticks through the impact grow that to ~2e-8 N.
+    np.testing.assert_allclose(runs[True], runs[False], rtol=1e-9, atol=1e-7)
 
 
 def test_diverging_gains_stop_with_time_and_signal():
