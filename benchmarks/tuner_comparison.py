@@ -17,6 +17,7 @@ Needs `optuna` and `cma` (pip install optuna cma).
 
 import argparse
 import tempfile
+import time
 
 import numpy as np
 
@@ -107,7 +108,14 @@ def main():
                                  ("random", RandomSearch, args.random_budget),
                                  ("tpe", Tpe, args.budget),
                                  ("cma-es", CmaEs, args.budget)):
-        runs[name] = [method(evaluator, budget, seed) for seed in range(args.seeds)]
+        runs[name] = []
+        for seed in range(args.seeds):
+            start = time.perf_counter()
+            runs[name].append(method(evaluator, budget, seed))
+            print(f"{name:7s} seed {seed}: best after " + ", ".join(
+                f"{n}: {BestAfter(runs[name][-1], n):.1f}"
+                for n in marks + ([budget] if budget not in marks else []))
+                + f" ({time.perf_counter() - start:.0f} s)", flush=True)
         medians = [np.median([BestAfter(c, n) for c in runs[name]]) for n in marks]
         print(f"{name:7s} median best after " + ", ".join(
             f"{n}: {m:.1f}" for n, m in zip(marks, medians)), flush=True)

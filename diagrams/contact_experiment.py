@@ -50,9 +50,12 @@ class Contact1dRun(NamedTuple):
     cost: float
 
 
-def DivergenceMonitor(diagram, failures: list):
+def DivergenceMonitor(diagram, failures: list, period: float):
     """A simulator monitor on the loop `diagram` that stops the run when a signal
-    blows up, appending the `SimulationDiverged` to `failures`."""
+    blows up, appending the `SimulationDiverged` to `failures`. The state is
+    checked after every step, the twist and the wrench at the controller's ticks
+    (every `period` s), where the controller has read them already: reading the
+    sensor between ticks costs an extra reaction-force pass in contact."""
     twist_port = diagram.GetOutputPort("cartesian_velocity_command") \
         if diagram.HasOutputPort("cartesian_velocity_command") else None
     wrench_port = diagram.GetOutputPort("wrench")
@@ -66,6 +69,9 @@ def DivergenceMonitor(diagram, failures: list):
         state = state_port.Eval(context)
         if not np.all(np.isfinite(state)):
             return Fail(context.get_time(), "state", float("nan"))
+        ticks = context.get_time() / period
+        if abs(ticks - round(ticks)) > 1e-6:
+            return EventStatus.Succeeded()
         if twist_port is not None:
             twist = np.max(np.abs(twist_port.Eval(context)))
             if not twist < DIVERGENCE_LIMITS["cartesian_velocity_command"]:
@@ -118,7 +124,8 @@ class ContactExperiment:
         self._diagram = builder.Build()
         self._simulator = Simulator(self._diagram)
         self._failures = []
-        monitor = DivergenceMonitor(self._loop, self._failures)
+        monitor = DivergenceMonitor(
+            self._loop, self._failures, scenario.controller_period)
         self._simulator.set_monitor(
             lambda root: monitor(self._loop.GetMyContextFromRoot(root)))
         self._initial = self._diagram.CreateDefaultContext()

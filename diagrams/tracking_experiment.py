@@ -87,7 +87,7 @@ def RunTracking(scenario: Scenario, controller: str = "impedance") -> TrackingRu
     diagram = builder.Build()
     simulator = Simulator(diagram)
     failures = []
-    monitor = DivergenceMonitor(loop, failures)
+    monitor = DivergenceMonitor(loop, failures, period)
     simulator.set_monitor(lambda root: monitor(loop.GetMyContextFromRoot(root)))
     status = simulator.AdvanceTo(run.duration)
     if status.reason() == status.ReturnReason.kReachedTerminationCondition:
