@@ -179,7 +179,7 @@ def AddArmStation(builder: DiagramBuilder, scenario: Scenario, *,
     if not torque_controlled:
         servo = builder.AddNamedSystem("servo", JointVelocityServo(
             kinematics, scenario.time_step,
-            windup_limit=kinematics.effort_limits / np.asarray(
+            windup_limit=kinematics.effort_limit / np.asarray(
                 servo_params.integral_gain),
             initial_position=geometry.q0,
             gravity_feedforward=servo_params.gravity_feedforward))
@@ -392,7 +392,7 @@ def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
     ik = builder.AddNamedSystem("cartesian_to_joint_velocity",
                                 CartesianToJointVelocity(kinematics, k["ik_damping"]))
     hold = builder.AddNamedSystem(
-        "command_hold", ZeroOrderHold(period, kinematics.num_joints))
+        "command_hold", ZeroOrderHold(period, kinematics.n))
 
     builder.Connect(generator.GetOutputPort("desired_wrench"),
                     regulator.GetInputPort("desired_wrench"))

@@ -58,13 +58,12 @@ def TrackingPath(scenario: Scenario) -> tuple[TimedPath, PiecewisePose]:
     for offset in OFFSETS[1:]:
         q.append(kinematics.SolveToolPose(R, start.X_WT0.translation() + offset,
                                           q[-1]))
-    robot = PinocchioRobot(urdf)
-    timed = TimePath(robot, np.array(q), TrackingLimits(robot))
+    timed = TimePath(kinematics, np.array(q), TrackingLimits(kinematics))
     times = np.append(np.arange(0.0, timed.duration, SAMPLE), timed.duration)
     poses = []
     for t in times:
         tool = kinematics.ToolState(timed.trajectory.value(t).ravel(),
-                                    np.zeros(robot.n))
+                                    np.zeros(kinematics.n))
         poses.append(RigidTransform(RotationMatrix(tool.R_WF), tool.p_WF))
     return timed, PiecewisePose.MakeLinear(list(times), poses)
 
@@ -97,7 +96,7 @@ def RunTracking(scenario: Scenario, controller: str = "impedance") -> TrackingRu
     effort = loggers["net_actuation"].FindLog(context).data()
     spec = ROBOTS[run.robot]
     kinematics = ArmKinematics(FindAsset(spec.urdf), spec.tool_frame)
-    n = kinematics.num_joints
+    n = kinematics.n
     t = state.sample_times()
     actual = np.array([kinematics.ToolState(x[:n], x[n:]).p_WF
                        for x in state.data().T])

@@ -12,6 +12,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+
 
 class FrameState(NamedTuple):
     """Pose and twist of a frame F in the world W."""
@@ -21,8 +23,9 @@ class FrameState(NamedTuple):
     V_WF: np.ndarray  # (6,) [v; ω] m/s, rad/s, expressed in W
 
 
-class ArmKinematics:
-    """Kinematics of a fixed-base arm described by a URDF.
+class ArmKinematics(PinocchioRobot):
+    """`PinocchioRobot` of a fixed-base arm with a tool frame: the frame poses,
+    twists and Jacobians the impedance loop's systems ask for.
 
     Args:
         urdf: path of the arm's URDF (the same file the MultibodyPlant parses).
@@ -30,27 +33,16 @@ class ArmKinematics:
     """
 
     def __init__(self, urdf: Path, tool_frame: str = "tcp"):
-        self.model = pin.buildModelFromUrdf(str(urdf))
-        self._data = self.model.createData()
-        if not self.model.existFrame(tool_frame):
-            raise ValueError(f"frame '{tool_frame}' not found in {urdf}")
-        self.tool_frame_id = self.model.getFrameId(tool_frame)
-        self.num_joints = self.model.nq
-        self.velocity_limits = np.array(self.model.velocityLimit)
-        self.effort_limits = np.array(self.model.effortLimit)
-
-    def FrameId(self, name: str) -> int:
-        if not self.model.existFrame(name):
-            raise ValueError(f"frame '{name}' not found in the arm model")
-        return self.model.getFrameId(name)
+        super().__init__(urdf)
+        self.tool_frame_id = self.FrameId(tool_frame)
 
     def ToolState(self, q, v, frame_id=None) -> FrameState:
         """Pose and twist (world-aligned, at the frame origin) of a frame."""
         fid = self.tool_frame_id if frame_id is None else frame_id
-        pin.forwardKinematics(self.model, self._data, q, v)
-        X = pin.updateFramePlacement(self.model, self._data, fid)
+        pin.forwardKinematics(self.model, self.data, q, v)
+        X = pin.updateFramePlacement(self.model, self.data, fid)
         V = pin.getFrameVelocity(
-            self.model, self._data, fid, pin.LOCAL_WORLD_ALIGNED)
+            self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
         return FrameState(X.rotation.copy(), X.translation.copy(),
                           np.concatenate([V.linear, V.angular]))
 
@@ -58,21 +50,21 @@ class ArmKinematics:
         """(6, n) Jacobian of the frame's world-aligned twist [v; ω]."""
         fid = self.tool_frame_id if frame_id is None else frame_id
         return pin.computeFrameJacobian(
-            self.model, self._data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+            self.model, self.data, q, fid, pin.LOCAL_WORLD_ALIGNED)
 
     def ToolPoseAndJacobian(self, q, frame_id=None):
         """(R_WF (3, 3), p_WF (3,) m, `ToolJacobian`) from one kinematics pass;
         the frame's twist is J v."""
         fid = self.tool_frame_id if frame_id is None else frame_id
-        pin.computeJointJacobians(self.model, self._data, q)
-        X = pin.updateFramePlacement(self.model, self._data, fid)
+        pin.computeJointJacobians(self.model, self.data, q)
+        X = pin.updateFramePlacement(self.model, self.data, fid)
         J = pin.getFrameJacobian(
-            self.model, self._data, fid, pin.LOCAL_WORLD_ALIGNED)
+            self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
         return X.rotation, X.translation, J
 
     def Gravity(self, q) -> np.ndarray:
         """(n,) N·m, the generalized gravity forces g(q) (to be cancelled)."""
-        return pin.computeGeneralizedGravity(self.model, self._data, q).copy()
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
 
     def SolveToolPose(self, R_WT, p_WT, q_guess, *, iterations=200,
                       tolerance=1e-10):
@@ -84,14 +76,14 @@ class ArmKinematics:
         q = np.array(q_guess, dtype=float)
         target = pin.SE3(R_WT, p_WT)
         for _ in range(iterations):
-            pin.forwardKinematics(self.model, self._data, q)
+            pin.forwardKinematics(self.model, self.data, q)
             X = pin.updateFramePlacement(
-                self.model, self._data, self.tool_frame_id)
+                self.model, self.data, self.tool_frame_id)
             error = pin.log6(X.actInv(target)).vector
             if error @ error < tolerance:
                 return q
             J = pin.computeFrameJacobian(
-                self.model, self._data, q, self.tool_frame_id, pin.LOCAL)
+                self.model, self.data, q, self.tool_frame_id, pin.LOCAL)
             J = -pin.Jlog6(X.actInv(target).inverse()) @ J
             q = q - J.T @ np.linalg.solve(J @ J.T + 1e-6 * np.eye(6), error)
         raise RuntimeError(

@@ -45,7 +45,7 @@ class JointVelocityServo(LeafSystem):
                  initial_position, gravity_feedforward: bool = True):
         super().__init__()
         self._kinematics = kinematics
-        n = kinematics.num_joints
+        n = kinematics.n
         self._n = n
         self._period = period
         self._gravity_feedforward = gravity_feedforward

@@ -73,12 +73,12 @@ class CartesianImpedanceController(LeafSystem):
                  gravity=(0.0, 0.0, -9.81)):
         super().__init__()
         self._kinematics = kinematics
-        n = kinematics.num_joints
+        n = kinematics.n
         self._n = n
         self._period = period
         self._p_TS_T = np.asarray(p_TS_T, dtype=float)
         self._gravity = np.asarray(gravity, dtype=float)
-        self._velocity_limits = (kinematics.velocity_limits.copy()
+        self._velocity_limits = (kinematics.velocity_limit.copy()
                                  if velocity_limits is None
                                  else np.asarray(velocity_limits, dtype=float))
 

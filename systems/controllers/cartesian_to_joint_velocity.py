@@ -39,9 +39,9 @@ class CartesianToJointVelocity(LeafSystem):
                  velocity_limits=None):
         super().__init__()
         self._kinematics = kinematics
-        n = kinematics.num_joints
+        n = kinematics.n
         self._n = n
-        self._velocity_limits = (kinematics.velocity_limits.copy()
+        self._velocity_limits = (kinematics.velocity_limit.copy()
                                  if velocity_limits is None
                                  else np.asarray(velocity_limits, dtype=float))
         self._damping_index = self.DeclareNumericParameter(

@@ -49,7 +49,7 @@ class ToolStateSensor(LeafSystem):
     def __init__(self, kinematics: ArmKinematics):
         super().__init__()
         self._kinematics = kinematics
-        n = kinematics.num_joints
+        n = kinematics.n
         self._n = n
         self._state_port = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._cache = self.DeclareCacheEntry(
