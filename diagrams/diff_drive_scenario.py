@@ -1,5 +1,5 @@
 """Differential-drive scenarios: what the gap workflow's diff-drive mode knows of
-a wheeled base (`kind: diff_drive`), loaded from YAML with `yaml_load_typed`.
+a wheeled base (`kind: diff_drive`), loaded from YAML with `yaml_load_typed` (`LoadTyped`).
 
 Positions and headings are in the surface's plane, axes (e1, e2): on a floor x
 and y; on the crawler's wall e1 is up (+z) and e2 is −y, so heading 0 climbs.
@@ -9,9 +9,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
-
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.diagrams.scenario import LoadTyped, ScenarioError
 
 
 @dataclass
@@ -29,13 +27,7 @@ class DiffDriveScenario:
 
 def LoadDiffDriveScenario(source) -> DiffDriveScenario:
     path = Path(source)
-    if not path.is_file():
-        raise ScenarioError(f"scenario file not found: {path}")
-    try:
-        scenario = yaml_load_typed(schema=DiffDriveScenario, filename=str(path),
-                                   defaults=DiffDriveScenario())
-    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
-        raise ScenarioError(f"{path}: {e}") from e
+    scenario = LoadTyped(path, DiffDriveScenario, DiffDriveScenario())
     if scenario.kind != "diff_drive":
         raise ScenarioError(f"{path}: kind must be 'diff_drive', got '{scenario.kind}'")
     if not (math.isfinite(scenario.track) and scenario.track > 0):

@@ -14,15 +14,13 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
-
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
     LoadOverlayOf,
     OverlayError,
 )
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.diagrams.scenario import LoadTyped, ScenarioError
 
 
 @dataclass
@@ -176,13 +174,7 @@ def LoadJointScenario(source, *, overlay=None) -> JointScenario:
     first, then among the assets.
     """
     path = Path(source)
-    if not path.is_file():
-        raise ScenarioError(f"scenario file not found: {path}")
-    try:
-        scenario = yaml_load_typed(schema=JointScenario, filename=str(path),
-                                   defaults=JointScenario())
-    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
-        raise ScenarioError(f"{path}: {e}") from e
+    scenario = LoadTyped(path, JointScenario, JointScenario())
     if scenario.robot and (path.parent / scenario.robot).is_file():
         scenario.robot = str((path.parent / scenario.robot).resolve())
     for extra in (scenario.effects_overlay, overlay):

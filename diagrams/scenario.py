@@ -242,6 +242,17 @@ def ValidateScenario(scenario: Scenario) -> Scenario:
     return scenario
 
 
+def LoadTyped(path: Path, schema, defaults):
+    """`yaml_load_typed` of the file at `path` into the dataclass `schema` over
+    `defaults`; a missing file or a bad field is a `ScenarioError` naming both."""
+    if not path.is_file():
+        raise ScenarioError(f"scenario file not found: {path}")
+    try:
+        return yaml_load_typed(schema=schema, filename=str(path), defaults=defaults)
+    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
+        raise ScenarioError(f"{path}: {e}") from e
+
+
 def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
     """Loads a scenario from a YAML file.
 
@@ -252,15 +263,9 @@ def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
         ScenarioError: the file is missing or unreadable, has an unknown field or
             a value of the wrong type, or fails `ValidateScenario`.
     """
-    defaults = copy.deepcopy(base) if base is not None else Scenario()
     path = Path(source)
-    if not path.is_file():
-        raise ScenarioError(f"scenario file not found: {path}")
-    try:
-        scenario = yaml_load_typed(
-            schema=Scenario, filename=str(path), defaults=defaults)
-    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
-        raise ScenarioError(f"{path}: {e}") from e
+    scenario = LoadTyped(path, Scenario, copy.deepcopy(base) if base is not None
+                         else Scenario())
     if scenario.effects_overlay:
         try:
             scenario.effects = [*scenario.effects,
