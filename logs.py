@@ -153,16 +153,8 @@ def _ReadTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
         return pd.read_csv(path), {}
     if path.suffix == ".mat":
         from scipy.io import loadmat
-        raw = {k: np.asarray(v) for k, v in loadmat(str(path)).items()
-               if not k.startswith("__")}
-        scalars = {k: float(v.item()) for k, v in raw.items() if v.size == 1}
-        vectors = {k: v.ravel().astype(float) for k, v in raw.items()
-                   if v.size > 1 and (v.ndim == 1 or min(v.shape) == 1)}
-        lengths = {len(v) for v in vectors.values()}
-        if len(lengths) > 1:
-            sizes = {k: len(v) for k, v in vectors.items()}
-            raise LogError(f"{path}: vectors of different lengths {sizes}")
-        return pd.DataFrame(vectors), scalars
+        return _Vectors({k: np.asarray(v) for k, v in loadmat(str(path)).items()
+                         if not k.startswith("__")}, str(path))
     if path.suffix == ".npz":
         columns, scalars = {}, {}
         with np.load(path, allow_pickle=False) as archive:
@@ -239,8 +231,9 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
 
 
 def _Vectors(fields: dict, where: str) -> tuple[pd.DataFrame, dict[str, float]]:
-    """The columns of one table: vectors as columns (one length), short vectors
-    also as `name[i]` elements, scalars aside."""
+    """The columns of a .mat file or of one element of its struct array: the
+    longest vectors as columns, shorter ones as `name[i]` elements and scalars
+    aside (both for `at:` and `scale`)."""
     scalars = {k: float(v.item()) for k, v in fields.items() if v.size == 1}
     vectors = {k: v.ravel().astype(float) for k, v in fields.items()
                if v.size > 1 and (v.ndim == 1 or min(v.shape) == 1)}
