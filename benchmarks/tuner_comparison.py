@@ -10,12 +10,16 @@ worst cost seen so far (a stated penalty); BO keeps failures out of its GP (see
 `optimisation/bayes_tuner.py`). Evaluations run on 2 local worker processes.
 
     .venv/bin/python benchmarks/tuner_comparison.py [--seeds 5] [--budget 60]
-        [--random-budget 300] [--duration 15]
+        [--random-budget 300] [--duration 15] [--bo-batch 1]
+
+`--bo-batch 2` proposes two points per BO round (qUCB), so both workers run;
+TPE asks for two per round and CMA-ES a population at a time.
 
 Needs `optuna` and `cma` (pip install optuna cma).
 """
 
 import argparse
+import functools
 import tempfile
 import time
 
@@ -80,9 +84,10 @@ def CmaEs(evaluator, budget, seed):
     return costs[:budget]
 
 
-def Bo(evaluator, budget, seed):
+def Bo(evaluator, budget, seed, batch):
     store = TrialStore(tempfile.mkdtemp(prefix="bo_"), resume=False)
-    Tuner(evaluator.space, TunerSettings(budget=budget, initial=10, seed=seed),
+    Tuner(evaluator.space, TunerSettings(budget=budget, initial=10, batch=batch,
+                                         seed=seed),
           evaluator.executor, EvaluateContactTask, store).Run()
     return [t["cost"] if t["status"] == "ok" else np.inf for t in store.Trials()]
 
@@ -97,6 +102,7 @@ def main():
     parser.add_argument("--budget", type=int, default=60)
     parser.add_argument("--random-budget", type=int, default=300)
     parser.add_argument("--duration", type=float, default=15.0)
+    parser.add_argument("--bo-batch", type=int, default=1)
     args = parser.parse_args()
     scenario = TuningScenario(args.duration)
     Configure(scenario, "impedance")
@@ -104,7 +110,8 @@ def main():
     evaluator = Evaluator(executor, ImpedanceSpace())
     marks = [n for n in (10, 30, 60) if n <= args.budget]
     runs = {}
-    for name, method, budget in (("bo", Bo, args.budget),
+    bo = functools.partial(Bo, batch=args.bo_batch)
+    for name, method, budget in (("bo", bo, args.budget),
                                  ("random", RandomSearch, args.random_budget),
                                  ("tpe", Tpe, args.budget),
                                  ("cma-es", CmaEs, args.budget)):
