@@ -3,97 +3,18 @@
 Pure functions shared by the one-block-per-stage systems and the fused
 `CartesianImpedanceController`, so both compute the same numbers. They work on
 numpy arrays of float or of pydrake AutoDiffXd (dtype=object), so the systems
-that use them are scalar-convertible, and of casadi SX symbols, from which the
+that use them are scalar-convertible, and of `_traced.Symbol`s, from which the
 fused controller traces its tick once into a casadi Function. Branches go through
-`Select`, which serves all three.
+`_traced.Select`, which serves all three.
 
 Conventions: a pose is (7,) [x, y, z, qw, qx, qy, qz] (eq. 2.7), a twist (6,)
 [vx, vy, vz, ωx, ωy, ωz] (eq. 2.8), a wrench (6,) [fx, fy, fz, τx, τy, τz]
 (eq. 2.9), all expressed in the world frame W unless a name says otherwise.
 """
 
-import casadi
 import numpy as np
 
-
-class Symbol:
-    """A casadi SX scalar that numpy arrays can hold: in mixed arithmetic it
-    leaves arrays to numpy, so `symbol * array` stays an array of Symbols (a bare
-    SX would swallow the array into one SX matrix). The fused controller traces
-    these functions on Symbols to build its casadi Function."""
-
-    __slots__ = ("sx",)
-
-    def __init__(self, sx):
-        self.sx = sx
-
-    def sqrt(self):
-        return Symbol(casadi.sqrt(self.sx))
-
-    def arccos(self):
-        return Symbol(casadi.acos(self.sx))
-
-    def __abs__(self):
-        return Symbol(casadi.fabs(self.sx))
-
-    def __neg__(self):
-        return Symbol(-self.sx)
-
-
-def Sx(value):
-    """The casadi expression of a Symbol, or a float as it is."""
-    return value.sx if isinstance(value, Symbol) else value
-
-
-def _SymbolOperator(operator, reflected=False):
-    def Apply(self, other):
-        if isinstance(other, np.ndarray):
-            return NotImplemented
-        a, b = (Sx(other), self.sx) if reflected else (self.sx, Sx(other))
-        return Symbol(operator(a, b))
-    return Apply
-
-
-for _name, _operator in dict(
-        add=lambda a, b: a + b, sub=lambda a, b: a - b, mul=lambda a, b: a * b,
-        truediv=lambda a, b: a / b).items():
-    setattr(Symbol, f"__{_name}__", _SymbolOperator(_operator))
-    setattr(Symbol, f"__r{_name}__", _SymbolOperator(_operator, reflected=True))
-for _name, _operator in dict(
-        lt=lambda a, b: a < b, gt=lambda a, b: a > b).items():
-    setattr(Symbol, f"__{_name}__", _SymbolOperator(_operator))
-
-
-def Select(condition, if_true, if_false):
-    """`if_true if condition else if_false`, for a bool condition (float and
-    AutoDiffXd arithmetic) or a Symbol (an if_else node). The branches are
-    scalars or equally shaped arrays; both are computed, so neither may divide
-    by zero."""
-    if not isinstance(condition, Symbol):
-        return if_true if condition else if_false
-    if isinstance(if_true, np.ndarray):
-        return np.array([Select(condition, a, b)
-                         for a, b in zip(if_true, if_false)])
-    return Symbol(casadi.if_else(condition.sx, Sx(if_true), Sx(if_false)))
-
-
-def Largest(values):
-    """The largest entry of a (k,) array, through `Select`."""
-    largest = values[0]
-    for value in values[1:]:
-        largest = Select(value > largest, value, largest)
-    return largest
-
-
-def Solve(A, b):
-    """x with A x = b for a small square A: LAPACK for floats, casadi's
-    symbolic QR for Symbols."""
-    if A.dtype != object:
-        return np.linalg.solve(A, b)
-    x = casadi.solve(
-        casadi.vertcat(*[casadi.horzcat(*map(Sx, row)) for row in A]),
-        casadi.vertcat(*map(Sx, b)))
-    return np.array([Symbol(x[i]) for i in range(x.shape[0])])
+from drakeloop.systems.controllers._traced import Largest, Select, Solve
 
 
 def _Items(a):

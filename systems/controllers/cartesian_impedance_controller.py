@@ -1,6 +1,5 @@
 """The whole impedance controller of seed section 2.3 in one callback, for speed."""
 
-import casadi
 import numpy as np
 import pinocchio as pin
 from pydrake.common.value import AbstractValue
@@ -14,10 +13,8 @@ from drakeloop.systems.controllers._impedance_math import (
     InteractionWrench,
     NextContactState,
     OneEuroStep,
-    Select,
-    Sx,
-    Symbol,
 )
+from drakeloop.systems.controllers._traced import Select, TracedFunction
 
 
 class CartesianImpedanceController(LeafSystem):
@@ -123,7 +120,12 @@ class CartesianImpedanceController(LeafSystem):
             in_contact=14, twist=slice(15, 21))
         self._state_index = self.DeclareDiscreteState(21)
         self._command_index = self.DeclareDiscreteState(n)
-        self._TraceTick()
+        # ~4 µs a tick, where the same arithmetic on numpy arrays took ~110 µs
+        # (most of the loop's cost at 500 Hz; benchmarks/impedance_loop_cost.py)
+        self._tick = TracedFunction("impedance_tick", self._TickMath, dict(
+            state=(21,), v=(n,), R_WF=(3, 3), p_WF=(3,), quaternion_xyzw=(4,),
+            J=(6, n), wrench=(6,), desired_pose=(7,), desired_velocity=(6,),
+            parameters=(sum(self._parameter_sizes),)))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         state_ticket = {self.discrete_state_ticket(self._state_index)}
         self.DeclareStateOutputPort("joint_velocity_command", self._command_index)
@@ -163,66 +165,34 @@ class CartesianImpedanceController(LeafSystem):
             for index in self._parameter_indices]))
 
     def _Tick(self, context):
-        """Runs the traced tick on this context's inputs: fills `self._inputs`,
-        leaving the next state in `self._next_state` and `self._next_command`,
-        and ft_act in `self._interaction`."""
+        """Runs the traced tick on this context's inputs: the next state, the
+        next command and ft_act land in `self._tick.results`."""
         x = self._state_port.Eval(context)
         R_WF, p_WF, J = self._kinematics.ToolPoseAndJacobian(x[:self._n])
-        u, at = self._inputs, self._input_slices
-        u[at["state"]] = self._State(context)
-        u[at["v"]] = x[self._n:]
-        u[at["R_WF"]] = R_WF.ravel()
-        u[at["p_WF"]] = p_WF
-        u[at["quaternion_xyzw"]] = pin.Quaternion(R_WF).coeffs()
-        u[at["J"]] = J.ravel()
-        u[at["wrench"]] = self._wrench_port.Eval(context)
-        u[at["desired_pose"]] = self._desired_pose_port.Eval(context)
-        u[at["desired_velocity"]] = self._desired_velocity_port.Eval(context)
-        u[at["parameters"]] = self._parameters.Eval(context)
-        self._run_tick()
+        a = self._tick.arguments
+        a["state"][:] = self._State(context)
+        a["v"][:] = x[self._n:]
+        a["R_WF"][:] = R_WF
+        a["p_WF"][:] = p_WF
+        a["quaternion_xyzw"][:] = pin.Quaternion(R_WF).coeffs()
+        a["J"][:] = J
+        a["wrench"][:] = self._wrench_port.Eval(context)
+        a["desired_pose"][:] = self._desired_pose_port.Eval(context)
+        a["desired_velocity"][:] = self._desired_velocity_port.Eval(context)
+        a["parameters"][:] = self._parameters.Eval(context)
+        self._tick()
 
     def _Update(self, context, discrete_state):
         self._Tick(context)
+        next_state, next_command, _ = self._tick.results
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            self._next_state)
+            next_state)
         discrete_state.get_mutable_vector(self._command_index).SetFromVector(
-            self._next_command)
+            next_command)
 
     def _CalcInteractionWrench(self, context, output):
         self._Tick(context)
-        output.SetFromVector(self._interaction)
-
-    def _TraceTick(self):
-        """Traces `_TickMath` once on casadi SX symbols into a Function and
-        binds it to preallocated arrays through casadi's buffer interface: a
-        call costs ~4 µs where the same arithmetic on numpy arrays took ~110 µs
-        (most of the loop's cost at 500 Hz; benchmarks/impedance_loop_cost.py)."""
-        n = self._n
-        sizes = dict(state=21, v=n, R_WF=9, p_WF=3, quaternion_xyzw=4,
-                     J=6 * n, wrench=6,
-                     desired_pose=7, desired_velocity=6,
-                     parameters=sum(self._parameter_sizes))
-        self._input_slices, start = {}, 0
-        for name, size in sizes.items():
-            self._input_slices[name] = slice(start, start + size)
-            start += size
-        symbols = casadi.SX.sym("inputs", start)
-        flat = np.array([Symbol(symbols[i]) for i in range(start)])
-        inputs = {name: flat[at] for name, at in self._input_slices.items()}
-        inputs["R_WF"] = inputs["R_WF"].reshape(3, 3)
-        inputs["J"] = inputs["J"].reshape(6, n)
-        results = self._TickMath(**inputs)
-        self._tick_function = casadi.Function(
-            "impedance_tick", [symbols],
-            [casadi.vertcat(*map(Sx, result)) for result in results])
-        self._inputs = np.zeros(start)
-        self._next_state, self._next_command, self._interaction = (
-            np.zeros(21), np.zeros(n), np.zeros(6))
-        self._tick_buffer, self._run_tick = self._tick_function.buffer()
-        self._tick_buffer.set_arg(0, memoryview(self._inputs))
-        for i, array in enumerate((
-                self._next_state, self._next_command, self._interaction)):
-            self._tick_buffer.set_res(i, memoryview(array))
+        output.SetFromVector(self._tick.results[2])
 
     def _TickMath(self, state, v, R_WF, p_WF, quaternion_xyzw, J, wrench,
                   desired_pose, desired_velocity, parameters):

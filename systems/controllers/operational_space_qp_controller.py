@@ -1,5 +1,6 @@
 """Operational-space control of a torque-controlled arm as one QP per step."""
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -8,9 +9,16 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.controllers._traced import (
+    Maximum,
+    Minimum,
+    Select,
+    TracedFunction,
+)
 from drakeloop.systems.controllers._warm_qp import WarmStartedQp
 
 SOLVED, FALLBACK = 0.0, 1.0
+_SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
 FREE = 1e9  # bound on the task slack (free)
 
 
@@ -116,12 +124,13 @@ class OperationalSpaceQpController(LeafSystem):
             effort_limit=self.DeclareNumericParameter(BasicVector(
                 robot.effort_limit if effort_limit is None else
                 np.broadcast_to(effort_limit, n).astype(float))))
-        # all of them, read once per change of the Context's parameters
+        # all of them in one vector, read once per change of the parameters
+        self._parameter_sizes = [6, 6, n, 2, n]
         self._parameters = self.DeclareCacheEntry(
             "parameters", ValueProducer(
-                allocate=lambda: AbstractValue.Make(dict()),
-                calc=lambda context, value: value.set_value(
-                    {k: self.Parameter(context, k).copy() for k in self._p})),
+                allocate=lambda: AbstractValue.Make(np.zeros(14 + 2 * n)),
+                calc=lambda context, value: value.set_value(np.concatenate(
+                    [self.Parameter(context, k) for k in self._p]))),
             {self.all_parameters_ticket()})
         self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._desired = self.DeclareVectorInputPort("desired_wrench", 6)
@@ -148,13 +157,17 @@ class OperationalSpaceQpController(LeafSystem):
         self._H[np.arange(n), np.arange(n)] = 2 * w.posture
         self._H[np.arange(n, 2 * n), np.arange(n, 2 * n)] = 2 * w.effort
         self._H[np.arange(2 * n, nz), np.arange(2 * n, nz)] = 2 * w.task
-        self._g = np.zeros(nz)
-        self._A = np.zeros((n + 6, nz))
-        self._A[:n, n:2 * n] = -np.eye(n)
-        self._A[n:, 2 * n:] = -np.eye(6)
-        self._b = np.zeros(n + 6)
-        self._l_box = np.full(nz, -FREE)
-        self._u_box = np.full(nz, FREE)
+        # the rest of the QP, built from pinocchio's terms by one traced
+        # function into the arrays proxsuite reads (a step took 73 µs with the
+        # same arithmetic in numpy; benchmarks/qp_controller_cost.py)
+        self._g, self._A, self._b = np.zeros(nz), np.zeros((n + 6, nz)), np.zeros(n + 6)
+        self._l_box, self._u_box = np.zeros(nz), np.zeros(nz)
+        self._assemble = TracedFunction(
+            "operational_space_qp", self._AssembleMath, dict(
+                M=(n, n), h=(n,), J=(6, n), drift=(6,), q=(n,), v=(n,),
+                interaction=(6,), desired=(6,),
+                parameters=(sum(self._parameter_sizes),)),
+            results=[self._g, self._A, self._b, self._l_box, self._u_box])
 
     def _Held(self, context):
         return context.get_discrete_state(self._x).value()
@@ -172,17 +185,19 @@ class OperationalSpaceQpController(LeafSystem):
         lookahead): a ≤ 2(q_max − q)/T² − 2√2·v/T, so that a joint driven into
         its limit settles on it instead of overshooting (a plain constant-
         acceleration lookahead, q + vT + aT²/2 ≤ q_max, overshoots by ~4 %).
-        The position bound wins a conflict."""
+        The position bound wins a conflict. (Floats or `_traced.Symbol`s.)"""
         r, h, T = self._robot, self._period, self._lookahead
         damping = (2 * np.sqrt(2) / T) * v
         position_hi = (2 / T ** 2) * (r.upper - q) - damping
         position_lo = (2 / T ** 2) * (r.lower - q) - damping
         velocity_hi = (r.velocity_limit - v) / h
-        lo = np.maximum(np.maximum(-self._acceleration_limit,
-                                   velocity_hi - 2 * r.velocity_limit / h), position_lo)
-        hi = np.minimum(np.minimum(self._acceleration_limit, velocity_hi), position_hi)
-        lo = np.where(position_hi < lo, hi, lo)
-        hi = np.where(position_lo > hi, lo, hi)
+        lo = Maximum(Maximum(-self._acceleration_limit,
+                             velocity_hi - 2 * r.velocity_limit / h), position_lo)
+        hi = Minimum(Minimum(self._acceleration_limit, velocity_hi), position_hi)
+        lo = np.array([Select(p_hi < a, b, a)
+                       for p_hi, a, b in zip(position_hi, lo, hi)])
+        hi = np.array([Select(p_lo > b, a, b)
+                       for p_lo, a, b in zip(position_lo, lo, hi)])
         return lo, hi
 
     def Problem(self, context, q, v) -> dict:
@@ -192,29 +207,43 @@ class OperationalSpaceQpController(LeafSystem):
 
     def _Fill(self, context, q, v) -> dict:
         """`Problem` in preallocated arrays (valid until the next call)."""
-        n, r = self._n, self._robot
-        M = r.MassMatrix(q)
-        h = r.Bias(q, v)
+        r = self._robot
+        a = self._assemble.arguments
         _, J, drift = r.FrameKinematics(self._frame, q, v)
         self._kinematics = (J, drift)  # for `_Update`, when the frames agree
-        p = self._parameters.Eval(context)
-        interaction = self._interaction.Eval(context)
-        feedback = p["force_feedback"]
-        desired = self._desired.Eval(context)
-        xdd = (desired - feedback * interaction) / p["virtual_mass"]
-        k_n, d_n = p["posture_gains"]
-        qdd_posture = k_n * (p["posture"] - q) - d_n * v
-        g, A, b = self._g, self._A, self._b  # preallocated; only blocks change
+        a["M"][:] = r.MassMatrix(q)
+        a["h"][:] = r.Bias(q, v)
+        a["J"][:] = J
+        a["drift"][:] = drift
+        a["q"][:] = q
+        a["v"][:] = v
+        a["interaction"][:] = self._interaction.Eval(context)
+        a["desired"][:] = self._desired.Eval(context)
+        a["parameters"][:] = self._parameters.Eval(context)
+        self._assemble()
+        return dict(H=self._H, g=self._g, A=self._A, b=self._b, l_box=self._l_box,
+                    u_box=self._u_box)
+
+    def _AssembleMath(self, M, h, J, drift, q, v, interaction, desired,
+                      parameters):
+        """g, A, b, l_box, u_box of the step's QP (see the class)."""
+        n = self._n
+        virtual_mass, feedback, posture, (k_n, d_n), tau_max = np.split(
+            parameters, np.cumsum(self._parameter_sizes)[:-1])
+        xdd = (desired - feedback * interaction) / virtual_mass
+        qdd_posture = k_n * (posture - q) - d_n * v
+        g = np.zeros(2 * n + 6, dtype=object)
         g[:n] = -2 * self._weights.posture * qdd_posture
+        A = np.zeros((n + 6, 2 * n + 6), dtype=object)
         A[:n, :n] = M
+        A[:n, n:2 * n] = -np.eye(n)
         A[n:, :n] = J
-        b[:n] = -h - J.T @ (feedback * interaction)
-        b[n:] = xdd - drift
+        A[n:, 2 * n:] = -np.eye(6)
+        b = np.concatenate([-h - J.T @ (feedback * interaction), xdd - drift])
         a_lo, a_hi = self.AccelerationBounds(q, v)
-        tau_max = p["effort_limit"]
-        self._l_box[:n], self._u_box[:n] = a_lo, a_hi
-        self._l_box[n:2 * n], self._u_box[n:2 * n] = -tau_max, tau_max
-        return dict(H=self._H, g=g, A=A, b=b, l_box=self._l_box, u_box=self._u_box)
+        l_box = np.concatenate([a_lo, -tau_max, np.full(6, -FREE)])
+        u_box = np.concatenate([a_hi, tau_max, np.full(6, FREE)])
+        return g, A, b, l_box, u_box
 
     def Solve(self, context, q, v) -> tuple[np.ndarray, float, float]:
         """(τ, status, solve time s) for the inputs in `context` at state (q, v);
@@ -222,15 +251,17 @@ class OperationalSpaceQpController(LeafSystem):
         n = self._n
         problem = self._Fill(context, q, v)
         results = self._solver.Solve(problem)
-        info = results.info
-        tau = results.x[n:2 * n]
-        if (info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
-                and np.all(np.isfinite(tau))):
+        info, x = results.info, results.x  # x: a view of the solver's memory
+        tau = x[n:2 * n]
+        # (a NaN or inf anywhere makes the sum so; ufuncs, not np.clip and
+        # np.all, whose wrappers cost 5-8 µs here)
+        if info.status == _SOLVED and math.isfinite(tau.sum()):
             # the solver meets the bounds to its tolerance (~1e-5); the limit is
             # a hard one, so the command is projected onto it
-            tau_max = problem["u_box"][n:2 * n]
-            self.acceleration = results.x[:n].copy()
-            return np.clip(tau, -tau_max, tau_max), SOLVED, info.solve_time * 1e-6
+            tau_max = self._u_box[n:2 * n]
+            self.acceleration = x[:n].copy()
+            return (np.minimum(np.maximum(tau, -tau_max), tau_max), SOLVED,
+                    info.solve_time * 1e-6)
         self.acceleration = np.zeros(n)
         return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6
 
