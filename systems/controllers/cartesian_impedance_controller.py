@@ -41,10 +41,10 @@ class CartesianImpedanceController(LeafSystem):
     `diagrams.impedance_loop`), so both give the same trajectory to round-off; it
     computes the tool kinematics once per tick with pinocchio instead of once per
     block, and runs the arithmetic as one casadi Function traced from
-    `_impedance_math` at construction (~4 µs a tick instead of ~110 µs of numpy
-    calls; numpy has no fused kernel for it). Every `period` s it updates, from the values before the tick: the
-    filter, the contact state [α, in_contact], ẋ_cmd, and the held joint command
-    q̇_cmd = IK(ẋ_cmd, q) (a one-tick computational delay, as on the robot).
+    `_impedance_math` at construction (`_traced.TracedFunction`). Every `period`
+    s it updates, from the values before the tick: the filter, the contact state
+    [α, in_contact], ẋ_cmd, and the held joint command q̇_cmd = IK(ẋ_cmd, q) (a
+    one-tick computational delay, as on the robot).
 
     Ports: `estimated_state` (2n,) [q; v]; `wrench` (6,) the raw sensor reading in
     the sensor frame; `desired_pose` (7,), `desired_velocity` (6,) in W;

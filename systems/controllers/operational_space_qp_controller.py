@@ -158,9 +158,10 @@ class OperationalSpaceQpController(LeafSystem):
         self._H[np.arange(n, 2 * n), np.arange(n, 2 * n)] = 2 * w.effort
         self._H[np.arange(2 * n, nz), np.arange(2 * n, nz)] = 2 * w.task
         # the rest of the QP, built from pinocchio's terms by one traced
-        # function into the arrays proxsuite reads (a step took 73 µs with the
-        # same arithmetic in numpy; benchmarks/qp_controller_cost.py)
-        self._g, self._A, self._b = np.zeros(nz), np.zeros((n + 6, nz)), np.zeros(n + 6)
+        # function into the arrays proxsuite reads (a step took 79-81 µs with
+        # the same arithmetic in numpy, 52-54 µs so; qp_controller_cost.py)
+        self._g, self._b = np.zeros(nz), np.zeros(n + 6)
+        self._A = np.zeros((n + 6, nz))
         self._l_box, self._u_box = np.zeros(nz), np.zeros(nz)
         self._assemble = TracedFunction(
             "operational_space_qp", self._AssembleMath, dict(
