@@ -10,6 +10,8 @@ run on floats and AutoDiffXd, so the same function serves both.
 
 import casadi
 import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, ValueProducer
 
 
 class Symbol:
@@ -99,6 +101,26 @@ def Maximum(a, b):
 def Minimum(a, b):
     """The elementwise minimum of two (k,) arrays, through `Select`."""
     return np.array([Select(x < y, x, y) for x, y in np.broadcast(a, b)])
+
+
+def DeclareParameterVector(system, values):
+    """Declares each of `values` (arrays) as a numeric parameter of the LeafSystem
+    `system`, and a cache entry holding all of them as one vector (refreshed when
+    any changes), the form a traced function takes them in.
+
+    Returns:
+        (the parameters' indices, the cache entry, their sizes)."""
+    values = [np.asarray(value, dtype=float) for value in values]
+    indices = [system.DeclareNumericParameter(BasicVector(v)) for v in values]
+
+    def Calc(context, value):
+        value.set_value(np.concatenate([
+            context.get_numeric_parameter(i).value() for i in indices]))
+
+    cache = system.DeclareCacheEntry("parameters", ValueProducer(
+        allocate=lambda: AbstractValue.Make(np.concatenate(values)), calc=Calc),
+        {system.all_parameters_ticket()})
+    return indices, cache, [v.size for v in values]
 
 
 class TracedFunction:

@@ -2,8 +2,7 @@
 
 import numpy as np
 import pinocchio as pin
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers._impedance_math import (
@@ -14,7 +13,11 @@ from drakeloop.systems.controllers._impedance_math import (
     NextContactState,
     OneEuroStep,
 )
-from drakeloop.systems.controllers._traced import Select, TracedFunction
+from drakeloop.systems.controllers._traced import (
+    DeclareParameterVector,
+    Select,
+    TracedFunction,
+)
 
 
 class CartesianImpedanceController(LeafSystem):
@@ -79,33 +82,16 @@ class CartesianImpedanceController(LeafSystem):
                                  if velocity_limits is None
                                  else np.asarray(velocity_limits, dtype=float))
 
-        def Parameter(value):
-            return self.DeclareNumericParameter(
-                BasicVector(np.asarray(value, dtype=float)))
-
-        self._stiffness_index = Parameter(stiffness)
-        self._damping_index = Parameter(damping)
-        self._force_gain_index = Parameter(force_gain)
-        self._brake_gain_index = Parameter(brake_gain)
-        self._switching_index = Parameter([
-            release_factor, contact_on_force, contact_off_force,
-            float(use_braking)])
-        self._filter_index = Parameter([
-            min_cutoff, beta, derivative_cutoff, float(bypass)])
-        self._payload_index = Parameter(
-            np.concatenate([[payload_mass], p_SC_S, inertia_C_S]))
-        self._ik_damping_index = Parameter([ik_damping])
-        self._parameter_indices = (
-            self._stiffness_index, self._damping_index, self._force_gain_index,
-            self._brake_gain_index, self._switching_index, self._filter_index,
-            self._payload_index, self._ik_damping_index)
-        self._parameter_sizes = (6, 6, 6, 6, 4, 4, 7, 1)
-        self._parameters = self.DeclareCacheEntry(
-            "parameters", ValueProducer(
-                allocate=lambda: AbstractValue.Make(
-                    np.zeros(sum(self._parameter_sizes))),
-                calc=self._CalcParameters),
-            {self.all_parameters_ticket()})
+        ((self._stiffness_index, self._damping_index, self._force_gain_index,
+          self._brake_gain_index, self._switching_index, self._filter_index,
+          self._payload_index, self._ik_damping_index),
+         self._parameters, self._parameter_sizes) = DeclareParameterVector(self, [
+             stiffness, damping, force_gain, brake_gain,
+             [release_factor, contact_on_force, contact_off_force,
+              float(use_braking)],
+             [min_cutoff, beta, derivative_cutoff, float(bypass)],
+             np.concatenate([[payload_mass], p_SC_S, inertia_C_S]),
+             [ik_damping]])
 
         self._state_port = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._wrench_port = self.DeclareVectorInputPort("wrench", 6)
@@ -158,11 +144,6 @@ class CartesianImpedanceController(LeafSystem):
 
     def _State(self, context):
         return context.get_discrete_state(self._state_index).value()
-
-    def _CalcParameters(self, context, value):
-        value.set_value(np.concatenate([
-            context.get_numeric_parameter(index).value()
-            for index in self._parameter_indices]))
 
     def _Tick(self, context):
         """Runs the traced tick on this context's inputs: the next state, the

@@ -5,11 +5,11 @@ from typing import NamedTuple
 
 import numpy as np
 import proxsuite
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._traced import (
+    DeclareParameterVector,
     Maximum,
     Minimum,
     Select,
@@ -112,26 +112,15 @@ class OperationalSpaceQpController(LeafSystem):
         self._weights = weights
         self._acceleration_limit = np.broadcast_to(
             np.inf if acceleration_limit is None else acceleration_limit, n).copy()
-        self._p = dict(
-            virtual_mass=self.DeclareNumericParameter(BasicVector(
-                np.asarray(virtual_mass, float))),
-            force_feedback=self.DeclareNumericParameter(BasicVector(
-                np.broadcast_to(np.asarray(force_feedback, float), 6).copy())),
-            posture=self.DeclareNumericParameter(BasicVector(
-                np.zeros(n) if posture is None else np.asarray(posture, float))),
-            posture_gains=self.DeclareNumericParameter(BasicVector(
-                np.asarray(posture_gains, float))),
-            effort_limit=self.DeclareNumericParameter(BasicVector(
-                robot.effort_limit if effort_limit is None else
-                np.broadcast_to(effort_limit, n).astype(float))))
-        # all of them in one vector, read once per change of the parameters
-        self._parameter_sizes = [6, 6, n, 2, n]
-        self._parameters = self.DeclareCacheEntry(
-            "parameters", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros(14 + 2 * n)),
-                calc=lambda context, value: value.set_value(np.concatenate(
-                    [self.Parameter(context, k) for k in self._p]))),
-            {self.all_parameters_ticket()})
+        # all of them also in one vector, read once per change of the parameters
+        indices, self._parameters, self._parameter_sizes = DeclareParameterVector(
+            self, [virtual_mass,
+                   np.broadcast_to(np.asarray(force_feedback, float), 6),
+                   np.zeros(n) if posture is None else posture, posture_gains,
+                   robot.effort_limit if effort_limit is None else
+                   np.broadcast_to(effort_limit, n)])
+        self._p = dict(zip(("virtual_mass", "force_feedback", "posture",
+                            "posture_gains", "effort_limit"), indices))
         self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._desired = self.DeclareVectorInputPort("desired_wrench", 6)
         self._interaction = self.DeclareVectorInputPort("interaction_wrench", 6)
