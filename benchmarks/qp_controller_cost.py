@@ -61,9 +61,10 @@ def main():
     qp.solve()
     qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
     bare, via_qpsolvers = [], []
-    for problem in problems:
+    for problem in problems:  # H is constant: updated as the controller does
+        changed = {key: value for key, value in problem.items() if key != "H"}
         t0 = time.perf_counter()
-        qp.update(**problem)
+        qp.update(**changed)
         qp.solve()
         bare.append(time.perf_counter() - t0)
     for problem in problems[::10]:

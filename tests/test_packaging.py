@@ -19,3 +19,16 @@ def test_every_package_folder_is_listed():
         if relative.parts:
             found.add(".".join(("drakeloop", *relative.parts)))
     assert found - listed == set(), f"not in pyproject.toml: {sorted(found - listed)}"
+
+
+def test_the_cpp_sources_are_package_data():
+    """The compiled QP step's source is read from the installed package."""
+    data = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"]
+    for source in ROOT.rglob("*.cpp"):
+        relative = source.relative_to(ROOT)
+        if relative.parts[0] in ("build", ".venv"):
+            continue
+        package = ".".join(("drakeloop", *relative.parent.parts))
+        assert any(source in source.parent.glob(pattern)
+                   for pattern in data.get(package, [])), f"{relative} not in {package}'s"

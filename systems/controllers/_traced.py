@@ -134,25 +134,28 @@ class TracedFunction:
         results: optional preallocated C-contiguous float arrays, one per output,
             that the call writes into (default: new arrays of the outputs' shapes);
             `results` holds them.
+
+    `function` is the casadi Function (one input: `inputs`, all the arguments
+    in order, each flattened row-major; one output per result, likewise).
     """
 
     def __init__(self, name, function, shapes: dict, results=None):
         sizes = [int(np.prod(shape)) for shape in shapes.values()]
         symbols = casadi.SX.sym("inputs", sum(sizes))
         flat = np.array([Symbol(symbols[i]) for i in range(sum(sizes))])
-        self._inputs = np.zeros(sum(sizes))
+        self.inputs = np.zeros(sum(sizes))
         self.arguments, symbolic, start = {}, {}, 0
         for (input_name, shape), size in zip(shapes.items(), sizes):
             symbolic[input_name] = flat[start:start + size].reshape(shape)
-            self.arguments[input_name] = self._inputs[start:start + size].reshape(shape)
+            self.arguments[input_name] = self.inputs[start:start + size].reshape(shape)
             start += size
         outputs = [np.asarray(output) for output in function(**symbolic)]
         self.results = results or [np.zeros(output.shape) for output in outputs]
-        self._function = casadi.Function(name, [symbols], [
+        self.function = casadi.Function(name, [symbols], [
             casadi.vertcat(*[casadi.SX(Sx(e)) for e in output.ravel()])
             for output in outputs])
-        self._buffer, self._run = self._function.buffer()
-        self._buffer.set_arg(0, memoryview(self._inputs))
+        self._buffer, self._run = self.function.buffer()
+        self._buffer.set_arg(0, memoryview(self.inputs))
         for i, (output, result) in enumerate(zip(outputs, self.results)):
             if result.shape != output.shape or not result.flags.c_contiguous:
                 raise ValueError(f"{name}: result {i} must be a C-contiguous "

@@ -24,8 +24,10 @@ class WarmStartedQp:
         self._qp = None
         _ALL.add(self)
 
-    def Solve(self, problem: dict):
-        """Solves `problem`; returns proxsuite's results (x, info)."""
+    def Solve(self, problem: dict, changed: dict | None = None):
+        """Solves `problem`; returns proxsuite's results (x, info). `changed`:
+        the entries of `problem` that may differ from the previous call's, the
+        only ones given to proxsuite's update (default: all)."""
         if self._qp is None:
             self._qp = proxsuite.proxqp.dense.QP(*self._shape, 0, True)
             if self._max_iterations is not None:
@@ -37,7 +39,7 @@ class WarmStartedQp:
             self._qp.settings.initial_guess = \
                 proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         else:
-            self._qp.update(**problem)
+            self._qp.update(**(problem if changed is None else changed))
             self._qp.solve()
         return self._qp.results
 

@@ -4,10 +4,12 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 import proxsuite
 from pydrake.systems.framework import LeafSystem
 
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.controllers._compiled_qp_step import CompiledQpStep, Compiler
 from drakeloop.systems.controllers._traced import (
     DeclareParameterVector,
     Maximum,
@@ -19,6 +21,8 @@ from drakeloop.systems.controllers._warm_qp import WarmStartedQp
 
 SOLVED, FALLBACK = 0.0, 1.0
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+_SOLVED_VALUE = int(_SOLVED.value)
+_WORLD_ALIGNED = pin.LOCAL_WORLD_ALIGNED  # J and J̇q̇ as [v; ω] in W
 FREE = 1e9  # bound on the task slack (free)
 
 
@@ -92,6 +96,10 @@ class OperationalSpaceQpController(LeafSystem):
         lookahead: s, horizon of the position-limit bound.
         max_iterations: of proxsuite.
         acceleration_frame: the frame of `frame_acceleration` (default `frame`).
+        compiled: run the step as one compiled call (`_compiled_qp_step`: the
+            same QP, built on first use; needs a C++ compiler) rather than
+            through pinocchio's and proxsuite's Python bindings; None (default):
+            compiled where a compiler is found.
 
     Parameters (Context): virtual_mass, force_feedback, posture, posture_gains,
     effort_limit (numeric parameters in that order).
@@ -101,7 +109,7 @@ class OperationalSpaceQpController(LeafSystem):
                  virtual_mass=(2.0,) * 3 + (0.2,) * 3, force_feedback=1.0,
                  posture=None, posture_gains=(25.0, 10.0), effort_limit=None,
                  acceleration_limit=None, lookahead=0.05, weights=QpWeights(),
-                 max_iterations=100, acceleration_frame=None):
+                 max_iterations=100, acceleration_frame=None, compiled=None):
         super().__init__()
         self._robot = robot
         self._frame = robot.FrameId(frame)
@@ -154,10 +162,19 @@ class OperationalSpaceQpController(LeafSystem):
         self._l_box, self._u_box = np.zeros(nz), np.zeros(nz)
         self._assemble = TracedFunction(
             "operational_space_qp", self._AssembleMath, dict(
-                M=(n, n), h=(n,), J=(6, n), drift=(6,), q=(n,), v=(n,),
+                crba=(n, n), h=(n,), J=(6, n), drift=(6,), q=(n,), v=(n,),
                 interaction=(6,), desired=(6,),
                 parameters=(sum(self._parameter_sizes),)),
             results=[self._g, self._A, self._b, self._l_box, self._u_box])
+        self._changed = dict(g=self._g, A=self._A, b=self._b, l_box=self._l_box,
+                             u_box=self._u_box)  # H is constant
+        self._problem = dict(H=self._H, **self._changed)
+        self._zero = np.zeros(n)
+        if compiled is None:
+            compiled = Compiler() is not None
+        self._compiled = CompiledQpStep(
+            robot.model, self._frame, self._H, max_iterations, self._assemble,
+            self._assemble.inputs.size - n) if compiled else None  # τ_max: last
 
     def _Held(self, context):
         return context.get_discrete_state(self._x).value()
@@ -196,30 +213,41 @@ class OperationalSpaceQpController(LeafSystem):
         return {key: value.copy() for key, value in self._Fill(context, q, v).items()}
 
     def _Fill(self, context, q, v) -> dict:
-        """`Problem` in preallocated arrays (valid until the next call)."""
-        r = self._robot
+        """`Problem` in preallocated arrays (valid until the next call). Calls
+        pinocchio directly, not `PinocchioRobot`'s wrappers (their copies and
+        the mass matrix's symmetrisation cost 5 µs a step; the traced function
+        completes crba's upper triangle)."""
+        r, a = self._robot, self._assemble.arguments
+        model, data = r.model, r.data
+        pin.forwardKinematics(model, data, q, v, self._zero)
+        pin.updateFramePlacements(model, data)
+        a["J"][:] = pin.computeFrameJacobian(model, data, q, self._frame, _WORLD_ALIGNED)
+        a["drift"][:] = pin.getFrameClassicalAcceleration(model, data, self._frame,
+                                                          _WORLD_ALIGNED).vector
+        a["crba"][:] = pin.crba(model, data, q)
+        a["h"][:] = pin.nonLinearEffects(model, data, q, v)
+        self._WriteInputs(context, q, v)
+        self._assemble()
+        return self._problem
+
+    def _WriteInputs(self, context, q, v):
+        """The assembly's arguments that pinocchio's terms are not."""
         a = self._assemble.arguments
-        _, J, drift = r.FrameKinematics(self._frame, q, v)
-        self._kinematics = (J, drift)  # for `_Update`, when the frames agree
-        a["M"][:] = r.MassMatrix(q)
-        a["h"][:] = r.Bias(q, v)
-        a["J"][:] = J
-        a["drift"][:] = drift
         a["q"][:] = q
         a["v"][:] = v
         a["interaction"][:] = self._interaction.Eval(context)
         a["desired"][:] = self._desired.Eval(context)
         a["parameters"][:] = self._parameters.Eval(context)
-        self._assemble()
-        return dict(H=self._H, g=self._g, A=self._A, b=self._b, l_box=self._l_box,
-                    u_box=self._u_box)
 
-    def _AssembleMath(self, M, h, J, drift, q, v, interaction, desired,
+    def _AssembleMath(self, crba, h, J, drift, q, v, interaction, desired,
                       parameters):
-        """g, A, b, l_box, u_box of the step's QP (see the class)."""
+        """g, A, b, l_box, u_box of the step's QP (see the class); `crba`:
+        pinocchio's M without rotor inertia, its upper triangle filled."""
         n = self._n
         virtual_mass, feedback, posture, (k_n, d_n), tau_max = np.split(
             parameters, np.cumsum(self._parameter_sizes)[:-1])
+        M = np.array([[crba[min(i, j), max(i, j)] for j in range(n)]
+                      for i in range(n)]) + np.diag(self._robot.armature)
         xdd = (desired - feedback * interaction) / virtual_mass
         qdd_posture = k_n * (posture - q) - d_n * v
         g = np.zeros(2 * n + 6, dtype=object)
@@ -237,23 +265,36 @@ class OperationalSpaceQpController(LeafSystem):
 
     def Solve(self, context, q, v) -> tuple[np.ndarray, float, float]:
         """(τ, status, solve time s) for the inputs in `context` at state (q, v);
-        the solution's q̈ is kept in `self.acceleration`."""
+        the solution's q̈ is kept in `self.acceleration`, the task frame's
+        acceleration J q̈ + J̇q̇ in `self.task_acceleration`."""
         n = self._n
-        problem = self._Fill(context, q, v)
-        results = self._solver.Solve(problem)
-        info, x = results.info, results.x  # x: a view of the solver's memory
-        tau = x[n:2 * n]
-        # (a NaN or inf anywhere makes the sum so; ufuncs, not np.clip and
-        # np.all, whose wrappers cost 5-8 µs here)
-        if info.status == _SOLVED and math.isfinite(tau.sum()):
-            # the solver meets the bounds to its tolerance (~1e-5); the limit is
-            # a hard one, so the command is projected onto it
-            tau_max = self._u_box[n:2 * n]
-            self.acceleration = x[:n].copy()
-            return (np.minimum(np.maximum(tau, -tau_max), tau_max), SOLVED,
-                    info.solve_time * 1e-6)
+        if self._compiled is not None:
+            self._WriteInputs(context, q, v)
+            step = self._compiled
+            step.Run()
+            seconds = step.solve_time * 1e-6
+            if step.status == _SOLVED_VALUE and step.finite:
+                self.acceleration = step.x[:n].copy()
+                self.task_acceleration = step.task_acceleration.copy()
+                return step.torque.copy(), SOLVED, seconds
+        else:
+            results = self._solver.Solve(self._Fill(context, q, v), self._changed)
+            info, x = results.info, results.x  # x: a view of the solver's memory
+            seconds = info.solve_time * 1e-6
+            tau = x[n:2 * n]
+            # (a NaN or inf anywhere makes the sum so; ufuncs, not np.clip and
+            # np.all, whose wrappers cost 5-8 µs here)
+            if info.status == _SOLVED and math.isfinite(x.sum()):
+                # the solver meets the bounds to its tolerance (~1e-5); the
+                # limit is a hard one, so the command is projected onto it
+                tau_max = self._u_box[n:2 * n]
+                self.acceleration = x[:n].copy()
+                a = self._assemble.arguments
+                self.task_acceleration = a["J"] @ self.acceleration + a["drift"]
+                return np.minimum(np.maximum(tau, -tau_max), tau_max), SOLVED, seconds
         self.acceleration = np.zeros(n)
-        return self.SafeCommand(context, q, v), FALLBACK, info.solve_time * 1e-6
+        self.task_acceleration = self._assemble.arguments["drift"].copy()
+        return self.SafeCommand(context, q, v), FALLBACK, seconds
 
     def SafeCommand(self, context, q, v) -> np.ndarray:
         """Hold with damping: τ = clip(g(q) − M·D_n·q̇), N·m."""
@@ -268,9 +309,10 @@ class OperationalSpaceQpController(LeafSystem):
         q, v = x[:self._n], x[self._n:]
         tau, status, seconds = self.Solve(context, q, v)
         if self._acceleration_frame == self._frame:
-            J, drift = self._kinematics
+            acceleration = self.task_acceleration
         else:
             _, J, drift = self._robot.FrameKinematics(self._acceleration_frame, q, v)
+            acceleration = J @ self.acceleration + drift
         discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([tau, [status, seconds], J @ self.acceleration + drift]))
+            np.concatenate([tau, [status, seconds], acceleration]))
 

@@ -10,6 +10,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from drakeloop.assets import FindAsset
 from drakeloop.optimisation.qp_crosscheck import CrossCheck
 from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.controllers._compiled_qp_step import Compiler
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     FALLBACK,
     SOLVED,
@@ -117,10 +118,41 @@ def test_a_motion_towards_a_joint_limit_stops_at_it(robot):
     assert abs(v[2]) < 0.05
 
 
-def test_infeasible_request_gives_the_safe_command_and_a_flag(robot):
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=pytest.mark.skipif(
+    Compiler() is None, reason="no C++ compiler to build the step"))])
+def test_infeasible_request_gives_the_safe_command_and_a_flag(robot, compiled):
     controller, context = _Controller(robot, effort_limit=1.0,
-                                      acceleration_limit=1e-3)
+                                      acceleration_limit=1e-3, compiled=compiled)
     tau, status, _ = controller.Solve(context, Q, V)
     assert status == FALLBACK
     assert np.all(np.isfinite(tau))
     assert np.all(np.abs(tau) <= 1.0 + 1e-12)
+
+
+@pytest.mark.skipif(Compiler() is None, reason="no C++ compiler to build the step")
+def test_the_compiled_step_is_the_python_one(robot):
+    """The compiled step (pinocchio, the generated assembly, proxsuite in C++)
+    against the Python one over a sequence of states, each warm-started from
+    its own previous solution: the same commands, status and accelerations,
+    the torque limit active in some steps."""
+    compiled, compiled_context = _Controller(robot, effort_limit=40.0, compiled=True)
+    python, python_context = _Controller(robot, effort_limit=40.0, compiled=False)
+    rng = np.random.default_rng(2)
+    limited = 0
+    for _ in range(60):
+        q, v = Q + rng.uniform(-0.3, 0.3, 6), rng.uniform(-1.0, 1.0, 6)
+        wrench = rng.uniform(-30.0, 30.0, 6)
+        results = []
+        for controller, context in ((compiled, compiled_context),
+                                    (python, python_context)):
+            controller.GetInputPort("interaction_wrench").FixValue(context, wrench)
+            tau, status, _ = controller.Solve(context, q, v)
+            results.append((tau, status, controller.acceleration,
+                            controller.task_acceleration))
+        (tau_c, status_c, a_c, x_c), (tau_p, status_p, a_p, x_p) = results
+        assert status_c == status_p == SOLVED
+        np.testing.assert_allclose(tau_c, tau_p, atol=1e-8)
+        np.testing.assert_allclose(a_c, a_p, atol=1e-8)
+        np.testing.assert_allclose(x_c, x_p, atol=1e-8)
+        limited += np.any(np.abs(tau_c) >= 40.0 - 1e-9)
+    assert limited >= 5  # the torque limit was active in some

@@ -1,0 +1,161 @@
+"""The operational-space QP controller's step, compiled: pinocchio's terms, the
+QP's assembly and the warm-started proxsuite solve in one C++ call
+(`operational_space_qp_step.cpp`).
+
+Ours because neither library has it and the Python step is measurably too slow:
+through pinocchio's and proxsuite's Python bindings the step cost twice the bare
+solve it contains (`benchmarks/qp_controller_cost.py`), the issue's target 1.5×.
+The assembly is not written twice: casadi generates its C from the function the
+controller traces from its own Python (`_traced.TracedFunction`).
+
+Built with the system's C++ compiler (`CXX`, default g++) against the headers
+and libraries the pin and proxsuite wheels ship (Eigen from casadi's), once per
+machine for the C++ part (about a minute) and once per controller configuration
+for the generated C (a second), into a cache folder keyed by the sources' hash:
+`DRAKELOOP_CACHE`, default ~/.cache/drakeloop.
+"""
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi
+import numpy as np
+
+SOURCE = Path(__file__).with_name("operational_space_qp_step.cpp")
+_DEFINES = ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]  # pinocchio's CMake targets'
+
+
+def CacheFolder() -> Path:
+    return Path(os.environ.get("DRAKELOOP_CACHE", Path.home() / ".cache" / "drakeloop"))
+
+
+def Compiler() -> str | None:
+    """The C++ compiler's path, or None where there is none."""
+    return shutil.which(os.environ.get("CXX", "g++"))
+
+
+def _Prefix() -> Path:
+    import pinocchio
+    return Path(pinocchio.__file__).parents[4]  # <prefix>/lib/python3.x/site-packages
+
+
+def _Build(name: str, sources: list[Path], arguments: list[str]) -> Path:
+    """Compiles `sources` into CacheFolder()/<name>-<hash>.so unless it is there
+    (written under a temporary name, then renamed: concurrent builds are safe)."""
+    compiler = Compiler()
+    if compiler is None:
+        raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
+                           "QP step; pass compiled=False to use the Python one")
+    digest = hashlib.sha256("\0".join([compiler, *arguments, *(
+        s.read_text() for s in sources)]).encode()).hexdigest()[:16]
+    target = CacheFolder() / f"{name}-{digest}.so"
+    if not target.exists():
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=target.parent) as work:
+            partial = Path(work) / target.name
+            run = subprocess.run([compiler, *map(str, sources), "-o", str(partial),
+                                  *arguments], capture_output=True, text=True)
+            if run.returncode != 0:
+                raise RuntimeError(f"building {target.name} from "
+                                   f"{', '.join(map(str, sources))} failed:\n"
+                                   f"{run.stderr[-4000:]}")
+            os.replace(partial, target)
+    return target
+
+
+def _StepLibrary() -> ctypes.CDLL:
+    prefix = _Prefix()
+    lib = prefix / "lib"
+    eigen = Path(casadi.__file__).parent / "include" / "eigen3"
+    path = _Build("operational_space_qp_step", [SOURCE], [
+        "-O2", "-std=c++17", "-fPIC", "-shared", "-Wl,-Bsymbolic",
+        f"-I{prefix / 'include'}", f"-I{eigen}", *_DEFINES, f"-L{lib}",
+        "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{lib}"])
+    library = ctypes.CDLL(str(path))
+    library.drakeloop_qp_step_create.restype = ctypes.c_void_p
+    library.drakeloop_qp_step_create.argtypes = [
+        ctypes.c_char_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
+        ctypes.c_longlong, ctypes.c_longlong, ctypes.c_void_p, ctypes.c_longlong,
+        ctypes.c_void_p]
+    library.drakeloop_qp_step_run.restype = ctypes.c_int
+    library.drakeloop_qp_step_run.argtypes = [ctypes.c_void_p]
+    library.drakeloop_qp_step_error.restype = ctypes.c_char_p
+    library.drakeloop_qp_step_destroy.argtypes = [ctypes.c_void_p]
+    return library
+
+
+class CompiledQpStep:
+    """The compiled step of one controller.
+
+    Args:
+        model: the robot's pinocchio Model.
+        frame: the task frame's index.
+        H: (nz, nz), the QP's constant Hessian.
+        max_iterations: of proxsuite.
+        assemble: the controller's `TracedFunction` (inputs crba, h, J, drift,
+            q, v first, the assembly's five results).
+        effort_limit: where τ's bound starts in the traced function's inputs.
+
+    The caller writes q, v and the rest of the traced function's arguments;
+    the step writes crba, h, J, drift there. After `Run`: `status` (proxsuite's
+    QPSolverOutput value), `solve_time` (µs), `finite` (whether x is), and
+    views `x` (z = [q̈; τ; s]), `torque` (τ clipped to its bound) and
+    `task_acceleration` (J q̈ + J̇q̇, [a; ω̇] in W).
+    Like Drake's Python systems, it is never freed (DESIGN.md).
+    """
+
+    def __init__(self, model, frame: int, H, max_iterations: int, assemble,
+                 effort_limit: int):
+        function = assemble.function
+        with tempfile.TemporaryDirectory() as work:
+            generator = casadi.CodeGenerator(f"{function.name()}.c")
+            generator.add(function)
+            generator.generate(work + "/")
+            code = Path(work) / f"{function.name()}.c"
+            self._assembly = ctypes.CDLL(str(_Build(function.name(), [code], [
+                "-x", "c", "-O1", "-fPIC", "-shared"])))
+        sizes = [ctypes.c_longlong() for _ in range(4)]
+        getattr(self._assembly, f"{function.name()}_work")(*map(ctypes.byref, sizes))
+        self._library = _StepLibrary()
+        self._inputs = assemble.inputs
+        nz = H.shape[0]
+        n = (nz - 6) // 2
+        self._outputs = np.zeros(4 + nz + n + 6)
+        self._H = np.ascontiguousarray(H, dtype=float)
+        self._step = self._library.drakeloop_qp_step_create(
+            model.saveToString().encode(), frame, self._H.ctypes.data, max_iterations,
+            ctypes.cast(getattr(self._assembly, function.name()), ctypes.c_void_p),
+            sizes[2].value, sizes[3].value, self._inputs.ctypes.data, effort_limit,
+            self._outputs.ctypes.data)
+        if not self._step:
+            raise RuntimeError("the compiled QP step could not be made: "
+                               + self._library.drakeloop_qp_step_error().decode())
+        self._run = self._library.drakeloop_qp_step_run
+        self.x = self._outputs[4:4 + nz]
+        self.torque = self._outputs[4 + nz:4 + nz + n]
+        self.task_acceleration = self._outputs[4 + nz + n:]
+
+    def Run(self):
+        """One step: the results in `status`, `solve_time`, `x`."""
+        if self._run(self._step) != 0:
+            raise RuntimeError("the compiled QP step failed: "
+                               + self._library.drakeloop_qp_step_error().decode())
+
+    @property
+    def status(self) -> int:
+        return int(self._outputs[0])
+
+    @property
+    def finite(self) -> bool:
+        return self._outputs[3] == 1.0
+
+    @property
+    def solve_time(self) -> float:
+        return float(self._outputs[1])
