@@ -3,7 +3,8 @@
     command ─┬─► observation [v̂, ω̂, v_cmd, ω_cmd] ─► OnnxPolicy (20 Hz) ─► a
              │        ▲ measured_velocity                                    │
              │        └──────────── crawler loop ◄── wheel speeds ◄──────────┘
-             └─► IVK (residual policies: wheel speeds = sat(IVK + 8 · 0.25 a))
+             └─► IVK (residual policies: wheel speeds = sat(IVK + 8 · 0.25 r),
+                       r the running sum of the network's outputs, see ppo.py)
 
 It does what `learning.crawler.env.CrawlerEnv` and `ppo.Policy` do step by step
 (the observation clipped to the environment's bounds, the action clipped to
@@ -23,7 +24,7 @@ from pydrake.systems.primitives import Adder, Gain, Multiplexer, PassThrough, Sa
 
 from drakeloop.diagrams.crawler_loop import CrawlerLoop, CrawlerParams, MakeCrawlerLoop
 from drakeloop.learning.crawler.env import OBSERVATION_HIGH, WHEEL_SPEED
-from drakeloop.learning.crawler.ppo import RESIDUAL_SCALE
+from drakeloop.learning.crawler.ppo import RESIDUAL_INCREMENT, RESIDUAL_SCALE
 from drakeloop.systems.controllers.inverse_velocity_kinematics import (
     InverseVelocityKinematics,
 )
@@ -57,7 +58,8 @@ def MakeCrawlerPolicyLoop(params: CrawlerParams, policy_dir) -> CrawlerPolicyLoo
         -OBSERVATION_HIGH, OBSERVATION_HIGH))
     builder.Connect(observation.get_output_port(), bounded.get_input_port())
     policy = builder.AddNamedSystem("policy", OnnxPolicy(
-        policy_dir / "policy.onnx", params.control_period))
+        policy_dir / "policy.onnx", params.control_period,
+        increment=RESIDUAL_INCREMENT if residual else None))
     builder.Connect(bounded.get_output_port(), policy.GetInputPort("observation"))
     if residual:
         scale = builder.AddNamedSystem("residual_scale",

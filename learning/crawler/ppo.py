@@ -10,8 +10,12 @@ update. Observations are scaled to the units of their range
 (`features.ScaledObservation`, inside the network).
 
 The residual policy acts through `ResidualIvk`: action = IVK(command) / 8 rad/s +
-`RESIDUAL_SCALE` · policy output, clipped to [−1, 1], so it starts as IVK and
-learns a correction.
+`RESIDUAL_SCALE` · r, clipped to [−1, 1], where the correction r is the running
+sum of the policy's outputs, r_t = clip(r_{t−1} + `RESIDUAL_INCREMENT` · a_t,
+−1, 1), and is observed: [v̂, ω̂, v_cmd, ω_cmd, r_{t−1}]. It starts as IVK, and a
+policy whose increment follows the velocity error is an integral controller —
+what the wall's gravity, which depends on the unobserved heading, calls for (a
+memoryless correction of the seed's observation tied IVK on linear tracking).
 """
 
 import json
@@ -24,7 +28,8 @@ import numpy as np
 from drakeloop.learning.crawler.env import WHEEL_SPEED, CrawlerEnv
 from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
 
-RESIDUAL_SCALE = 0.25
+RESIDUAL_SCALE = 0.25  # of the wheel range (2 rad/s) at r = ±1
+RESIDUAL_INCREMENT = 0.1  # r's largest change per step: its range in 20 steps
 # Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
 # ±1 wheel actions: measured over 20k steps in the ideal variant, the
 # deterministic policy's reward on five held commands rose from 0.04 (wheels
@@ -45,19 +50,37 @@ def IvkAction(observation) -> np.ndarray:
 
 
 class ResidualIvk(gym.Wrapper):
+    """IVK plus the running sum r of the policy's actions (module docstring);
+    r, in [−1, 1]², is appended to the observation and is 0 at reset."""
+
     def __init__(self, env):
         super().__init__(env)
-        self._observation = None
+        low, high = env.observation_space.low, env.observation_space.high
+        self.observation_space = gym.spaces.Box(
+            np.append(low, [-1.0, -1.0]).astype(np.float32),
+            np.append(high, [1.0, 1.0]).astype(np.float32), dtype=np.float32)
+        self._observation, self._correction = None, np.zeros(2)
+
+    def _Observed(self):
+        return np.append(self._observation, self._correction).astype(np.float32)
 
     def reset(self, **kwargs):
         self._observation, info = self.env.reset(**kwargs)
-        return self._observation, info
+        self._correction = np.zeros(2)
+        return self._Observed(), info
 
     def step(self, action):
+        self._correction = Accumulate(self._correction, action)
         total = np.clip(IvkAction(self._observation)
-                        + RESIDUAL_SCALE * np.asarray(action, float), -1.0, 1.0)
+                        + RESIDUAL_SCALE * self._correction, -1.0, 1.0)
         self._observation, *rest = self.env.step(total)
-        return (self._observation, *rest)
+        return (self._Observed(), *rest)
+
+
+def Accumulate(correction, action) -> np.ndarray:
+    """The residual's r_t from r_{t−1} and a_t (each clipped to [−1, 1])."""
+    return np.clip(correction + RESIDUAL_INCREMENT
+                   * np.clip(np.asarray(action, float), -1.0, 1.0), -1.0, 1.0)
 
 
 def MakeEnv(variant: str, residual: bool, **kwargs):
@@ -163,9 +186,10 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
 
 def ExportOnnx(source, path=None) -> Path:
     """Writes the deterministic actor of a trained policy folder (or a PPO model)
-    as ONNX: observation (batch, 4) float32 → the action mean (batch, 2), before
-    the clip to [−1, 1] and, for a residual policy, before IVK is added (both
-    are done by `diagrams.crawler_policy_loop`, as `Policy` does them). Default
+    as ONNX: observation (batch, 4; a residual's 6, with r) float32 → the action
+    mean (batch, 2), before the clip to [−1, 1] and, for a residual policy,
+    before it is summed into r and IVK is added (all done by
+    `diagrams.crawler_policy_loop`, as `Policy` does them). Default
     path: `policy.onnx` in the folder."""
     import torch
     from stable_baselines3 import PPO
@@ -184,11 +208,13 @@ def ExportOnnx(source, path=None) -> Path:
 
 
 class Policy:
-    """A trained policy folder, or "ivk": observation → action in [−1, 1]."""
+    """A trained policy folder, or "ivk": the environment's observation → action
+    in [−1, 1]. A residual policy keeps its correction r between calls: `reset`
+    it when the environment is reset."""
 
     def __init__(self, source):
         self.residual, self.variant = False, None  # variant: trained on
-        self._model = None
+        self._model, self._correction = None, np.zeros(2)
         if str(source) != "ivk":
             import torch
             from stable_baselines3 import PPO
@@ -201,13 +227,20 @@ class Policy:
             self.residual, self.variant = meta["residual"], meta.get("variant")
             self._model = PPO.load(Path(source) / "policy.zip", device="cpu")
 
+    def reset(self):
+        self._correction = np.zeros(2)
+
     def __call__(self, observation) -> np.ndarray:
         if self._model is None:
             return IvkAction(observation)
-        action, _ = self._model.predict(observation, deterministic=True)
-        if self.residual:
-            return np.clip(IvkAction(observation) + RESIDUAL_SCALE * action, -1, 1)
-        return action
+        if not self.residual:
+            return self._model.predict(observation, deterministic=True)[0]
+        action, _ = self._model.predict(
+            np.append(observation, self._correction).astype(np.float32),
+            deterministic=True)
+        self._correction = Accumulate(self._correction, action)
+        return np.clip(IvkAction(observation) + RESIDUAL_SCALE * self._correction,
+                       -1, 1)
 
 
 def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
@@ -223,6 +256,7 @@ def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
         for j, w in enumerate(ws):
             observation, _ = env.reset(seed=seed + i * grid + j,
                                        options=dict(command=[v, w]))
+            policy.reset()
             true = []
             for k in range(settle + steps):
                 observation, _, terminated, _, info = env.step(policy(observation))

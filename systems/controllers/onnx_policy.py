@@ -11,6 +11,12 @@ class OnnxPolicy(LeafSystem):
     until the next update (a zero-order hold, as a policy acting at its control
     rate does). The network is run by onnxruntime on one thread.
 
+    With `increment`, the policy is incremental: its output is the running sum
+    r ← clip(r + increment · clip(network([observation, r]), −1, 1), low, high)
+    (r starts at 0), which the network also sees — the residual crawler
+    policy's correction (`learning.crawler.ppo`). The observation port is then
+    n_obs − n_action wide.
+
     .. pydrake_system::
 
         name: OnnxPolicy
@@ -24,9 +30,10 @@ class OnnxPolicy(LeafSystem):
             (batch, n_action).
         period: the control period, s.
         low, high: the action bounds (scalars or (n_action,)).
+        increment: None, or the incremental policy's step scale.
     """
 
-    def __init__(self, path, period, low=-1.0, high=1.0):
+    def __init__(self, path, period, low=-1.0, high=1.0, increment=None):
         super().__init__()
         import onnxruntime
         path = Path(path)
@@ -44,6 +51,14 @@ class OnnxPolicy(LeafSystem):
             raise ValueError(f"ONNX policy '{path}': its input and output need a "
                              f"fixed last dimension, not {model_input.shape} → "
                              f"{model_output.shape}")
+        self._increment = increment
+        if increment is not None:
+            n_obs -= n_action
+            if n_obs < 1:
+                raise ValueError(f"ONNX policy '{path}': an incremental policy's "
+                                 f"input is [observation, action], wider than its "
+                                 f"{n_action} outputs; it takes "
+                                 f"{model_input.shape[-1]}")
         self._low = np.broadcast_to(np.asarray(low, float), (n_action,))
         self._high = np.broadcast_to(np.asarray(high, float), (n_action,))
         self._observation = self.DeclareVectorInputPort("observation", n_obs)
@@ -51,12 +66,19 @@ class OnnxPolicy(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self.DeclareStateOutputPort("action", self._action)
 
-    def Act(self, observation) -> np.ndarray:
-        """The clipped action for one observation."""
+    def Act(self, observation, action=None) -> np.ndarray:
+        """The clipped action for one observation (for an incremental policy,
+        the next sum from the current one, `action`)."""
+        if self._increment is not None:
+            observation = np.append(observation, action)
         batch = np.asarray(observation, np.float32).reshape(1, -1)
-        (action,) = self._session.run(None, {self._input_name: batch})
-        return np.clip(action[0].astype(float), self._low, self._high)
+        (output,) = self._session.run(None, {self._input_name: batch})
+        output = output[0].astype(float)
+        if self._increment is not None:
+            output = action + self._increment * np.clip(output, -1.0, 1.0)
+        return np.clip(output, self._low, self._high)
 
     def _Update(self, context, discrete_state):
-        discrete_state.get_mutable_vector(self._action).SetFromVector(
-            self.Act(self._observation.Eval(context)))
+        action = discrete_state.get_mutable_vector(self._action)
+        action.SetFromVector(self.Act(self._observation.Eval(context),
+                                      action.CopyToVector()))

@@ -13,7 +13,13 @@ from drakeloop.diagrams.crawler_loop import StartPose
 from drakeloop.diagrams.crawler_policy_loop import MakeCrawlerPolicyLoop
 from drakeloop.learning.crawler.env import CrawlerEnv
 from drakeloop.learning.crawler.features import ScaledObservation
-from drakeloop.learning.crawler.ppo import ExportOnnx, MakeEnv, Policy
+from drakeloop.learning.crawler.ppo import (
+    RESIDUAL_INCREMENT,
+    Accumulate,
+    ExportOnnx,
+    MakeEnv,
+    Policy,
+)
 
 
 def _RandomPolicy(folder, residual):
@@ -41,12 +47,24 @@ def test_onnx_actions_equal_the_torch_policy(tmp_path, residual):
     loop = MakeCrawlerPolicyLoop(CrawlerEnv("ideal").params, folder)
     rng = np.random.default_rng(0)
     observations = rng.uniform([-0.3, -2.0, -0.2, -1.0], [0.3, 2.0, 0.2, 1.0], (200, 4))
-    onnx_actions = np.array([loop.policy.Act(o) for o in observations])
-    raw = torch_policy._model.predict(observations.astype(np.float32),
-                                      deterministic=True)[0]
-    np.testing.assert_allclose(onnx_actions, raw, atol=1e-5)
-    assert np.ptp(onnx_actions) > 1.0  # the actions do vary: not a trivial match
-    assert np.mean(np.abs(onnx_actions) == 1.0) < 0.9  # and are not all clipped
+    if residual:  # the network also sees the correction r; the policy sums into it
+        corrections = rng.uniform(-1.0, 1.0, (200, 2))
+        onnx_actions = np.array([loop.policy.Act(o, r)
+                                 for o, r in zip(observations, corrections)])
+        raw = torch_policy._model.predict(
+            np.hstack([observations, corrections]).astype(np.float32),
+            deterministic=True)[0]
+        expected = Accumulate(corrections, raw)
+        # a step moves r by at most the increment, and here does move it
+        assert np.max(np.abs(onnx_actions - corrections)) <= RESIDUAL_INCREMENT + 1e-12
+        assert np.ptp(onnx_actions - corrections) > RESIDUAL_INCREMENT
+    else:
+        onnx_actions = np.array([loop.policy.Act(o) for o in observations])
+        expected = torch_policy._model.predict(observations.astype(np.float32),
+                                               deterministic=True)[0]
+        assert np.ptp(onnx_actions) > 1.0  # the actions do vary: not a trivial match
+        assert np.mean(np.abs(onnx_actions) == 1.0) < 0.9  # and are not all clipped
+    np.testing.assert_allclose(onnx_actions, expected, atol=1e-5)
 
 
 @pytest.mark.parametrize("residual", [False, True])

@@ -7,6 +7,7 @@ import numpy as np
 from drakeloop.cli import main
 from drakeloop.learning.crawler.env import CrawlerEnv
 from drakeloop.learning.crawler.ppo import (
+    RESIDUAL_INCREMENT,
     RESIDUAL_SCALE,
     IvkAction,
     Policy,
@@ -15,17 +16,26 @@ from drakeloop.learning.crawler.ppo import (
 )
 
 
-def test_residual_action_is_ivk_plus_the_scaled_correction():
+def test_residual_action_is_ivk_plus_the_scaled_sum_of_the_policys_actions():
     env = ResidualIvk(CrawlerEnv("ideal", episode_steps=5))
     observation, _ = env.reset(seed=0, options=dict(command=[0.1, 0.5]))
+    np.testing.assert_array_equal(observation[4:], [0, 0])  # r = 0 at reset
     sent = []
-    env.env.step = lambda action: (sent.append(action) or (observation, 0.0, False,
+    env.env.step = lambda action: (sent.append(action) or (observation[:4], 0.0, False,
                                                            False, {}))
-    env.step(np.array([0.4, -0.4]))
-    # IVK: (0.1/0.025 ∓ 0.14·0.5/0.05) / 8 = (4 ∓ 1.4) / 8
-    expected = np.array([2.6, 5.4]) / 8 + RESIDUAL_SCALE * np.array([0.4, -0.4])
-    np.testing.assert_allclose(sent[0], expected)
-    np.testing.assert_allclose(IvkAction(observation), [2.6 / 8, 5.4 / 8])
+    seen = [env.step(np.array([0.4, -3.0]))[0], env.step(np.array([0.4, -3.0]))[0]]
+    # IVK: (0.1/0.025 ∓ 0.14·0.5/0.05) / 8 = (4 ∓ 1.4) / 8; r sums the actions,
+    # each clipped to [−1, 1], times the increment
+    ivk = np.array([2.6, 5.4]) / 8
+    np.testing.assert_allclose(IvkAction(observation), ivk)
+    for k, (action, observed) in enumerate(zip(sent, seen), start=1):
+        r = k * RESIDUAL_INCREMENT * np.array([0.4, -1.0])
+        np.testing.assert_allclose(action, ivk + RESIDUAL_SCALE * r)
+        np.testing.assert_allclose(observed[4:], r, rtol=1e-6)  # and is observed
+    # r itself stays in [−1, 1]
+    for _ in range(30):
+        observed = env.step(np.array([1.0, -1.0]))[0]
+    np.testing.assert_allclose(observed[4:], [1.0, -1.0])
 
 
 def test_training_resumes_from_its_checkpoint(tmp_path):
