@@ -35,7 +35,7 @@ EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
                     "actuation", "qp_status", "solve_time", "net_actuation")
 
 
-def _AddQpController(builder, scenario, station, trajectory):
+def _AddQpController(builder, scenario, station, trajectory, compiled):
     plant, arm, kinematics = station.plant, station.arm, station.kinematics
     robot = ROBOTS[scenario.robot]
     p = scenario.qp
@@ -53,7 +53,7 @@ def _AddQpController(builder, scenario, station, trajectory):
         PinocchioRobot(FindAsset(robot.urdf)), robot.tool_frame, period,
         virtual_mass=p.virtual_mass, force_feedback=p.force_feedback,
         posture=station.geometry.q0, posture_gains=p.posture_gains,
-        lookahead=p.lookahead, acceleration_frame=robot.tool_body))
+        lookahead=p.lookahead, acceleration_frame=robot.tool_body, compiled=compiled))
     builder.Connect(state, controller.GetInputPort("estimated_state"))
     builder.Connect(generator.GetOutputPort("desired_wrench"),
                     controller.GetInputPort("desired_wrench"))
@@ -76,16 +76,19 @@ def _AddQpController(builder, scenario, station, trajectory):
 
 
 def MakeQpContactLoop(scenario: Scenario, *, meshcat=None,
-                      trajectory: PiecewisePose | None = None) -> Diagram:
+                      trajectory: PiecewisePose | None = None,
+                      compiled: bool | None = None) -> Diagram:
     """The contact experiment's arm under the QP: the tool starts
     `start_height` above the surface; by default the reference is held
     `reference_depth` inside it (`ContactReference`), or follows `trajectory`.
+    `compiled`: the controller's (None: compiled where a compiler is found).
     Exported outputs: `EXPORTED_OUTPUTS`."""
     ValidateScenario(scenario)
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario, torque_controlled=True)
     _AddQpController(builder, scenario, station,
-                     trajectory or ContactReference(scenario, station.geometry))
+                     trajectory or ContactReference(scenario, station.geometry),
+                     compiled)
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(
             builder, station.scene_graph, meshcat,

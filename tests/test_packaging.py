@@ -22,10 +22,10 @@ def test_every_package_folder_is_listed():
 
 
 def test_the_cpp_sources_are_package_data():
-    """The compiled QP step's source is read from the installed package."""
+    """The compiled QP step's sources are read from the installed package."""
     data = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
         "package-data"]
-    for source in ROOT.rglob("*.cpp"):
+    for source in [*ROOT.rglob("*.cpp"), *ROOT.rglob("*.hpp")]:
         relative = source.relative_to(ROOT)
         if relative.parts[0] in ("build", ".venv"):
             continue

@@ -1,6 +1,6 @@
 """The operational-space QP controller's step, compiled: pinocchio's terms, the
 QP's assembly and the warm-started proxsuite solve in one C++ call
-(`operational_space_qp_step.cpp`).
+(`operational_space_qp_step.cpp`, `operational_space_qp_terms.cpp`).
 
 Ours because neither library has it and the Python step is measurably too slow:
 through pinocchio's and proxsuite's Python bindings the step cost twice the bare
@@ -10,7 +10,7 @@ controller traces from its own Python (`_traced.TracedFunction`).
 
 Built with the system's C++ compiler (`CXX`, default g++) against the headers
 and libraries the pin and proxsuite wheels ship (Eigen from casadi's), once per
-machine for the C++ part (about a minute) and once per controller configuration
+machine for the C++ part (1.5 min on 2 cores) and once per controller configuration
 for the generated C (a second), into a cache folder keyed by the sources' hash:
 `DRAKELOOP_CACHE`, default ~/.cache/drakeloop.
 """
@@ -26,7 +26,8 @@ from pathlib import Path
 import casadi
 import numpy as np
 
-SOURCE = Path(__file__).with_name("operational_space_qp_step.cpp")
+SOURCES = [Path(__file__).with_name(f"operational_space_qp_{part}.cpp")
+           for part in ("terms", "step")]  # pinocchio's half first: the longer
 _DEFINES = ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
             "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
             "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]  # pinocchio's CMake targets'
@@ -46,27 +47,40 @@ def _Prefix() -> Path:
     return Path(pinocchio.__file__).parents[4]  # <prefix>/lib/python3.x/site-packages
 
 
-def _Build(name: str, sources: list[Path], arguments: list[str]) -> Path:
-    """Compiles `sources` into CacheFolder()/<name>-<hash>.so unless it is there
-    (written under a temporary name, then renamed: concurrent builds are safe)."""
+def _Build(name: str, sources: list[Path], compile: list[str],
+           link: list[str] = ()) -> Path:
+    """Compiles `sources` (in parallel, one process each) and links them into
+    CacheFolder()/<name>-<hash>.so unless it is there (built in a temporary
+    folder, then renamed: concurrent builds are safe)."""
     compiler = Compiler()
     if compiler is None:
         raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
                            "QP step; pass compiled=False to use the Python one")
-    digest = hashlib.sha256("\0".join([compiler, *arguments, *(
-        s.read_text() for s in sources)]).encode()).hexdigest()[:16]
+    texts = [s.read_text() for s in sources] + [
+        h.read_text() for s in sources for h in sorted(s.parent.glob("*.hpp"))]
+    digest = hashlib.sha256("\0".join([compiler, *compile, *link, *texts]).encode()
+                            ).hexdigest()[:16]
     target = CacheFolder() / f"{name}-{digest}.so"
-    if not target.exists():
-        target.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=target.parent) as work:
-            partial = Path(work) / target.name
-            run = subprocess.run([compiler, *map(str, sources), "-o", str(partial),
-                                  *arguments], capture_output=True, text=True)
+    if target.exists():
+        return target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=target.parent) as work:
+        objects = [Path(work) / f"{i}.o" for i in range(len(sources))]
+        jobs = [subprocess.Popen([compiler, *compile, "-c", str(source), "-o",
+                                  str(obj)], stderr=subprocess.PIPE, text=True)
+                for source, obj in zip(sources, objects)]
+        errors = [(source, job.communicate()[1]) for source, job in zip(sources, jobs)
+                  if job.wait() != 0]
+        partial = Path(work) / target.name
+        if not errors:
+            run = subprocess.run([compiler, "-shared", *map(str, objects), "-o",
+                                  str(partial), *link], capture_output=True, text=True)
             if run.returncode != 0:
-                raise RuntimeError(f"building {target.name} from "
-                                   f"{', '.join(map(str, sources))} failed:\n"
-                                   f"{run.stderr[-4000:]}")
-            os.replace(partial, target)
+                errors = [(target.name, run.stderr)]
+        if errors:
+            raise RuntimeError(f"building {target.name} failed:\n" + "\n".join(
+                f"{source}:\n{text[-4000:]}" for source, text in errors))
+        os.replace(partial, target)
     return target
 
 
@@ -74,10 +88,10 @@ def _StepLibrary() -> ctypes.CDLL:
     prefix = _Prefix()
     lib = prefix / "lib"
     eigen = Path(casadi.__file__).parent / "include" / "eigen3"
-    path = _Build("operational_space_qp_step", [SOURCE], [
-        "-O2", "-std=c++17", "-fPIC", "-shared", "-Wl,-Bsymbolic",
-        f"-I{prefix / 'include'}", f"-I{eigen}", *_DEFINES, f"-L{lib}",
-        "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{lib}"])
+    path = _Build("operational_space_qp_step", SOURCES, [
+        "-O2", "-std=c++17", "-fPIC", f"-I{prefix / 'include'}", f"-I{eigen}",
+        *_DEFINES], ["-Wl,-Bsymbolic", f"-L{lib}", "-lpinocchio_default",
+                     "-lboost_serialization", f"-Wl,-rpath,{lib}"])
     library = ctypes.CDLL(str(path))
     library.drakeloop_qp_step_create.restype = ctypes.c_void_p
     library.drakeloop_qp_step_create.argtypes = [
@@ -87,7 +101,6 @@ def _StepLibrary() -> ctypes.CDLL:
     library.drakeloop_qp_step_run.restype = ctypes.c_int
     library.drakeloop_qp_step_run.argtypes = [ctypes.c_void_p]
     library.drakeloop_qp_step_error.restype = ctypes.c_char_p
-    library.drakeloop_qp_step_destroy.argtypes = [ctypes.c_void_p]
     return library
 
 
@@ -120,7 +133,7 @@ class CompiledQpStep:
             generator.generate(work + "/")
             code = Path(work) / f"{function.name()}.c"
             self._assembly = ctypes.CDLL(str(_Build(function.name(), [code], [
-                "-x", "c", "-O1", "-fPIC", "-shared"])))
+                "-x", "c", "-O1", "-fPIC"])))
         sizes = [ctypes.c_longlong() for _ in range(4)]
         getattr(self._assembly, f"{function.name()}_work")(*map(ctypes.byref, sizes))
         self._library = _StepLibrary()

@@ -1,30 +1,25 @@
 // One step of OperationalSpaceQpController, compiled (see _compiled_qp_step.py):
-// pinocchio's terms at (q, v), the QP's assembly (a casadi-generated C function
-// traced from the controller's own Python, passed in as a pointer) and the
-// warm-started proxsuite dense solve, in one call.
+// pinocchio's terms at (q, v) (operational_space_qp_terms.cpp), the QP's
+// assembly (a casadi-generated C function traced from the controller's own
+// Python, passed in as a pointer) and the warm-started proxsuite dense solve,
+// in one call.
 //
 // The input buffer is laid out as the traced function's: crba (n × n), h (n),
 // J (6 × n), drift (6), q (n), v (n), then what the caller writes (the wrenches
 // and parameters); the step fills the first four from q and v. All matrices in
 // the buffers are row-major. Output buffer: [status, solve time (µs),
 // iterations, finite (1 if the solution is), x (nz), τ (n) clipped to the effort
-// limit (read from the inputs at `effort_limit`), J q̈ + J̇q̇ (6)]; status is
+// limit (read from the inputs at `effort_offset`), J q̈ + J̇q̇ (6)]; status is
 // proxsuite's QPSolverOutput, or -1 after an exception (its message in
 // drakeloop_qp_step_error).
 
-#include <pinocchio/algorithm/crba.hpp>
-#include <pinocchio/algorithm/frames.hpp>
-#include <pinocchio/algorithm/jacobian.hpp>
-#include <pinocchio/algorithm/kinematics.hpp>
-#include <pinocchio/algorithm/rnea.hpp>
-#include <pinocchio/multibody.hpp>
-#include <pinocchio/serialization.hpp>
 #include <proxsuite/proxqp/dense/dense.hpp>
 
-#include <cstdint>
 #include <exception>
 #include <string>
 #include <vector>
+
+#include "operational_space_qp_terms.hpp"
 
 namespace {
 
@@ -34,47 +29,41 @@ using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 using Assemble = int (*)(const double**, double**, long long*, double*, int);
 
 struct Step {
-  pinocchio::Model model;
-  pinocchio::Data data;
-  pinocchio::FrameIndex frame;
-  int n, nz, n_eq;
+  void* robot;
+  int frame, n, nz, n_eq;
   Assemble assemble;
   std::vector<long long> iw;
   std::vector<double> w;
   double* inputs;
   const double* effort_limit;
   double* outputs;
-  Eigen::MatrixXd H, A, J;
+  Eigen::MatrixXd H, A;
   RowMajor A_rows;
-  Eigen::VectorXd g, b, l_box, u_box, zero;
+  Eigen::VectorXd g, b, l_box, u_box;
   proxsuite::proxqp::dense::QP<double> qp;
   bool solved_once = false;
 
   Step(const std::string& model_text, int frame_id, const double* H_rows,
        int max_iterations, Assemble function, long long iw_size, long long w_size,
        double* inputs_, long long effort_offset, double* outputs_)
-      : frame(frame_id),
+      : robot(drakeloop::MakeRobot(model_text)),
+        frame(frame_id),
+        n(drakeloop::RobotDofs(robot)),
+        nz(2 * n + 6),
+        n_eq(n + 6),
         assemble(function),
         iw(iw_size),
         w(w_size),
         inputs(inputs_),
         effort_limit(inputs_ + effort_offset),
         outputs(outputs_),
-        qp(1, 1, 0, true) {
-    model.loadFromString(model_text);
-    data = pinocchio::Data(model);
-    n = model.nv;
-    nz = 2 * n + 6;
-    n_eq = n + 6;
-    H = Eigen::Map<const RowMajor>(H_rows, nz, nz);
-    A_rows.resize(n_eq, nz);
-    g.resize(nz);
-    b.resize(n_eq);
-    l_box.resize(nz);
-    u_box.resize(nz);
-    J = Eigen::MatrixXd::Zero(6, n);
-    zero = Eigen::VectorXd::Zero(n);
-    qp = proxsuite::proxqp::dense::QP<double>(nz, n_eq, 0, true);
+        H(Eigen::Map<const RowMajor>(H_rows, nz, nz)),
+        A_rows(n_eq, nz),
+        g(nz),
+        b(n_eq),
+        l_box(nz),
+        u_box(nz),
+        qp(nz, n_eq, 0, true) {
     qp.settings.max_iter = max_iterations;
     qp.settings.compute_timings = true;
   }
@@ -82,24 +71,11 @@ struct Step {
   void Run() {
     double* crba = inputs;
     double* h = crba + n * n;
-    double* jacobian = h + n;
-    double* drift = jacobian + 6 * n;
+    double* J = h + n;
+    double* drift = J + 6 * n;
     const double* q = drift + 6;
     const double* v = q + n;
-    Eigen::Map<const Eigen::VectorXd> Q(q, n), V(v, n);
-    pinocchio::forwardKinematics(model, data, Q, V, zero);
-    pinocchio::updateFramePlacements(model, data);
-    J.setZero();
-    pinocchio::computeFrameJacobian(model, data, Q, frame,
-                                    pinocchio::LOCAL_WORLD_ALIGNED, J);
-    Eigen::Map<RowMajor>(jacobian, 6, n) = J;
-    Eigen::Map<Eigen::Matrix<double, 6, 1>> drift_vector(drift);
-    drift_vector = pinocchio::getFrameClassicalAcceleration(
-                       model, data, frame, pinocchio::LOCAL_WORLD_ALIGNED)
-                       .toVector();
-    pinocchio::crba(model, data, Q);  // its upper triangle
-    Eigen::Map<RowMajor>(crba, n, n) = data.M;
-    Eigen::Map<Eigen::VectorXd>(h, n) = pinocchio::nonLinearEffects(model, data, Q, V);
+    drakeloop::RobotTerms(robot, frame, q, v, crba, h, J, drift);
 
     const double* arguments[1] = {inputs};
     double* results[5] = {g.data(), A_rows.data(), b.data(), l_box.data(),
@@ -114,22 +90,23 @@ struct Step {
       qp.settings.initial_guess =
           proxsuite::proxqp::InitialGuessStatus::WARM_START_WITH_PREVIOUS_RESULT;
       solved_once = true;
-    } else {
+    } else {  // H is constant
       qp.update(proxsuite::nullopt, g, A, b, proxsuite::nullopt, proxsuite::nullopt,
                 proxsuite::nullopt, l_box, u_box);
       qp.solve();
     }
+    const Eigen::VectorXd& x = qp.results.x;
     outputs[0] = static_cast<double>(qp.results.info.status);
     outputs[1] = qp.results.info.solve_time;
     outputs[2] = static_cast<double>(qp.results.info.iter);
-    const Eigen::VectorXd& x = qp.results.x;
     outputs[3] = x.allFinite() ? 1.0 : 0.0;
     Eigen::Map<Eigen::VectorXd>(outputs + 4, nz) = x;
     Eigen::Map<const Eigen::VectorXd> tau_max(effort_limit, n);
     Eigen::Map<Eigen::VectorXd>(outputs + 4 + nz, n) =
         x.segment(n, n).cwiseMax(-tau_max).cwiseMin(tau_max);
     Eigen::Map<Eigen::Matrix<double, 6, 1>> task_acceleration(outputs + 4 + nz + n);
-    task_acceleration = J * x.head(n) + drift_vector;
+    task_acceleration = Eigen::Map<const RowMajor>(J, 6, n) * x.head(n) +
+                        Eigen::Map<const Eigen::Matrix<double, 6, 1>>(drift);
   }
 };
 
@@ -165,6 +142,4 @@ int drakeloop_qp_step_run(void* step) {
 }
 
 const char* drakeloop_qp_step_error() { return last_error.c_str(); }
-
-void drakeloop_qp_step_destroy(void* step) { delete static_cast<Step*>(step); }
 }
