@@ -146,8 +146,6 @@ class OperationalSpaceQpController(LeafSystem):
         self.DeclareVectorOutputPort(
             "frame_acceleration", 6,
             lambda c, o: o.SetFromVector(self._Held(c)[n + 2:]), {self.xd_ticket()})
-        self._solver = WarmStartedQp(2 * n + 6, n + 6, max_iterations=max_iterations,
-                                     timings=True)
         nz = 2 * n + 6
         self._H = np.zeros((nz, nz))
         w = weights
@@ -172,9 +170,14 @@ class OperationalSpaceQpController(LeafSystem):
         self._zero = np.zeros(n)
         if compiled is None:
             compiled = Compiler() is not None
-        self._compiled = CompiledQpStep(
-            robot.model, self._frame, self._H, max_iterations, self._assemble,
-            self._assemble.inputs.size - n) if compiled else None  # τ_max: last
+        self._compiled = self._solver = None
+        if compiled:  # the effort limit, τ's bound, is the inputs' last n
+            self._compiled = CompiledQpStep(robot.model, self._frame, self._H,
+                                            max_iterations, self._assemble,
+                                            self._assemble.inputs.size - n)
+        else:
+            self._solver = WarmStartedQp(nz, n + 6, max_iterations=max_iterations,
+                                         timings=True)
 
     def _Held(self, context):
         return context.get_discrete_state(self._x).value()
