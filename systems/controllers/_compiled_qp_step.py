@@ -16,6 +16,7 @@ for the generated C (a second), into a cache folder keyed by the sources' hash:
 """
 
 import ctypes
+import functools
 import hashlib
 import os
 import shutil
@@ -84,6 +85,7 @@ def _Build(name: str, sources: list[Path], compile: list[str],
     return target
 
 
+@functools.cache
 def _StepLibrary() -> ctypes.CDLL:
     prefix = _Prefix()
     lib = prefix / "lib"
@@ -134,8 +136,12 @@ class CompiledQpStep:
             code = Path(work) / f"{function.name()}.c"
             self._assembly = ctypes.CDLL(str(_Build(function.name(), [code], [
                 "-x", "c", "-O1", "-fPIC"])))
-        sizes = [ctypes.c_longlong() for _ in range(4)]
+        sizes = [ctypes.c_longlong() for _ in range(4)]  # arg, res, iw, w
         getattr(self._assembly, f"{function.name()}_work")(*map(ctypes.byref, sizes))
+        if (sizes[0].value, sizes[1].value) != (1, 5):
+            raise ValueError(f"{function.name()}: the step passes 1 argument and 5 "
+                             f"results, the generated code wants "
+                             f"{sizes[0].value} and {sizes[1].value}")
         self._library = _StepLibrary()
         self._inputs = assemble.inputs
         nz = H.shape[0]
