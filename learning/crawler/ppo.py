@@ -36,8 +36,9 @@ RESIDUAL_INCREMENT = 0.1  # r's largest change per step: its range in 20 steps
 # still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
 # of the wheel range after its scale.
 LOG_STD = -1.0
-# The residual's discount (ours, not the seed's 0.99): its reward answers the
-# action within a step, and a 10-step horizon keeps the advantages' variance low.
+# The residual's discount (ours, not the seed's 0.99): an increment moves the
+# velocity within a few steps, and a 10-step horizon keeps the advantages'
+# variance low.
 RESIDUAL_GAMMA = 0.9
 PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
                     gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
