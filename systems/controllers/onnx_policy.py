@@ -12,16 +12,18 @@ class OnnxPolicy(LeafSystem):
     rate does). The network is run by onnxruntime on one thread.
 
     With `increment`, the policy is incremental: its output is the running sum
-    r ← clip(r + increment · clip(network([observation, r]), −1, 1), low, high)
+    r ← clip(r + increment · clip(network([observation, r]), −1, 1), lo, hi)
     (r starts at 0), which the network also sees — the residual crawler
     policy's correction (`learning.crawler.ppo`). The observation port is then
-    n_obs − n_action wide.
+    n_obs − n_action wide, and the input `bounds` [lo; hi] (2 n_action) gives
+    the sum's bounds at each update.
 
     .. pydrake_system::
 
         name: OnnxPolicy
         input_ports:
         - observation
+        - bounds (incremental policies only)
         output_ports:
         - action
 
@@ -62,23 +64,28 @@ class OnnxPolicy(LeafSystem):
         self._low = np.broadcast_to(np.asarray(low, float), (n_action,))
         self._high = np.broadcast_to(np.asarray(high, float), (n_action,))
         self._observation = self.DeclareVectorInputPort("observation", n_obs)
+        if increment is not None:
+            self._bounds = self.DeclareVectorInputPort("bounds", 2 * n_action)
         self._action = self.DeclareDiscreteState(n_action)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self.DeclareStateOutputPort("action", self._action)
 
-    def Act(self, observation, action=None) -> np.ndarray:
+    def Act(self, observation, action=None, bounds=None) -> np.ndarray:
         """The clipped action for one observation (for an incremental policy,
-        the next sum from the current one, `action`)."""
+        the next sum from the current one, `action`, within `bounds`)."""
         if self._increment is not None:
             observation = np.append(observation, action)
         batch = np.asarray(observation, np.float32).reshape(1, -1)
         (output,) = self._session.run(None, {self._input_name: batch})
         output = output[0].astype(float)
-        if self._increment is not None:
-            output = action + self._increment * np.clip(output, -1.0, 1.0)
-        return np.clip(output, self._low, self._high)
+        if self._increment is None:
+            return np.clip(output, self._low, self._high)
+        low, high = np.split(np.asarray(bounds, float), 2)
+        return np.clip(action + self._increment * np.clip(output, -1.0, 1.0),
+                       np.maximum(low, self._low), np.minimum(high, self._high))
 
     def _Update(self, context, discrete_state):
         action = discrete_state.get_mutable_vector(self._action)
+        bounds = self._bounds.Eval(context) if self._increment is not None else None
         action.SetFromVector(self.Act(self._observation.Eval(context),
-                                      action.CopyToVector()))
+                                      action.CopyToVector(), bounds))

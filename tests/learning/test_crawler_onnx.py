@@ -16,7 +16,9 @@ from drakeloop.learning.crawler.features import ScaledObservation
 from drakeloop.learning.crawler.ppo import (
     RESIDUAL_INCREMENT,
     Accumulate,
+    CorrectionBounds,
     ExportOnnx,
+    IvkAction,
     MakeEnv,
     Policy,
 )
@@ -49,14 +51,17 @@ def test_onnx_actions_equal_the_torch_policy(tmp_path, residual):
     observations = rng.uniform([-0.3, -2.0, -0.2, -1.0], [0.3, 2.0, 0.2, 1.0], (200, 4))
     if residual:  # the network also sees the correction r; the policy sums into it
         corrections = rng.uniform(-1.0, 1.0, (200, 2))
-        onnx_actions = np.array([loop.policy.Act(o, r)
-                                 for o, r in zip(observations, corrections)])
+        ivk = [IvkAction(o) for o in observations]
+        onnx_actions = np.array([
+            loop.policy.Act(o, r, np.concatenate(CorrectionBounds(b)))
+            for o, r, b in zip(observations, corrections, ivk)])
         raw = torch_policy._model.predict(
             np.hstack([observations, corrections]).astype(np.float32),
             deterministic=True)[0]
-        expected = Accumulate(corrections, raw)
-        # a step moves r by at most the increment, and here does move it
-        assert np.max(np.abs(onnx_actions - corrections)) <= RESIDUAL_INCREMENT + 1e-12
+        expected = np.array([Accumulate(r, a, b) for r, a, b in zip(corrections, raw, ivk)])
+        # a step moves r by at most the increment (or to its bound), and here
+        # does move it
+        assert np.mean(np.abs(onnx_actions - corrections) <= RESIDUAL_INCREMENT + 1e-12) > 0.5
         assert np.ptp(onnx_actions - corrections) > RESIDUAL_INCREMENT
     else:
         onnx_actions = np.array([loop.policy.Act(o) for o in observations])

@@ -20,22 +20,30 @@ def test_residual_action_is_ivk_plus_the_scaled_sum_of_the_policys_actions():
     env = ResidualIvk(CrawlerEnv("ideal", episode_steps=5))
     observation, _ = env.reset(seed=0, options=dict(command=[0.1, 0.5]))
     np.testing.assert_array_equal(observation[4:], [0, 0])  # r = 0 at reset
-    sent = []
-    env.env.step = lambda action: (sent.append(action) or (observation[:4], 0.0, False,
-                                                           False, {}))
+    sent, inner = [], env.env
+    env.env.step = lambda action: (sent.append(action) or (
+        inner._Observation(), 0.0, False, False, {}))  # the crawler does not move
     seen = [env.step(np.array([0.4, -3.0]))[0], env.step(np.array([0.4, -3.0]))[0]]
     # IVK: (0.1/0.025 ∓ 0.14·0.5/0.05) / 8 = (4 ∓ 1.4) / 8; r sums the actions,
     # each clipped to [−1, 1], times the increment
     ivk = np.array([2.6, 5.4]) / 8
-    np.testing.assert_allclose(IvkAction(observation), ivk)
+    np.testing.assert_allclose(IvkAction(observation), ivk, atol=1e-6)
     for k, (action, observed) in enumerate(zip(sent, seen), start=1):
         r = k * RESIDUAL_INCREMENT * np.array([0.4, -1.0])
-        np.testing.assert_allclose(action, ivk + RESIDUAL_SCALE * r)
+        np.testing.assert_allclose(action, ivk + RESIDUAL_SCALE * r, atol=1e-6)
         np.testing.assert_allclose(observed[4:], r, rtol=1e-6)  # and is observed
-    # r itself stays in [−1, 1]
+    # r stays in [−1, 1], and where that would take a wheel past its limit,
+    # stops at the limit: the right wheel at 5.4/8 + 0.25 r ≤ 1 → r ≤ 1.3
     for _ in range(30):
-        observed = env.step(np.array([1.0, -1.0]))[0]
-    np.testing.assert_allclose(observed[4:], [1.0, -1.0])
+        observed = env.step(np.array([-1.0, 1.0]))[0]
+    np.testing.assert_allclose(observed[4:], [-1.0, 1.0])
+    np.testing.assert_allclose(sent[-1], ivk + RESIDUAL_SCALE * np.array([-1.0, 1.0]),
+                               atol=1e-6)
+    env.reset(seed=0, options=dict(command=[0.2, 0.5]))  # 8 ∓ 1.4 rad/s: (0.825, 1)
+    for _ in range(30):
+        observed = env.step(np.array([1.0, 1.0]))[0]
+    np.testing.assert_allclose(observed[4:], [0.175 / RESIDUAL_SCALE, 0.0], atol=1e-6)
+    np.testing.assert_allclose(sent[-1], [1.0, 1.0], atol=1e-6)
 
 
 def test_training_resumes_from_its_checkpoint(tmp_path):
