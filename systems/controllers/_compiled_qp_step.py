@@ -49,17 +49,20 @@ def _Prefix() -> Path:
 
 
 def _Build(name: str, sources: list[Path], compile: list[str],
-           link: list[str] = ()) -> Path:
+           link: list[str] = (), versions: str = "") -> Path:
     """Compiles `sources` (in parallel, one process each) and links them into
     CacheFolder()/<name>-<hash>.so unless it is there (built in a temporary
-    folder, then renamed: concurrent builds are safe)."""
+    folder, then renamed: concurrent builds are safe). The hash covers the
+    sources, the headers beside them, the commands and `versions` (of the
+    libraries linked)."""
     compiler = Compiler()
     if compiler is None:
         raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
                            "QP step; pass compiled=False to use the Python one")
     texts = [s.read_text() for s in sources] + [
         h.read_text() for s in sources for h in sorted(s.parent.glob("*.hpp"))]
-    digest = hashlib.sha256("\0".join([compiler, *compile, *link, *texts]).encode()
+    digest = hashlib.sha256("\0".join([compiler, *compile, *link, versions,
+                                       *texts]).encode()
                             ).hexdigest()[:16]
     target = CacheFolder() / f"{name}-{digest}.so"
     if target.exists():
@@ -87,13 +90,17 @@ def _Build(name: str, sources: list[Path], compile: list[str],
 
 @functools.cache
 def _StepLibrary() -> ctypes.CDLL:
+    import pinocchio
+    import proxsuite
     prefix = _Prefix()
     lib = prefix / "lib"
     eigen = Path(casadi.__file__).parent / "include" / "eigen3"
     path = _Build("operational_space_qp_step", SOURCES, [
         "-O2", "-std=c++17", "-fPIC", f"-I{prefix / 'include'}", f"-I{eigen}",
         *_DEFINES], ["-Wl,-Bsymbolic", f"-L{lib}", "-lpinocchio_default",
-                     "-lboost_serialization", f"-Wl,-rpath,{lib}"])
+                     "-lboost_serialization", f"-Wl,-rpath,{lib}"],
+        f"pin {pinocchio.__version__}, proxsuite {proxsuite.__version__}, "
+        f"casadi {casadi.__version__}")
     library = ctypes.CDLL(str(path))
     library.drakeloop_qp_step_create.restype = ctypes.c_void_p
     library.drakeloop_qp_step_create.argtypes = [
