@@ -4,10 +4,13 @@ Prints, measured in this one run on the QPs of a recorded contact run (every
 second step of the QP-controlled arm's 1-D contact experiment): the median and
 95th percentile of one controller step (`OperationalSpaceQpController.Solve`:
 reading its inputs, dynamics from pinocchio, building the QP, the warm-started
-proxsuite solve), compiled (the default) and through the Python bindings, of
-the bare warm-started proxsuite solve of the same QPs from Python (target:
-step / bare at most 1.5×), and of the same QPs through qpsolvers (proxqp back
-end, cold); then the real-time factor of the QP-controlled arm in contact.
+proxsuite solve), compiled (the default) and through the Python bindings, and
+of the bare warm-started proxsuite solve of the same QPs from Python (target:
+step / bare at most 1.5×). Each runs the sequence of QPs warm-started from its
+own previous solution, the three taking turns in ten blocks of a hundred, so
+that a change in this shared machine's load falls on all three alike. Then the
+same QPs through qpsolvers (proxqp back end, cold), and the real-time factor of
+the QP-controlled arm in contact.
 
     .venv/bin/python benchmarks/qp_controller_cost.py
 """
@@ -18,12 +21,22 @@ import numpy as np
 import proxsuite
 
 from drakeloop.diagrams.contact_experiment import RunContact1d
+from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
 from drakeloop.diagrams.scenario import Scenario
 from drakeloop.optimisation.qp_crosscheck import SolveWith
 
 
 def _Percentiles(seconds):
     return np.median(seconds) * 1e6, np.percentile(seconds, 95) * 1e6
+
+
+def _Controller(scenario, compiled):
+    """The contact loop's QP controller, and its Context."""
+    diagram = MakeQpContactLoop(scenario, compiled=compiled)
+    controller = diagram.GetSubsystemByName("qp_controller")
+    context = controller.GetMyMutableContextFromRoot(diagram.CreateDefaultContext())
+    controller.GetInputPort("desired_wrench").FixValue(context, np.zeros(6))
+    return diagram, controller, context
 
 
 def main():
@@ -34,26 +47,46 @@ def main():
     print(f"closed loop, 4 s of the contact experiment: {wall:.2f} s wall, real-time "
           f"factor {scenario.duration / wall:.2f}")
 
-    step, problems = _Steps(scenario, run, compiled=True)
-    python_step, _ = _Steps(scenario, run, compiled=False)
     n = 6
+    controllers = {key: _Controller(scenario, compiled)
+                   for key, compiled in (("compiled", True), ("python", False))}
+    states = run.log[[c for c in run.log.columns if c.startswith(("q_", "v_"))]]
+    states = states.to_numpy()[::2]
+    # the desired wrench of each recorded step is not logged: drive the QPs with
+    # the force the run measured along z, which keeps the force axis active
+    wrenches = np.zeros((len(states), 6))
+    wrenches[:, 2] = -run.log["normal_force"].to_numpy()[::2]
+    _, controller, context = controllers["python"]
+    problems = []
+    for x, w in zip(states, wrenches):
+        controller.GetInputPort("interaction_wrench").FixValue(context, w)
+        problems.append(controller.Problem(context, x[:n], x[n:]))
     qp = proxsuite.proxqp.dense.QP(2 * n + 6, n + 6, 0, True)
     qp.init(**problems[0])
     qp.solve()
     qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-    bare, via_qpsolvers = [], []
-    for problem in problems:  # H is constant: updated as the controller does
-        changed = {key: value for key, value in problem.items() if key != "H"}
-        t0 = time.perf_counter()
-        qp.update(**changed)
-        qp.solve()
-        bare.append(time.perf_counter() - t0)
+    times = {"compiled": [], "python": [], "bare": []}
+    for block in np.array_split(np.arange(1, len(states)), 10):
+        for key, (_, controller, context) in controllers.items():
+            port = controller.GetInputPort("interaction_wrench")
+            for k in block:
+                port.FixValue(context, wrenches[k])
+                t0 = time.perf_counter()
+                controller.Solve(context, states[k, :n], states[k, n:])
+                times[key].append(time.perf_counter() - t0)
+        for k in block:  # H is constant: updated as the controllers do
+            changed = {key: value for key, value in problems[k].items() if key != "H"}
+            t0 = time.perf_counter()
+            qp.update(**changed)
+            qp.solve()
+            times["bare"].append(time.perf_counter() - t0)
+    via_qpsolvers = []
     for problem in problems[::10]:
         t0 = time.perf_counter()
         SolveWith(problem, "proxqp")
         via_qpsolvers.append(time.perf_counter() - t0)
-    s, b, v = _Percentiles(step), _Percentiles(bare), _Percentiles(via_qpsolvers)
-    p = _Percentiles(python_step)
+    s, p, b = (_Percentiles(times[key]) for key in ("compiled", "python", "bare"))
+    v = _Percentiles(via_qpsolvers)
     print(f"{len(problems)} QPs of 18 variables, 12 equalities, 18 bounds")
     print(f"controller step, compiled: median {s[0]:.0f} µs, p95 {s[1]:.0f} µs")
     print(f"controller step, Python: median {p[0]:.0f} µs, p95 {p[1]:.0f} µs")
@@ -61,32 +94,6 @@ def main():
     print(f"qpsolvers (proxqp, cold): median {v[0]:.0f} µs, p95 {v[1]:.0f} µs")
     print(f"step / bare: median {s[0] / b[0]:.2f}, p95 {s[1] / b[1]:.2f} (target <= 1.5); "
           f"Python step / bare: median {p[0] / b[0]:.2f}")
-
-
-def _Steps(scenario, run, compiled):
-    """The controller's step times on the run's states, and their QPs."""
-    from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
-    diagram = MakeQpContactLoop(scenario, compiled=compiled)
-    controller = diagram.GetSubsystemByName("qp_controller")
-    context = diagram.CreateDefaultContext()
-    sub = controller.GetMyMutableContextFromRoot(context)
-    n = 6
-    states = run.log[[c for c in run.log.columns if c.startswith(("q_", "v_"))]]
-    controller.GetInputPort("desired_wrench").FixValue(sub, np.zeros(6))
-    # the desired wrench of each recorded step is not logged: drive the QPs with
-    # the force the run measured along z, which keeps the force axis active
-    force = -run.log["normal_force"].to_numpy()
-    problems, step = [], []
-    for k, x in enumerate(states.to_numpy()[::2]):
-        q, v = x[:n], x[n:]
-        w = np.zeros(6)
-        w[2] = force[2 * k]
-        controller.GetInputPort("interaction_wrench").FixValue(sub, w)
-        t0 = time.perf_counter()
-        controller.Solve(sub, q, v)
-        step.append(time.perf_counter() - t0)
-        problems.append(controller.Problem(sub, q, v))
-    return step, problems
 
 
 if __name__ == "__main__":

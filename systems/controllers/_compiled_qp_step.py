@@ -126,10 +126,9 @@ class CompiledQpStep:
         effort_limit: where τ's bound starts in the traced function's inputs.
 
     The caller writes q, v and the rest of the traced function's arguments;
-    the step writes crba, h, J, drift there. After `Run`: `status` (proxsuite's
-    QPSolverOutput value), `solve_time` (µs), `finite` (whether x is), and
-    views `x` (z = [q̈; τ; s]), `torque` (τ clipped to its bound) and
-    `task_acceleration` (J q̈ + J̇q̇, [a; ω̇] in W).
+    the step writes crba, h, J, drift there. `Run` returns whether the QP was
+    solved with a finite solution; then `solve_time` (µs), and views `x` (z = [q̈; τ; s]), `torque` (τ
+    clipped to its bound) and `task_acceleration` (J q̈ + J̇q̇, [a; ω̇] in W).
     Like Drake's Python systems, it is never freed (DESIGN.md).
     """
 
@@ -168,19 +167,13 @@ class CompiledQpStep:
         self.torque = self._outputs[4 + nz:4 + nz + n]
         self.task_acceleration = self._outputs[4 + nz + n:]
 
-    def Run(self):
-        """One step: the results in `status`, `solve_time`, `x`."""
-        if self._run(self._step) != 0:
+    def Run(self) -> bool:
+        """One step; True if it solved the QP (see the class)."""
+        code = self._run(self._step)
+        if code < 0:
             raise RuntimeError("the compiled QP step failed: "
                                + self._library.drakeloop_qp_step_error().decode())
-
-    @property
-    def status(self) -> int:
-        return int(self._outputs[0])
-
-    @property
-    def finite(self) -> bool:
-        return self._outputs[3] == 1.0
+        return code == 0
 
     @property
     def solve_time(self) -> float:

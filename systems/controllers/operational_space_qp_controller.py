@@ -21,7 +21,6 @@ from drakeloop.systems.controllers._warm_qp import WarmStartedQp
 
 SOLVED, FALLBACK = 0.0, 1.0
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
-_SOLVED_VALUE = int(_SOLVED.value)
 _WORLD_ALIGNED = pin.LOCAL_WORLD_ALIGNED  # J and J̇q̇ as [v; ω] in W
 FREE = 1e9  # bound on the task slack (free)
 
@@ -274,9 +273,9 @@ class OperationalSpaceQpController(LeafSystem):
         if self._compiled is not None:
             self._WriteInputs(context, q, v)
             step = self._compiled
-            step.Run()
+            solved = step.Run()
             seconds = step.solve_time * 1e-6
-            if step.status == _SOLVED_VALUE and step.finite:
+            if solved:
                 self.acceleration = step.x[:n].copy()
                 self.task_acceleration = step.task_acceleration.copy()
                 return step.torque.copy(), SOLVED, seconds

@@ -11,7 +11,8 @@
 // iterations, finite (1 if the solution is), x (nz), τ (n) clipped to the effort
 // limit (read from the inputs at `effort_offset`), J q̈ + J̇q̇ (6)]; status is
 // proxsuite's QPSolverOutput, or -1 after an exception (its message in
-// drakeloop_qp_step_error).
+// drakeloop_qp_step_error). drakeloop_qp_step_run returns 0 when the QP was
+// solved and its solution is finite, 1 when not, -1 after an exception.
 
 #include <proxsuite/proxqp/dense/dense.hpp>
 
@@ -68,7 +69,7 @@ struct Step {
     qp.settings.compute_timings = true;
   }
 
-  void Run() {
+  bool Run() {
     double* crba = inputs;
     double* h = crba + n * n;
     double* J = h + n;
@@ -107,6 +108,8 @@ struct Step {
     Eigen::Map<Eigen::Matrix<double, 6, 1>> task_acceleration(outputs + 4 + nz + n);
     task_acceleration = Eigen::Map<const RowMajor>(J, 6, n) * x.head(n) +
                         Eigen::Map<const Eigen::Matrix<double, 6, 1>>(drift);
+    return qp.results.info.status == proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED &&
+           outputs[3] == 1.0;
   }
 };
 
@@ -132,8 +135,7 @@ void* drakeloop_qp_step_create(const char* model_text, int frame, const double* 
 
 int drakeloop_qp_step_run(void* step) {
   try {
-    static_cast<Step*>(step)->Run();
-    return 0;
+    return static_cast<Step*>(step)->Run() ? 0 : 1;
   } catch (const std::exception& e) {
     last_error = e.what();
     static_cast<Step*>(step)->outputs[0] = -1.0;
