@@ -5,7 +5,7 @@
              │        └──────────── crawler loop ◄── wheel speeds ◄──────────┘
              └─► IVK (residual policies: wheel speeds = IVK + 8 · 0.25 r, r the
                        running sum of the network's outputs within bounds that
-                       keep the wheels in range, see ppo.py)
+                       keep the wheels in range, 0 for a command past them; ppo.py)
 
 It does what `learning.crawler.env.CrawlerEnv` and `ppo.Policy` do step by step
 (the observation clipped to the environment's bounds, the action clipped to
@@ -21,16 +21,10 @@ from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import (
-    Adder,
-    AffineSystem,
-    Gain,
-    Multiplexer,
-    PassThrough,
-    Saturation,
-)
+from pydrake.systems.primitives import Adder, Gain, Multiplexer, PassThrough, Saturation
 
 from drakeloop.diagrams.crawler_loop import CrawlerLoop, CrawlerParams, MakeCrawlerLoop
+from drakeloop.learning.crawler.correction_bounds import CorrectionBoundsSystem
 from drakeloop.learning.crawler.env import OBSERVATION_HIGH, WHEEL_SPEED
 from drakeloop.learning.crawler.ppo import RESIDUAL_INCREMENT, RESIDUAL_SCALE
 from drakeloop.systems.controllers.inverse_velocity_kinematics import (
@@ -79,18 +73,9 @@ def MakeCrawlerPolicyLoop(params: CrawlerParams, policy_dir) -> CrawlerPolicyLoo
         builder.Connect(command.get_output_port(), ivk.GetInputPort("command"))
         builder.Connect(ivk.GetOutputPort("wheel_speed_command"), adder.get_input_port(0))
         builder.Connect(scale.get_output_port(), adder.get_input_port(1))
-        # the sum's bounds (ppo.CorrectionBounds): [max(−1, (−1 − b)/s);
-        # min(1, (1 − b)/s)], b = IVK / 8 rad/s ∈ [−1, 1], s the residual scale
-        s, eye = RESIDUAL_SCALE, np.eye(2)
-        bounds = builder.AddNamedSystem("correction_bounds", AffineSystem(
-            np.zeros((0, 0)), np.zeros((0, 2)), np.zeros(0), np.zeros((4, 0)),
-            np.vstack([eye, eye]) * (-1 / (WHEEL_SPEED * s)),
-            np.concatenate([-np.ones(2), np.ones(2)]) / s))
-        clipped = builder.AddNamedSystem("correction_bounds_clip", Saturation(
-            -np.ones(4), np.ones(4)))
-        builder.Connect(ivk.GetOutputPort("wheel_speed_command"), bounds.get_input_port())
-        builder.Connect(bounds.get_output_port(), clipped.get_input_port())
-        builder.Connect(clipped.get_output_port(), policy.GetInputPort("bounds"))
+        bounds = builder.AddNamedSystem("correction_bounds", CorrectionBoundsSystem())
+        builder.Connect(command.get_output_port(), bounds.GetInputPort("command"))
+        builder.Connect(bounds.GetOutputPort("bounds"), policy.GetInputPort("bounds"))
         speeds = builder.AddNamedSystem("wheel_speed_limit", Saturation(
             -WHEEL_SPEED * np.ones(2), WHEEL_SPEED * np.ones(2)))
         builder.Connect(adder.get_output_port(), speeds.get_input_port())

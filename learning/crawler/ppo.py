@@ -18,7 +18,11 @@ gravity, which depends on the unobserved heading, calls for (a memoryless
 correction of the seed's observation tied IVK on linear tracking). The sum's
 bounds keep r in [−1, 1] and the wheel action IVK + scale · r in [−1, 1], so r
 never winds up past what the wheels can do (clamping anti-windup: without it,
-the policy lost 15 % on angular tracking where the wheels saturate).
+the policy lost 15 % on angular tracking where the wheels saturate), and hold r
+at 0 for a command IVK itself saturates: there no wheel speeds give the command,
+and the seed's reward, which weighs a linear error ten times an angular one,
+taught the policy to trade yaw rate for speed (a policy with only the clamp
+tracked 13 % worse than IVK on angular RMSE over the grid's saturated border).
 """
 
 import json
@@ -74,24 +78,29 @@ class ResidualIvk(gym.Wrapper):
         return self._Observed(), info
 
     def step(self, action):
-        ivk = IvkAction(self._observation)
-        self._correction = Accumulate(self._correction, action, ivk)
-        self._observation, *rest = self.env.step(ivk + RESIDUAL_SCALE * self._correction)
+        self._correction = Accumulate(self._correction, action, self._observation[2:4])
+        self._observation, *rest = self.env.step(
+            IvkAction(self._observation) + RESIDUAL_SCALE * self._correction)
         return (self._Observed(), *rest)
 
 
-def CorrectionBounds(ivk) -> tuple[np.ndarray, np.ndarray]:
-    """(r_lo, r_hi): r in [−1, 1] with IVK + scale · r in [−1, 1] too (IVK's
-    action in [−1, 1], so the interval holds 0)."""
+def CorrectionBounds(command) -> tuple[np.ndarray, np.ndarray]:
+    """(r_lo, r_hi) for the command [v, ω]: 0 if IVK's wheel speeds b (in
+    units of the limit) pass ±1, else r in [−1, 1] with b + scale · r in
+    [−1, 1] (an interval that holds 0)."""
+    ivk = WheelSpeeds(*command) / WHEEL_SPEED
+    if np.any(np.abs(ivk) > 1.0):
+        return np.zeros(2), np.zeros(2)
     return (np.maximum(-1.0, (-1.0 - ivk) / RESIDUAL_SCALE),
             np.minimum(1.0, (1.0 - ivk) / RESIDUAL_SCALE))
 
 
-def Accumulate(correction, action, ivk) -> np.ndarray:
-    """The residual's r_t from r_{t−1}, a_t (clipped to [−1, 1]) and the IVK
-    action it is added to."""
+def Accumulate(correction, action, command) -> np.ndarray:
+    """The residual's r_t from r_{t−1}, a_t (clipped to [−1, 1]) and the
+    command [v, ω]."""
     return np.clip(correction + RESIDUAL_INCREMENT
-                   * np.clip(np.asarray(action, float), -1.0, 1.0), *CorrectionBounds(ivk))
+                   * np.clip(np.asarray(action, float), -1.0, 1.0),
+                   *CorrectionBounds(command))
 
 
 def MakeEnv(variant: str, residual: bool, **kwargs):
@@ -249,9 +258,8 @@ class Policy:
         action, _ = self._model.predict(
             np.append(observation, self._correction).astype(np.float32),
             deterministic=True)
-        ivk = IvkAction(observation)
-        self._correction = Accumulate(self._correction, action, ivk)
-        return ivk + RESIDUAL_SCALE * self._correction
+        self._correction = Accumulate(self._correction, action, observation[2:4])
+        return IvkAction(observation) + RESIDUAL_SCALE * self._correction
 
 
 def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,

@@ -18,7 +18,6 @@ from drakeloop.learning.crawler.ppo import (
     Accumulate,
     CorrectionBounds,
     ExportOnnx,
-    IvkAction,
     MakeEnv,
     Policy,
 )
@@ -51,14 +50,15 @@ def test_onnx_actions_equal_the_torch_policy(tmp_path, residual):
     observations = rng.uniform([-0.3, -2.0, -0.2, -1.0], [0.3, 2.0, 0.2, 1.0], (200, 4))
     if residual:  # the network also sees the correction r; the policy sums into it
         corrections = rng.uniform(-1.0, 1.0, (200, 2))
-        ivk = [IvkAction(o) for o in observations]
+        commands = observations[:, 2:]
         onnx_actions = np.array([
-            loop.policy.Act(o, r, np.concatenate(CorrectionBounds(b)))
-            for o, r, b in zip(observations, corrections, ivk)])
+            loop.policy.Act(o, r, np.concatenate(CorrectionBounds(c)))
+            for o, r, c in zip(observations, corrections, commands)])
         raw = torch_policy._model.predict(
             np.hstack([observations, corrections]).astype(np.float32),
             deterministic=True)[0]
-        expected = np.array([Accumulate(r, a, b) for r, a, b in zip(corrections, raw, ivk)])
+        expected = np.array([Accumulate(r, a, c)
+                             for r, a, c in zip(corrections, raw, commands)])
         # a step moves r by at most the increment (or to its bound), and here
         # does move it
         assert np.mean(np.abs(onnx_actions - corrections) <= RESIDUAL_INCREMENT + 1e-12) > 0.5

@@ -39,11 +39,17 @@ def test_residual_action_is_ivk_plus_the_scaled_sum_of_the_policys_actions():
     np.testing.assert_allclose(observed[4:], [-1.0, 1.0])
     np.testing.assert_allclose(sent[-1], ivk + RESIDUAL_SCALE * np.array([-1.0, 1.0]),
                                atol=1e-6)
-    env.reset(seed=0, options=dict(command=[0.2, 0.5]))  # 8 ∓ 1.4 rad/s: (0.825, 1)
+    env.reset(seed=0, options=dict(command=[0.15, 0.5]))  # (6 ∓ 1.4) / 8 rad/s
     for _ in range(30):
         observed = env.step(np.array([1.0, 1.0]))[0]
-    np.testing.assert_allclose(observed[4:], [0.175 / RESIDUAL_SCALE, 0.0], atol=1e-6)
-    np.testing.assert_allclose(sent[-1], [1.0, 1.0], atol=1e-6)
+    np.testing.assert_allclose(observed[4:], [1.0, 0.075 / RESIDUAL_SCALE], atol=1e-6)
+    np.testing.assert_allclose(sent[-1], [0.575 + RESIDUAL_SCALE, 1.0], atol=1e-6)
+    # a command past the wheels' range (IVK: 8 ± 1.4 rad/s) is left to IVK
+    env.reset(seed=0, options=dict(command=[0.2, 0.5]))
+    for _ in range(5):
+        observed = env.step(np.array([-1.0, -1.0]))[0]
+    np.testing.assert_array_equal(observed[4:], [0.0, 0.0])
+    np.testing.assert_allclose(sent[-1], [6.6 / 8, 1.0], atol=1e-6)
 
 
 def test_training_resumes_from_its_checkpoint(tmp_path):
