@@ -181,6 +181,11 @@ def _Parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--grid", type=int, default=21)
     evaluate.add_argument("--settle", type=int, default=50)
     evaluate.add_argument("--steps", type=int, default=200)
+    evaluate.add_argument("--checkpoint", type=int,
+                          help="steps of one of the policy's checkpoints to evaluate "
+                               "instead of its final policy")
+    evaluate.add_argument("--seed", type=int, default=0,
+                          help="the first cell's seed (headings, caster, noise)")
     evaluate.add_argument("--against", type=Path,
                           help="another eval's folder: comparison.png on shared scales")
     evaluate.add_argument("--out", required=True, type=Path)
@@ -500,17 +505,18 @@ def _Crawler(args) -> int:
         WriteEvaluation,
     )
     from tqdm import tqdm
-    policy = Policy(args.policy)
+    policy = Policy(args.policy, args.checkpoint)
     with tqdm(total=args.grid ** 2, desc="commands", unit="pair") as bar:
         result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
-                              steps=args.steps,
+                              steps=args.steps, seed=args.seed,
                               progress=lambda done, total: bar.update(done - bar.n))
     name = "ivk" if policy.variant is None else f"PPO ({policy.variant})"
     if policy.variant not in (None, args.env):  # the seed's section 5.3.3
         name = f"PPO trained on {policy.variant}, cross-evaluated"
     written = WriteEvaluation(result, args.out, f"{name} on {args.env}",
                               dict(policy=str(args.policy), env=args.env,
-                                   trained_on=policy.variant))
+                                   trained_on=policy.variant,
+                                   checkpoint=args.checkpoint, seed=args.seed))
     summary = json.loads(written[0].read_text())
     print(f"RMSE over the grid: linear {summary['rmse_v']:.4g} m/s, angular "
           f"{summary['rmse_w']:.4g} rad/s")

@@ -230,9 +230,10 @@ def ExportOnnx(source, path=None) -> Path:
 class Policy:
     """A trained policy folder, or "ivk": the environment's observation → action
     in [−1, 1]. A residual policy keeps its correction r between calls: `reset`
-    it when the environment is reset."""
+    it when the environment is reset. `checkpoint`: the steps of one of the
+    folder's checkpoints, to act with instead of its final policy."""
 
-    def __init__(self, source):
+    def __init__(self, source, checkpoint: int | None = None):
         self.residual, self.variant = False, None  # variant: trained on
         self._model, self._correction = None, np.zeros(2)
         if str(source) != "ivk":
@@ -245,7 +246,16 @@ class Policy:
                                         "trained by 'drakeloop crawler train'")
             meta = json.loads(meta_file.read_text())
             self.residual, self.variant = meta["residual"], meta.get("variant")
-            self._model = PPO.load(Path(source) / "policy.zip", device="cpu")
+            weights = Path(source) / "policy.zip"
+            if checkpoint is not None:
+                weights = Path(source) / "checkpoints" / f"ppo_{checkpoint}_steps.zip"
+                if not weights.is_file():
+                    raise FileNotFoundError(
+                        f"{weights} does not exist; the checkpoints are "
+                        f"{[int(p.stem.split('_')[1]) for p in _Checkpoints(Path(source))]}")
+            self._model = PPO.load(weights, device="cpu")
+        elif checkpoint is not None:
+            raise ValueError("a checkpoint of 'ivk': it has none")
 
     def reset(self):
         self._correction = np.zeros(2)

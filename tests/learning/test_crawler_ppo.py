@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from drakeloop.cli import main
 from drakeloop.learning.crawler.env import CrawlerEnv
@@ -66,6 +67,14 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     assert rows[0] == "steps,wall_s,mean_reward"  # one row per 512-step rollout
     assert [int(r.split(",")[0]) for r in rows[1:]] == [512, 1024]
     assert (out / "policy.onnx").stat().st_size > 1000
+    # a checkpoint can be evaluated in place of the final policy
+    evaluation = tmp_path / "at-512"
+    assert main(["crawler", "eval", "--policy", str(out), "--checkpoint", "512",
+                 "--env", "ideal", "--grid", "2", "--settle", "2", "--steps", "3",
+                 "--out", str(evaluation)]) == 0
+    assert json.loads((evaluation / "evaluation.json").read_text())["checkpoint"] == 512
+    with pytest.raises(FileNotFoundError, match=r"\[256, 512, 768, 1024\]"):
+        Policy(out, checkpoint=300)
 
 
 def test_ivk_grid_evaluation(tmp_path):
