@@ -18,7 +18,7 @@ gravity, which depends on the unobserved heading, calls for (a memoryless
 correction of the seed's observation tied IVK on linear tracking). The sum's
 bounds keep r in [−1, 1] and the wheel action IVK + scale · r in [−1, 1], so r
 never winds up past what the wheels can do (clamping anti-windup: without it,
-the policy lost 15 % on angular tracking where the wheels saturate), and hold r
+the policy lost 16 % on angular tracking where the wheels saturate), and hold r
 at 0 for a command IVK itself saturates: there no wheel speeds give the command,
 and the seed's reward, which weighs a linear error ten times an angular one,
 taught the policy to trade yaw rate for speed (a policy with only the clamp
