@@ -78,9 +78,9 @@ class ResidualIvk(gym.Wrapper):
         return self._Observed(), info
 
     def step(self, action):
-        self._correction = Accumulate(self._correction, action, self._observation[2:4])
-        self._observation, *rest = self.env.step(
-            IvkAction(self._observation) + RESIDUAL_SCALE * self._correction)
+        self._correction, total = ResidualAction(self._correction, action,
+                                                 self._observation)
+        self._observation, *rest = self.env.step(total)
         return (self._Observed(), *rest)
 
 
@@ -101,6 +101,13 @@ def Accumulate(correction, action, command) -> np.ndarray:
     return np.clip(correction + RESIDUAL_INCREMENT
                    * np.clip(np.asarray(action, float), -1.0, 1.0),
                    *CorrectionBounds(command))
+
+
+def ResidualAction(correction, action, observation) -> tuple[np.ndarray, np.ndarray]:
+    """(r_t, the wheel action IVK + scale · r_t) from r_{t−1}, the policy's a_t
+    and the environment's observation."""
+    correction = Accumulate(correction, action, observation[2:4])
+    return correction, IvkAction(observation) + RESIDUAL_SCALE * correction
 
 
 def MakeEnv(variant: str, residual: bool, **kwargs):
@@ -268,8 +275,8 @@ class Policy:
         action, _ = self._model.predict(
             np.append(observation, self._correction).astype(np.float32),
             deterministic=True)
-        self._correction = Accumulate(self._correction, action, observation[2:4])
-        return IvkAction(observation) + RESIDUAL_SCALE * self._correction
+        self._correction, total = ResidualAction(self._correction, action, observation)
+        return total
 
 
 def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,

@@ -59,8 +59,8 @@ def _Build(name: str, sources: list[Path], compile: list[str],
     if compiler is None:
         raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
                            "QP step; pass compiled=False to use the Python one")
-    texts = [s.read_text() for s in sources] + [
-        h.read_text() for s in sources for h in sorted(s.parent.glob("*.hpp"))]
+    headers = sorted({h for s in sources for h in s.parent.glob("*.hpp")})
+    texts = [f.read_text() for f in [*sources, *headers]]
     digest = hashlib.sha256("\0".join([compiler, *compile, *link, versions,
                                        *texts]).encode()
                             ).hexdigest()[:16]
