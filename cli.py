@@ -164,6 +164,9 @@ def _Parser() -> argparse.ArgumentParser:
                             "crawler_env_cost.py)")
     train.add_argument("--checkpoint-every", type=int, default=10_000)
     train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--gamma", type=float,
+                       help="discount (default 0.9; the seed's: 0.99; a resumed run "
+                            "keeps its own)")
     train.add_argument("--out", required=True, type=Path)
     log = crawler_verbs.add_parser("log", help="drive the crawler under IVK through "
                                                "random commands and log it")
@@ -488,7 +491,7 @@ def _Crawler(args) -> int:
         from drakeloop.learning.crawler.ppo import StepsToReward, Train
         with tqdm(total=args.steps, desc="training", unit="step") as bar:
             model = Train(args.env, args.out, args.steps, residual=args.residual,
-                          workers=args.workers, seed=args.seed,
+                          workers=args.workers, seed=args.seed, gamma=args.gamma,
                           checkpoint_every=args.checkpoint_every,
                           progress=lambda n: bar.update(n - bar.n))
         print(f"policy after {model.num_timesteps} steps: "

@@ -3,10 +3,10 @@ the evaluation over a grid of commands (crawler seed, sections 4.4, 5.3), and
 the export of a trained actor to ONNX.
 
 Defaults from the seed's appendix B: an actor-critic MLP of [256, 256, 128] ReLU
-units, γ 0.99, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus,
-gradient norm 1.0, 8 epochs per update. The seed's horizon of 32 steps suits its
-1024 parallel actors; with a few CPU workers we collect 512 steps per worker per
-update. Observations are scaled to the units of their range
+units, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus, gradient norm
+1.0, 8 epochs per update; the discount is ours (`GAMMA`). The seed's horizon of
+32 steps suits its 1024 parallel actors; with a few CPU workers we collect 512
+steps per worker per update. Observations are scaled to the units of their range
 (`features.ScaledObservation`, inside the network).
 
 The residual policy acts through `ResidualIvk`: action = IVK(command) / 8 rad/s +
@@ -43,12 +43,13 @@ RESIDUAL_INCREMENT = 0.1  # r's largest change per step: its range in 20 steps
 # still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
 # of the wheel range after its scale.
 LOG_STD = -1.0
-# The residual's discount (ours, not the seed's 0.99): an increment moves the
-# velocity within a few steps, and a 10-step horizon keeps the advantages'
-# variance low.
-RESIDUAL_GAMMA = 0.9
+# The discount (ours, not the seed's 0.99): an action moves the velocity
+# within a few steps, and a 10-step horizon keeps the advantages' variance
+# low. Measured, plain PPO in the ideal variant: mean rollout reward at 80k
+# steps 0.29 at γ 0.9, 0.15 at 0.99.
+GAMMA = 0.9
 PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
-                    gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
+                    gamma=GAMMA, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
                     max_grad_norm=1.0)
 
 
@@ -138,10 +139,11 @@ def StepsToReward(file, threshold=0.9):
 
 
 def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
-          checkpoint_every=10_000, progress=None):
-    """Trains (or resumes from the latest checkpoint in `out`) to `steps` total
-    environment steps; writes `policy.zip`, `policy.json`, `policy.onnx` and,
-    row by row, `training.csv` (steps, wall time, mean reward per rollout).
+          gamma=None, checkpoint_every=10_000, progress=None):
+    """Trains (or resumes from the latest checkpoint in `out`, with its
+    settings) to `steps` total environment steps (`gamma` None: `GAMMA`);
+    writes `policy.zip`, `policy.json`, `policy.onnx` and, row by row,
+    `training.csv` (steps, wall time, mean reward per rollout).
     Resuming drops the rows past the checkpoint it resumes from (those
     rollouts are run again)."""
     import torch
@@ -166,7 +168,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
             kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
             log.write_text("\n".join([rows[0], *kept]) + "\n")
     else:
-        settings = PPO_DEFAULTS | (dict(gamma=RESIDUAL_GAMMA) if residual else {})
+        settings = PPO_DEFAULTS | ({} if gamma is None else dict(gamma=gamma))
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
             features_extractor_class=ScaledObservation,
@@ -206,7 +208,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     model.save(out / "policy.zip")
     (out / "policy.json").write_text(json.dumps(dict(
         variant=variant, residual=residual, steps=int(model.num_timesteps),
-        seed=seed), indent=2))
+        seed=seed, gamma=model.gamma), indent=2))
     ExportOnnx(model, out / "policy.onnx")
     return model
 
