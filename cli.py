@@ -167,6 +167,9 @@ def _Parser() -> argparse.ArgumentParser:
     train.add_argument("--gamma", type=float,
                        help="discount (default 0.9; the seed's: 0.99; a resumed run "
                             "keeps its own)")
+    train.add_argument("--lr-schedule", default="linear", choices=["linear", "constant"],
+                       help="learning rate 1e-3 decaying to 0 over --steps, or held "
+                            "(the seed's)")
     train.add_argument("--out", required=True, type=Path)
     log = crawler_verbs.add_parser("log", help="drive the crawler under IVK through "
                                                "random commands and log it")
@@ -492,6 +495,7 @@ def _Crawler(args) -> int:
         with tqdm(total=args.steps, desc="training", unit="step") as bar:
             model = Train(args.env, args.out, args.steps, residual=args.residual,
                           workers=args.workers, seed=args.seed, gamma=args.gamma,
+                          learning_rate=args.lr_schedule,
                           checkpoint_every=args.checkpoint_every,
                           progress=lambda n: bar.update(n - bar.n))
         print(f"policy after {model.num_timesteps} steps: "

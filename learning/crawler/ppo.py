@@ -48,9 +48,26 @@ LOG_STD = -1.0
 # low. Measured, plain PPO in the ideal variant: mean rollout reward at 80k
 # steps 0.29 at γ 0.9, 0.15 at 0.99.
 GAMMA = 0.9
-PPO_DEFAULTS = dict(learning_rate=1e-3, n_steps=512, batch_size=256, n_epochs=8,
-                    gamma=GAMMA, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
-                    max_grad_norm=1.0)
+LEARNING_RATE = 1e-3
+PPO_DEFAULTS = dict(learning_rate=LEARNING_RATE, n_steps=512, batch_size=256,
+                    n_epochs=8, gamma=GAMMA, gae_lambda=0.95, clip_range=0.2,
+                    ent_coef=0.0, max_grad_norm=1.0)
+# The learning rate's schedules over a run. "linear" (the default) decays it to
+# 0 at the run's last step; at the seed's constant 1e-3 plain PPO in the ideal
+# variant tracked best after 100k steps and worse after (its exploration std
+# had shrunk to e^−2.6; e^−3.6 at 240k): the sum of the two RMSEs relative to
+# IVK's on a 5 × 5 grid was 2.7 at 100k and 4.1–5.3 from 140k to 240k, where a
+# linear decay over 160k steps ended at 2.07, its best.
+LEARNING_RATE_SCHEDULES = ("linear", "constant")
+
+
+def LinearDecay(initial: float):
+    """An SB3 schedule: `initial` × the fraction of the run still to go (SB3's
+    `LinearSchedule(initial, 0, 1)` up to rounding; written out so that the
+    README's runs, made with this one, reproduce bit for bit)."""
+    def Rate(progress_remaining: float) -> float:
+        return progress_remaining * initial
+    return Rate
 
 
 def IvkAction(observation) -> np.ndarray:
@@ -139,9 +156,11 @@ def StepsToReward(file, threshold=0.9):
 
 
 def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
-          gamma=None, checkpoint_every=10_000, progress=None):
+          gamma=None, learning_rate="linear", checkpoint_every=10_000, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its
-    settings) to `steps` total environment steps (`gamma` None: `GAMMA`);
+    settings) to `steps` total environment steps (`gamma` None: `GAMMA`;
+    `learning_rate`: one of `LEARNING_RATE_SCHEDULES`, the linear one over
+    `steps`, so a run resumed with more steps goes on at a higher rate);
     writes `policy.zip`, `policy.json`, `policy.onnx` and, row by row,
     `training.csv` (steps, wall time, mean reward per rollout).
     Resuming drops the rows past the checkpoint it resumes from (those
@@ -153,6 +172,9 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     from drakeloop.learning.crawler.features import ScaledObservation
+    if learning_rate not in LEARNING_RATE_SCHEDULES:
+        raise ValueError(f"learning_rate '{learning_rate}': known are "
+                         f"{LEARNING_RATE_SCHEDULES}")
     torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -169,6 +191,8 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
             log.write_text("\n".join([rows[0], *kept]) + "\n")
     else:
         settings = PPO_DEFAULTS | ({} if gamma is None else dict(gamma=gamma))
+        if learning_rate == "linear":
+            settings["learning_rate"] = LinearDecay(LEARNING_RATE)
         model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
             net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
             features_extractor_class=ScaledObservation,
@@ -208,7 +232,9 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     model.save(out / "policy.zip")
     (out / "policy.json").write_text(json.dumps(dict(
         variant=variant, residual=residual, steps=int(model.num_timesteps),
-        seed=seed, gamma=model.gamma), indent=2))
+        seed=seed, gamma=model.gamma,
+        learning_rate="linear" if callable(model.learning_rate) else "constant"),
+        indent=2))
     ExportOnnx(model, out / "policy.onnx")
     return model
 

@@ -14,6 +14,7 @@ from drakeloop.learning.crawler.ppo import (
     Policy,
     ResidualIvk,
     StepsToReward,
+    Train,
 )
 
 
@@ -57,10 +58,12 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     out = tmp_path / "ppo"
     common = ["crawler", "train", "--env", "ideal", "--workers", "1",
               "--checkpoint-every", "256", "--out", str(out)]
-    assert main([*common, "--steps", "512"]) == 0
+    assert main([*common, "--steps", "512", "--lr-schedule", "constant"]) == 0
     assert json.loads((out / "policy.json").read_text())["steps"] == 512
     assert main([*common, "--steps", "1024"]) == 0  # continues, does not restart
-    assert json.loads((out / "policy.json").read_text())["steps"] == 1024
+    meta = json.loads((out / "policy.json").read_text())
+    assert meta["steps"] == 1024
+    assert meta["learning_rate"] == "constant"  # its own settings, not the default
     steps = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("*.zip"))
     assert steps == [256, 512, 768, 1024]
     rows = (out / "training.csv").read_text().splitlines()
@@ -75,6 +78,21 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     assert json.loads((evaluation / "evaluation.json").read_text())["checkpoint"] == 512
     with pytest.raises(FileNotFoundError, match=r"\[256, 512, 768, 1024\]"):
         Policy(out, checkpoint=300)
+
+
+def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
+    """Four 512-step rollouts, each update at 1e-3 × the fraction of the run
+    still to go after it; a checkpoint holds the rate of the update before it."""
+    from stable_baselines3 import PPO
+    Train("ideal", tmp_path, 2048, checkpoint_every=512)
+    assert json.loads((tmp_path / "policy.json").read_text())["learning_rate"] == "linear"
+
+    def Rate(file):
+        return PPO.load(file, device="cpu").policy.optimizer.param_groups[0]["lr"]
+    rates = [Rate(tmp_path / "checkpoints" / f"ppo_{n}_steps.zip")
+             for n in (512, 1024, 1536, 2048)]
+    np.testing.assert_allclose(rates, [1e-3, 7.5e-4, 5e-4, 2.5e-4], rtol=1e-12)
+    assert Rate(tmp_path / "policy.zip") == 0.0
 
 
 def test_ivk_grid_evaluation(tmp_path):
