@@ -181,6 +181,16 @@ def _Parser() -> argparse.ArgumentParser:
     export = crawler_verbs.add_parser("export", help="write a trained policy's actor "
                                                      "as policy.onnx in its folder")
     export.add_argument("--policy", required=True, type=Path)
+    reward = crawler_verbs.add_parser("reward", help="the deterministic mean reward of "
+                                                     "each checkpoint of a training")
+    reward.add_argument("--policy", required=True, type=Path, help="a trained folder")
+    reward.add_argument("--env", default="ideal")
+    reward.add_argument("--steps", type=int, default=10_000,
+                        help="environment steps per checkpoint (a command every 250)")
+    reward.add_argument("--seed", type=int, default=0)
+    reward.add_argument("--threshold", type=float, default=0.9,
+                        help="report the first checkpoint at this mean reward")
+    reward.add_argument("--out", required=True, type=Path, help=".csv")
     evaluate = crawler_verbs.add_parser("eval", help="RMSE over a grid of commands")
     evaluate.add_argument("--policy", required=True, help="a trained folder or 'ivk'")
     evaluate.add_argument("--env", default="ideal")
@@ -504,6 +514,35 @@ def _Crawler(args) -> int:
         print("mean reward 0.9 " + (f"first reached after {reached[0]} steps, "
                                     f"{reached[1]:.0f} s" if reached else
                                     "not reached (training.csv has each rollout's)"))
+        return 0
+    if args.crawler_verb == "reward":
+        from tqdm import tqdm
+
+        from drakeloop.learning.crawler.ppo import (
+            MeanReward,
+            Policy,
+            RewardOverTraining,
+            StepsToReward,
+        )
+        if args.out.exists():
+            raise FileExistsError(f"--out {args.out} exists; not overwriting it")
+        if not (args.policy / "training.csv").is_file():
+            raise FileNotFoundError(f"--policy {args.policy}: no training.csv in it")
+        with tqdm(desc="checkpoints", unit="policy") as bar:
+            def Progress(done, total):
+                bar.total = total
+                bar.update(done - bar.n)
+            table = RewardOverTraining(args.policy, args.env, steps=args.steps,
+                                       seed=args.seed, progress=Progress)
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        table.to_csv(args.out, index=False)
+        print(table.to_string(index=False))
+        ivk = MeanReward(Policy("ivk"), args.env, steps=args.steps, seed=args.seed)
+        print(f"IVK on the same commands: {ivk:.4f}")
+        reached = StepsToReward(args.out, args.threshold)
+        print(f"mean reward {args.threshold} " + (
+            f"first reached by the policy after {reached[0]} steps, {reached[1]:.0f} s "
+            "of training" if reached else "not reached") + f"; wrote {args.out.resolve()}")
         return 0
     from drakeloop.learning.crawler.ppo import (
         EvaluateGrid,

@@ -307,6 +307,44 @@ class Policy:
         return total
 
 
+def MeanReward(policy: Policy, variant: str, *, steps=10_000, seed=0) -> float:
+    """The mean reward per step of `policy` (deterministic) over `steps` steps
+    of the environment's random commands (a new one every 250 steps) from a
+    reset with `seed`: the training's rollout reward without its exploration."""
+    env = CrawlerEnv(variant, episode_steps=steps)
+    observation, _ = env.reset(seed=seed)
+    policy.reset()
+    total = 0.0
+    for k in range(steps):
+        observation, reward, terminated, _, info = env.step(policy(observation))
+        if terminated:
+            raise RuntimeError(f"step {k}: {info['failure']}")
+        total += reward
+    return total / steps
+
+
+def RewardOverTraining(source, variant: str, *, steps=10_000, seed=0, progress=None):
+    """A table (steps, wall_s, mean_reward) of `MeanReward` for each checkpoint
+    of a trained folder and its final policy, each with the training's steps
+    and wall time at it (`training.csv`'s first rollout to end there or
+    later), in `StepsToReward`'s format."""
+    import pandas as pd
+    source = Path(source)
+    training = pd.read_csv(source / "training.csv")
+    final = json.loads((source / "policy.json").read_text())["steps"]
+    points = [int(p.stem.split("_")[1]) for p in _Checkpoints(source)]
+    points = [(n, n) for n in points if n < final] + [(final, None)]
+    rows = []
+    for i, (n, checkpoint) in enumerate(points):
+        reward = MeanReward(Policy(source, checkpoint), variant, steps=steps, seed=seed)
+        later = training[training["steps"] >= n]
+        wall = later["wall_s"].iloc[0] if len(later) else training["wall_s"].iloc[-1]
+        rows.append(dict(steps=n, wall_s=float(wall), mean_reward=reward))
+        if progress is not None:
+            progress(i + 1, len(points))
+    return pd.DataFrame(rows)
+
+
 def EvaluateGrid(policy: Policy, variant: str, *, grid=21, settle=50, steps=200,
                  seed=0, progress=None) -> dict:
     """For each of grid × grid commands (v ∈ [−0.2, 0.2] m/s, ω ∈ [−1, 1] rad/s),

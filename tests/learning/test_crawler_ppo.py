@@ -1,4 +1,5 @@
-"""Crawler PPO: the residual action, resumable training, the grid evaluation."""
+"""Crawler PPO: the residual action, resumable training, the learning rate
+schedule, the mean reward over training, the grid evaluation."""
 
 import json
 
@@ -11,6 +12,7 @@ from drakeloop.learning.crawler.ppo import (
     RESIDUAL_INCREMENT,
     RESIDUAL_SCALE,
     IvkAction,
+    MeanReward,
     Policy,
     ResidualIvk,
     StepsToReward,
@@ -78,6 +80,17 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     assert json.loads((evaluation / "evaluation.json").read_text())["checkpoint"] == 512
     with pytest.raises(FileNotFoundError, match=r"\[256, 512, 768, 1024\]"):
         Policy(out, checkpoint=300)
+    # and each checkpoint's deterministic mean reward, at its training wall time
+    rewards = tmp_path / "reward.csv"
+    assert main(["crawler", "reward", "--policy", str(out), "--env", "ideal",
+                 "--steps", "20", "--out", str(rewards)]) == 0
+    table = np.loadtxt(rewards, delimiter=",", skiprows=1)
+    walls = [float(r.split(",")[1]) for r in rows[1:]]  # at 512 and 1024
+    np.testing.assert_array_equal(table[:, 0], [256, 512, 768, 1024])
+    np.testing.assert_array_equal(table[:, 1], [walls[0], walls[0], walls[1], walls[1]])
+    assert np.all((table[:, 2] > 0) & (table[:, 2] <= 1))
+    with pytest.raises(FileExistsError, match="not overwriting"):
+        main(["crawler", "reward", "--policy", str(out), "--out", str(rewards)])
 
 
 def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
@@ -93,6 +106,23 @@ def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
              for n in (512, 1024, 1536, 2048)]
     np.testing.assert_allclose(rates, [1e-3, 7.5e-4, 5e-4, 2.5e-4], rtol=1e-12)
     assert Rate(tmp_path / "policy.zip") == 0.0
+
+
+class _Still:
+    """Wheels held still."""
+
+    def reset(self):
+        pass
+
+    def __call__(self, observation):
+        return np.zeros(2)
+
+
+def test_mean_reward_of_ivk_in_the_ideal_variant_is_near_one():
+    """IVK is exact wherever the wheels can follow (measured: 0.98 over 10 000
+    steps); wheels held still earn far less on the same four commands."""
+    assert MeanReward(Policy("ivk"), "ideal", steps=1000, seed=3) > 0.9
+    assert MeanReward(_Still(), "ideal", steps=1000, seed=3) < 0.5
 
 
 def test_ivk_grid_evaluation(tmp_path):
@@ -128,7 +158,7 @@ def _HeldCommandReward(policy, env):
 def test_a_short_ppo_run_raises_the_reward_in_the_ideal_variant(tmp_path):
     """20k steps (about a minute): the deterministic policy, which starts with
     its wheels nearly still (the zero action earns 0.04 here), earns at least
-    twice that (measured: 0.10)."""
+    twice that (measured: 0.36)."""
     assert main(["crawler", "train", "--env", "ideal", "--steps", "20480",
                  "--out", str(tmp_path)]) == 0
     env = CrawlerEnv("ideal", episode_steps=60)
