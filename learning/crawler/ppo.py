@@ -38,9 +38,9 @@ from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeed
 RESIDUAL_SCALE = 0.25  # of the wheel range (2 rad/s) at r = ±1
 RESIDUAL_INCREMENT = 0.1  # r's largest change per step: its range in 20 steps
 # Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
-# ±1 wheel actions: measured over 20k steps in the ideal variant, the
-# deterministic policy's reward on five held commands rose from 0.04 (wheels
-# still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
+# ±1 wheel actions: measured over 20k steps in the ideal variant (γ 0.99, a
+# constant learning rate), the deterministic policy's reward on five held
+# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
 # of the wheel range after its scale.
 LOG_STD = -1.0
 # The discount (ours, not the seed's 0.99): an action moves the velocity
