@@ -40,8 +40,8 @@ RESIDUAL_INCREMENT = 0.1  # r's largest change per step: its range in 20 steps
 # Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
 # ±1 wheel actions: measured over 20k steps in the ideal variant (γ 0.99, a
 # constant learning rate), the deterministic policy's reward on five held
-# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at 1. For the residual that is 0.09
-# of the wheel range after its scale.
+# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at
+# 1. For the residual that is 0.09 of the wheel range after its scale.
 LOG_STD = -1.0
 # The discount (ours, not the seed's 0.99): an action moves the velocity
 # within a few steps, and a 10-step horizon keeps the advantages' variance
@@ -54,7 +54,8 @@ PPO_DEFAULTS = dict(learning_rate=LEARNING_RATE, n_steps=512, batch_size=256,
                     ent_coef=0.0, max_grad_norm=1.0)
 # The learning rate's schedules over a run. "linear" (the default) decays it to
 # 0 at the run's last step; at the seed's constant 1e-3 plain PPO in the ideal
-# variant tracked best after 100k steps and worse after (its exploration std
+# variant tracked best at 100k steps of the checkpoints from 100k to 240k (its
+# exploration std
 # had shrunk to e^−2.6; e^−3.6 at 240k): the sum of the two RMSEs relative to
 # IVK's on a 5 × 5 grid was 2.7 at 100k and 4.1–5.3 from 140k to 240k, where a
 # linear decay over 160k steps ended at 2.07, its best.

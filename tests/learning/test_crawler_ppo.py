@@ -119,8 +119,9 @@ class _Still:
 
 
 def test_mean_reward_of_ivk_in_the_ideal_variant_is_near_one():
-    """IVK is exact wherever the wheels can follow (measured: 0.98 over 10 000
-    steps); wheels held still earn far less on the same four commands."""
+    """IVK is exact wherever the wheels can follow (measured on these four
+    commands: 0.997; 0.85–0.98 over 40, by the draw); wheels held still earn
+    0.12."""
     assert MeanReward(Policy("ivk"), "ideal", steps=1000, seed=3) > 0.9
     assert MeanReward(_Still(), "ideal", steps=1000, seed=3) < 0.5
 
