@@ -55,10 +55,9 @@ PPO_DEFAULTS = dict(learning_rate=LEARNING_RATE, n_steps=512, batch_size=256,
 # The learning rate's schedules over a run. "linear" (the default) decays it to
 # 0 at the run's last step; at the seed's constant 1e-3 plain PPO in the ideal
 # variant tracked best at 100k steps of the checkpoints from 100k to 240k (its
-# exploration std
-# had shrunk to e^−2.6; e^−3.6 at 240k): the sum of the two RMSEs relative to
-# IVK's on a 5 × 5 grid was 2.7 at 100k and 4.1–5.3 from 140k to 240k, where a
-# linear decay over 160k steps ended at 2.07, its best.
+# exploration std had shrunk to e^−2.6; e^−3.6 at 240k): the sum of the two
+# RMSEs relative to IVK's on a 5 × 5 grid was 2.7 at 100k and 4.1–5.3 from 140k
+# to 240k, where a linear decay over 160k steps ended at 2.07, its best.
 LEARNING_RATE_SCHEDULES = ("linear", "constant")
 
 
