@@ -133,9 +133,13 @@ def MakeEnv(variant: str, residual: bool, **kwargs):
     return ResidualIvk(env) if residual else env
 
 
+def _CheckpointSteps(path: Path) -> int:
+    """The steps of a checkpoint file `ppo_<steps>_steps.zip`."""
+    return int(path.stem.split("_")[1])
+
+
 def _Checkpoints(out: Path) -> list[Path]:
-    return sorted((out / "checkpoints").glob("ppo_*_steps.zip"),
-                  key=lambda p: int(p.stem.split("_")[1]))
+    return sorted((out / "checkpoints").glob("ppo_*_steps.zip"), key=_CheckpointSteps)
 
 
 def _LastWallTime(file: Path) -> float:
@@ -287,7 +291,7 @@ class Policy:
                 if not weights.is_file():
                     raise FileNotFoundError(
                         f"{weights} does not exist; the checkpoints are "
-                        f"{[int(p.stem.split('_')[1]) for p in _Checkpoints(Path(source))]}")
+                        f"{[_CheckpointSteps(p) for p in _Checkpoints(Path(source))]}")
             self._model = PPO.load(weights, device="cpu")
         elif checkpoint is not None:
             raise ValueError("a checkpoint of 'ivk': it has none")
@@ -332,7 +336,7 @@ def RewardOverTraining(source, variant: str, *, steps=10_000, seed=0, progress=N
     source = Path(source)
     training = pd.read_csv(source / "training.csv")
     final = json.loads((source / "policy.json").read_text())["steps"]
-    points = [int(p.stem.split("_")[1]) for p in _Checkpoints(source)]
+    points = [_CheckpointSteps(p) for p in _Checkpoints(source)]
     points = [(n, n) for n in points if n < final] + [(final, None)]
     rows = []
     for i, (n, checkpoint) in enumerate(points):
