@@ -223,12 +223,11 @@ def _Parser() -> argparse.ArgumentParser:
 
 
 def _Run(scenario, args):
+    from pydrake.geometry import Meshcat, MeshcatParams
     from tqdm import tqdm
 
     from drakeloop.diagrams.contact_experiment import RunContact1d
     from drakeloop.diagrams.outputs import WriteContactOutputs
-
-    from pydrake.geometry import Meshcat, MeshcatParams
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     if args.meshcat:
         print(f"Meshcat is live at {meshcat.web_url()}", flush=True)
@@ -459,10 +458,13 @@ def _ActuatorNet(args) -> int:
               f"{model.validation_rms:.4g} N·m (best epoch {model.epochs})")
         print(f"model: {folder.resolve()}")
         return 0
-    from drakeloop.learning.actuator_net.model import LoadModel
     from drakeloop.learning.actuator_net.report import WriteEvaluation
-    from drakeloop.learning.actuator_net.train import Evaluate, FitLinearPd, \
-        TrainSettings
+    from drakeloop.learning.actuator_net.train import (
+        Evaluate,
+        FitLinearPd,
+        TrainSettings,
+    )
+    from drakeloop.systems.actuators.actuator_net_model import LoadModel
     model = LoadModel(args.model)
     one = _OneSeries(series, args.joint)
     start = int(len(one.t) * (1 - args.tail)) if args.tail else 0
@@ -482,7 +484,7 @@ def _ActuatorNet(args) -> int:
 def _Crawler(args) -> int:
     from drakeloop.learning.crawler.env import VARIANTS
     if args.crawler_verb == "export":
-        from drakeloop.learning.crawler.ppo import ExportOnnx
+        from drakeloop.learning.crawler.export import ExportOnnx
         if not (args.policy / "policy.zip").is_file():
             raise FileNotFoundError(f"--policy {args.policy}: no policy.zip in it")
         print(f"wrote {ExportOnnx(args.policy).resolve()}")
@@ -501,7 +503,8 @@ def _Crawler(args) -> int:
     if args.crawler_verb == "train":
         from tqdm import tqdm
 
-        from drakeloop.learning.crawler.ppo import StepsToReward, Train
+        from drakeloop.learning.crawler.checkpoints import StepsToReward
+        from drakeloop.learning.crawler.train import Train
         with tqdm(total=args.steps, desc="training", unit="step") as bar:
             model = Train(args.env, args.out, args.steps, residual=args.residual,
                           workers=args.workers, seed=args.seed, gamma=args.gamma,
@@ -518,12 +521,9 @@ def _Crawler(args) -> int:
     if args.crawler_verb == "reward":
         from tqdm import tqdm
 
-        from drakeloop.learning.crawler.ppo import (
-            MeanReward,
-            Policy,
-            RewardOverTraining,
-            StepsToReward,
-        )
+        from drakeloop.learning.crawler.checkpoints import StepsToReward
+        from drakeloop.learning.crawler.evaluation import MeanReward, RewardOverTraining
+        from drakeloop.learning.crawler.policy import Policy
         if args.out.exists():
             raise FileExistsError(f"--out {args.out} exists; not overwriting it")
         if not (args.policy / "training.csv").is_file():
@@ -544,13 +544,11 @@ def _Crawler(args) -> int:
             f"first reached by the policy after {reached[0]} steps, {reached[1]:.0f} s "
             "of training" if reached else "not reached") + f"; wrote {args.out.resolve()}")
         return 0
-    from drakeloop.learning.crawler.ppo import (
-        EvaluateGrid,
-        Policy,
-        WriteComparison,
-        WriteEvaluation,
-    )
     from tqdm import tqdm
+
+    from drakeloop.learning.crawler.evaluation import EvaluateGrid
+    from drakeloop.learning.crawler.plots import WriteComparison, WriteEvaluation
+    from drakeloop.learning.crawler.policy import Policy
     policy = Policy(args.policy, args.checkpoint)
     with tqdm(total=args.grid ** 2, desc="commands", unit="pair") as bar:
         result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
@@ -642,9 +640,7 @@ def _IsJointScenario(name_or_path) -> bool:
 
 def main(argv=None) -> int:
     args = _Parser().parse_args(argv)
-    from drakeloop.diagrams.contact_experiment import SimulationDiverged
-    from drakeloop.diagrams.scenario import ScenarioError
-    from drakeloop.logs import LogError
+    from drakeloop.errors import LogError, ScenarioError, SimulationDiverged
     try:
         if args.verb == "gap":
             return _Gap(args)
@@ -670,13 +666,12 @@ def main(argv=None) -> int:
 
 
 def _MainContact(args) -> int:
-    from drakeloop.diagrams.contact_experiment import SimulationDiverged
     from drakeloop.diagrams.scenario import (
         FindScenario,
         LoadScenario,
-        ScenarioError,
         ValidateScenario,
     )
+    from drakeloop.errors import ScenarioError, SimulationDiverged
     try:
         if args.verb == "simulate":
             scenario = FindScenario(args.scenario)

@@ -40,6 +40,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from drakeloop.errors import LogError
+
 FORMAT = "drakeloop-log/1"
 ROLES = ("input", "measurement", "reference", "internal")
 TABLE_SUFFIXES = (".parquet", ".csv", ".mat", ".npz")
@@ -59,8 +61,7 @@ class ColumnSpec:
     over: str = "held"  # "preceding": the mean over the interval before the stamp
 
 
-class LogError(ValueError):
-    """A log or sidecar that cannot be read as the drakeloop log format."""
+
 
 
 @dataclass(frozen=True)

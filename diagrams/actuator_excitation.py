@@ -7,6 +7,7 @@ differently, which a single-joint stand does not."""
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
+from drakeloop.diagrams.excitation import Programme
 from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
@@ -14,8 +15,7 @@ from drakeloop.diagrams.joint_loop import (
     UrdfJoints,
 )
 from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
-from drakeloop.diagrams.scenario import ScenarioError
-from drakeloop.learning.actuator_net.excitation import Programme
+from drakeloop.errors import ScenarioError
 from drakeloop.logs import ColumnSpec
 
 

@@ -16,7 +16,7 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.assets import FindAsset
-from drakeloop.learning.actuator_net.excitation import DisturbancePulses, Programme
+from drakeloop.diagrams.excitation import DisturbancePulses, Programme
 from drakeloop.logs import ColumnSpec
 from drakeloop.systems.actuators.dc_motor import DcMotor
 from drakeloop.systems.actuators.ideal_actuator import IdealActuator

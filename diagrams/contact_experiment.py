@@ -13,15 +13,16 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import ApplyEffects, MakeImpedanceLoop
-from drakeloop.diagrams.scenario import ROBOTS, Scenario
-from drakeloop.logs import ColumnSpec
-from drakeloop.optimisation.contact_metrics import (
+from drakeloop.diagrams.contact_metrics import (
+    ComputeContactMetrics,
     ContactCost,
     ContactMetrics,
-    ComputeContactMetrics,
     CostWeights,
 )
+from drakeloop.diagrams.impedance_loop import ApplyEffects, MakeImpedanceLoop
+from drakeloop.diagrams.scenario import ROBOTS, Scenario
+from drakeloop.errors import SimulationDiverged
+from drakeloop.logs import ColumnSpec
 from drakeloop.systems.arm_kinematics import ArmKinematics
 
 # Beyond these the run is declared diverged (a real robot would protective-stop).
@@ -29,16 +30,6 @@ DIVERGENCE_LIMITS = dict(
     cartesian_velocity_command=5.0,   # m/s or rad/s, any component
     wrench=5000.0,                    # N, norm of the sensor's force reading
 )
-
-
-class SimulationDiverged(RuntimeError):
-    """A run stopped because a signal blew up; says when and which."""
-
-    def __init__(self, time: float, signal: str, value: float):
-        self.time, self.signal, self.value = time, signal, value
-        super().__init__(
-            f"simulation diverged at t = {time:.3f} s: {signal} reached "
-            f"{value:.4g}")
 
 
 class Contact1dRun(NamedTuple):

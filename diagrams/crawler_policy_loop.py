@@ -5,9 +5,10 @@
              │        └──────────── crawler loop ◄── wheel speeds ◄──────────┘
              └─► IVK (residual policies: wheel speeds = IVK + 8 · 0.25 r, r the
                        running sum of the network's outputs within bounds that
-                       keep the wheels in range, 0 for a command past them; ppo.py)
+                       keep the wheels in range, 0 for a command past them;
+                       systems/controllers/residual_step.py)
 
-It does what `learning.crawler.env.CrawlerEnv` and `ppo.Policy` do step by step
+It does what `learning.crawler.env.CrawlerEnv` and `learning.crawler.policy.Policy` do step by step
 (the observation clipped to the environment's bounds, the action clipped to
 [−1, 1] and scaled to ±8 rad/s, held for the control period), but for one plant
 step: the servo takes each new action 5 ms after the policy computes it (Drake's
@@ -24,13 +25,19 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, Multiplexer, PassThrough, Saturation
 
 from drakeloop.diagrams.crawler_loop import CrawlerLoop, CrawlerParams, MakeCrawlerLoop
-from drakeloop.learning.crawler.correction_bounds import CorrectionBoundsSystem
-from drakeloop.learning.crawler.env import OBSERVATION_HIGH, WHEEL_SPEED
-from drakeloop.learning.crawler.ppo import RESIDUAL_INCREMENT, RESIDUAL_SCALE
+from drakeloop.systems.controllers.correction_bounds_system import (
+    CorrectionBoundsSystem,
+)
 from drakeloop.systems.controllers.inverse_velocity_kinematics import (
     InverseVelocityKinematics,
 )
 from drakeloop.systems.controllers.onnx_policy import OnnxPolicy
+from drakeloop.systems.controllers.residual_step import (
+    OBSERVATION_HIGH,
+    RESIDUAL_INCREMENT,
+    RESIDUAL_SCALE,
+    WHEEL_SPEED,
+)
 
 
 class CrawlerPolicyLoop(NamedTuple):

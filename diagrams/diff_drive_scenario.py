@@ -9,7 +9,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from drakeloop.diagrams.scenario import LoadTyped, ScenarioError
+from drakeloop.diagrams.scenario import LoadTyped
+from drakeloop.errors import ScenarioError
 
 
 @dataclass

@@ -3,7 +3,7 @@ effects)."""
 
 from pydrake.multibody.tree import JointActuatorIndex
 
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.errors import ScenarioError
 
 SMOOTHING_VELOCITY = 1e-3  # m/s or rad/s, of the dry-friction blocks' tanh
 

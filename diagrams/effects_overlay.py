@@ -6,7 +6,7 @@ scenario (its `effects_overlay` field, or `drakeloop simulate --effects`):
     effects:
       - {name: coulomb_friction, target: cart_joint, parameters: {force: 20.4}}
 
-Names are those of `drakeloop.optimisation.effects.EFFECTS`.
+Names are those of `drakeloop.effects.EFFECTS`.
 """
 
 from dataclasses import dataclass, field
@@ -14,9 +14,7 @@ from pathlib import Path
 
 import yaml
 
-
-class OverlayError(ValueError):
-    """An effects overlay that cannot be read."""
+from drakeloop.errors import OverlayError
 
 
 @dataclass

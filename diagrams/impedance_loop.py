@@ -11,6 +11,7 @@
 from typing import NamedTuple
 
 import numpy as np
+from pydrake.common import RandomDistribution
 from pydrake.geometry import (
     MeshcatVisualizer,
     MeshcatVisualizerParams,
@@ -33,7 +34,6 @@ from pydrake.multibody.tree import (
 )
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, RandomSource, ZeroOrderHold
-from pydrake.common import RandomDistribution
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
@@ -42,10 +42,10 @@ from drakeloop.diagrams.scenario import (
     ROBOTS,
     WORLDS,
     Scenario,
-    ScenarioError,
     ValidateScenario,
 )
-from drakeloop.optimisation.effects import MakeEffect
+from drakeloop.effects import MakeEffect
+from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.joint_velocity_servo import JointVelocityServo
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.acceleration_integrator import (

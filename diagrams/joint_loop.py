@@ -34,12 +34,11 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-from drakeloop.diagrams.contact_experiment import SimulationDiverged
 from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.effects import MakeEffect
+from drakeloop.errors import ScenarioError, SimulationDiverged
 from drakeloop.logs import ColumnSpec
-from drakeloop.optimisation.effects import MakeEffect
 from drakeloop.systems.controllers.cascaded_position_controller import (
     CascadedPositionController,
 )
@@ -208,8 +207,8 @@ def _WithRates(reference, n):
 
 
 def _MakeActuator(scenario, n):
-    from drakeloop.learning.actuator_net.model import LoadModel
     from drakeloop.systems.actuators.actuator_net import ActuatorNet
+    from drakeloop.systems.actuators.actuator_net_model import LoadModel
     from drakeloop.systems.actuators.dc_motor import DcMotor
     from drakeloop.systems.actuators.ideal_actuator import IdealActuator
     from drakeloop.systems.actuators.pd_actuator import PdActuator

@@ -18,9 +18,9 @@ from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
     LoadOverlayOf,
-    OverlayError,
 )
-from drakeloop.diagrams.scenario import LoadTyped, ScenarioError
+from drakeloop.diagrams.scenario import LoadTyped
+from drakeloop.errors import OverlayError, ScenarioError
 
 
 @dataclass

@@ -25,11 +25,11 @@ from drakeloop.diagrams.impedance_loop import (
     ContactReference,
 )
 from drakeloop.diagrams.scenario import ROBOTS, Scenario, ValidateScenario
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers.motion_generator import MotionGenerator
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     OperationalSpaceQpController,
 )
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 EXPORTED_OUTPUTS = ("state", "wrench", "interaction_wrench", "desired_pose",
                     "actuation", "qp_status", "solve_time", "net_actuation")

@@ -18,12 +18,8 @@ from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
     LoadOverlayOf,
-    OverlayError,
 )
-
-
-class ScenarioError(ValueError):
-    """A scenario or parameters file with a bad field, name or file."""
+from drakeloop.errors import OverlayError, ScenarioError
 
 
 def _Field(default, *, unit="", minimum=None, length=None, positive=False):

@@ -24,9 +24,9 @@ from drakeloop.diagrams.contact_experiment import CONTROLLERS, DivergenceMonitor
 from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop, StartGeometry
 from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
 from drakeloop.diagrams.scenario import ROBOTS, Scenario
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
-from drakeloop.optimisation.trajectory_timing import Limits, TimedPath, TimePath
+from drakeloop.diagrams.trajectory_timing import Limits, TimedPath, TimePath
 from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 OFFSETS = np.array([[0.0, 0.0, 0.0], [0.10, 0.05, 0.10], [0.0, 0.15, 0.15],
                     [-0.05, 0.05, 0.05]])  # m, in W, from the start pose

@@ -23,9 +23,9 @@ from pydrake.multibody.inverse_kinematics import (
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.impedance_loop import StartGeometry
 from drakeloop.diagrams.scenario import ROBOTS, Scenario
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._impedance_math import DampedPseudoInverseVelocity
 from drakeloop.systems.controllers.velocity_qp_controller import VelocityQpController
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 METHODS = ("pseudo_inverse", "qp", "drake_diff_ik")
 

@@ -11,8 +11,9 @@ import copy
 import math
 import time
 
-from drakeloop.diagrams.contact_experiment import ContactExperiment, SimulationDiverged
+from drakeloop.diagrams.contact_experiment import ContactExperiment
 from drakeloop.diagrams.scenario import FindScenario, Scenario
+from drakeloop.errors import SimulationDiverged
 
 SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
 _CONFIG = {}

@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
 class FrameState(NamedTuple):

@@ -12,7 +12,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from drakeloop.logs import Log, LogError, SamplePeriod
+from drakeloop.errors import LogError
+from drakeloop.logs import (
+    Log,
+    SamplePeriod,
+)
 
 INPUTS = ("position_error", "velocity")  # order and sign: e = q_des − q, then v
 

@@ -20,7 +20,7 @@ from drakeloop.diagrams.joint_loop import (
     SimulateJointLoop,
 )
 from drakeloop.diagrams.joint_scenario import JointScenario
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.series_elastic_actuator import DEFAULTS
 
 

@@ -14,8 +14,11 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from drakeloop.learning.actuator_net.data import ActuatorSeries, Features, HistorySteps
-from drakeloop.learning.actuator_net.model import ActuatorNetModel
+from drakeloop.learning.actuator_net.data import ActuatorSeries, Features
+from drakeloop.systems.actuators.actuator_net_model import (
+    ActuatorNetModel,
+    HistorySteps,
+)
 
 
 @dataclass(frozen=True)

@@ -23,9 +23,8 @@ from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.crawler_loop import CrawlerParams, MakeCrawlerLoop, StartPose
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
+from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
-WHEEL_SPEED = 8.0  # rad/s at action ±1 (0.2 m/s at r = 2.5 cm)
-OBSERVATION_HIGH = np.array([1.0, 5.0, 0.2, 1.0])  # the observation is clipped to ±
 NOISE = dict(noise_std=[0.005, 0.02], bias_amplitude=[0.005, 0.02], bias_period=10.0)
 # The seed gives the kinds, not the sizes, of noise and tether forces: ours.
 VARIANTS = {
@@ -120,6 +119,11 @@ class CrawlerEnv(gym.Env):
         return observation, reward, False, truncated, {"velocity": true.copy()}
 
 
-for _variant in VARIANTS:
-    gym.register(id=EnvId(_variant), entry_point=CrawlerEnv,
-                 kwargs=dict(variant=_variant))
+def RegisterEnvironments() -> list[str]:
+    """Registers every variant with gymnasium as `EnvId(variant)` (again is a
+    no-op); returns the ids. Nothing registers on import."""
+    for variant in VARIANTS:
+        if EnvId(variant) not in gym.registry:
+            gym.register(id=EnvId(variant), entry_point=CrawlerEnv,
+                         kwargs=dict(variant=variant))
+    return [EnvId(variant) for variant in VARIANTS]

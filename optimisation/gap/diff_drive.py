@@ -15,7 +15,7 @@ radius, or ground speeds in m/s) and any of:
 
 Each channel's residual is scaled by its spread (the measured twist's and drive
 force's standard deviations; the runs' RMS displacement and turn) and the
-relative error is the RMS of those. Effects (`optimisation.effects.mobile`) are
+relative error is the RMS of those. Effects (`effects.mobile`) are
 chosen as in the joint workflow: greedy forward selection by the cross-validated
 error (contiguous blocks of the fitted part, or whole runs when the pose is only
 fixed at instants), with the same improvement floors and the parsimony rule; a
@@ -30,9 +30,13 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import least_squares
 
-from drakeloop.logs import CheckSignals, Log, LogError
-from drakeloop.optimisation.effects import EFFECTS
-from drakeloop.optimisation.effects.mobile import MobileEffect
+from drakeloop.effects import EFFECTS
+from drakeloop.effects.mobile import MobileEffect
+from drakeloop.errors import LogError
+from drakeloop.logs import (
+    CheckSignals,
+    Log,
+)
 from drakeloop.optimisation.gap.workflow import NO_EFFECT, GapSettings
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -161,6 +165,8 @@ def _ReadRun(scenario, log: Log) -> Run:
 
 class DiffDriveProblem:
     """The runs and the scenario's constants; which channels there are."""
+
+    space = "base"  # the effects' targets: the base (`effects.mobile`), not joints
 
     def __init__(self, scenario, logs):
         self.scenario = scenario

@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares, lsq_linear
 
-from drakeloop.optimisation.effects import Effect
+from drakeloop.diagrams.effects_overlay import EffectConfig
+from drakeloop.effects import Effect
 
 
 @dataclass
@@ -41,6 +42,12 @@ class StructureFit:
     @property
     def num_parameters(self) -> int:
         return sum(len(e.parameters) for e in self.effects)
+
+
+def Overlay(structure) -> list[EffectConfig]:
+    """The structure's effects and fitted values as overlay entries."""
+    return [EffectConfig(e.name, e.target, {k: float(v) for k, v in values.items()})
+            for e, values in zip(structure.effects, structure.values)]
 
 
 def _Apply(problem, effects, values, rows):

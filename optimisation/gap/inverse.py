@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.signal import butter, sosfiltfilt
 
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
 class Motion(NamedTuple):

@@ -14,8 +14,8 @@ what the repaired model must reproduce.
 """
 
 import numpy as np
-from scipy.optimize import least_squares
 from pydrake.trajectories import PiecewisePolynomial
+from scipy.optimize import least_squares
 
 from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
@@ -24,7 +24,8 @@ from drakeloop.diagrams.joint_loop import (
     UrdfJoints,
 )
 from drakeloop.diagrams.joint_scenario import RobotUrdf, WithEffects
-from drakeloop.logs import LogError
+from drakeloop.errors import LogError
+from drakeloop.optimisation.gap.fit import Overlay
 
 
 class _Budget(Exception):
@@ -111,7 +112,6 @@ def ReplayComparison(scenario, log, structure, problem, settings, *, heldout_spl
     """Replays the nominal and the repaired model; refines the structure's
     parameters over replays. Returns the errors, the refined values and the
     traces."""
-    from drakeloop.optimisation.gap.workflow import Overlay
     nominal = Replayer(scenario, log, [])
     fit = nominal.t < heldout_split
     held = ~fit

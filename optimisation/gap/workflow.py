@@ -19,8 +19,12 @@ import numpy as np
 
 from drakeloop.diagrams.joint_loop import UrdfJoints
 from drakeloop.diagrams.joint_scenario import EffectConfig, JointScenario, RobotUrdf
-from drakeloop.logs import CheckSignals, Log, LogError
-from drakeloop.optimisation.effects import EFFECTS, MakeEffect
+from drakeloop.effects import EFFECTS, MakeEffect
+from drakeloop.errors import LogError
+from drakeloop.logs import (
+    CheckSignals,
+    Log,
+)
 from drakeloop.optimisation.executor import MakeExecutor
 from drakeloop.optimisation.gap import fit as gapfit
 from drakeloop.optimisation.gap.inverse import (
@@ -338,11 +342,6 @@ def _EffectReport(problem, structure):
     return out
 
 
-def Overlay(structure) -> list[EffectConfig]:
-    return [EffectConfig(e.name, e.target, {k: float(v) for k, v in values.items()})
-            for e, values in zip(structure.effects, structure.values)]
-
-
 def _Where(problem, rows):
     """Localisation of the nominal model's residual."""
     residual, _ = gapfit.PredictionResidual(problem, [], [], rows)
@@ -398,7 +397,7 @@ def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
         others.append(entry)
         if settings.mode == "replay":
             others.append(dict(log=str(other.path), mode="replay")
-                          | ReplayErrors(scenario, other, Overlay(structure)))
+                          | ReplayErrors(scenario, other, gapfit.Overlay(structure)))
     where = _Where(problem, np.concatenate([fit_rows, heldout_rows]))
     report = dict(
         mode=settings.mode,
@@ -419,5 +418,5 @@ def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
         heldout_window=[float(problem.t[heldout_rows[0]]),
                         float(problem.t[heldout_rows[-1]])],
     )
-    return GapResult(report, Overlay(structure), problem, fit_rows, heldout_rows,
+    return GapResult(report, gapfit.Overlay(structure), problem, fit_rows, heldout_rows,
                      structure, replay)

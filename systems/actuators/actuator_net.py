@@ -3,9 +3,11 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drakeloop.learning.actuator_net.data import HistorySteps
-from drakeloop.learning.actuator_net.model import ActuatorNetModel
 from drakeloop.systems.actuators._command import DeclareCommandPorts, SplitCommand
+from drakeloop.systems.actuators.actuator_net_model import (
+    ActuatorNetModel,
+    HistorySteps,
+)
 
 
 class ActuatorNet(LeafSystem):

@@ -14,7 +14,7 @@ class OnnxPolicy(LeafSystem):
     With `increment`, the policy is incremental: its output is the running sum
     r ← clip(r + increment · clip(network([observation, r]), −1, 1), lo, hi)
     (r starts at 0), which the network also sees — the residual crawler
-    policy's correction (`learning.crawler.ppo`). The observation port is then
+    policy's correction (`systems.controllers.residual_step`). The observation port is then
     n_obs − n_action wide, and the input `bounds` [lo; hi] (2 n_action) gives
     the sum's bounds at each update.
 

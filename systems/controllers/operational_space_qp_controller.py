@@ -8,7 +8,6 @@ import pinocchio as pin
 import proxsuite
 from pydrake.systems.framework import LeafSystem
 
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._compiled_qp_step import CompiledQpStep, Compiler
 from drakeloop.systems.controllers._traced import (
     DeclareParameterVector,
@@ -18,6 +17,7 @@ from drakeloop.systems.controllers._traced import (
     TracedFunction,
 )
 from drakeloop.systems.controllers._warm_qp import WarmStartedQp
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 SOLVED, FALLBACK = 0.0, 1.0
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED

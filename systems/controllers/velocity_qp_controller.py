@@ -4,8 +4,8 @@ import numpy as np
 import proxsuite
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._warm_qp import WarmStartedQp
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
 class VelocityQpController(LeafSystem):

@@ -8,7 +8,8 @@ from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams import contact_experiment
 from drakeloop.diagrams import impedance_loop as dut
-from drakeloop.diagrams.scenario import Scenario, ScenarioError
+from drakeloop.diagrams.scenario import Scenario
+from drakeloop.errors import ScenarioError
 
 SHORT = 5.0  # s: contact happens near 1.2 s and settles by about 3 s
 

@@ -96,7 +96,7 @@ def test_divergence_stops_with_time_and_signal(tmp_path):
     scenario.controller.velocity_gain = [-50.0]
     loop = dut.MakeJointLoop(scenario)
     context = dut.CreateLoopContext(loop, initial_position=[0.3])
-    from drakeloop.diagrams.contact_experiment import SimulationDiverged
+    from drakeloop.errors import SimulationDiverged
     with pytest.raises(SimulationDiverged) as error:
         dut.SimulateJointLoop(loop, context, 10.0)
     assert "measured_state" in str(error.value)

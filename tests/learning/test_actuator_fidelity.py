@@ -9,10 +9,10 @@ import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.actuator_excitation import ExciteJoints
+from drakeloop.diagrams.excitation import Mixed
 from drakeloop.diagrams.joint_scenario import LoadJointScenario
-from drakeloop.diagrams.scenario import ScenarioError
+from drakeloop.errors import ScenarioError
 from drakeloop.learning.actuator_net.data import JointSeries
-from drakeloop.learning.actuator_net.excitation import Mixed
 from drakeloop.learning.actuator_net.fidelity import CompareActuators
 from drakeloop.learning.actuator_net.train import Train, TrainSettings
 from drakeloop.logs import ReadLog, WriteLog

@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 
 from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
-from drakeloop.learning.actuator_net import data, model as model_io
+from drakeloop.learning.actuator_net import data
 from drakeloop.learning.actuator_net.train import (
     Evaluate,
     FitLinearPd,
     Train,
     TrainSettings,
 )
+from drakeloop.systems.actuators import actuator_net_model as model_io
 from drakeloop.systems.actuators.actuator_net import ActuatorNet
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
@@ -60,9 +61,9 @@ def test_same_seed_same_weights(sea_log):
 
 
 def test_history_in_seconds_needs_whole_samples():
-    assert data.HistorySteps((0.0, 0.01, 0.02), 0.0025) == [0, 4, 8]
+    assert model_io.HistorySteps((0.0, 0.01, 0.02), 0.0025) == [0, 4, 8]
     with pytest.raises(ValueError, match="not a whole number"):
-        data.HistorySteps((0.0, 0.003), 0.0025)
+        model_io.HistorySteps((0.0, 0.003), 0.0025)
 
 
 def _Block(model, n=2):

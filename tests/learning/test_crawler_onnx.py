@@ -12,14 +12,14 @@ from pydrake.systems.analysis import Simulator
 from drakeloop.diagrams.crawler_loop import StartPose
 from drakeloop.diagrams.crawler_policy_loop import MakeCrawlerPolicyLoop
 from drakeloop.learning.crawler.env import CrawlerEnv
+from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.features import ScaledObservation
-from drakeloop.learning.crawler.ppo import (
+from drakeloop.learning.crawler.policy import Policy
+from drakeloop.learning.crawler.residual import MakeEnv
+from drakeloop.systems.controllers.residual_step import (
     RESIDUAL_INCREMENT,
     Accumulate,
     CorrectionBounds,
-    ExportOnnx,
-    MakeEnv,
-    Policy,
 )
 
 

@@ -7,16 +7,16 @@ import numpy as np
 import pytest
 
 from drakeloop.cli import main
+from drakeloop.learning.crawler.checkpoints import StepsToReward
 from drakeloop.learning.crawler.env import CrawlerEnv
-from drakeloop.learning.crawler.ppo import (
+from drakeloop.learning.crawler.evaluation import MeanReward
+from drakeloop.learning.crawler.policy import Policy
+from drakeloop.learning.crawler.residual import ResidualIvk
+from drakeloop.learning.crawler.train import Train
+from drakeloop.systems.controllers.residual_step import (
     RESIDUAL_INCREMENT,
     RESIDUAL_SCALE,
     IvkAction,
-    MeanReward,
-    Policy,
-    ResidualIvk,
-    StepsToReward,
-    Train,
 )
 
 

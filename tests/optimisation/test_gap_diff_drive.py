@@ -12,15 +12,21 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.cli import main
 from drakeloop.diagrams.crawler_log import DriveCrawler
-from drakeloop.diagrams.effects_overlay import LoadEffectsOverlay
 from drakeloop.diagrams.diff_drive_scenario import (
     DiffDriveScenario,
     LoadDiffDriveScenario,
 )
+from drakeloop.diagrams.effects_overlay import LoadEffectsOverlay
+from drakeloop.effects import EFFECTS
+from drakeloop.effects.mobile import MobileEffect
+from drakeloop.errors import LogError
 from drakeloop.learning.crawler.env import VARIANTS
-from drakeloop.logs import ColumnSpec, Log, LogError, ReadLog, WriteLog
-from drakeloop.optimisation.effects import EFFECTS
-from drakeloop.optimisation.effects.mobile import MobileEffect
+from drakeloop.logs import (
+    ColumnSpec,
+    Log,
+    ReadLog,
+    WriteLog,
+)
 from drakeloop.optimisation.gap import diff_drive as dut
 from drakeloop.optimisation.gap.workflow import NO_EFFECT
 

@@ -15,9 +15,9 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
 from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
+from drakeloop.effects import EFFECTS
+from drakeloop.effects.mobile import MobileEffect
 from drakeloop.logs import ReadLog
-from drakeloop.optimisation.effects import EFFECTS
-from drakeloop.optimisation.effects.mobile import MobileEffect
 from drakeloop.optimisation.gap import workflow as dut
 
 JOINT = "stand_joint"

@@ -9,7 +9,6 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drakeloop.assets import FindAsset
 from drakeloop.optimisation.qp_crosscheck import CrossCheck
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers._compiled_qp_step import Compiler
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     FALLBACK,
@@ -17,6 +16,7 @@ from drakeloop.systems.controllers.operational_space_qp_controller import (
     OperationalSpaceQpController,
     QpWeights,
 )
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 URDF = FindAsset("arm6/arm6.urdf")
 Q = np.array([0.3, -1.1, 1.4, -1.6, -1.5, 0.2])

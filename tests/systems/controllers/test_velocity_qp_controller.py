@@ -6,8 +6,8 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import Scenario
 from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk, DrakeDiffIk
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
 from drakeloop.systems.controllers.velocity_qp_controller import VelocityQpController
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 Q = np.array([0.3, -1.1, 1.4, -1.6, -1.5, 0.2])
 H = 0.002

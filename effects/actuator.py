@@ -3,7 +3,7 @@
 import numpy as np
 from scipy.signal import lfilter
 
-from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
+from drakeloop.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.systems.effects.actuator_delay import ActuatorDelay as ActuatorDelayBlock
 from drakeloop.systems.effects.effort_limit import EffortLimit
 from drakeloop.systems.effects.first_order_lag import FirstOrderLag

@@ -8,14 +8,14 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 
 from drakeloop.assets import FindAsset
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
-from drakeloop.optimisation.trajectory_timing import (
+from drakeloop.diagrams.trajectory_timing import (
     CheckLimits,
     DrakeToppraDuration,
     Limits,
     TimePath,
     TimingError,
 )
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 URDF = FindAsset("arm6/arm6.urdf")
 WAYPOINTS = np.array([[0.0, -1.2, 1.5, -1.5, -1.57, 0.0],

@@ -5,21 +5,21 @@
 the workflow then tries it with the others without changes.
 """
 
-from drakeloop.optimisation.effects.actuator import (
+from drakeloop.effects.actuator import (
     ActuatorDelay,
     ActuatorLag,
     EffortSaturation,
 )
-from drakeloop.optimisation.effects.base import Effect, Parameter, Unit
-from drakeloop.optimisation.effects.friction import (
+from drakeloop.effects.base import Effect, Parameter, Unit
+from drakeloop.effects.friction import (
     CoulombFriction,
     StribeckFriction,
     ViscousFriction,
 )
-from drakeloop.optimisation.effects.inertial import PayloadMass
-from drakeloop.optimisation.effects.mobile import MOBILE_EFFECTS
-from drakeloop.optimisation.effects.offsets import EffortOffset, SensorBias
-from drakeloop.optimisation.effects.transmission import Backlash, JointElasticity
+from drakeloop.effects.inertial import PayloadMass
+from drakeloop.effects.mobile import MOBILE_EFFECTS
+from drakeloop.effects.offsets import EffortOffset, SensorBias
+from drakeloop.effects.transmission import Backlash, JointElasticity
 
 EFFECTS: dict[str, type[Effect]] = {}
 

@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
 from scipy.signal import bilinear, lfilter
 
-from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
+from drakeloop.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact

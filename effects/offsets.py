@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drakeloop.optimisation.effects.base import (
+from drakeloop.effects.base import (
     ContextSetter,
     Effect,
     JointColumn,

@@ -3,11 +3,11 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drakeloop.learning.crawler.ppo import CorrectionBounds
+from drakeloop.systems.controllers.residual_step import CorrectionBounds
 
 
 class CorrectionBoundsSystem(LeafSystem):
-    """Command [v, ω] → [r_lo; r_hi] (4), `ppo.CorrectionBounds`: the bounds of
+    """Command [v, ω] → [r_lo; r_hi] (4), `residual_step.CorrectionBounds`: the bounds of
     the residual policy's running sum (an `OnnxPolicy`'s `bounds` input).
 
     .. pydrake_system::

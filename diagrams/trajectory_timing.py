@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from drakeloop.optimisation.robot_dynamics import PinocchioRobot
+from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
 class TimingError(RuntimeError):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from drakeloop.optimisation.effects.base import (
+from drakeloop.effects.base import (
     ContextSetter,
     Effect,
     JointColumn,

@@ -1,5 +1,5 @@
 """Effects on a differential-drive base, for the gap workflow's diff-drive mode
-(`optimisation.gap.diff_drive`): slip between the wheels and the ground, and
+(`drakeloop.optimisation.gap.diff_drive`, whose problem has `space = "base"`): slip between the wheels and the ground, and
 forces the wheels must overcome (a tether, rolling resistance, an unmodelled
 payload).
 
@@ -13,7 +13,7 @@ Two hooks, on the problem's arrays of one run:
 
 import numpy as np
 
-from drakeloop.optimisation.effects.base import Effect, Parameter
+from drakeloop.effects.base import Effect, Parameter
 
 BASE = "base"
 
@@ -24,8 +24,7 @@ class MobileEffect(Effect):
 
     @classmethod
     def Targets(cls, problem):
-        from drakeloop.optimisation.gap.diff_drive import DiffDriveProblem
-        if not isinstance(problem, DiffDriveProblem) or not cls.Applies(problem):
+        if getattr(problem, "space", "joint") != BASE or not cls.Applies(problem):
             return []
         return [BASE]
 

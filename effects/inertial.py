@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 
-from drakeloop.optimisation.effects.base import ContextSetter, Effect, Parameter
+from drakeloop.effects.base import ContextSetter, Effect, Parameter
 
 
 class PayloadMass(Effect):

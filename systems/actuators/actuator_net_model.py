@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from drakeloop.errors import ModelFileError
+
 FORMAT = "drakeloop-actuator-net/1"
 METADATA_KEYS = {"format", "sample_period", "history", "inputs", "sign_convention",
                  "units", "effort_limit", "hidden", "activation", "input_mean",
@@ -18,8 +20,16 @@ METADATA_KEYS = {"format", "sample_period", "history", "inputs", "sign_conventio
                  "validation_rms", "logs", "seed", "epochs"}
 
 
-class ModelFileError(ValueError):
-    """A model folder that is not a drakeloop actuator net."""
+def HistorySteps(history_s, period) -> list[int]:
+    """History delays in samples; refuses delays that are not whole samples."""
+    steps = []
+    for d in history_s:
+        k = d / period
+        if abs(k - round(k)) > 1e-3:
+            raise ValueError(f"history delay {d} s is not a whole number of "
+                             f"{period:g} s samples")
+        steps.append(int(round(k)))
+    return steps
 
 
 def Softsign(x):

@@ -1,0 +1,137 @@
+"""PPO velocity control of the crawler with Stable-Baselines3 (crawler seed,
+section 4.4): training, resumable from the latest checkpoint.
+
+Defaults from the seed's appendix B: an actor-critic MLP of [256, 256, 128] ReLU
+units, GAE λ 0.95, learning rate 1e-3, clip 0.2, no entropy bonus, gradient norm
+1.0, 8 epochs per update; the discount is ours (`GAMMA`). The seed's horizon of
+32 steps suits its 1024 parallel actors; with a few CPU workers we collect 512
+steps per worker per update. Observations are scaled to the units of their range
+(`features.ScaledObservation`, inside the network).
+"""
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.errors import InputError
+from drakeloop.learning.crawler.checkpoints import Checkpoints, LastWallTime
+from drakeloop.learning.crawler.export import ExportOnnx
+from drakeloop.learning.crawler.residual import MakeEnv
+
+# Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
+# ±1 wheel actions: measured over 20k steps in the ideal variant (γ 0.99, a
+# constant learning rate), the deterministic policy's reward on five held
+# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at
+# 1. For the residual that is 0.09 of the wheel range after its scale.
+LOG_STD = -1.0
+# The discount (ours, not the seed's 0.99): an action moves the velocity
+# within a few steps, and a 10-step horizon keeps the advantages' variance
+# low. Measured, plain PPO in the ideal variant: mean rollout reward at 80k
+# steps 0.29 at γ 0.9, 0.15 at 0.99.
+GAMMA = 0.9
+LEARNING_RATE = 1e-3
+PPO_DEFAULTS = dict(learning_rate=LEARNING_RATE, n_steps=512, batch_size=256,
+                    n_epochs=8, gamma=GAMMA, gae_lambda=0.95, clip_range=0.2,
+                    ent_coef=0.0, max_grad_norm=1.0)
+# The learning rate's schedules over a run. "linear" (the default) decays it to
+# 0 at the run's last step; at the seed's constant 1e-3 plain PPO in the ideal
+# variant tracked best at 100k steps of the checkpoints from 100k to 240k (its
+# exploration std had shrunk to e^−2.6; e^−3.6 at 240k): the sum of the two
+# RMSEs relative to IVK's on a 5 × 5 grid was 2.7 at 100k and 4.1–5.3 from 140k
+# to 240k, where a linear decay over 160k steps ended at 2.07, its best.
+LEARNING_RATE_SCHEDULES = ("linear", "constant")
+
+
+def LinearDecay(initial: float):
+    """An SB3 schedule: `initial` × the fraction of the run still to go (SB3's
+    `LinearSchedule(initial, 0, 1)` up to rounding; written out so that the
+    README's runs, made with this one, reproduce bit for bit)."""
+    def Rate(progress_remaining: float) -> float:
+        return progress_remaining * initial
+    return Rate
+
+
+def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
+          gamma=None, learning_rate="linear", checkpoint_every=10_000, progress=None):
+    """Trains (or resumes from the latest checkpoint in `out`, with its
+    settings) to `steps` total environment steps (`gamma` None: `GAMMA`;
+    `learning_rate`: one of `LEARNING_RATE_SCHEDULES`, the linear one over
+    `steps`, so a run resumed with more steps goes on at a higher rate);
+    writes `policy.zip`, `policy.json`, `policy.onnx` and, row by row,
+    `training.csv` (steps, wall time, mean reward per rollout).
+    Resuming drops the rows past the checkpoint it resumes from (those
+    rollouts are run again)."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from drakeloop.learning.crawler.features import ScaledObservation
+    if learning_rate not in LEARNING_RATE_SCHEDULES:
+        raise InputError(f"learning_rate '{learning_rate}': known are "
+                         f"{LEARNING_RATE_SCHEDULES}")
+    torch.set_num_threads(1)  # the network is small; the simulator is the cost
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    vec = make_vec_env(MakeEnv, n_envs=workers, seed=seed,
+                       env_kwargs=dict(variant=variant, residual=residual),
+                       vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    checkpoints = Checkpoints(out)
+    if checkpoints:
+        model = PPO.load(checkpoints[-1], env=vec)
+        log = out / "training.csv"
+        if log.exists():
+            rows = log.read_text().strip().splitlines()
+            kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
+            log.write_text("\n".join([rows[0], *kept]) + "\n")
+    else:
+        settings = PPO_DEFAULTS | ({} if gamma is None else dict(gamma=gamma))
+        if learning_rate == "linear":
+            settings["learning_rate"] = LinearDecay(LEARNING_RATE)
+        model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
+            net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
+            features_extractor_class=ScaledObservation,
+            log_std_init=LOG_STD), **settings)
+
+    class Progress(BaseCallback):
+        """Reports the step count, and appends one row per rollout to
+        `training.csv`: total steps, wall seconds, the rollout's mean reward."""
+
+        def _on_training_start(self):
+            self._rewards, self._start = [], time.perf_counter()
+            self._file = out / "training.csv"
+            if not self._file.exists():
+                self._file.write_text("steps,wall_s,mean_reward\n")
+            self._wall0 = LastWallTime(self._file)
+
+        def _on_step(self):
+            self._rewards.append(float(np.mean(self.locals["rewards"])))
+            if progress is not None:
+                progress(self.num_timesteps)
+            return True
+
+        def _on_rollout_end(self):
+            wall = self._wall0 + time.perf_counter() - self._start
+            with self._file.open("a") as f:
+                f.write(f"{self.num_timesteps},{wall:.1f},"
+                        f"{np.mean(self._rewards):.5f}\n")
+            self._rewards = []
+
+    done = model.num_timesteps
+    if steps > done:
+        model.learn(steps - done, reset_num_timesteps=False, callback=[
+            CheckpointCallback(max(checkpoint_every // workers, 1),
+                               str(out / "checkpoints"), name_prefix="ppo"),
+            Progress()])
+    vec.close()
+    model.save(out / "policy.zip")
+    (out / "policy.json").write_text(json.dumps(dict(
+        variant=variant, residual=residual, steps=int(model.num_timesteps),
+        seed=seed, gamma=model.gamma,
+        learning_rate="linear" if callable(model.learning_rate) else "constant"),
+        indent=2))
+    ExportOnnx(model, out / "policy.onnx")
+    return model
