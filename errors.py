@@ -1,8 +1,9 @@
 """The errors drakeloop raises on purpose, in one place.
 
-`InputError` and its subclasses are the user's to fix: a file, field, column or
-value at fault, named in the message. The CLI prints them as one line and exits 2.
-Anything else escaping a verb is a bug of ours and keeps its traceback (exit 1).
+`USER_ERRORS` are the user's to fix: a file, field, column or value at fault,
+named in the message (`InputError` and its subclasses; a missing input file; an
+output that exists). The CLI prints them as one line and exits 2. Anything else
+escaping a verb is a bug of ours and keeps its traceback (exit 1).
 """
 
 
@@ -26,8 +27,11 @@ class ModelFileError(InputError):
     """A model folder that is not a drakeloop actuator net."""
 
 
-class OutputExists(InputError):
-    """An output path that holds earlier results (refused without --force)."""
+class OutputExists(FileExistsError):
+    """An output path that holds earlier results; nothing is overwritten."""
+
+
+USER_ERRORS = (InputError, FileNotFoundError, FileExistsError)
 
 
 class SimulationDiverged(RuntimeError):

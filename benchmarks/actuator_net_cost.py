@@ -10,7 +10,6 @@ simulated second of the arm6 joint diagram with its six joints driven by that
     .venv/bin/python benchmarks/actuator_net_cost.py
 """
 
-import copy
 import tempfile
 import time
 
@@ -22,7 +21,7 @@ from drakeloop.diagrams.joint_loop import (
     MultisineReference,
     SimulateJointLoop,
 )
-from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.learning.actuator_net.data import ActuatorSeries
 from drakeloop.learning.actuator_net.train import Train, TrainSettings
 
@@ -52,16 +51,13 @@ def main():
           f"({model.epochs} epochs to the best; validation RMS "
           f"{model.validation_rms:.3g} N·m)")
     folder = model.Save(tempfile.mkdtemp(prefix="actuator_net_"))
-    arm = LoadJointScenario(FindAsset("scenarios/arm6_joints.yaml"))
-    arm.duration = 5.0
-    arm.time_step = 0.0005
-    arm.controller_period = 0.0025
+    arm = LoadSetup(FindAsset("scenarios/arm6_joints.yaml"), overrides=[
+        "duration=5.0", "time_step=0.0005", "controller_period=0.0025"])
     costs = {}
     for kind in ("ideal", "net"):
-        scenario = copy.deepcopy(arm)
-        scenario.actuator.kind = kind
-        scenario.actuator.model = str(folder)
-        scenario.actuator.parameters = dict(kp=50.0, kd=3.0) if kind == "ideal" else {}
+        scenario = WithOverrides(arm, {
+            "actuator.kind": kind, "actuator.model": str(folder),
+            "actuator.parameters": dict(kp=50.0, kd=3.0) if kind == "ideal" else {}})
         costs[kind] = _SecondsPerSimSecond(scenario)
         print(f"arm6, six joints, {kind:5s} actuators: {costs[kind]:.3f} s per "
               f"simulated second")

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.replay import Replayer
 from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
@@ -31,7 +31,7 @@ def _Time(fn, repeats=1):
 
 
 def main():
-    scenario = LoadJointScenario(FindAsset("scenarios/emps.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/emps.yaml"))
     log = ReadLog(DATA / "DATA_EMPS.mat", FindAsset("sidecars/emps.yaml"))
     replayer = Replayer(scenario, log, [])
     replay = _Time(lambda: replayer.Run({}), repeats=3)
@@ -48,7 +48,7 @@ def main():
         one, two = [s for m, w, s in rows if m == mode]
         print(f"{mode} mode: 1 worker / 2 workers = {one / two:.2f}")
     # Where parallel candidate fits pay: seven joints, 70 candidates a round.
-    kuka = LoadJointScenario(FindAsset("scenarios/kuka_lwr4.yaml"))
+    kuka = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
     sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
     logs = [ReadLog(DATA.parent / "kuka_lwr4" / f"measurements_{i}.npz", sidecar)
             for i in (1, 2)]

@@ -19,8 +19,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
-from drakeloop.diagrams.scenario import Scenario
 
 SETTLE, ROUND, ROUNDS = 3.0, 1.0, 5
 
@@ -33,7 +33,7 @@ def _Timed(simulator, duration):
 
 
 def _SettledLoop(fused):
-    diagram = MakeImpedanceLoop(Scenario(fused_controller=fused))
+    diagram = MakeImpedanceLoop(ContactStation(fused_controller=fused))
     simulator = Simulator(diagram)
     simulator.AdvanceTo(SETTLE)
     return diagram, simulator
@@ -41,7 +41,7 @@ def _SettledLoop(fused):
 
 def _PlantAndServo(settled_diagram, settled_context):
     builder = DiagramBuilder()
-    station = AddArmStation(builder, Scenario())
+    station = AddArmStation(builder, ContactStation())
     hold = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
     builder.Connect(hold.get_output_port(),
                     station.servo.GetInputPort("velocity_command"))

@@ -21,8 +21,8 @@ import numpy as np
 import proxsuite
 
 from drakeloop.diagrams.contact_experiment import RunContact1d
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
-from drakeloop.diagrams.scenario import Scenario
 from drakeloop.optimisation.qp_crosscheck import SolveWith
 
 
@@ -40,7 +40,7 @@ def _Controller(scenario, compiled):
 
 
 def main():
-    scenario = Scenario(duration=4.0)
+    scenario = ContactStation(duration=4.0)
     start = time.perf_counter()
     run = RunContact1d(scenario, controller="qp")
     wall = time.perf_counter() - start

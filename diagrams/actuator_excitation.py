@@ -14,12 +14,12 @@ from drakeloop.diagrams.joint_loop import (
     SimulateJointLoop,
     UrdfJoints,
 )
-from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
+from drakeloop.diagrams.joint_station import JointStation, RobotUrdf
 from drakeloop.errors import ScenarioError
 from drakeloop.logs import ColumnSpec
 
 
-def ExcitationReference(scenario: JointScenario, n: int, *, programme="mixed",
+def ExcitationReference(scenario: JointStation, n: int, *, programme="mixed",
                         duration=120.0, rate=400.0, seed=0,
                         amplitude=0.5) -> PiecewisePolynomial:
     """Per joint, `programme` about `reference.offset` with `amplitude` ×
@@ -45,7 +45,7 @@ def SetInitialActuatorState(loop, context, q0):
         actuator.SetMotorPosition(actuator.GetMyMutableContextFromRoot(context), q0)
 
 
-def ExciteJoints(scenario: JointScenario, *, programme="mixed", duration=120.0,
+def ExciteJoints(scenario: JointStation, *, programme="mixed", duration=120.0,
                  rate=400.0, seed=0, amplitude=0.5):
     """Runs the excitation and returns (table, columns) sampled at `rate`, with
     `<joint>/position_command`, `position`, `velocity` and `effort` per joint.

@@ -17,6 +17,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.excitation import DisturbancePulses, Programme
+from drakeloop.errors import InputError
 from drakeloop.logs import ColumnSpec
 from drakeloop.systems.actuators.dc_motor import DcMotor
 from drakeloop.systems.actuators.ideal_actuator import IdealActuator
@@ -37,7 +38,7 @@ def MakeActuator(kind: str, period: float, **parameters):
         return DcMotor(1, **parameters)
     if kind == "sea":
         return SeriesElasticActuator(1, period, **parameters)
-    raise ValueError(f"unknown actuator '{kind}'; known: {ACTUATORS}")
+    raise InputError(f"unknown actuator '{kind}'; known: {ACTUATORS}")
 
 
 def CollectStandLog(actuator, *, programme="gait", duration=240.0, rate=400.0,

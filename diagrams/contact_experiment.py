@@ -19,9 +19,9 @@ from drakeloop.diagrams.contact_metrics import (
     ContactMetrics,
     CostWeights,
 )
+from drakeloop.diagrams.contact_station import ROBOTS, ContactStation
 from drakeloop.diagrams.impedance_loop import ApplyEffects, MakeImpedanceLoop
-from drakeloop.diagrams.scenario import ROBOTS, Scenario
-from drakeloop.errors import SimulationDiverged
+from drakeloop.errors import InputError, SimulationDiverged
 from drakeloop.logs import ColumnSpec
 from drakeloop.systems.arm_kinematics import ArmKinematics
 
@@ -98,10 +98,10 @@ class ContactExperiment:
         meshcat: drawn and recorded there if given (the caller publishes).
     """
 
-    def __init__(self, scenario: Scenario, controller: str = "impedance", *,
+    def __init__(self, scenario: ContactStation, controller: str = "impedance", *,
                  meshcat=None):
         if controller not in CONTROLLERS:
-            raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
+            raise InputError(f"controller '{controller}': known are {CONTROLLERS}")
         from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
         make = MakeImpedanceLoop if controller == "impedance" else MakeQpContactLoop
         self.scenario, self.controller, self._meshcat = scenario, controller, meshcat
@@ -126,11 +126,11 @@ class ContactExperiment:
         of `context`."""
         unknown = set(gains) - set(TUNABLE[self.controller])
         if unknown:
-            raise ValueError(f"not tunable for '{self.controller}': {sorted(unknown)}; "
+            raise InputError(f"not tunable for '{self.controller}': {sorted(unknown)}; "
                              f"tunable: {TUNABLE[self.controller]}")
         if self.controller == "impedance":
             if not self._loop.HasSubsystemNamed("controller"):
-                raise ValueError("gains are set on the fused impedance controller: "
+                raise InputError("gains are set on the fused impedance controller: "
                                  "the scenario needs fused_controller: true")
             controller = self._loop.GetSubsystemByName("controller")
             controller.SetGains(controller.GetMyMutableContextFromRoot(context), **gains)
@@ -187,7 +187,7 @@ class ContactExperiment:
         return Contact1dRun(log, columns, metrics, ContactCost(metrics, weights))
 
 
-def RunContact1d(scenario: Scenario, *, meshcat=None,
+def RunContact1d(scenario: ContactStation, *, meshcat=None,
                  weights: CostWeights = CostWeights(),
                  progress: Callable[[float], None] | None = None,
                  controller: str = "impedance") -> Contact1dRun:

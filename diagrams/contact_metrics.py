@@ -6,6 +6,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
+from drakeloop.errors import InputError
+
 
 @dataclass(frozen=True)
 class ContactMetrics:
@@ -43,7 +45,7 @@ class CostWeights:
     def __post_init__(self):
         for name, value in asdict(self).items():
             if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"CostWeights.{name} must be finite and >= 0, "
+                raise InputError(f"CostWeights.{name} must be finite and >= 0, "
                                  f"got {value}")
 
 

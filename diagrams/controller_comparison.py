@@ -11,9 +11,14 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from drakeloop.diagrams.contact_experiment import CONTROLLERS, Contact1dRun, RunContact1d
-from drakeloop.diagrams.scenario import Scenario
+from drakeloop.diagrams.contact_experiment import (
+    CONTROLLERS,
+    Contact1dRun,
+    RunContact1d,
+)
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.tracking_experiment import RunTracking, TrackingRun
+from drakeloop.errors import InputError
 
 
 class ControllerResult(NamedTuple):
@@ -34,12 +39,12 @@ class ControllerResult(NamedTuple):
         return row
 
 
-def CompareControllers(scenario: Scenario, controllers=CONTROLLERS, *,
+def CompareControllers(scenario: ContactStation, controllers=CONTROLLERS, *,
                        progress: Callable[[str], None] | None = None
                        ) -> dict[str, ControllerResult]:
     unknown = [c for c in controllers if c not in CONTROLLERS]
     if unknown:
-        raise ValueError(f"--controllers: unknown {unknown}; known are {CONTROLLERS}")
+        raise InputError(f"--controllers: unknown {unknown}; known are {CONTROLLERS}")
     results = {}
     for name in controllers:
         if progress is not None:

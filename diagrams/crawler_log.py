@@ -5,7 +5,7 @@ recorder would hold, for the gap workflow's diff-drive mode
 The crawler follows a programme of commands under IVK (a new random [v, ω] every
 `hold` seconds); every control period the log takes the wheel speeds and torques
 (encoders, motor currents), the velocity sensor's [v̂, ω̂] and the pose in the
-surface plane (`diagrams.diff_drive_scenario`: on the wall e1 up, e2 = −y).
+surface plane (`diagrams.diff_drive_base`: on the wall e1 up, e2 = −y).
 """
 
 from pathlib import Path
@@ -15,7 +15,8 @@ import pandas as pd
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.crawler_loop import WHEELS, CrawlerParams, MakeCrawlerLoop
+from drakeloop.diagrams.crawler_loop import WHEELS, CrawlerStation, MakeCrawlerLoop
+from drakeloop.errors import InputError
 from drakeloop.logs import ColumnSpec, WriteLog
 
 COLUMNS = {
@@ -38,12 +39,12 @@ def PlaneAxes(surface: str) -> np.ndarray:
     return np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
 
-def DriveCrawler(params: CrawlerParams, path, *, duration=120.0, hold=3.0,
+def DriveCrawler(params: CrawlerStation, path, *, duration=120.0, hold=3.0,
                  max_speed=0.15, max_turn=0.6, seed=0) -> Path:
     """Simulates `duration` s of random commands and writes the log to `path`
     (.csv or .parquet, with its sidecar); returns the path."""
     if duration < 2 * hold:
-        raise ValueError(f"duration {duration} s: at least two commands of {hold} s")
+        raise InputError(f"duration {duration} s: at least two commands of {hold} s")
     loop = MakeCrawlerLoop(params)
     diagram, plant = loop.diagram, loop.plant
     simulator = Simulator(diagram)

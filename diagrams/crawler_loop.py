@@ -29,6 +29,8 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Gain, MatrixGain, RandomSource
 
 from drakeloop.assets import FindAsset
+from drakeloop.diagrams.scenario_fields import CheckFields
+from drakeloop.errors import InputError, ScenarioError
 from drakeloop.systems.actuators.wheel_velocity_servo import (
     SetServoGains,
     WheelVelocityServo,
@@ -46,8 +48,13 @@ SURFACES = ("floor", "wall")
 WHEELS = ("left_wheel", "right_wheel", "caster_wheel")
 
 
-@dataclass
-class CrawlerParams:
+@dataclass(frozen=True)
+class CrawlerStation:
+    """The magnetic crawler on a floor or a wall, its tether, its velocity
+    sensor's noise: one kind of scenario (`diagrams.scenario`, YAML tag
+    `!CrawlerStation`; the six variants of the crawler seed are the files
+    `assets/scenarios/crawler_<variant>.yaml`)."""
+
     surface: str = "floor"
     friction: float = 0.8  # wheel on steel
     adhesion: float = 135.0  # N per wheel
@@ -70,6 +77,27 @@ class CrawlerParams:
     sap_near_rigid_threshold: float = 0.1
 
 
+def ValidateCrawlerStation(params: CrawlerStation) -> None:
+    """Raises `ScenarioError` naming the first bad field."""
+    CheckFields(params)
+    if params.surface not in SURFACES:
+        raise ScenarioError(f"surface '{params.surface}': use one of {SURFACES}")
+    if params.tether and params.tether not in MODES:
+        raise ScenarioError(f"tether '{params.tether}': use '' or one of {MODES}")
+    for name, length in (("tether_anchor", 3), ("noise_std", 2),
+                         ("bias_amplitude", 2)):
+        if len(getattr(params, name)) != length:
+            raise ScenarioError(f"{name} must have {length} entries, got "
+                                f"{len(getattr(params, name))}")
+    for name in ("bias_period", "control_period", "time_step"):
+        if not getattr(params, name) > 0:
+            raise ScenarioError(f"{name} must be > 0 (s), got {getattr(params, name)}")
+    for name in ("friction", "adhesion", "tether_force", "servo_integral_limit",
+                 "sap_near_rigid_threshold"):
+        if getattr(params, name) < 0:
+            raise ScenarioError(f"{name} must be >= 0, got {getattr(params, name)}")
+
+
 class CrawlerLoop(NamedTuple):
     diagram: Diagram
     plant: object
@@ -78,7 +106,7 @@ class CrawlerLoop(NamedTuple):
 
 def _Surface(plant, params):
     if params.surface not in SURFACES:
-        raise ValueError(f"surface '{params.surface}': use one of {SURFACES}")
+        raise InputError(f"surface '{params.surface}': use one of {SURFACES}")
     friction = CoulombFriction(params.friction, params.friction)
     if params.surface == "floor":
         X_WS, normal = RigidTransform(), np.array([0.0, 0.0, 1.0])
@@ -103,13 +131,13 @@ def StartPose(params, heading=0.0) -> RigidTransform:
                           [height, 0.0, 1.0])
 
 
-def MakeCrawlerLoop(params: CrawlerParams = CrawlerParams(), *,
+def MakeCrawlerLoop(params: CrawlerStation = CrawlerStation(), *,
                     wheel_speed_input=False) -> CrawlerLoop:
     """Input `command` [v, ω] (through IVK), or `wheel_speed_command` (2, rad/s)
     when `wheel_speed_input`; outputs `measured_velocity` [v̂, ω̂], `velocity`
     (true [v, ω]), `state` (the plant's)."""
     if params.tether and params.tether not in MODES:
-        raise ValueError(f"tether '{params.tether}': use '' or one of {MODES}")
+        raise InputError(f"tether '{params.tether}': use '' or one of {MODES}")
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=params.time_step, contact_model="point",

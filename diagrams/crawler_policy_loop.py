@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, Multiplexer, PassThrough, Saturation
 
-from drakeloop.diagrams.crawler_loop import CrawlerLoop, CrawlerParams, MakeCrawlerLoop
+from drakeloop.diagrams.crawler_loop import CrawlerLoop, CrawlerStation, MakeCrawlerLoop
 from drakeloop.systems.controllers.correction_bounds_system import (
     CorrectionBoundsSystem,
 )
@@ -46,7 +46,7 @@ class CrawlerPolicyLoop(NamedTuple):
     policy: OnnxPolicy
 
 
-def MakeCrawlerPolicyLoop(params: CrawlerParams, policy_dir) -> CrawlerPolicyLoop:
+def MakeCrawlerPolicyLoop(params: CrawlerStation, policy_dir) -> CrawlerPolicyLoop:
     """Input `command` [v, ω]; outputs `measured_velocity`, `velocity` (true),
     `state`, `wheel_speed_command` (rad/s). `policy_dir` holds `policy.onnx`
     and `policy.json` (`drakeloop crawler train` writes both)."""

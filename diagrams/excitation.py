@@ -7,6 +7,8 @@ adding disturbance": `GaitLike` plus `DisturbancePulses` is that programme.
 
 import numpy as np
 
+from drakeloop.errors import InputError
+
 
 def _Time(duration, rate):
     return np.arange(0.0, duration, 1.0 / rate)
@@ -85,7 +87,7 @@ def Programme(name, duration, rate, rng, offset=0.0, amplitude=None):
         return GaitLike(duration, rate, rng, offset=offset, **scale)
     if name == "mixed":
         return Mixed(duration, rate, rng, offset=offset, **scale)
-    raise ValueError(f"unknown programme '{name}'; known: {PROGRAMMES}")
+    raise InputError(f"unknown programme '{name}'; known: {PROGRAMMES}")
 
 
 def Mixed(duration, rate, rng, *, amplitude=0.4, offset=0.0, blocks=8):

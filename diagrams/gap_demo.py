@@ -11,7 +11,8 @@ from typing import NamedTuple
 import numpy as np
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
+from drakeloop.diagrams.joint_station import EffectConfig
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
 
 SCENARIO = "scenarios/arm6_joints.yaml"
@@ -38,7 +39,7 @@ def HiddenFriction(seed: int) -> list[EffectConfig]:
 def MakeDemoLog(out: Path, seed: int = 0) -> Demo:
     """Writes `measured/arm6.parquet` (and its sidecar) under `out`."""
     path = Path(FindAsset(SCENARIO))
-    scenario = LoadJointScenario(path)
+    scenario = LoadSetup(path)
     hidden = HiddenFriction(seed)
     log = WriteSyntheticLog(Path(out) / "measured" / "arm6.parquet", scenario,
                             hidden, noise=SensorNoise(position=2e-5, effort=0.05),

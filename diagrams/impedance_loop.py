@@ -4,7 +4,7 @@
                             ▲                    │                 │
                             └────── state ───────┴──── wrench ◄────┘
 
-`MakeImpedanceLoop` builds it from a `Scenario`, with the controller either fused
+`MakeImpedanceLoop` builds it from a `ContactStation`, with the controller either fused
 (`CartesianImpedanceController`, one callback) or wired up from its blocks.
 """
 
@@ -37,15 +37,15 @@ from pydrake.systems.primitives import Adder, Gain, RandomSource, ZeroOrderHold
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.effect_parts import EffectParts
-from drakeloop.diagrams.scenario import (
+from drakeloop.diagrams.contact_station import (
     ROBOTS,
     WORLDS,
-    Scenario,
-    ValidateScenario,
+    ContactStation,
+    ValidateContactStation,
 )
+from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.effects import MakeEffect
-from drakeloop.errors import ScenarioError
+from drakeloop.errors import InputError, ScenarioError
 from drakeloop.systems.actuators.joint_velocity_servo import JointVelocityServo
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.acceleration_integrator import (
@@ -98,7 +98,7 @@ def _SetSurfaceContact(plant, scene_graph, body_name, geometry_name, contact):
                 plant.get_source_id(), geometry_id, props, RoleAssign.kReplace)
             return inspector.GetShape(geometry_id), inspector.GetPoseInFrame(
                 geometry_id)
-    raise ValueError(
+    raise InputError(
         f"world: no collision geometry '{geometry_name}' on body '{body_name}'")
 
 
@@ -117,7 +117,7 @@ class ArmStation(NamedTuple):
     effect_values: list      # (handle, values) of the scenario's effects
 
 
-def AddArmStation(builder: DiagramBuilder, scenario: Scenario, *,
+def AddArmStation(builder: DiagramBuilder, scenario: ContactStation, *,
                   torque_controlled=False) -> ArmStation:
     """Adds the arm and world ("plant", "scene_graph"), the joint velocity servo
     ("servo") and the force-torque sensor ("ft_sensor"), wired together; the
@@ -232,12 +232,12 @@ def ApplyEffects(loop: Diagram, root_context) -> None:
         handle.Set(root_context, values)
 
 
-def StartGeometry(scenario: Scenario) -> ContactGeometry:
+def StartGeometry(scenario: ContactStation) -> ContactGeometry:
     """Where the scenario's runs start (from a station built for the purpose)."""
     return AddArmStation(DiagramBuilder(), scenario, torque_controlled=True).geometry
 
 
-def ContactReference(scenario: Scenario, geometry: ContactGeometry) -> PiecewisePose:
+def ContactReference(scenario: ContactStation, geometry: ContactGeometry) -> PiecewisePose:
     """The contact experiment's reference: the start pose held
     `start_height + reference_depth` lower, inside the surface."""
     X0 = geometry.X_WT0
@@ -246,7 +246,7 @@ def ContactReference(scenario: Scenario, geometry: ContactGeometry) -> Piecewise
     return PiecewisePose.MakeLinear([0.0, 1.0], [X_ref, X_ref])
 
 
-def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None,
+def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
                       trajectory: PiecewisePose | None = None) -> Diagram:
     """Builds the arm, world, servo, sensor and impedance controller of a scenario.
 
@@ -264,7 +264,7 @@ def MakeImpedanceLoop(scenario: Scenario, *, meshcat=None,
         trajectory: the tool's reference pose over time (default: the contact
             experiment's, `ContactReference`).
     """
-    ValidateScenario(scenario)
+    ValidateContactStation(scenario)
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario)
     plant, arm, sensor = station.plant, station.arm, station.sensor

@@ -35,7 +35,7 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.diagrams.effect_parts import EffectParts
-from drakeloop.diagrams.joint_scenario import JointScenario, RobotUrdf
+from drakeloop.diagrams.joint_station import JointStation, RobotUrdf
 from drakeloop.effects import MakeEffect
 from drakeloop.errors import ScenarioError, SimulationDiverged
 from drakeloop.logs import ColumnSpec
@@ -55,7 +55,7 @@ class JointLoop(NamedTuple):
     handles: dict  # effect key → handle with Set(root_context, values)
     controller: CascadedPositionController | None
     sinks: dict  # "state", "effort", "controller_output", "reference" → VectorLogSink
-    scenario: JointScenario
+    scenario: JointStation
 
 
 def _RootLink(urdf: Path) -> str:
@@ -91,7 +91,7 @@ def _Selection(plant, joints, rotors) -> np.ndarray:
     return S
 
 
-def MakeJointLoop(scenario: JointScenario, *, reference=None, effort=None,
+def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
                   log_period=None) -> JointLoop:
     """Builds the loop of `scenario` with its effects.
 
@@ -241,7 +241,7 @@ def _ActuatorPath(builder, command, joints, stages):
     return join.get_output_port()
 
 
-def MultisineReference(scenario: JointScenario, n: int) -> PiecewisePolynomial:
+def MultisineReference(scenario: JointStation, n: int) -> PiecewisePolynomial:
     """The scenario's multisine, phases from its seed, sampled at the time step."""
     r = scenario.reference
     if not r.amplitude:

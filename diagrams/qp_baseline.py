@@ -19,12 +19,16 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
+from drakeloop.diagrams.contact_station import (
+    ROBOTS,
+    ContactStation,
+    ValidateContactStation,
+)
 from drakeloop.diagrams.impedance_loop import (
     AddArmStation,
     AddForceSensing,
     ContactReference,
 )
-from drakeloop.diagrams.scenario import ROBOTS, Scenario, ValidateScenario
 from drakeloop.systems.controllers.motion_generator import MotionGenerator
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     OperationalSpaceQpController,
@@ -75,7 +79,7 @@ def _AddQpController(builder, scenario, station, trajectory, compiled):
         builder.ExportOutput(exported[name], name)
 
 
-def MakeQpContactLoop(scenario: Scenario, *, meshcat=None,
+def MakeQpContactLoop(scenario: ContactStation, *, meshcat=None,
                       trajectory: PiecewisePose | None = None,
                       compiled: bool | None = None) -> Diagram:
     """The contact experiment's arm under the QP: the tool starts
@@ -83,7 +87,7 @@ def MakeQpContactLoop(scenario: Scenario, *, meshcat=None,
     `reference_depth` inside it (`ContactReference`), or follows `trajectory`.
     `compiled`: the controller's (None: compiled where a compiler is found).
     Exported outputs: `EXPORTED_OUTPUTS`."""
-    ValidateScenario(scenario)
+    ValidateContactStation(scenario)
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario, torque_controlled=True)
     _AddQpController(builder, scenario, station,

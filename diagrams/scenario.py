@@ -1,281 +1,175 @@
-"""Scenarios: typed descriptions that fix a run completely (DESIGN.md rule 1).
+"""The one scenario schema: a typed, frozen description that fixes a run
+completely (DESIGN.md rule 1).
 
-A `Scenario` is loaded from YAML with Drake's `yaml_load_typed`; any field left
-out keeps its default. `ValidateScenario` checks every number (finite, in range,
-right length) and every name, and raises `ScenarioError` naming the field, e.g.
-``impedance.stiffness[2] must be >= 0, got -5``.
+A `Scenario` holds its `setup`, one of the kinds in `KINDS` (a kind-tagged union,
+as manipulation's `Scenario` holds its drivers): the arm's `ContactStation`, a
+robot's `JointStation`, a `DiffDriveBase` for the gap workflow, the
+`CrawlerStation`. A new kind of robot or task adds a member here, never a schema.
+A file says which with Drake's YAML tag:
+
+    setup: !JointStation
+      robot: test_stand/test_stand.urdf
+      duration: 20.0
+
+It is loaded with Drake's `yaml_load_typed`; fields left out keep their defaults.
+`LoadScenario` applies YAML text and `KEY=VALUE` overrides (KEY a dotted field
+of the setup) over the file, loads the effects overlays, and validates once,
+after all of them, naming the file and the field (``contact_1d.yaml:
+impedance.stiffness[2] must be >= 0, got -5``). `WithOverrides` makes a new
+validated scenario from an old one; the objects themselves are frozen.
+
+Files of the earlier layout (the setup's fields at the top, with `kind:
+joint_loop` or `kind: diff_drive`, or no kind for the contact station) still
+load: they are read as the tagged setup they describe.
 """
 
-import copy
 import dataclasses
-import math
+import functools
+import re
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
+import yaml
+from pydrake.common.yaml import yaml_load, yaml_load_typed
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.effects_overlay import (
-    EffectConfig,
-    LoadOverlayOf,
-)
+from drakeloop.diagrams.contact_station import ContactStation, ValidateContactStation
+from drakeloop.diagrams.crawler_loop import CrawlerStation, ValidateCrawlerStation
+from drakeloop.diagrams.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
+from drakeloop.diagrams.effects_overlay import LoadOverlayOf
+from drakeloop.diagrams.joint_station import JointStation, ValidateJointStation
 from drakeloop.errors import OverlayError, ScenarioError
 
-
-def _Field(default, *, unit="", minimum=None, length=None, positive=False):
-    metadata = dict(unit=unit, minimum=minimum, length=length, positive=positive)
-    if isinstance(default, list):
-        return field(default_factory=lambda: list(default), metadata=metadata)
-    return field(default=default, metadata=metadata)
-
-
-@dataclass
-class ImpedanceParams:
-    """The 25 parameters of the seed's controller (eq. 2.20) plus its switches.
-
-    Order within each 6-vector: linear x, y, z, rotation x, y, z (eq. 2.12).
-    """
-
-    stiffness: list[float] = _Field(
-        [5000.0, 5000.0, 5000.0, 300.0, 300.0, 300.0], unit="N/m, N·m/rad",
-        minimum=0.0, length=6)
-    damping: list[float] = _Field(
-        [5000.0, 5000.0, 5000.0, 60.0, 60.0, 60.0], unit="N·s/m, N·m·s/rad",
-        minimum=0.0, length=6)
-    force_gain: list[float] = _Field(
-        [0.008, 0.008, 0.008, 0.3, 0.3, 0.3], unit="(m/s²)/N, (rad/s²)/(N·m)",
-        minimum=0.0, length=6)
-    brake_gain: list[float] = _Field(
-        [30.0] * 6, unit="1/s", minimum=0.0, length=6)
-    brake_release_factor: float = _Field(
-        0.002, unit="1/tick", positive=True)
-    contact_on_force: float = _Field(2.0, unit="N", positive=True)
-    contact_off_force: float = _Field(1.0, unit="N", minimum=0.0)
-    use_braking: bool = True
-    ik_damping: float = _Field(0.01, unit="m", minimum=0.0)
+Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation]
+KINDS = typing.get_args(Setup)
+_VALIDATORS = {ContactStation: ValidateContactStation,
+               JointStation: ValidateJointStation,
+               DiffDriveBase: ValidateDiffDriveBase,
+               CrawlerStation: ValidateCrawlerStation}
+_EARLIER_KINDS = {"joint_loop": "JointStation", "diff_drive": "DiffDriveBase"}
 
 
-@dataclass
-class QpParams:
-    """The operational-space QP baseline (`OperationalSpaceQpController`); its
-    impedance uses `ImpedanceParams.stiffness` and `damping`. The virtual mass
-    keeps the damping pole D/Λ_d within reach of the controller period (at
-    2 ms, Λ_d ≥ 20 kg for D = 5000 N·s/m). The measured force is fed back along
-    the surface normal only (z): fed back along the surface, where the tool
-    sticks, it drives a stick-slip instability within a second of contact."""
-
-
-    virtual_mass: list[float] = _Field(
-        [25.0, 25.0, 25.0, 0.5, 0.5, 0.5], unit="kg, kg·m²", positive=True,
-        length=6)
-    force_feedback: list[float] = _Field(
-        [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], unit="1", minimum=0.0, length=6)
-    posture_gains: list[float] = _Field([25.0, 10.0], unit="1/s², 1/s",
-                                        minimum=0.0, length=2)
-    lookahead: float = _Field(0.05, unit="s", positive=True)
-
-
-@dataclass
-class FilterParams:
-    """One Euro filter of the force signal; bypassed for clean simulated signals."""
-
-    min_cutoff: float = _Field(10.0, unit="Hz", positive=True)
-    beta: float = _Field(0.01, unit="s", minimum=0.0)
-    derivative_cutoff: float = _Field(10.0, unit="Hz", positive=True)
-    bypass: bool = True
-
-
-@dataclass
-class ServoParams:
-    """The robot's joint velocity PI (see `JointVelocityServo`)."""
-
-    proportional_gain: list[float] = _Field(
-        [300.0, 300.0, 300.0, 50.0, 50.0, 50.0], unit="N·m·s/rad",
-        minimum=0.0, length=6)
-    integral_gain: list[float] = _Field(
-        [9000.0, 9000.0, 9000.0, 1500.0, 1500.0, 1500.0], unit="N·m/rad",
-        positive=True, length=6)
-    gravity_feedforward: bool = True
-
-
-@dataclass
-class SensorParams:
-    """Force-torque sensor imperfections, [f (N); τ (N·m)] in the sensor frame."""
-
-    noise_std: list[float] = _Field([0.0] * 6, unit="N, N·m", minimum=0.0,
-                                    length=6)
-    bias: list[float] = _Field([0.0] * 6, unit="N, N·m", length=6)
-
-
-@dataclass
-class ContactParams:
-    """Compliant point contact of the surface (Drake's point contact model)."""
-
-    stiffness: float = _Field(1.0e5, unit="N/m", positive=True)
-    dissipation: float = _Field(10.0, unit="s/m", minimum=0.0)
-    friction: float = _Field(0.4, minimum=0.0)
-
-
-@dataclass
-class PayloadParams:
-    """A point mass mounted on the tool, after the sensor."""
-
-    mass: float = _Field(0.0, unit="kg", minimum=0.0)
-    center_of_mass: list[float] = _Field([0.0, 0.0, 0.05], unit="m", length=3)
-    known_to_controller: bool = True
-
-
-@dataclass
+@dataclass(frozen=True)
 class Scenario:
-    """One run of the arm under impedance control against the world's surface."""
-
-    robot: str = "arm6"
-    world: str = "wood_block_table"
-    fused_controller: bool = True
-    impedance: ImpedanceParams = field(default_factory=ImpedanceParams)
-    qp: QpParams = field(default_factory=QpParams)
-    filter: FilterParams = field(default_factory=FilterParams)
-    servo: ServoParams = field(default_factory=ServoParams)
-    sensor: SensorParams = field(default_factory=SensorParams)
-    contact: ContactParams = field(default_factory=ContactParams)
-    payload: PayloadParams = field(default_factory=PayloadParams)
-    start_height: float = _Field(0.05, unit="m", positive=True)
-    reference_depth: float = _Field(0.02, unit="m", minimum=0.0)
-    duration: float = _Field(15.0, unit="s", positive=True)
-    seed: int = 0
-    time_step: float = _Field(0.001, unit="s", positive=True)
-    controller_period: float = _Field(0.002, unit="s", positive=True)
-    motion_period: float = _Field(0.1, unit="s", positive=True)
-    # Effects the arm has on top of its URDF (friction, effort offsets, payloads:
-    # what enters as a generalized force or a plant parameter), and an overlay
-    # file of more (as `drakeloop gap` writes).
-    effects: list[EffectConfig] = field(default_factory=list)
-    effects_overlay: str = ""
-
-
-@dataclass(frozen=True)
-class RobotSpec:
-    urdf: str
-    tool_frame: str
-    tool_body: str
-    sensor_joint: str
-    base_link: str
-    initial_guess: tuple
-
-
-@dataclass(frozen=True)
-class WorldSpec:
-    urdf: str
-    surface_body: str
-    surface_geometry: str
-
-
-ROBOTS = {
-    "arm6": RobotSpec(
-        urdf="arm6/arm6.urdf", tool_frame="tcp", tool_body="probe",
-        sensor_joint="ft_sensor_joint", base_link="base_link",
-        initial_guess=(math.pi, -1.5, 2.1, -2.2, -1.5708, -1.5708)),
-}
-WORLDS = {
-    "wood_block_table": WorldSpec(
-        urdf="worlds/wood_block_table.urdf", surface_body="wood_block",
-        surface_geometry="wood_block_top"),
-}
-
-
-def _Check(value, name, metadata):
-    if isinstance(value, bool):
-        return
-    if isinstance(value, list):
-        length = metadata.get("length")
-        if length is not None and len(value) != length:
-            raise ScenarioError(
-                f"{name} must have {length} entries, got {len(value)}")
-        for i, item in enumerate(value):
-            _Check(item, f"{name}[{i}]", metadata)
-        return
-    if not isinstance(value, (int, float)):
-        return
-    if not math.isfinite(value):
-        raise ScenarioError(f"{name} must be a finite number, got {value}")
-    minimum = metadata.get("minimum")
-    if minimum is not None and value < minimum:
-        raise ScenarioError(f"{name} must be >= {minimum:g}, got {value:g}")
-    if metadata.get("positive") and value <= 0:
-        raise ScenarioError(f"{name} must be > 0, got {value:g}")
-
-
-def _Walk(obj, prefix):
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
-        name = f"{prefix}{f.name}"
-        if dataclasses.is_dataclass(value):
-            _Walk(value, name + ".")
-        else:
-            _Check(value, name, f.metadata)
+    setup: Setup = field(default_factory=ContactStation)
 
 
 def ValidateScenario(scenario: Scenario) -> Scenario:
     """Raises `ScenarioError` naming the first bad field; returns the scenario."""
-    _Walk(scenario, "")
-    if scenario.robot not in ROBOTS:
-        raise ScenarioError(
-            f"robot: unknown robot '{scenario.robot}'; known: {sorted(ROBOTS)}")
-    if scenario.world not in WORLDS:
-        raise ScenarioError(
-            f"world: unknown world '{scenario.world}'; known: {sorted(WORLDS)}")
-    FindAsset(ROBOTS[scenario.robot].urdf)
-    FindAsset(WORLDS[scenario.world].urdf)
-    ratio = scenario.controller_period / scenario.time_step
-    if abs(ratio - round(ratio)) > 1e-9:
-        raise ScenarioError(
-            "controller_period must be a whole multiple of time_step, got "
-            f"{scenario.controller_period} and {scenario.time_step}")
-    if scenario.impedance.contact_off_force > scenario.impedance.contact_on_force:
-        raise ScenarioError(
-            "impedance.contact_off_force must not exceed "
-            "impedance.contact_on_force")
+    _VALIDATORS[type(scenario.setup)](scenario.setup)
     return scenario
 
 
-def LoadTyped(path: Path, schema, defaults):
-    """`yaml_load_typed` of the file at `path` into the dataclass `schema` over
-    `defaults`; a missing file or a bad field is a `ScenarioError` naming both."""
-    if not path.is_file():
-        raise ScenarioError(f"scenario file not found: {path}")
+# Drake's loader sets the fields of the object it fills one by one, which a
+# frozen dataclass refuses; it fills a mutable twin of each class (same name, so
+# the tags match), and the result is copied into the frozen classes.
+_FROZEN = {}  # twin → its frozen class
+
+
+@functools.cache
+def _Twin(cls):
+    if not dataclasses.is_dataclass(cls):
+        return cls
+    fields = []
+    for f in dataclasses.fields(cls):
+        kind = _TwinType(f.type)
+        if f.default is not dataclasses.MISSING:
+            fields.append((f.name, kind, field(default=f.default)))
+        else:
+            factory = f.default_factory
+            fields.append((f.name, kind, field(
+                default_factory=lambda factory=factory: _ToTwin(factory()))))
+    twin = dataclasses.make_dataclass(cls.__name__, fields)
+    _FROZEN[twin] = cls
+    return twin
+
+
+def _TwinType(kind):
+    origin, args = typing.get_origin(kind), typing.get_args(kind)
+    if origin is list:
+        return list[_TwinType(args[0])]
+    if origin is dict:
+        return dict[args[0], _TwinType(args[1])]
+    if origin is typing.Union:
+        return typing.Union[tuple(_TwinType(a) for a in args)]
+    return _Twin(kind)
+
+
+def _ToTwin(value):
+    if dataclasses.is_dataclass(value):
+        twin = _Twin(type(value))
+        return twin(**{f.name: _ToTwin(getattr(value, f.name))
+                       for f in dataclasses.fields(value)})
+    if isinstance(value, list):
+        return [_ToTwin(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _ToTwin(v) for k, v in value.items()}
+    return value
+
+
+def _FromTwin(value):
+    if dataclasses.is_dataclass(value):
+        return _FROZEN[type(value)](**{f.name: _FromTwin(getattr(value, f.name))
+                                       for f in dataclasses.fields(value)})
+    if isinstance(value, list):
+        return [_FromTwin(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _FromTwin(v) for k, v in value.items()}
+    return value
+
+
+def _Load(text: str, over, where: str):
+    """`yaml_load_typed` of `text` into the twin of `over`'s class, over `over`."""
     try:
-        return yaml_load_typed(schema=schema, filename=str(path), defaults=defaults)
-    except Exception as e:  # yaml_load_typed raises plain RuntimeError/TypeError.
-        raise ScenarioError(f"{path}: {e}") from e
+        twin = yaml_load_typed(schema=_Twin(type(over)), data=text,
+                               defaults=_ToTwin(over))
+    except Exception as e:  # yaml_load_typed raises RuntimeError, TypeError...
+        raise ScenarioError(f"{where}: {e}") from e
+    return _FromTwin(twin)
 
 
-def LoadScenario(source, *, base: Scenario | None = None) -> Scenario:
-    """Loads a scenario from a YAML file.
+def _Setup(text: str, where: str) -> str:
+    """The document `text` in the current layout (a tagged `setup`)."""
+    try:
+        document = yaml_load(data=text) or {}
+    except Exception as e:
+        raise ScenarioError(f"{where}: not YAML: {e}") from e
+    if not isinstance(document, dict):
+        raise ScenarioError(f"{where}: a scenario is a mapping with a 'setup'")
+    if "setup" in document:
+        return text
+    # the earlier layout: the setup's fields at the top, its kind in `kind`
+    tag = _EARLIER_KINDS.get(document.get("kind"), "ContactStation")
+    if "kind" in document and document["kind"] not in _EARLIER_KINDS:
+        raise ScenarioError(f"{where}: kind '{document['kind']}': known are "
+                            f"{sorted(_EARLIER_KINDS)}")
+    body = re.sub(r"^kind:.*$", "", text, flags=re.MULTILINE)
+    indented = "".join(f"  {line}" for line in body.splitlines(keepends=True))
+    return f"setup: !{tag}\n" + (indented if body.strip() else "  {}\n")
 
-    Fields the file leaves out keep the values of `base` (default: `Scenario()`);
-    `base` itself is not modified.
 
-    Raises:
-        ScenarioError: the file is missing or unreadable, has an unknown field or
-            a value of the wrong type, or fails `ValidateScenario`.
-    """
-    path = Path(source)
-    scenario = LoadTyped(path, Scenario, copy.deepcopy(base) if base is not None
-                         else Scenario())
-    if scenario.effects_overlay:
+def _Nested(key: str, value):
+    for name in reversed(key.split(".")):
+        value = {name: value}
+    return value
+
+
+def _ApplyOverrides(setup, overrides, where):
+    for override in overrides:
+        key, sep, text = override.partition("=")
+        if not sep or not key.strip():
+            raise ScenarioError(f"{where}: override '{override}' is not KEY=VALUE")
         try:
-            scenario.effects = [*scenario.effects,
-                                *LoadOverlayOf(scenario.effects_overlay, path)]
-        except OverlayError as e:
-            raise ScenarioError(f"{path}: effects_overlay: {e}") from e
-        scenario.effects_overlay = ""  # loaded; a copy must not load it twice
-    try:
-        return ValidateScenario(scenario)
-    except ScenarioError as e:
-        raise ScenarioError(f"{path}: {e}") from e
+            value = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise ScenarioError(f"{where}: override {key}: not YAML: {e}") from e
+        setup = _Load(yaml.safe_dump(_Nested(key.strip(), value)), setup,
+                      f"{where}: override {key.strip()}")
+    return setup
 
 
-def ScenarioPath(name_or_path: str) -> Path:
+def ScenarioPath(name_or_path) -> Path:
     """The file of a scenario given by name (a file in assets/scenarios/) or by
     path (.yaml, .yml)."""
     path = Path(name_or_path)
@@ -283,13 +177,80 @@ def ScenarioPath(name_or_path: str) -> Path:
         return path
     folder = Path(FindAsset("scenarios/README.md")).parent
     known = sorted(p.stem for p in folder.glob("*.yaml"))
-    if name_or_path not in known:
+    if str(name_or_path) not in known:
         raise ScenarioError(
             f"unknown scenario '{name_or_path}'; known: {known}, or give a "
             "path to a .yaml file")
     return folder / f"{name_or_path}.yaml"
 
 
-def FindScenario(name_or_path: str) -> Scenario:
-    """A scenario by name (a file in assets/scenarios/) or by path."""
-    return LoadScenario(ScenarioPath(name_or_path))
+def LoadScenario(name_or_path, *, text: str = "", overrides=(), overlay=None,
+                 source=None) -> Scenario:
+    """Loads a scenario (a name in assets/scenarios/ or a file), then, in order:
+    `text` (YAML of setup fields) merged over it, each `KEY=VALUE` of
+    `overrides` (a dotted field of the setup; VALUE is YAML), the effects
+    overlay the setup names and `overlay`; then validates it.
+
+    A relative `robot` or `effects_overlay` path is looked up next to the file
+    first, then among the assets. `source`: the file `text` came from, for
+    messages.
+
+    Raises:
+        ScenarioError: the file is missing or unreadable, has an unknown field or
+            a value of the wrong type, or fails `ValidateScenario`; the message
+            names the file and the field.
+    """
+    path = ScenarioPath(name_or_path)
+    if not path.is_file():
+        raise ScenarioError(f"scenario file not found: {path}")
+    scenario = _Load(_Setup(path.read_text(), str(path)), Scenario(), str(path))
+    setup = scenario.setup
+    if text:
+        setup = _Load(text, setup, str(source or "--scenario-text"))
+    setup = _ApplyOverrides(setup, overrides, str(path))
+    changes = {}
+    if isinstance(setup, JointStation) and setup.robot and \
+            (path.parent / setup.robot).is_file():
+        changes["robot"] = str((path.parent / setup.robot).resolve())
+    if isinstance(setup, (ContactStation, JointStation)):
+        effects = list(setup.effects)
+        for extra in (setup.effects_overlay, overlay):
+            if extra:
+                try:
+                    effects += LoadOverlayOf(extra, path)
+                except OverlayError as e:
+                    raise ScenarioError(f"{path}: {e}") from e
+        # loaded; a copy must not load it twice
+        changes |= dict(effects=effects, effects_overlay="")
+    elif overlay is not None:
+        raise ScenarioError(f"{path}: a {type(setup).__name__} takes no effects "
+                            "overlay")
+    scenario = Scenario(dataclasses.replace(setup, **changes))
+    try:
+        return ValidateScenario(scenario)
+    except ScenarioError as e:
+        raise ScenarioError(f"{path}: {e}") from e
+
+
+def WithOverrides(setup, overrides: dict):
+    """A copy of the setup `setup` with `overrides` ({"impedance.use_braking":
+    False, "duration": 3.0}) set, validated; `setup` is not modified."""
+    result = _Load(yaml.safe_dump(functools.reduce(
+        _Merge, (_Nested(k, v) for k, v in overrides.items()), {})), setup,
+        "overrides")
+    ValidateScenario(Scenario(result))
+    return result
+
+
+def _Merge(a: dict, b: dict) -> dict:
+    out = dict(a)
+    for key, value in b.items():
+        out[key] = _Merge(out[key], value) if isinstance(value, dict) and \
+            isinstance(out.get(key), dict) else value
+    return out
+
+
+def LoadSetup(name_or_path, **options):
+    """The setup of `LoadScenario(name_or_path, **options)`: what the diagrams,
+    the gap workflow and the environments take."""
+    return LoadScenario(name_or_path, **options).setup

@@ -12,7 +12,7 @@ from drakeloop.diagrams.joint_loop import (
     MultisineReference,
     SimulateJointLoop,
 )
-from drakeloop.diagrams.joint_scenario import JointScenario, WithEffects
+from drakeloop.diagrams.joint_station import JointStation, WithEffects
 from drakeloop.logs import WriteLog
 
 
@@ -24,7 +24,7 @@ class SensorNoise:
     effort: float = 0.0  # N or N·m
 
 
-def SimulateLog(scenario: JointScenario, hidden_effects=(), *,
+def SimulateLog(scenario: JointStation, hidden_effects=(), *,
                 noise: SensorNoise = SensorNoise(), seed: int = 0):
     """Runs `scenario` with `hidden_effects` added; returns (table, columns).
 

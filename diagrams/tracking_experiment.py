@@ -21,10 +21,11 @@ from pydrake.trajectories import PiecewisePose
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_experiment import CONTROLLERS, DivergenceMonitor
+from drakeloop.diagrams.contact_station import ROBOTS, ContactStation
 from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop, StartGeometry
 from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
-from drakeloop.diagrams.scenario import ROBOTS, Scenario
 from drakeloop.diagrams.trajectory_timing import Limits, TimedPath, TimePath
+from drakeloop.errors import InputError
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 
@@ -47,7 +48,7 @@ class TrackingRun(NamedTuple):
     peak_torque: np.ndarray  # (n,) N·m
 
 
-def TrackingPath(scenario: Scenario) -> tuple[TimedPath, PiecewisePose]:
+def TrackingPath(scenario: ContactStation) -> tuple[TimedPath, PiecewisePose]:
     """The timed joint path and the tool reference it gives."""
     robot_spec = ROBOTS[scenario.robot]
     urdf = FindAsset(robot_spec.urdf)
@@ -68,11 +69,11 @@ def TrackingPath(scenario: Scenario) -> tuple[TimedPath, PiecewisePose]:
     return timed, PiecewisePose.MakeLinear(list(times), poses)
 
 
-def RunTracking(scenario: Scenario, controller: str = "impedance") -> TrackingRun:
+def RunTracking(scenario: ContactStation, controller: str = "impedance") -> TrackingRun:
     """Runs the tracking task; `scenario.motion_period` is set to the controller
     period (a 10 Hz reference would dominate the error)."""
     if controller not in CONTROLLERS:
-        raise ValueError(f"controller '{controller}': known are {CONTROLLERS}")
+        raise InputError(f"controller '{controller}': known are {CONTROLLERS}")
     timed, reference = TrackingPath(scenario)
     run = dataclasses.replace(scenario, motion_period=scenario.controller_period,
                               duration=timed.duration + SETTLE)

@@ -17,6 +17,7 @@ from typing import NamedTuple
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
+from drakeloop.errors import InputError
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
@@ -42,7 +43,7 @@ def PathSpline(waypoints: np.ndarray):
     import toppra as ta
     waypoints = np.asarray(waypoints, float)
     if waypoints.ndim != 2 or len(waypoints) < 2:
-        raise ValueError(f"waypoints must be (m >= 2, n), got {waypoints.shape}")
+        raise InputError(f"waypoints must be (m >= 2, n), got {waypoints.shape}")
     ss = np.linspace(0.0, 1.0, len(waypoints))
     return ss, ta.SplineInterpolator(ss, waypoints, bc_type="clamped")
 

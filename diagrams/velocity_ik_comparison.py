@@ -21,8 +21,9 @@ from pydrake.multibody.inverse_kinematics import (
 )
 
 from drakeloop.assets import FindAsset
+from drakeloop.diagrams.contact_station import ROBOTS, ContactStation
 from drakeloop.diagrams.impedance_loop import StartGeometry
-from drakeloop.diagrams.scenario import ROBOTS, Scenario
+from drakeloop.errors import InputError
 from drakeloop.systems.controllers._impedance_math import DampedPseudoInverseVelocity
 from drakeloop.systems.controllers.velocity_qp_controller import VelocityQpController
 from drakeloop.systems.robot_dynamics import PinocchioRobot
@@ -60,7 +61,7 @@ class DrakeDiffIk:
         return result.joint_velocities
 
 
-def RunVelocityIk(method: str, scenario: Scenario, *, direction=(0.0, 1.0, 0.0),
+def RunVelocityIk(method: str, scenario: ContactStation, *, direction=(0.0, 1.0, 0.0),
                   speed=0.5, duration=0.6, velocity_limit=1.0, damping=0.01
                   ) -> IkRun:
     """Integrates the commanded line with one IK method.
@@ -70,7 +71,7 @@ def RunVelocityIk(method: str, scenario: Scenario, *, direction=(0.0, 1.0, 0.0),
             joint (a cautious cobot setting, so that the limits bind).
     """
     if method not in METHODS:
-        raise ValueError(f"method '{method}': known are {METHODS}")
+        raise InputError(f"method '{method}': known are {METHODS}")
     spec = ROBOTS[scenario.robot]
     robot = PinocchioRobot(FindAsset(spec.urdf))
     frame = robot.FrameId(spec.tool_frame)
@@ -109,5 +110,5 @@ def RunVelocityIk(method: str, scenario: Scenario, *, direction=(0.0, 1.0, 0.0),
                  float(np.median(seconds)))
 
 
-def CompareVelocityIk(scenario: Scenario, **kwargs) -> dict[str, IkRun]:
+def CompareVelocityIk(scenario: ContactStation, **kwargs) -> dict[str, IkRun]:
     return {method: RunVelocityIk(method, scenario, **kwargs) for method in METHODS}

@@ -20,13 +20,14 @@ from drakeloop.effects.inertial import PayloadMass
 from drakeloop.effects.mobile import MOBILE_EFFECTS
 from drakeloop.effects.offsets import EffortOffset, SensorBias
 from drakeloop.effects.transmission import Backlash, JointElasticity
+from drakeloop.errors import InputError
 
 EFFECTS: dict[str, type[Effect]] = {}
 
 
 def RegisterEffect(cls: type[Effect]) -> type[Effect]:
     if cls.name in EFFECTS and EFFECTS[cls.name] is not cls:
-        raise ValueError(f"an effect named '{cls.name}' is already registered")
+        raise InputError(f"an effect named '{cls.name}' is already registered")
     EFFECTS[cls.name] = cls
     return cls
 
@@ -39,7 +40,7 @@ for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
 
 def MakeEffect(name: str, target: str) -> Effect:
     if name not in EFFECTS:
-        raise ValueError(f"unknown effect '{name}'; known: {sorted(EFFECTS)}")
+        raise InputError(f"unknown effect '{name}'; known: {sorted(EFFECTS)}")
     return EFFECTS[name](target)
 
 

@@ -25,6 +25,7 @@ from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
 from scipy.signal import bilinear, lfilter
 
 from drakeloop.effects.base import ContextSetter, Effect, Parameter
+from drakeloop.errors import InputError
 from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
@@ -55,7 +56,7 @@ class _Transmission(Effect):
         plant = parts.plant
         joint = plant.GetJointByName(self.target)
         if not isinstance(joint, RevoluteJoint):
-            raise ValueError(f"{self.name}: joint '{self.target}' is not revolute")
+            raise InputError(f"{self.name}: joint '{self.target}' is not revolute")
         inertia = parts.TakeRotorInertia(self.target)
         rotor = plant.AddRigidBody(
             f"rotor_{self.target}", parts.model_instance,

@@ -25,6 +25,7 @@ from typing import Callable
 
 import numpy as np
 
+from drakeloop.errors import InputError
 from drakeloop.optimisation.parametrisation import ReducedSpace
 from drakeloop.optimisation.trial_store import TrialStore
 
@@ -44,16 +45,16 @@ class TunerSettings:
 
     def Check(self):
         if self.acquisition not in ("ucb", "qlognei"):
-            raise ValueError(f"acquisition '{self.acquisition}': use ucb or qlognei")
+            raise InputError(f"acquisition '{self.acquisition}': use ucb or qlognei")
         for name in ("initial", "batch", "repeats"):
             if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
+                raise InputError(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.budget < self.initial * self.repeats:
-            raise ValueError(
+            raise InputError(
                 f"budget {self.budget} is smaller than the initial design "
                 f"({self.initial} points × {self.repeats} repeats)")
         if self.beta <= 0:
-            raise ValueError(f"beta must be > 0, got {self.beta}")
+            raise InputError(f"beta must be > 0, got {self.beta}")
 
 
 def EvaluationSeed(seed: int, round_: int, candidate: int, repeat: int) -> int:

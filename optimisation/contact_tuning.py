@@ -12,7 +12,8 @@ import math
 import time
 
 from drakeloop.diagrams.contact_experiment import ContactExperiment
-from drakeloop.diagrams.scenario import FindScenario, Scenario
+from drakeloop.diagrams.contact_station import ContactStation
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import SimulationDiverged
 
 SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
@@ -20,16 +21,14 @@ _CONFIG = {}
 _EXPERIMENTS = {}
 
 
-def TuningScenario(duration: float | None = None) -> Scenario:
-    scenario = FindScenario("contact_1d")
-    scenario.sensor.noise_std = list(SENSOR_NOISE)
-    scenario.filter.bypass = False
+def TuningScenario(duration: float | None = None) -> ContactStation:
+    overrides = {"sensor.noise_std": list(SENSOR_NOISE), "filter.bypass": False}
     if duration is not None:
-        scenario.duration = duration
-    return scenario
+        overrides["duration"] = duration
+    return WithOverrides(LoadSetup("contact_1d"), overrides)
 
 
-def Configure(scenario: Scenario, controller: str):
+def Configure(scenario: ContactStation, controller: str):
     """Sets what `EvaluateContactTask` runs in this process (an executor's
     initializer)."""
     _CONFIG.update(scenario=copy.deepcopy(scenario), controller=controller)
@@ -61,7 +60,7 @@ def EvaluateContactTask(task: dict) -> dict:
     return result
 
 
-def DefaultGains(scenario: Scenario, controller: str) -> dict:
+def DefaultGains(scenario: ContactStation, controller: str) -> dict:
     """The scenario's own gains, as `ContactExperiment.SetGains` takes them."""
     g = scenario.impedance
     if controller == "impedance":

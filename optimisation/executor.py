@@ -11,6 +11,8 @@ workers on two cores do not fight), or Ray tasks on a cluster (`RayExecutor`).
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
+from drakeloop.errors import InputError
+
 
 def _Finished(out, index, result, progress, on_result):
     out[index] = result
@@ -75,7 +77,7 @@ class RayExecutor:
         try:
             import ray
         except ImportError:
-            raise ValueError("--backend ray needs Ray: pip install "
+            raise InputError("--backend ray needs Ray: pip install "
                              "'drakeloop[ray]'") from None
         if not ray.is_initialized():
             ray.init(address=address, num_cpus=None if address else workers,
@@ -111,7 +113,7 @@ def _RayTask(fn, item, initializer, initargs):
 
 def MakeExecutor(workers: int = 1, *, initializer=None, initargs=()):
     if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+        raise InputError(f"workers must be >= 1, got {workers}")
     if workers == 1:
         return SerialExecutor(initializer, initargs)
     return ProcessExecutor(workers, initializer, initargs)

@@ -18,6 +18,8 @@ from typing import Callable
 
 import numpy as np
 
+from drakeloop.errors import InputError
+
 
 @dataclass(frozen=True)
 class Dimension:
@@ -39,7 +41,7 @@ class ReducedSpace:
         self.dimensions = tuple(dimensions)
         for d in self.dimensions:
             if not (np.isfinite(d.lower) and np.isfinite(d.upper) and d.lower < d.upper):
-                raise ValueError(f"bounds of '{d.name}': need lower < upper, got "
+                raise InputError(f"bounds of '{d.name}': need lower < upper, got "
                                  f"[{d.lower}, {d.upper}]")
         self._mapping = mapping
         self.controller = controller
@@ -59,14 +61,14 @@ class ReducedSpace:
     def Gains(self, theta) -> dict:
         theta = np.asarray(theta, float)
         if theta.shape != self.lower.shape:
-            raise ValueError(f"θ needs {len(self.lower)} values, got {theta.shape}")
+            raise InputError(f"θ needs {len(self.lower)} values, got {theta.shape}")
         return self._mapping(theta)
 
     def WithBounds(self, bounds: dict[str, tuple[float, float]]) -> "ReducedSpace":
         """The same space with some dimensions' (lower, upper) replaced."""
         unknown = set(bounds) - set(self.names)
         if unknown:
-            raise ValueError(f"unknown dimension(s) {sorted(unknown)}; known: "
+            raise InputError(f"unknown dimension(s) {sorted(unknown)}; known: "
                              f"{self.names}")
         dims = [Dimension(d.name, *bounds.get(d.name, (d.lower, d.upper)), d.unit)
                 for d in self.dimensions]

@@ -13,6 +13,8 @@ import json
 import os
 from pathlib import Path
 
+from drakeloop.errors import InputError, OutputExists
+
 STORE = "trials.jsonl"
 
 
@@ -22,7 +24,7 @@ class TrialStore:
         self.records, self.dropped = [], 0
         if self.path.exists():
             if not resume:
-                raise FileExistsError(
+                raise OutputExists(
                     f"{self.path} exists: pass --resume to continue that run, or "
                     "choose another --out (nothing is overwritten)")
             self._Read()
@@ -36,7 +38,7 @@ class TrialStore:
                 self.records.append(json.loads(line))
             except json.JSONDecodeError:
                 if number != len(lines):
-                    raise ValueError(f"{self.path}:{number}: not a JSON record "
+                    raise InputError(f"{self.path}:{number}: not a JSON record "
                                      "(only a last line cut short is tolerated)")
                 self.dropped += 1
         if self.dropped:

@@ -17,6 +17,7 @@ from typing import Callable
 import numpy as np
 import yaml
 
+from drakeloop.errors import InputError
 from drakeloop.optimisation.bayes_tuner import (
     BestPoint,
     EvaluationSeed,
@@ -42,7 +43,7 @@ METRICS = ("peak_force", "settling_time", "contact_loss_time", "transient_qualit
 
 def MakeTuningExecutor(backend, workers, address, scenario, controller):
     if backend not in BACKENDS:
-        raise ValueError(f"--backend '{backend}': use one of {BACKENDS}")
+        raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
     Configure(scenario, controller)  # for the serial executor, in this process
     if backend == "ray":
         return RayExecutor(address, Configure, (scenario, controller), workers)
@@ -57,7 +58,7 @@ def _CheckRun(out: Path, run: dict, resume: bool):
         changed = {k: (before.get(k), v) for k, v in run.items()
                    if k not in ("backend", "budget") and before.get(k) != v}
         if changed:
-            raise ValueError(f"{path}: --resume with other settings than the run "
+            raise InputError(f"{path}: --resume with other settings than the run "
                              f"had: {changed}")
     out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(run, indent=2))
@@ -70,10 +71,10 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     """Runs (or resumes) the tuning and writes its outputs; returns the summary."""
     out = Path(out)
     if controller not in SPACES:
-        raise ValueError(f"--controller '{controller}': use one of {sorted(SPACES)}")
+        raise InputError(f"--controller '{controller}': use one of {sorted(SPACES)}")
     settings.Check()
     if backend not in BACKENDS:
-        raise ValueError(f"--backend '{backend}': use one of {BACKENDS}")
+        raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
     scenario = TuningScenario(duration)
     space = SPACES[controller]()
     store = TrialStore(out, resume=resume)

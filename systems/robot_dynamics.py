@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from drakeloop.errors import InputError
+
 
 def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
     """(n,) rotor_inertia · gear_ratio² per joint (kg·m²), 0 where none is given."""
@@ -49,7 +51,7 @@ class PinocchioRobot:
         self.data = self.model.createData()
         self.joints = list(self.model.names)[1:]
         if self.model.nq != len(self.joints) or self.model.nv != len(self.joints):
-            raise ValueError(f"{urdf}: only one-DoF joints are supported")
+            raise InputError(f"{urdf}: only one-DoF joints are supported")
         self.armature = ReflectedInertia(urdf, self.joints)
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
@@ -78,7 +80,7 @@ class PinocchioRobot:
 
     def FrameId(self, name: str) -> int:
         if not self.model.existFrame(name):
-            raise ValueError(f"no frame '{name}' in the robot; frames: "
+            raise InputError(f"no frame '{name}' in the robot; frames: "
                              f"{[f.name for f in self.model.frames]}")
         return self.model.getFrameId(name)
 

@@ -101,3 +101,40 @@ def test_gap_with_a_bad_sidecar_names_the_column(tmp_path, capsys):
                      "--out", str(tmp_path / "out")]) == 2
     assert "column 'qq'" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_bad_override_is_one_line_naming_the_field(tmp_path, capsys):
+    assert dut.main(["simulate", "test_stand", "--duration", "-1",
+                     "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "duration must be > 0, got -1" in err
+    assert dut.main(["simulate", "test_stand", "--set", "controller.gain=3",
+                     "--out", str(tmp_path / "o")]) == 2
+    assert "override controller.gain" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_internal_error_keeps_its_traceback(monkeypatch, tmp_path):
+    """A bug (here a KeyError inside the verb) is not turned into a user error."""
+    from drakeloop.cli import simulate
+
+    def Broken(*args, **kwargs):
+        raise KeyError("a bug of ours")
+    monkeypatch.setattr(simulate, "_SimulateJoints", Broken)
+    with pytest.raises(KeyError, match="a bug of ours"):
+        dut.main(["simulate", "test_stand", "--out", str(tmp_path / "o")])
+
+
+def test_every_verb_is_a_module_with_register_and_run():
+    assert {v.__name__.rsplit(".", 1)[1] for v in dut.VERBS} == {
+        "simulate", "gap", "demo", "actuator_net", "compare", "tune", "crawler",
+        "experiment"}
+    subcommands = dut.Parser()._subparsers._group_actions[0].choices
+    assert set(subcommands) == {"simulate", "gap", "demo", "actuator-net", "compare",
+                                "tune", "crawler", "experiment"}
+
+
+def test_the_crawler_verbs_offer_the_environments_variants():
+    from drakeloop.cli import crawler
+    from drakeloop.learning.crawler.env import VARIANTS
+    assert set(crawler.VARIANTS) == set(VARIANTS)

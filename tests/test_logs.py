@@ -11,7 +11,7 @@ import yaml
 
 from drakeloop import logs as dut
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
 
 SIDECAR = dict(format="drakeloop-log/1", time="t", columns=dict(
@@ -110,7 +110,7 @@ def test_nan_gap_names_column_and_time(tmp_path):
 
 
 def test_unknown_signal_and_wrong_unit_against_the_model(tmp_path):
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"))
     bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
     bad["columns"]["q"]["signal"] = "stand_jiont/position"
     log = dut.ReadLog(_Write(tmp_path, _Table(), bad))
@@ -126,14 +126,14 @@ def test_unknown_signal_and_wrong_unit_against_the_model(tmp_path):
 
 
 def test_log_shorter_than_the_heldout_block_is_refused(tmp_path):
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"))
     log = dut.ReadLog(_Write(tmp_path, _Table(n=600)))
     with pytest.raises(dut.LogError, match="too short: the held-out block"):
         RunGap(scenario, log, GapSettings())
 
 
 def test_reading_and_analysing_never_write_the_inputs(tmp_path):
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"))
     path = _Write(tmp_path, _Table(n=6000), name="log.parquet")
     before = {p.name: (_Digest(p), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
     RunGap(scenario, dut.ReadLog(path), GapSettings(library=("effort_offset",)))

@@ -108,18 +108,6 @@ def LoadAnymalWindows(folder) -> ActuatorSeries:
     return ActuatorSeries(t, e, np.zeros_like(e), v, tau, str(folder))
 
 
-def HistorySteps(history_s, period) -> list[int]:
-    """History delays in samples; refuses delays that are not whole samples."""
-    steps = []
-    for d in history_s:
-        k = d / period
-        if abs(k - round(k)) > 1e-3:
-            raise ValueError(f"history delay {d} s is not a whole number of "
-                             f"{period:g} s samples")
-        steps.append(int(round(k)))
-    return steps
-
-
 def Features(series: ActuatorSeries, steps) -> tuple[np.ndarray, np.ndarray]:
     """(X (N', 2·len(steps)), y (N',)) for the samples with a full history."""
     e = series.q_des - series.q

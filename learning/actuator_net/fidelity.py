@@ -7,7 +7,7 @@ saw), with the ideal actuator at that actuator's PD gains, and with an
 ideal and the net runs is compared with the true run's.
 """
 
-import copy
+import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -19,7 +19,7 @@ from drakeloop.diagrams.joint_loop import (
     MultisineReference,
     SimulateJointLoop,
 )
-from drakeloop.diagrams.joint_scenario import JointScenario
+from drakeloop.diagrams.joint_station import JointStation
 from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.series_elastic_actuator import DEFAULTS
 
@@ -33,10 +33,9 @@ class Fidelity(NamedTuple):
 
 
 def _Run(scenario, kind, model="", parameters=None):
-    s = copy.deepcopy(scenario)
-    s.actuator.kind = kind
-    s.actuator.model = model
-    s.actuator.parameters = dict(parameters or {})
+    s = dataclasses.replace(scenario, actuator=dataclasses.replace(
+        scenario.actuator, kind=kind, model=str(model),
+        parameters=dict(parameters or {})))
     loop = MakeJointLoop(s)
     q0 = MultisineReference(s, len(loop.joints)).value(0.0).ravel()
     context = CreateLoopContext(loop, initial_position=q0)
@@ -46,7 +45,7 @@ def _Run(scenario, kind, model="", parameters=None):
     return loop.joints, table["t"].to_numpy(), table[columns].to_numpy()
 
 
-def CompareActuators(scenario: JointScenario, model_folder) -> Fidelity:
+def CompareActuators(scenario: JointStation, model_folder) -> Fidelity:
     """Runs `scenario` (actuator kind `sea`) as it is, with the ideal actuator at
     the SEA's kp, kd, and with the net in `model_folder`."""
     if scenario.actuator.kind != "sea":

@@ -14,6 +14,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
+from drakeloop.errors import InputError
 from drakeloop.learning.actuator_net.data import ActuatorSeries, Features
 from drakeloop.systems.actuators.actuator_net_model import (
     ActuatorNetModel,
@@ -35,10 +36,10 @@ class TrainSettings:
 
     def __post_init__(self):
         if not 0.0 < self.validation_fraction < 1.0:
-            raise ValueError("validation_fraction must be in (0, 1), got "
+            raise InputError("validation_fraction must be in (0, 1), got "
                              f"{self.validation_fraction}")
         if not self.history or any(d < 0 for d in self.history):
-            raise ValueError(f"history must be delays >= 0 s, got {self.history}")
+            raise InputError(f"history must be delays >= 0 s, got {self.history}")
 
 
 class Split(NamedTuple):
@@ -53,7 +54,7 @@ def SplitInTime(series_list, settings) -> tuple[Split, float]:
     (validation); returns the split and the common sample period."""
     periods = {round(s.period, 9) for s in series_list}
     if len(periods) != 1:
-        raise ValueError(f"logs sampled at different periods {sorted(periods)} s")
+        raise InputError(f"logs sampled at different periods {sorted(periods)} s")
     period = periods.pop()
     steps = HistorySteps(settings.history, period)
     parts = [[], [], [], []]
@@ -160,7 +161,7 @@ def Evaluate(model: ActuatorNetModel, series: ActuatorSeries, *, linear_pd,
     """RMS of the net, the best-fit linear PD and (if gains given) the ideal PD
     with the nominal gains τ = Kp·e − Kd·v, on a whole series."""
     if abs(series.period - model.sample_period) > 1e-6 * model.sample_period:
-        raise ValueError(f"{series.source}: sampled every {series.period:g} s, the "
+        raise InputError(f"{series.source}: sampled every {series.period:g} s, the "
                          f"net was trained at {model.sample_period:g} s")
     steps = HistorySteps(model.history, model.sample_period)
     X, y = Features(series, steps)

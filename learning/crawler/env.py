@@ -21,26 +21,18 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.crawler_loop import CrawlerParams, MakeCrawlerLoop, StartPose
+from drakeloop.diagrams.crawler_loop import MakeCrawlerLoop, StartPose
+from drakeloop.diagrams.scenario import LoadScenario
+from drakeloop.errors import InputError
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
-NOISE = dict(noise_std=[0.005, 0.02], bias_amplitude=[0.005, 0.02], bias_period=10.0)
-# The seed gives the kinds, not the sizes, of noise and tether forces: ours.
-VARIANTS = {
-    "ideal": CrawlerParams(),
-    "noisy": CrawlerParams(**NOISE),
-    "wall-noisy": CrawlerParams(surface="wall", **NOISE),
-    "tether-constant": CrawlerParams(surface="wall", tether="constant",
-                                     tether_force=20.0, tether_anchor=[0.0, 0.0, 0.0],
-                                     **NOISE),
-    "tether-impulse": CrawlerParams(surface="wall", tether="impulse",
-                                    tether_force=40.0, tether_anchor=[0.0, 0.0, 0.0],
-                                    **NOISE),
-    "tether-sinusoidal": CrawlerParams(surface="wall", tether="sinusoidal",
-                                       tether_force=20.0,
-                                       tether_anchor=[0.0, 0.0, 0.0], **NOISE),
-}
+# The six variants of the crawler seed (section 4.3), one scenario file each:
+# assets/scenarios/crawler_<variant>.yaml.
+VARIANT_NAMES = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
+                 "tether-sinusoidal")
+VARIANTS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}").setup
+            for v in VARIANT_NAMES}
 
 
 def EnvId(variant: str) -> str:
@@ -52,7 +44,7 @@ class CrawlerEnv(gym.Env):
 
     def __init__(self, variant="ideal", episode_steps=3000, command_every=250):
         if variant not in VARIANTS:
-            raise ValueError(f"variant '{variant}': known are {sorted(VARIANTS)}")
+            raise InputError(f"variant '{variant}': known are {sorted(VARIANTS)}")
         self.variant, self.params = variant, VARIANTS[variant]
         self._episode_steps, self._command_every = episode_steps, command_every
         self._loop = MakeCrawlerLoop(self.params, wheel_speed_input=True)

@@ -25,7 +25,7 @@ class Policy:
             torch.set_num_threads(1)  # one observation at a time: 0.7 ms, not 3
             meta_file = Path(source) / "policy.json"
             if not meta_file.is_file():
-                raise InputError(f"{meta_file} does not exist: not a policy "
+                raise FileNotFoundError(f"{meta_file} does not exist: not a policy "
                                         "trained by 'drakeloop crawler train'")
             meta = json.loads(meta_file.read_text())
             self.residual, self.variant = meta["residual"], meta.get("variant")
@@ -33,7 +33,7 @@ class Policy:
             if checkpoint is not None:
                 weights = Path(source) / "checkpoints" / f"ppo_{checkpoint}_steps.zip"
                 if not weights.is_file():
-                    raise InputError(
+                    raise FileNotFoundError(
                         f"{weights} does not exist; the checkpoints are "
                         f"{[CheckpointSteps(p) for p in Checkpoints(Path(source))]}")
             self._model = PPO.load(weights, device="cpu")

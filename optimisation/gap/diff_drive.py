@@ -37,6 +37,7 @@ from drakeloop.logs import (
     CheckSignals,
     Log,
 )
+from drakeloop.optimisation.gap.summary import FormatSummary
 from drakeloop.optimisation.gap.workflow import NO_EFFECT, GapSettings
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -394,6 +395,10 @@ class DiffDriveResult(NamedTuple):
     values: list
     fit: Selection
     heldout: Selection
+
+    def Format(self) -> str:
+        """The summary `drakeloop gap` prints (`summary.FormatSummary`)."""
+        return FormatSummary(self.report)
 
 
 def SelectEffects(problem, fit, settings: GapSettings, progress=None):

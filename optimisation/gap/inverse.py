@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.signal import butter, sosfiltfilt
 
+from drakeloop.errors import InputError
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
@@ -59,7 +60,7 @@ class InverseDynamicsModel:
         """(N, n) effort per kg of a point mass at the origin of `body`'s frame."""
         if body not in self._point_mass_models:
             if not self.model.existFrame(body):
-                raise ValueError(f"payload target '{body}' is not a frame of the "
+                raise InputError(f"payload target '{body}' is not a frame of the "
                                  "model")
             frame = self.model.frames[self.model.getFrameId(body)]
             loaded = self.model.copy()

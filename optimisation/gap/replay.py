@@ -13,6 +13,8 @@ by bounded nonlinear least squares over replays (scipy `least_squares`, at most
 what the repaired model must reproduce.
 """
 
+import dataclasses
+
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import least_squares
@@ -23,7 +25,7 @@ from drakeloop.diagrams.joint_loop import (
     SimulateJointLoop,
     UrdfJoints,
 )
-from drakeloop.diagrams.joint_scenario import RobotUrdf, WithEffects
+from drakeloop.diagrams.joint_station import RobotUrdf, WithEffects
 from drakeloop.errors import LogError
 from drakeloop.optimisation.gap.fit import Overlay
 
@@ -62,8 +64,8 @@ class Replayer:
     def __init__(self, scenario, log, effects_configs):
         joints = [j for j, _ in UrdfJoints(RobotUrdf(scenario))]
         self.kind, trajectory = ReplayInputs(scenario, log, joints)
-        self.scenario = WithEffects(scenario, effects_configs)
-        self.scenario.duration = float(log.t[-1] - log.t[0])
+        self.scenario = dataclasses.replace(WithEffects(scenario, effects_configs),
+                                            duration=float(log.t[-1] - log.t[0]))
         self.loop = MakeJointLoop(
             self.scenario, reference=trajectory if self.kind == "closed" else None,
             effort=trajectory if self.kind == "open" else None)

@@ -18,9 +18,9 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from drakeloop.diagrams.joint_loop import UrdfJoints
-from drakeloop.diagrams.joint_scenario import EffectConfig, JointScenario, RobotUrdf
+from drakeloop.diagrams.joint_station import EffectConfig, JointStation, RobotUrdf
 from drakeloop.effects import EFFECTS, MakeEffect
-from drakeloop.errors import LogError
+from drakeloop.errors import InputError, LogError
 from drakeloop.logs import (
     CheckSignals,
     Log,
@@ -33,6 +33,7 @@ from drakeloop.optimisation.gap.inverse import (
     Motion,
     MotionFromPositions,
 )
+from drakeloop.optimisation.gap.summary import FormatSummary
 from drakeloop.optimisation.gap.where import Conditions, Localise
 
 MODES = ("inverse", "replay")
@@ -84,15 +85,15 @@ class GapSettings:
 
     def __post_init__(self):
         if self.mode not in MODES:
-            raise ValueError(f"mode must be one of {MODES}, got '{self.mode}'")
+            raise InputError(f"mode must be one of {MODES}, got '{self.mode}'")
         if not 0.0 < self.heldout_fraction < 0.9:
-            raise ValueError("heldout_fraction must be in (0, 0.9), got "
+            raise InputError("heldout_fraction must be in (0, 0.9), got "
                              f"{self.heldout_fraction}")
         if self.folds < 2:
-            raise ValueError(f"folds must be >= 2, got {self.folds}")
+            raise InputError(f"folds must be >= 2, got {self.folds}")
         unknown = set(self.library) - set(EFFECTS)
         if unknown:
-            raise ValueError(f"library: unknown effect(s) {sorted(unknown)}; "
+            raise InputError(f"library: unknown effect(s) {sorted(unknown)}; "
                              f"known: {sorted(EFFECTS)}")
 
 
@@ -105,8 +106,12 @@ class GapResult(NamedTuple):
     structure: gapfit.StructureFit
     replay: dict | None  # measured vs simulated tables of the replay mode
 
+    def Format(self) -> str:
+        """The summary `drakeloop gap` prints (`summary.FormatSummary`)."""
+        return FormatSummary(self.report)
 
-def ModelSignals(scenario: JointScenario, joints, types) -> dict[str, str]:
+
+def ModelSignals(scenario: JointStation, joints, types) -> dict[str, str]:
     """The signals a joint scenario knows, with their units."""
     out = {}
     for joint, kind in zip(joints, types):
@@ -364,7 +369,7 @@ def _InverseErrors(problem, structure, fit_rows, heldout_rows):
         heldout_after=gapfit.RelativeError(problem, E, V, heldout_rows))
 
 
-def RunGap(scenario: JointScenario, logs, settings: GapSettings = GapSettings(),
+def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
            *, heldout_logs=(), progress=None) -> GapResult:
     """The whole workflow on one log or several; `heldout_logs` are scored, never
     fitted."""

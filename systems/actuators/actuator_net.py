@@ -3,6 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drakeloop.errors import InputError
 from drakeloop.systems.actuators._command import DeclareCommandPorts, SplitCommand
 from drakeloop.systems.actuators.actuator_net_model import (
     ActuatorNetModel,
@@ -40,7 +41,7 @@ class ActuatorNet(LeafSystem):
     def __init__(self, model: ActuatorNetModel, num_joints: int, period: float):
         super().__init__()
         if abs(period - model.sample_period) > 1e-6 * model.sample_period:
-            raise ValueError(
+            raise InputError(
                 f"ActuatorNet: the model was trained at a sample period of "
                 f"{model.sample_period:g} s; it cannot run every {period:g} s "
                 "(its history would mean other delays)")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drakeloop.errors import ModelFileError
+from drakeloop.errors import InputError, ModelFileError
 
 FORMAT = "drakeloop-actuator-net/1"
 METADATA_KEYS = {"format", "sample_period", "history", "inputs", "sign_convention",
@@ -26,7 +26,7 @@ def HistorySteps(history_s, period) -> list[int]:
     for d in history_s:
         k = d / period
         if abs(k - round(k)) > 1e-3:
-            raise ValueError(f"history delay {d} s is not a whole number of "
+            raise InputError(f"history delay {d} s is not a whole number of "
                              f"{period:g} s samples")
         steps.append(int(round(k)))
     return steps

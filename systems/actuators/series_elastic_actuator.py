@@ -5,6 +5,7 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drakeloop.errors import InputError
 from drakeloop.systems.actuators._command import DeclareCommandPorts, SplitCommand
 
 # Parameter order in the Context (one vector per joint is not needed: one set,
@@ -66,13 +67,13 @@ class SeriesElasticActuator(LeafSystem):
         p = context.get_mutable_numeric_parameter(0)
         unknown = set(values) - set(PARAMETERS)
         if unknown:
-            raise ValueError(f"unknown parameter(s) {sorted(unknown)}; "
+            raise InputError(f"unknown parameter(s) {sorted(unknown)}; "
                              f"known: {PARAMETERS}")
         for name, value in values.items():
             p.SetAtIndex(PARAMETERS.index(name), float(value))
         delay = p.GetAtIndex(PARAMETERS.index("delay"))
         if round(delay / self._h) >= self._buffer_length:
-            raise ValueError(f"delay {delay} s exceeds the buffer "
+            raise InputError(f"delay {delay} s exceeds the buffer "
                              f"({self._buffer_length - 1} steps)")
 
     def SetMotorPosition(self, context, theta):

@@ -4,6 +4,7 @@ import numpy as np
 import pinocchio as pin
 from pydrake.systems.framework import LeafSystem
 
+from drakeloop.errors import InputError
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers._impedance_math import (
     CommandedAcceleration,
@@ -134,7 +135,7 @@ class CartesianImpedanceController(LeafSystem):
                        brake_gain=self._brake_gain_index)
         unknown = set(gains) - set(vectors) - {"brake_release_factor"}
         if unknown:
-            raise ValueError(f"unknown gain(s) {sorted(unknown)}")
+            raise InputError(f"unknown gain(s) {sorted(unknown)}")
         for name, index in vectors.items():
             if name in gains:
                 context.get_mutable_numeric_parameter(index).SetFromVector(gains[name])

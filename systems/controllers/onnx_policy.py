@@ -5,6 +5,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drakeloop.errors import InputError
+
 
 class OnnxPolicy(LeafSystem):
     """Every `period` (s): action ← clip(network(observation), low, high), held
@@ -50,14 +52,14 @@ class OnnxPolicy(LeafSystem):
         self._input_name = model_input.name
         n_obs, n_action = model_input.shape[-1], model_output.shape[-1]
         if not (isinstance(n_obs, int) and isinstance(n_action, int)):
-            raise ValueError(f"ONNX policy '{path}': its input and output need a "
+            raise InputError(f"ONNX policy '{path}': its input and output need a "
                              f"fixed last dimension, not {model_input.shape} → "
                              f"{model_output.shape}")
         self._increment = increment
         if increment is not None:
             n_obs -= n_action
             if n_obs < 1:
-                raise ValueError(f"ONNX policy '{path}': an incremental policy's "
+                raise InputError(f"ONNX policy '{path}': an incremental policy's "
                                  f"input is [observation, action], wider than its "
                                  f"{n_action} outputs; it takes "
                                  f"{model_input.shape[-1]}")

@@ -2,10 +2,12 @@
 the anchor (crawler seed, section 5.3.1)."""
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drakeloop.errors import InputError
 
 MODES = ("constant", "impulse", "sinusoidal")
 
@@ -47,7 +49,7 @@ class TetherForce(LeafSystem):
                  control_period=0.05):
         super().__init__()
         if mode not in MODES:
-            raise ValueError(f"tether mode '{mode}': use one of {MODES}")
+            raise InputError(f"tether mode '{mode}': use one of {MODES}")
         self._body_index = body_index
         self.DeclareNumericParameter(BasicVector(
             [magnitude, *anchor, MODES.index(mode), period, impulse_every,

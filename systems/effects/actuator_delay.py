@@ -3,6 +3,8 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drakeloop.errors import InputError
+
 
 class ActuatorDelay(LeafSystem):
     """y(t) = u(t − d), sampled every `period`, d interpolated linearly.
@@ -40,7 +42,7 @@ class ActuatorDelay(LeafSystem):
     def SetDelay(self, context, delay: float):
         limit = (self._length - 2) * self._period
         if not 0 <= delay <= limit:
-            raise ValueError(f"delay must be in [0, {limit:g}] s, got {delay}")
+            raise InputError(f"delay must be in [0, {limit:g}] s, got {delay}")
         context.get_mutable_numeric_parameter(0).SetAtIndex(0, delay)
 
     def _History(self, context):

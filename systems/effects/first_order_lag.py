@@ -4,6 +4,8 @@ import math
 
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drakeloop.errors import InputError
+
 
 class FirstOrderLag(LeafSystem):
     """y_k = y_{k−1} + α·(u_k − y_{k−1}), α = 1 − exp(−h/T), every `period` h.
@@ -38,7 +40,7 @@ class FirstOrderLag(LeafSystem):
 
     def SetTimeConstant(self, context, time_constant: float):
         if not time_constant > 0:
-            raise ValueError(f"time constant must be > 0, got {time_constant}")
+            raise InputError(f"time constant must be > 0, got {time_constant}")
         context.get_mutable_numeric_parameter(0).SetAtIndex(0, time_constant)
 
     def _Next(self, context):

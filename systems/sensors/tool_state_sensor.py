@@ -1,9 +1,9 @@
 """Pose and twist of the tool centre point, from the arm's joint state."""
 
 import numpy as np
+import pinocchio as pin
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
-import pinocchio as pin
 from pydrake.math import RotationMatrix
 from pydrake.systems.framework import LeafSystem, ValueProducer
 

@@ -9,7 +9,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain
 
-from drakeloop.diagrams.crawler_loop import CrawlerParams, MakeCrawlerLoop
+from drakeloop.diagrams.crawler_loop import CrawlerStation, MakeCrawlerLoop
 from drakeloop.systems.actuators.wheel_velocity_servo import (
     SetServoGains,
     WheelVelocityServo,
@@ -94,7 +94,7 @@ def test_ivk_tracks_a_straight_command_on_the_floor():
     """Within 2 % (0.8 % measured): the wheels sink into the steel under 135 N of
     adhesion (Drake's compliant point contact), so they roll on a slightly
     smaller radius."""
-    velocity, pose = _Drive(CrawlerParams(), [0.1, 0.0])
+    velocity, pose = _Drive(CrawlerStation(), [0.1, 0.0])
     settled = velocity[10:]
     assert np.mean(settled[:, 0]) == pytest.approx(0.1, rel=0.02)
     assert np.max(np.abs(settled[:, 1])) < 0.01
@@ -102,17 +102,17 @@ def test_ivk_tracks_a_straight_command_on_the_floor():
 
 
 def test_ivk_turns_on_the_spot():
-    velocity, _ = _Drive(CrawlerParams(), [0.0, 1.0])
+    velocity, _ = _Drive(CrawlerStation(), [0.0, 1.0])
     assert np.mean(velocity[10:, 1]) == pytest.approx(1.0, rel=0.03)
     assert np.max(np.abs(velocity[10:, 0])) < 0.02
 
 
 def test_the_magnets_hold_it_on_the_wall_and_without_them_it_falls():
-    velocity, pose = _Drive(CrawlerParams(surface="wall",
+    velocity, pose = _Drive(CrawlerStation(surface="wall",
                                           servo_integral_limit=np.inf), [0.1, 0.0])
     assert pose.translation()[0] == pytest.approx(0.053, abs=0.005)  # on the wall
     assert pose.translation()[2] > 1.25  # drove up from 1 m at ≈ 0.1 m/s
-    _, fallen = _Drive(CrawlerParams(surface="wall", adhesion=0.0), [0.1, 0.0], 1.0)
+    _, fallen = _Drive(CrawlerStation(surface="wall", adhesion=0.0), [0.1, 0.0], 1.0)
     assert fallen.translation()[2] < 0.5  # free fall: ½ g t² ≈ 4.9 m in 1 s
 
 
@@ -123,7 +123,7 @@ def test_the_servo_integral_limit_lets_gravity_slow_the_climb(direction):
     r (L − τ_I) / K_p, climbing or descending. The band is held one step behind
     the wheel, which moves the integral by K_i h v / r: solved for v,
     v = (v_cmd − r (L − τ_I) / K_p) / (1 + K_i h / K_p)."""
-    velocity, _ = _Drive(CrawlerParams(surface="wall", servo_integral_limit=0.3),
+    velocity, _ = _Drive(CrawlerStation(surface="wall", servo_integral_limit=0.3),
                          [0.1 * direction, 0.0])
     r, kp, ki, h = 0.025, 0.5, 5.0, 0.005
     load = 7.0 * 9.81 * r / 2
@@ -132,8 +132,8 @@ def test_the_servo_integral_limit_lets_gravity_slow_the_climb(direction):
 
 
 def test_a_tether_pulling_down_the_wall_slows_the_climb():
-    free, _ = _Drive(CrawlerParams(surface="wall"), [0.1, 0.0])
-    tethered, _ = _Drive(CrawlerParams(surface="wall", tether="constant",
+    free, _ = _Drive(CrawlerStation(surface="wall"), [0.1, 0.0])
+    tethered, _ = _Drive(CrawlerStation(surface="wall", tether="constant",
                                        tether_force=40.0,
                                        tether_anchor=[0.05, 0.0, -30.0]), [0.1, 0.0])
     assert np.mean(tethered[10:, 0]) < np.mean(free[10:, 0])

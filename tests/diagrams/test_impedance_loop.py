@@ -1,6 +1,6 @@
 """The impedance loop: wiring by name, then physics of a short contact run."""
 
-import copy
+import dataclasses
 
 import numpy as np
 import pytest
@@ -8,17 +8,15 @@ from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams import contact_experiment
 from drakeloop.diagrams import impedance_loop as dut
-from drakeloop.diagrams.scenario import Scenario
+from drakeloop.diagrams.contact_station import ContactStation
+from drakeloop.diagrams.scenario import WithOverrides
 from drakeloop.errors import ScenarioError
 
 SHORT = 5.0  # s: contact happens near 1.2 s and settles by about 3 s
 
 
 def _Scenario(**kwargs):
-    scenario = Scenario(duration=SHORT)
-    for key, value in kwargs.items():
-        setattr(scenario, key, value)
-    return scenario
+    return ContactStation(duration=SHORT, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -28,8 +26,7 @@ def braking_run():
 
 @pytest.fixture(scope="module")
 def vanilla_run():
-    scenario = _Scenario()
-    scenario.impedance.use_braking = False
+    scenario = WithOverrides(_Scenario(), {"impedance.use_braking": False})
     return contact_experiment.RunContact1d(scenario)
 
 
@@ -51,8 +48,8 @@ def test_wiring_by_name():
 
 
 def test_sensor_reads_the_tool_weight_at_rest():
-    scenario = _Scenario()
-    scenario.impedance.stiffness = [0.0] * 6  # no pull: the arm stays put
+    # no pull: the arm stays put
+    scenario = WithOverrides(_Scenario(), {"impedance.stiffness": [0.0] * 6})
     diagram = dut.MakeImpedanceLoop(scenario)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(0.5)
@@ -122,8 +119,8 @@ def test_fused_controller_matches_the_wired_up_blocks():
 
 
 def test_diverging_gains_stop_with_time_and_signal():
-    scenario = _Scenario()
-    scenario.impedance.force_gain = [5.0] * 6  # 600× the default
+    # 600× the default
+    scenario = WithOverrides(_Scenario(), {"impedance.force_gain": [5.0] * 6})
     with pytest.raises(contact_experiment.SimulationDiverged) as error:
         contact_experiment.RunContact1d(scenario)
     assert error.value.signal in ("cartesian_velocity_command", "wrench")
@@ -137,10 +134,9 @@ def test_an_unknown_payload_effect_shifts_the_settled_force_by_hand():
     in series with the block k = 1e5 N/m, the settled reading drops by
     m·g·K/(K + k) = 0.467 N."""
     from drakeloop.diagrams.effects_overlay import EffectConfig
-    base = _Scenario()
-    base.duration = 6.0
-    loaded = copy.deepcopy(base)
-    loaded.effects = [EffectConfig("payload_mass", "probe", {"mass": 1.0})]
+    base = WithOverrides(_Scenario(), {"duration": 6.0})
+    loaded = dataclasses.replace(base, effects=[
+        EffectConfig("payload_mass", "probe", {"mass": 1.0})])
     a = contact_experiment.RunContact1d(base).log["normal_force"].iloc[-1]
     b = contact_experiment.RunContact1d(loaded).log["normal_force"].iloc[-1]
     assert b - a == pytest.approx(-1.0 * 9.81 * 5000 / 105000, rel=0.03)
@@ -148,7 +144,7 @@ def test_an_unknown_payload_effect_shifts_the_settled_force_by_hand():
 
 def test_an_effect_the_arm_loop_cannot_take_is_refused():
     from drakeloop.diagrams.effects_overlay import EffectConfig
-    scenario = _Scenario()
-    scenario.effects = [EffectConfig("actuator_delay", "elbow_joint", {"delay": 0.01})]
+    scenario = dataclasses.replace(_Scenario(), effects=[
+        EffectConfig("actuator_delay", "elbow_joint", {"delay": 0.01})])
     with pytest.raises(ScenarioError, match=r"effects\[0\]: actuator_delay cannot"):
         dut.MakeImpedanceLoop(scenario)

@@ -1,5 +1,6 @@
 """The joint loop: wiring by name, then physics worked out by hand."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,15 +10,15 @@ from pydrake.trajectories import PiecewisePolynomial
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams import joint_loop as dut
 from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
-from drakeloop.diagrams.joint_scenario import (
+from drakeloop.diagrams.joint_station import (
     EffectConfig,
-    LoadJointScenario,
     WithEffects,
 )
+from drakeloop.diagrams.scenario import LoadSetup
 
 
 def _Stand():
-    return LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    return LoadSetup(FindAsset("scenarios/test_stand.yaml"))
 
 
 def _Hold(scenario, q, duration=3.0):
@@ -75,7 +76,7 @@ def test_an_overlay_loads_into_the_scenario(tmp_path):
     overlay = WriteEffectsOverlay(
         [EffectConfig("viscous_friction", "stand_joint", {"coefficient": 0.7})],
         tmp_path / "effects.yaml")
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"),
+    scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"),
                                  overlay=overlay)
     assert [(e.name, e.target, e.parameters) for e in scenario.effects] == [
         ("viscous_friction", "stand_joint", {"coefficient": 0.7})]
@@ -91,9 +92,9 @@ def test_divergence_stops_with_time_and_signal(tmp_path):
     text = open(FindAsset("test_stand/test_stand.urdf")).read()
     urdf.write_text(text.replace('type="revolute"', 'type="continuous"')
                     .replace('lower="-3.2" upper="3.2" ', ''))
-    scenario = _Stand()
-    scenario.robot = str(urdf)
-    scenario.controller.velocity_gain = [-50.0]
+    stand = _Stand()
+    scenario = dataclasses.replace(stand, robot=str(urdf), controller=dataclasses.replace(
+        stand.controller, velocity_gain=[-50.0]))
     loop = dut.MakeJointLoop(scenario)
     context = dut.CreateLoopContext(loop, initial_position=[0.3])
     from drakeloop.errors import SimulationDiverged

@@ -4,19 +4,19 @@ import numpy as np
 import pytest
 
 from drakeloop.diagrams import contact_experiment
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.qp_baseline import EXPORTED_OUTPUTS, MakeQpContactLoop
-from drakeloop.diagrams.scenario import Scenario
 
 SHORT = 5.0  # s
 
 
 @pytest.fixture(scope="module")
 def qp_run():
-    return contact_experiment.RunContact1d(Scenario(duration=SHORT), controller="qp")
+    return contact_experiment.RunContact1d(ContactStation(duration=SHORT), controller="qp")
 
 
 def test_wiring_by_name():
-    diagram = MakeQpContactLoop(Scenario(duration=SHORT))
+    diagram = MakeQpContactLoop(ContactStation(duration=SHORT))
     for name in ("plant", "ft_sensor", "motion_generator", "force_filter",
                  "tool_state", "payload_compensator", "force_generator",
                  "qp_controller"):
@@ -28,7 +28,7 @@ def test_wiring_by_name():
 
 def test_settled_force_is_the_impedance_law_against_the_surface(qp_run):
     """Same law as the impedance loop's test: K (δ_ref − δ) = k δ."""
-    scenario = Scenario()
+    scenario = ContactStation()
     tail = qp_run.log[qp_run.log["t"] > SHORT - 0.5]
     assert np.ptp(tail["normal_force"]) < 0.5
     k, K = scenario.contact.stiffness, scenario.impedance.stiffness[2]

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from drakeloop.cli import main
-from drakeloop.diagrams.scenario import Scenario
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.tracking_experiment import OFFSETS, RunTracking
 
 
 @pytest.fixture(scope="module", params=["impedance", "qp"])
 def run(request):
-    return request.param, RunTracking(Scenario(), request.param)
+    return request.param, RunTracking(ContactStation(), request.param)
 
 
 def test_tracking_error_is_within_its_bound(run):

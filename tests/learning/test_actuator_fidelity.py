@@ -2,7 +2,7 @@
 parameters it is not told moves the arm like that actuator, far closer than the
 ideal actuator does."""
 
-import copy
+import dataclasses
 
 import numpy as np
 import pytest
@@ -10,7 +10,7 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.actuator_excitation import ExciteJoints
 from drakeloop.diagrams.excitation import Mixed
-from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.errors import ScenarioError
 from drakeloop.learning.actuator_net.data import JointSeries
 from drakeloop.learning.actuator_net.fidelity import CompareActuators
@@ -20,7 +20,7 @@ from drakeloop.logs import ReadLog, WriteLog
 
 @pytest.fixture(scope="module")
 def scenario():
-    return LoadJointScenario(FindAsset("scenarios/arm6_sea.yaml"))
+    return LoadSetup(FindAsset("scenarios/arm6_sea.yaml"))
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +51,7 @@ def test_robot_log_has_one_actuator_series_per_joint(scenario, arm_log):
 
 
 def test_collection_needs_an_actuator(scenario):
-    controller = LoadJointScenario(FindAsset("scenarios/arm6_joints.yaml"))
+    controller = LoadSetup(FindAsset("scenarios/arm6_joints.yaml"))
     with pytest.raises(ScenarioError, match="actuator.kind"):
         ExciteJoints(controller, duration=1.0)
 
@@ -60,8 +60,7 @@ def test_net_moves_the_arm_like_the_true_actuator(scenario, arm_log, tmp_path):
     model = Train(JointSeries(ReadLog(arm_log)),
                   TrainSettings(epochs=60, patience=10, batch_size=1024, seed=0))
     model.Save(tmp_path / "net")
-    run = copy.copy(scenario)
-    run.duration = 6.0
+    run = dataclasses.replace(scenario, duration=6.0)
     fidelity = CompareActuators(run, tmp_path / "net")
     assert fidelity.positions["true"].shape == (len(fidelity.t), 6)
     assert fidelity.rms["net"] < 0.5 * fidelity.rms["ideal"]

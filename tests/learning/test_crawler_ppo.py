@@ -56,7 +56,7 @@ def test_residual_action_is_ivk_plus_the_scaled_sum_of_the_policys_actions():
     np.testing.assert_allclose(sent[-1], [6.6 / 8, 1.0], atol=1e-6)
 
 
-def test_training_resumes_from_its_checkpoint(tmp_path):
+def test_training_resumes_from_its_checkpoint(tmp_path, capsys):
     out = tmp_path / "ppo"
     common = ["crawler", "train", "--env", "ideal", "--workers", "1",
               "--checkpoint-every", "256", "--out", str(out)]
@@ -89,8 +89,9 @@ def test_training_resumes_from_its_checkpoint(tmp_path):
     np.testing.assert_array_equal(table[:, 0], [256, 512, 768, 1024])
     np.testing.assert_array_equal(table[:, 1], [walls[0], walls[0], walls[1], walls[1]])
     assert np.all((table[:, 2] > 0) & (table[:, 2] <= 1))
-    with pytest.raises(FileExistsError, match="not overwriting"):
-        main(["crawler", "reward", "--policy", str(out), "--out", str(rewards)])
+    assert main(["crawler", "reward", "--policy", str(out), "--out",
+                 str(rewards)]) == 2  # an existing --out is a user error, one line
+    assert "not overwriting" in capsys.readouterr().err
 
 
 def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):

@@ -12,11 +12,9 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.cli import main
 from drakeloop.diagrams.crawler_log import DriveCrawler
-from drakeloop.diagrams.diff_drive_scenario import (
-    DiffDriveScenario,
-    LoadDiffDriveScenario,
-)
+from drakeloop.diagrams.diff_drive_base import DiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadEffectsOverlay
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect
 from drakeloop.errors import LogError
@@ -30,7 +28,7 @@ from drakeloop.logs import (
 from drakeloop.optimisation.gap import diff_drive as dut
 from drakeloop.optimisation.gap.workflow import NO_EFFECT
 
-NEATO = DiffDriveScenario(name="test", track=0.235, max_wheel_speed=0.3)
+NEATO = DiffDriveBase(name="test", track=0.235, max_wheel_speed=0.3)
 
 
 def _Run(t, left, right, start, end, over="held", name="run"):
@@ -141,7 +139,7 @@ def test_a_hidden_tether_on_the_wall_is_named_by_the_cli(crawler_logs, tmp_path)
 
 
 def test_a_clean_wall_log_gives_no_effect(crawler_logs):
-    scenario = LoadDiffDriveScenario(FindAsset("scenarios/crawler_wall.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/crawler_wall.yaml"))
     result = dut.RunDiffDriveGap(scenario, [ReadLog(crawler_logs["wall-noisy"])])
     assert result.report["result"] == NO_EFFECT
 
@@ -174,7 +172,7 @@ def test_a_load_hidden_in_the_wheel_torques_is_named(crawler_logs, tmp_path, nam
     for wheel in ("left_torque", "right_torque"):
         table[wheel] += 0.025 * force / 2  # each wheel pushes half, r = 2.5 cm
     path = WriteLog(table, tmp_path / "hidden.csv", log.columns)
-    scenario = LoadDiffDriveScenario(FindAsset("scenarios/crawler_wall.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/crawler_wall.yaml"))
     report = dut.RunDiffDriveGap(scenario, [ReadLog(path)]).report
     assert report["result"] == f"{name}@base"
     found = report["effects"][0]["parameters"][parameter]["value"]

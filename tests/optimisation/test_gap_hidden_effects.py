@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
+from drakeloop.diagrams.joint_station import EffectConfig
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
 from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect
@@ -70,13 +71,11 @@ CASES = {
 
 
 def _Scenario(change=None):
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
     change = change or {}
-    if "gravity" in change:
-        scenario.gravity = change["gravity"]
+    overrides = {"gravity": change["gravity"]} if "gravity" in change else {}
     if "frequencies" in change:
-        scenario.reference.frequencies = change["frequencies"]
-    return scenario
+        overrides["reference.frequencies"] = change["frequencies"]
+    return WithOverrides(LoadSetup(FindAsset("scenarios/test_stand.yaml")), overrides)
 
 
 def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):

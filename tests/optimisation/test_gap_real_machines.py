@@ -8,7 +8,7 @@ import pytest
 import scipy.io
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import LoadJointScenario
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap import workflow as dut
 
@@ -32,7 +32,7 @@ def _EmpsLog(name):
 
 
 def _Emps():
-    return LoadJointScenario(FindAsset("scenarios/emps.yaml"))
+    return LoadSetup(FindAsset("scenarios/emps.yaml"))
 
 
 def test_emps_scenario_controller_is_the_logged_one():
@@ -85,7 +85,7 @@ def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_a_third_log():
         _Require(KUKA / f"measurements_{i}.npz")
     sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
     logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 2, 3)]
-    scenario = LoadJointScenario(FindAsset("scenarios/kuka_lwr4.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
     result = dut.RunGap(scenario, logs[:2], dut.GapSettings(workers=2),
                         heldout_logs=[logs[2]])
     report = result.report
@@ -111,12 +111,12 @@ def test_neato_slip_found_on_some_runs_shrinks_the_final_pose_error_of_the_other
     """30 runs of a real Neato, pose fixed (motion capture) only at the start and
     the end: fitted on the first 22, scored on the last 8 (encoder speeds: the
     spike pairs of mis-stamped readings merged first)."""
-    from drakeloop.diagrams.diff_drive_scenario import LoadDiffDriveScenario
+    from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import ReadRuns
     from drakeloop.optimisation.gap.diff_drive import RunDiffDriveGap
     _Require(NEATO)
     runs = ReadRuns(NEATO, FindAsset(f"sidecars/neato_{speeds}.yaml"))
-    result = RunDiffDriveGap(LoadDiffDriveScenario(FindAsset("scenarios/neato.yaml")),
+    result = RunDiffDriveGap(LoadSetup(FindAsset("scenarios/neato.yaml")),
                              runs)
     report = result.report
     assert report["result"] == "wheel_slip@base"

@@ -5,14 +5,15 @@ import copy
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_scenario import EffectConfig, LoadJointScenario
+from drakeloop.diagrams.joint_station import EffectConfig
+from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.diagrams.synthetic_log import SimulateLog
 from drakeloop.logs import ColumnSpec, ReadLog, WriteLog
 from drakeloop.optimisation.gap import workflow as dut
 
 
 def test_open_loop_replay_of_logged_efforts_recovers_hidden_damping(tmp_path):
-    scenario = LoadJointScenario(FindAsset("scenarios/test_stand.yaml"))
+    scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"))
     table, columns = SimulateLog(scenario, [EffectConfig(
         "viscous_friction", "stand_joint", {"coefficient": 0.5})])
     # The log as an effort-driven machine would record it: efforts are inputs.

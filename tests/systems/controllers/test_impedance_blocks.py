@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 
-from drakeloop.systems.controllers import acceleration_integrator
-from drakeloop.systems.controllers import force_generator
-from drakeloop.systems.controllers import force_regulator
+from drakeloop.systems.controllers import (
+    acceleration_integrator,
+    force_generator,
+    force_regulator,
+)
 from drakeloop.systems.controllers._impedance_math import OrientationError
 
 IDENTITY = np.array([1.0, 0, 0, 0])

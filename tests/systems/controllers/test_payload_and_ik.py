@@ -1,10 +1,13 @@
 """Payload compensator, Cartesian-to-joint velocity and the tool state sensor."""
 
 import numpy as np
+
 from drakeloop.assets import FindAsset
 from drakeloop.systems.arm_kinematics import ArmKinematics
-from drakeloop.systems.controllers import cartesian_to_joint_velocity
-from drakeloop.systems.controllers import payload_compensator
+from drakeloop.systems.controllers import (
+    cartesian_to_joint_velocity,
+    payload_compensator,
+)
 from drakeloop.systems.sensors import tool_state_sensor
 
 Q0 = np.array([3.13, -1.49, 2.13, -2.2, -1.57, -1.58])

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.scenario import Scenario
+from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk, DrakeDiffIk
 from drakeloop.systems.controllers.velocity_qp_controller import VelocityQpController
 from drakeloop.systems.robot_dynamics import PinocchioRobot
@@ -60,7 +60,7 @@ def test_a_position_limit_holds_over_the_step(robot):
 
 
 def test_on_the_same_line_the_qp_goes_further_and_the_others_keep_the_line():
-    runs = CompareVelocityIk(Scenario(), speed=1.0, duration=0.4)
+    runs = CompareVelocityIk(ContactStation(), speed=1.0, duration=0.4)
     for run in runs.values():
         assert run.speed_ratio <= 1.0 + 1e-6
     assert runs["qp"].progress > runs["drake_diff_ik"].progress

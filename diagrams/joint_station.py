@@ -1,29 +1,24 @@
-"""Joint-space scenarios: a robot from a URDF, a joint-level controller, effects.
+"""A joint station: a robot from a URDF, a joint-level controller, effects. One
+kind of scenario (`diagrams.scenario`, YAML tag `!JointStation`).
 
 The model the gap workflow compares logs with, and the machine the hidden-effect
-tests and the demo generate logs from (DESIGN.md rule 1). Loaded from YAML with
-`yaml_load_typed`; `kind: joint_loop` marks the file. An effects overlay
+tests and the demo generate logs from (DESIGN.md rule 1). An effects overlay
 (`diagrams.effects_overlay`, written by `drakeloop gap`) adds effects to it.
 """
 
-import copy
+import dataclasses
 import math
-import re
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.effects_overlay import (
-    EffectConfig,
-    LoadOverlayOf,
-)
-from drakeloop.diagrams.scenario import LoadTyped
-from drakeloop.errors import OverlayError, ScenarioError
+from drakeloop.diagrams.effects_overlay import EffectConfig
+from drakeloop.errors import ScenarioError
 
 
-@dataclass
+@dataclass(frozen=True)
 class CascadedControllerParams:
     """u = kv·(kp·(q_ref − q) − v), clipped to ±output_limit; effort = gain·u.
 
@@ -38,7 +33,7 @@ class CascadedControllerParams:
     output_unit: str = "N·m"
 
 
-@dataclass
+@dataclass(frozen=True)
 class ReferenceParams:
     """A multisine position reference per joint: offset + Σ a·sin(2π f t + φ).
 
@@ -54,7 +49,7 @@ class ReferenceParams:
 ACTUATOR_KINDS = ("controller", "ideal", "pd", "dc_motor", "sea", "net")
 
 
-@dataclass
+@dataclass(frozen=True)
 class ActuatorParams:
     """What turns the reference into joint effort.
 
@@ -70,9 +65,8 @@ class ActuatorParams:
     parameters: dict[str, float] = field(default_factory=dict)
 
 
-@dataclass
-class JointScenario:
-    kind: str = "joint_loop"
+@dataclass(frozen=True)
+class JointStation:
     robot: str = ""  # an asset path (emps/emps.urdf) or a file path
     strip_joint_dynamics: bool = False  # drop URDF <dynamics damping/friction>
     gravity: list[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])
@@ -88,7 +82,7 @@ class JointScenario:
     seed: int = 0
 
 
-def RobotUrdf(scenario: JointScenario, base_dir: Path | None = None) -> Path:
+def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
     """The URDF file of the scenario's robot, dynamics tags stripped if asked.
 
     A stripped copy is written to a temporary folder; the original is never
@@ -126,10 +120,9 @@ def _CheckList(values, name, length=None, positive=False):
             raise ScenarioError(f"{name}[{i}] must be > 0, got {v:g}")
 
 
-def ValidateJointScenario(scenario: JointScenario, num_joints: int | None = None):
-    """Raises `ScenarioError` naming the first bad field; returns the scenario."""
-    if scenario.kind != "joint_loop":
-        raise ScenarioError(f"kind must be 'joint_loop', got '{scenario.kind}'")
+def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
+    """Raises `ScenarioError` naming the first bad field (with `num_joints`, also
+    a per-joint list of another length); returns the scenario."""
     for name in ("duration", "time_step", "controller_period"):
         value = getattr(scenario, name)
         if not (math.isfinite(value) and value > 0):
@@ -162,37 +155,6 @@ def ValidateJointScenario(scenario: JointScenario, num_joints: int | None = None
     return scenario
 
 
-def IsJointScenarioFile(path) -> bool:
-    text = Path(path).read_text()
-    return re.search(r"^kind:\s*joint_loop\s*$", text, re.MULTILINE) is not None
-
-
-def LoadJointScenario(source, *, overlay=None) -> JointScenario:
-    """Loads a joint scenario; its `effects_overlay` and then `overlay` add effects.
-
-    A relative `robot` or `effects_overlay` path is looked up next to the file
-    first, then among the assets.
-    """
-    path = Path(source)
-    scenario = LoadTyped(path, JointScenario, JointScenario())
-    if scenario.robot and (path.parent / scenario.robot).is_file():
-        scenario.robot = str((path.parent / scenario.robot).resolve())
-    for extra in (scenario.effects_overlay, overlay):
-        if extra:
-            try:
-                scenario.effects = [*scenario.effects,
-                                    *LoadOverlayOf(extra, path)]
-            except OverlayError as e:
-                raise ScenarioError(f"{path}: {e}") from e
-    scenario.effects_overlay = ""  # loaded; a copy must not load it twice
-    try:
-        return ValidateJointScenario(scenario)
-    except ScenarioError as e:
-        raise ScenarioError(f"{path}: {e}") from e
-
-
-def WithEffects(scenario: JointScenario, effects) -> JointScenario:
+def WithEffects(scenario: JointStation, effects) -> JointStation:
     """A copy of `scenario` with `effects` added (the scenario is not modified)."""
-    result = copy.deepcopy(scenario)
-    result.effects = [*result.effects, *copy.deepcopy(list(effects))]
-    return result
+    return dataclasses.replace(scenario, effects=[*scenario.effects, *effects])

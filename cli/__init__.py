@@ -1,0 +1,53 @@
+"""`drakeloop <verb>`: a thin command line over the library.
+
+One module per verb, each with `Register(verbs)` (its arguments) and `Run(args)`
+(the library calls; it returns the exit status). Imports of Drake, torch and
+friends happen inside `Run`, so `drakeloop --help` stays fast.
+
+Errors (`Main`): a user error (`drakeloop.errors.USER_ERRORS`: a bad file, field,
+column or value, an output that exists) is one line naming it, exit 2; a run
+that diverged is one line with the time and the signal, exit 3; anything else
+is a bug and keeps its traceback (exit 1).
+"""
+
+import argparse
+import sys
+
+from drakeloop.cli import (
+    actuator_net,
+    compare,
+    crawler,
+    demo,
+    experiment,
+    gap,
+    simulate,
+    tune,
+)
+
+VERBS = (simulate, gap, demo, actuator_net, compare, tune, crawler, experiment)
+
+
+def Parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="drakeloop",
+        description="Model-based control, learning and optimisation of robots, "
+                    "built on Drake.")
+    verbs = parser.add_subparsers(dest="verb", required=True)
+    for verb in VERBS:
+        verb.Register(verbs)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = Parser().parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")  # files only; chosen here, at the entry point
+    from drakeloop.errors import USER_ERRORS, SimulationDiverged
+    try:
+        return args.run(args)
+    except USER_ERRORS as e:
+        print(f"drakeloop: error: {e}", file=sys.stderr)
+        return 2
+    except SimulationDiverged as e:
+        print(f"drakeloop: {e}", file=sys.stderr)
+        return 3

@@ -1,0 +1,63 @@
+"""`drakeloop tune contact-1d --out DIR`: Bayesian-optimisation tuning (BoTorch)
+of the contact experiment's gains, resumable, re-checked on fresh seeds."""
+
+from pathlib import Path
+
+from drakeloop.cli._common import ProgressBar
+
+
+def Register(verbs):
+    parser = verbs.add_parser(
+        "tune", help="Bayesian-optimisation tuning of the contact experiment's gains")
+    parser.add_argument("name", choices=["contact-1d"])
+    parser.add_argument("--controller", default="impedance",
+                        choices=["impedance", "qp"])
+    parser.add_argument("--budget", type=int, default=30, help="evaluations")
+    parser.add_argument("--initial", type=int, default=10, help="Sobol points first")
+    parser.add_argument("--batch", type=int, default=1, help="points per round")
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="evaluations per point")
+    parser.add_argument("--acquisition", default="ucb", choices=["ucb", "qlognei"])
+    parser.add_argument("--beta", type=float, default=2.0, help="UCB's β")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--backend", default="local", choices=["local", "ray"])
+    parser.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
+                                          "local one)")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="local processes (or Ray CPUs of a local cluster)")
+    parser.add_argument("--duration", type=float, help="s per run (default 15)")
+    parser.add_argument("--recheck", type=int, default=5,
+                        help="fresh seeds to re-check the best point on")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the run stored in --out")
+    parser.add_argument("--out", required=True, type=Path)
+    parser.set_defaults(run=Run)
+
+
+def Run(args) -> int:
+    from drakeloop.optimisation.bayes_tuner import TunerSettings
+    from drakeloop.optimisation.tuning_run import TuneContact
+    settings = TunerSettings(budget=args.budget, initial=args.initial,
+                             batch=args.batch, repeats=args.repeats,
+                             acquisition=args.acquisition, beta=args.beta,
+                             seed=args.seed)
+    settings.Check()
+    with ProgressBar(total=args.budget, desc="tuning", unit="eval") as bar:
+        def Progress(record):
+            cost = "failed" if record["status"] != "ok" else f"{record['cost']:.0f}"
+            bar.set_postfix_str(f"last {cost}")
+            bar.update(1)
+        summary = TuneContact(
+            args.out, controller=args.controller, settings=settings,
+            backend=args.backend, workers=args.workers, address=args.address,
+            duration=args.duration, resume=args.resume, recheck=args.recheck,
+            progress=Progress)
+    best, check, default = (summary["best"], summary["recheck"],
+                            summary["default_gains"])
+    print(f"best: mean cost {best['mean_cost']:.1f} (evaluations "
+          f"{summary['evaluations']}, failed {summary['failed']})")
+    print(f"re-check over {check['runs']} fresh seeds: {check['mean']:.1f} ± "
+          f"{check['std']:.1f}; default gains on the same seeds: "
+          f"{default['mean']:.1f} ± {default['std']:.1f}")
+    print(f"outputs: {args.out.resolve()}")
+    return 0
