@@ -1,12 +1,10 @@
 """The replay comparison in open loop: the logged efforts drive the model."""
 
-import copy
-
 import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.joint_station import EffectConfig
-from drakeloop.diagrams.scenario import LoadSetup
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.diagrams.synthetic_log import SimulateLog
 from drakeloop.logs import ColumnSpec, ReadLog, WriteLog
 from drakeloop.optimisation.gap import workflow as dut
@@ -22,8 +20,8 @@ def test_open_loop_replay_of_logged_efforts_recovers_hidden_damping(tmp_path):
                for name, spec in columns.items()
                if not spec.signal.endswith("/position_reference")}
     path = WriteLog(table[["t", *columns]], tmp_path / "open.parquet", columns)
-    open_loop = copy.deepcopy(scenario)
-    open_loop.controller.position_gain = []  # no controller: efforts drive it
+    # no controller: efforts drive it
+    open_loop = WithOverrides(scenario, {"controller.position_gain": []})
     result = dut.RunGap(open_loop, ReadLog(path), dut.GapSettings(mode="replay"))
     report = result.report
     assert report["replay"]["kind"] == "open"
