@@ -105,8 +105,6 @@ def WriteComparison(results: dict[str, ControllerResult], out: Path,
                     ik: dict | None = None) -> list[Path]:
     """Writes comparison.json and .md (with the velocity-IK table when `ik` is
     given), contact_force.png and tracking.png."""
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

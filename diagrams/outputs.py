@@ -3,12 +3,9 @@
 import json
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from drakeloop.logs import WriteLog  # noqa: E402
+from drakeloop.logs import WriteLog
 
 
 def PlotForce(run, path: Path, title: str = "1-D contact experiment") -> Path:

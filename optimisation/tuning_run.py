@@ -162,8 +162,6 @@ def _Table(history) -> str:
 
 
 def _PlotBestSoFar(path, trials, history, default_cost):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(8, 4))
     ok = [(i, t["cost"]) for i, t in enumerate(trials, start=1) if t["status"] == "ok"]
@@ -190,8 +188,6 @@ def _PlotBestSoFar(path, trials, history, default_cost):
 
 
 def _PlotForces(path, history, forces):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(len(history), 1, figsize=(8, 1.6 * len(history) + 0.6),
                              sharex=True, squeeze=False)

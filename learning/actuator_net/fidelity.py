@@ -67,8 +67,6 @@ def CompareActuators(scenario: JointStation, model_folder) -> Fidelity:
 def PlotFidelity(fidelity: Fidelity, path):
     """Traces and differences for the joint where the ideal actuator is worst,
     and the per-joint RMS of both models."""
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     f = fidelity
     j = int(np.argmax(f.joint_rms["ideal"]))

@@ -8,8 +8,6 @@ import numpy as np
 
 def WriteEvaluation(result: dict, out, title: str, about=None) -> list[Path]:
     """evaluation.json (`about`, the grid RMSEs and every cell) and heatmaps.png."""
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -35,8 +33,6 @@ def WriteEvaluation(result: dict, out, title: str, about=None) -> list[Path]:
 def WriteComparison(evaluations: list[dict], out) -> Path:
     """comparison.png: the RMSE heat maps of several `evaluation.json` contents,
     one row each, on shared colour scales."""
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     keys = (("rmse_v", "linear RMSE (m/s)"), ("rmse_w", "angular RMSE (rad/s)"))
     top = {k: max(np.max(e["grid"][k]) for e in evaluations) for k, _ in keys}

@@ -6,21 +6,18 @@ import html
 import json
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from drakeloop.diagrams.effects_overlay import (  # noqa: E402
+from drakeloop.diagrams.effects_overlay import (
     EffectConfig,
     WriteEffectsOverlay,
 )
-from drakeloop.optimisation.gap.diff_drive import (  # noqa: E402
+from drakeloop.optimisation.gap.diff_drive import (
     IntegratePose,
     ModelDrive,
     ModelTwist,
 )
-from drakeloop.optimisation.gap.report import (  # noqa: E402
+from drakeloop.optimisation.gap.report import (
     CandidatePlot,
     EmbeddedImages,
     HtmlPage,

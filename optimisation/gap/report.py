@@ -7,14 +7,11 @@ import io
 import json
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay  # noqa: E402
-from drakeloop.optimisation.gap import fit as gapfit  # noqa: E402
+from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
+from drakeloop.optimisation.gap import fit as gapfit
 
 VARIABLES = dict(velocity="v", position="q", acceleration="a")
 

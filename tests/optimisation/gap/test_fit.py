@@ -1,0 +1,38 @@
+"""The gap workflow's fit helpers against values worked out by hand."""
+
+import numpy as np
+
+from drakeloop.diagrams.effects_overlay import EffectConfig
+from drakeloop.effects import MakeEffect
+from drakeloop.optimisation.gap import fit as dut
+
+
+def test_folds_are_contiguous_blocks_with_a_guard_left_out_of_training():
+    folds = dut.Folds(count=3, size=10, guard=1)
+    # np.array_split of 0..9 in 3: [0..3], [4..6], [7..9]
+    tests = [list(test) for _, test in folds]
+    assert tests == [[0, 1, 2, 3], [4, 5, 6], [7, 8, 9]]
+    # the middle block's training set drops it and one row either side (3 and 7)
+    assert list(folds[1][0]) == [0, 1, 2, 8, 9]
+    assert list(folds[0][0]) == [5, 6, 7, 8, 9]
+    assert list(folds[2][0]) == [0, 1, 2, 3, 4, 5]
+
+
+def test_bounded_linear_fit_recovers_known_coefficients():
+    """effort = 2·sign(v) + 0.5·v, sampled without noise, in columns (N, n=1, k=2)."""
+    v = np.linspace(-1.0, 1.0, 41)
+    phi = np.stack([np.sign(v), v], axis=1)[:, None, :]
+    target = (2.0 * np.sign(v) + 0.5 * v)[:, None]
+    beta = dut._SolveLinear(target, phi, np.array([0.0, 0.0]), np.array([10.0, 10.0]))
+    np.testing.assert_allclose(beta, [2.0, 0.5], atol=1e-9)
+    # a bound that excludes the truth holds the fit at the bound
+    beta = dut._SolveLinear(target, phi, np.array([0.0, 0.0]), np.array([1.0, 10.0]))
+    assert abs(beta[0] - 1.0) < 1e-9
+
+
+def test_overlay_entries_carry_the_fitted_values():
+    structure = dut.StructureFit([MakeEffect("coulomb_friction", "j")],
+                                 [{"force": np.float64(3.5)}])
+    (entry,) = dut.Overlay(structure)
+    assert entry == EffectConfig("coulomb_friction", "j", {"force": 3.5})
+    assert type(entry.parameters["force"]) is float
