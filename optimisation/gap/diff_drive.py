@@ -30,13 +30,13 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import least_squares
 
-from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect
 from drakeloop.errors import LogError
 from drakeloop.logs import (
     CheckSignals,
     Log,
 )
+from drakeloop.optimisation.gap.selection import Scored, SelectEffects
 from drakeloop.optimisation.gap.summary import FormatSummary
 from drakeloop.optimisation.gap.workflow import NO_EFFECT, GapSettings
 
@@ -401,43 +401,30 @@ class DiffDriveResult(NamedTuple):
         return FormatSummary(self.report)
 
 
-def SelectEffects(problem, fit, settings: GapSettings, progress=None):
-    library = [cls for name, cls in EFFECTS.items()
-               if issubclass(cls, MobileEffect)
-               and (not settings.library or name in settings.library)]
-    candidates = [cls(target) for cls in library for target in cls.Targets(problem)]
-    folds = _Folds(problem, fit, settings.folds)
-    effects, values = [], []
-    current = CrossValidatedError(problem, [], [], fit, folds)
-    nominal, table, done = current, [], 0
-    for round_index in range(min(settings.max_effects, len(candidates))):
-        scored = []
-        for candidate in candidates:
-            if candidate.key in {e.key for e in effects}:
-                continue
-            trial = [*effects, candidate]
-            trial_values = Fit(problem, trial, fit, previous=values)
-            error = CrossValidatedError(problem, trial, trial_values, fit, folds)
-            table.append(dict(round=round_index + 1, name=candidate.name,
-                              target=candidate.target, score=error,
-                              improvement=(current - error) / current,
-                              parameters=trial_values[-1]))
-            scored.append((error, candidate, trial_values))
-            done += 1
-            if progress is not None:
-                progress(done, len(candidates) * (round_index + 1),
-                         f"round {round_index + 1}")
-        if not scored:
-            break
-        best_error = min(s[0] for s in scored)
-        close = [s for s in scored if s[0] <= best_error * (1 + settings.tie)]
-        close.sort(key=lambda s: (len(s[1].parameters), s[0]))
-        error, candidate, trial_values = close[0]
-        if ((current - error) / current < settings.min_improvement
-                or current - error < settings.min_absolute):
-            break
-        effects, values, current = [*effects, candidate], trial_values, error
-    return effects, values, table, nominal, current
+class DiffDriveSelection:
+    """The base's fitted rows as a `selection.GapProblem`: the mobile effects
+    only, folds of whole runs (pose fixes) or of contiguous rows."""
+
+    def __init__(self, problem: DiffDriveProblem, fit: Selection, settings):
+        self.problem, self.fit = problem, fit
+        self.folds = _Folds(problem, fit, settings.folds)
+
+    def Candidates(self, library):
+        return [cls(target) for cls in library.values()
+                if issubclass(cls, MobileEffect) for target in cls.Targets(self.problem)]
+
+    def Nominal(self):
+        return Scored([], [], CrossValidatedError(self.problem, [], [], self.fit,
+                                                  self.folds))
+
+    def FitCandidate(self, current, candidate, start):
+        effects = [*current.effects, candidate]
+        values = Fit(self.problem, effects, self.fit, previous=current.values)
+        return Scored(effects, values, CrossValidatedError(
+            self.problem, effects, values, self.fit, self.folds))
+
+    def Refit(self, chosen):
+        return chosen
 
 
 def _PoseErrors(problem, effects, values, selection):
@@ -459,8 +446,11 @@ def RunDiffDriveGap(scenario, logs, settings: GapSettings = GapSettings(), *,
                     progress=None) -> DiffDriveResult:
     problem = DiffDriveProblem(scenario, logs)
     fit, heldout = _Split(problem, settings)
-    effects, values, table, nominal, cv = SelectEffects(problem, fit, settings,
-                                                        progress)
+    selection = SelectEffects(DiffDriveSelection(problem, fit, settings), settings,
+                              progress=progress)
+    effects, values = selection.structure.effects, selection.structure.values
+    table, nominal, cv = selection.table, selection.nominal_cv, \
+        selection.structure.cv_error
     error = dict(before=RelativeError(problem, [], [], fit),
                  after=RelativeError(problem, effects, values, fit),
                  heldout_before=RelativeError(problem, [], [], heldout),

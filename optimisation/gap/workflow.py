@@ -25,7 +25,6 @@ from drakeloop.logs import (
     CheckSignals,
     Log,
 )
-from drakeloop.optimisation.executor import MakeExecutor
 from drakeloop.optimisation.gap import fit as gapfit
 from drakeloop.optimisation.gap.inverse import (
     InverseDynamicsModel,
@@ -33,6 +32,7 @@ from drakeloop.optimisation.gap.inverse import (
     Motion,
     MotionFromPositions,
 )
+from drakeloop.optimisation.gap.selection import SelectEffects
 from drakeloop.optimisation.gap.summary import FormatSummary
 from drakeloop.optimisation.gap.where import Conditions, Localise
 
@@ -239,96 +239,34 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
     return problem, fit_rows, heldout_rows
 
 
-# Worker state for parallel candidate fits (set once per process).
-_STATE = {}
+class JointSelection:
+    """The inverse problem's fitted rows as a `selection.GapProblem`: contiguous
+    folds with a guard of `settings.fold_guard` s, the nonlinear grids searched
+    on at most 1500 rows."""
 
+    def __init__(self, problem: InverseProblem, fit_rows, settings: GapSettings):
+        self.problem, self.rows = problem, fit_rows
+        spacing = float(np.median(np.diff(problem.t[fit_rows])))
+        self.folds = gapfit.Folds(settings.folds, len(fit_rows), guard=max(
+            1, int(round(settings.fold_guard / spacing))))
+        self.grid_rows = fit_rows[::max(1, len(fit_rows) // 1500)]
 
-def _SetState(problem, fit_rows, folds, grid_rows):
-    _STATE.update(problem=problem, rows=fit_rows, folds=folds, grid=grid_rows)
+    def Candidates(self, library):
+        return gapfit.CandidateEffects(self.problem, library)
 
+    def Nominal(self):
+        return gapfit.StructureFit([], [], [], gapfit.CrossValidatedError(
+            self.problem, [], [], self.rows, self.folds))
 
-def _FitCandidate(item):
-    effects, values, candidate, start = item
-    s = _STATE
-    try:
+    def FitCandidate(self, current, candidate, start):
         return gapfit.FitStructure(
-            s["problem"], [*effects, candidate], [*values, {}], s["rows"],
-            s["folds"], new=len(effects), grid_rows=s["grid"], start=start)
-    except (np.linalg.LinAlgError, ValueError) as e:
-        return str(e)
+            self.problem, [*current.effects, candidate], [*current.values, {}],
+            self.rows, self.folds, new=len(current.effects),
+            grid_rows=self.grid_rows, start=start)
 
-
-def SelectEffects(problem, fit_rows, settings: GapSettings, *, progress=None):
-    """Greedy forward selection. Returns (structure, candidate table, nominal
-    cross-validated error)."""
-    spacing = float(np.median(np.diff(problem.t[fit_rows])))
-    folds = gapfit.Folds(settings.folds, len(fit_rows),
-                         guard=max(1, int(round(settings.fold_guard / spacing))))
-    grid_rows = fit_rows[::max(1, len(fit_rows) // 1500)]
-    library = {k: v for k, v in EFFECTS.items()
-               if not settings.library or k in settings.library}
-    candidates = gapfit.CandidateEffects(problem, library)
-    order = {name: i for i, name in enumerate(EFFECTS)}
-    executor = MakeExecutor(settings.workers, initializer=_SetState,
-                            initargs=(problem, fit_rows, folds, grid_rows))
-    current = gapfit.StructureFit(
-        [], [], [], gapfit.CrossValidatedError(problem, [], [], fit_rows, folds))
-    nominal_cv = current.cv_error
-    table = []
-    warm = {}  # candidate key → its θ from the previous round
-    improvements = []
-    done = 0
-    total = len(candidates)
-    try:
-        for round_index in range(settings.max_effects):
-            remaining = [c for c in candidates if c.key not in current.keys]
-            if not remaining:
-                break
-            items = [(current.effects, current.values, c, warm.get(c.key))
-                     for c in remaining]
-            base = done
-
-            def Report(count, base=base, round_index=round_index):
-                if progress is not None:
-                    progress(base + count, total * (round_index + 1),
-                             f"round {round_index + 1}")
-
-            fits = executor.map(_FitCandidate, items, progress=Report)
-            done += len(items)
-            scored = []
-            for candidate, result in zip(remaining, fits):
-                row = dict(round=round_index + 1, name=candidate.name,
-                           target=candidate.target)
-                if isinstance(result, str):
-                    table.append(row | dict(score=None, improvement=None,
-                                            error=result))
-                    continue
-                improvement = (current.cv_error - result.cv_error) / current.cv_error
-                table.append(row | dict(score=result.cv_error,
-                                        improvement=improvement,
-                                        parameters=result.values[-1]))
-                scored.append((result, candidate))
-                warm[candidate.key] = {n: result.values[-1][n]
-                                       for n in candidate.nonlinear_names}
-            if not scored:
-                break
-            best_error = min(r.cv_error for r, _ in scored)
-            close = [(r, c) for r, c in scored
-                     if r.cv_error <= best_error * (1 + settings.tie)]
-            close.sort(key=lambda rc: (len(rc[1].parameters), order[rc[1].name],
-                                       rc[0].cv_error))
-            best, _ = close[0]
-            gain = (current.cv_error - best.cv_error) / current.cv_error
-            if (gain < settings.min_improvement or current.cv_error - best.cv_error
-                    < settings.min_absolute):
-                break
-            current = gapfit.FitStructure(problem, best.effects, best.values,
-                                          fit_rows, folds)
-            current.improvements = [*improvements, gain]
-            improvements = current.improvements
-    finally:
-        executor.close()
-    return current, table, nominal_cv
+    def Refit(self, chosen):
+        return gapfit.FitStructure(self.problem, chosen.effects, chosen.values,
+                                   self.rows, self.folds)
 
 
 def _EffectReport(problem, structure):
@@ -376,8 +314,11 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
     logs = [logs] if isinstance(logs, Log) else list(logs)
     log = logs[-1]
     problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, logs, settings)
-    structure, table, nominal_cv = SelectEffects(problem, fit_rows, settings,
-                                                 progress=progress)
+    selection = SelectEffects(JointSelection(problem, fit_rows, settings), settings,
+                              progress=progress)
+    structure, table, nominal_cv = selection.structure, selection.table, \
+        selection.nominal_cv
+    structure.improvements = selection.improvements
     inverse_error = _InverseErrors(problem, structure, fit_rows, heldout_rows)
     replay = None
     if settings.mode == "replay":

@@ -1,0 +1,74 @@
+"""The one forward selection on a toy problem whose errors are set by hand: the
+order effects are added in, the tie-break, the stopping rule, and the same
+result on two worker processes as on one."""
+
+import pytest
+
+from drakeloop.effects import MakeEffect
+from drakeloop.optimisation.gap import selection as dut
+from drakeloop.optimisation.gap.workflow import GapSettings
+
+
+class ToyProblem:
+    """CV error = the product of (1 − cut) over the chosen effects, each cut set
+    by hand per key: adding an effect cuts the error by its own fraction."""
+
+    def __init__(self, cuts):
+        self.cuts = cuts
+
+    def Candidates(self, library):
+        return [MakeEffect(*key.split("@")) for key in self.cuts
+                if key.split("@")[0] in library]
+
+    def _Score(self, effects):
+        error = 1.0
+        for e in effects:
+            error *= 1.0 - self.cuts[e.key]
+        return dut.Scored(effects, [{p.name: 1.0 for p in e.parameters}
+                                    for e in effects], error)
+
+    def Nominal(self):
+        return self._Score([])
+
+    def FitCandidate(self, current, candidate, start):
+        return self._Score([*current.effects, candidate])
+
+    def Refit(self, chosen):
+        return chosen
+
+
+CUTS = {"viscous_friction@j": 0.5, "coulomb_friction@j": 0.3,
+        "stribeck_friction@j": 0.301, "effort_offset@j": 0.001}
+
+
+def _Keys(result):
+    return [e.key for e in result.structure.effects]
+
+
+def test_effects_are_added_by_their_cut_until_the_cut_is_too_small():
+    result = dut.SelectEffects(ToyProblem(CUTS), GapSettings(
+        min_improvement=0.03, min_absolute=0.0, tie=0.01))
+    # round 1: viscous, error 0.5; round 2: coulomb 0.35 and stribeck 0.3495 are
+    # within 1 % of each other, and coulomb has one parameter to stribeck's
+    # three; round 3: stribeck (error 0.2447); round 4: the offset's cut of
+    # 0.1 % is under min_improvement's 3 %: the selection stops
+    assert _Keys(result) == ["viscous_friction@j", "coulomb_friction@j",
+                             "stribeck_friction@j"]
+    assert result.nominal_cv == 1.0
+    assert result.structure.cv_error == pytest.approx(0.5 * 0.7 * 0.699, rel=1e-12)
+    assert result.improvements == pytest.approx([0.5, 0.3, 0.301], rel=1e-12)
+    rounds = {row["round"] for row in result.table}
+    assert rounds == {1, 2, 3, 4}
+
+
+def test_the_library_limits_the_candidates():
+    result = dut.SelectEffects(ToyProblem(CUTS), GapSettings(
+        library=("coulomb_friction",)))
+    assert _Keys(result) == ["coulomb_friction@j"]
+    assert {row["name"] for row in result.table} == {"coulomb_friction"}
+
+
+def test_two_workers_select_as_one():
+    one = dut.SelectEffects(ToyProblem(CUTS), GapSettings(workers=1))
+    two = dut.SelectEffects(ToyProblem(CUTS), GapSettings(workers=2))
+    assert _Keys(one) == _Keys(two) and one.table == two.table
