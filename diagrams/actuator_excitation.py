@@ -12,11 +12,11 @@ from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     SimulateJointLoop,
-    UrdfJoints,
 )
 from drakeloop.diagrams.joint_station import JointStation, RobotUrdf
 from drakeloop.errors import ScenarioError
 from drakeloop.logs import ColumnSpec
+from drakeloop.urdf import UrdfJoints
 
 
 def ExcitationReference(scenario: JointStation, n: int, *, programme="mixed",

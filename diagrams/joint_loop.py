@@ -14,8 +14,6 @@ needs no transmissions; rotors added by transmission effects are measured and
 driven instead of their links, as a drive with a motor encoder is.
 """
 
-import xml.etree.ElementTree as ET
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -42,6 +40,7 @@ from drakeloop.logs import ColumnSpec
 from drakeloop.systems.controllers.cascaded_position_controller import (
     CascadedPositionController,
 )
+from drakeloop.urdf import RootLink, UnitsOf, UrdfJoints
 
 DIVERGENCE_POSITION = 1e3  # m or rad: beyond it a run is declared diverged
 
@@ -56,27 +55,6 @@ class JointLoop(NamedTuple):
     controller: CascadedPositionController | None
     sinks: dict  # "state", "effort", "controller_output", "reference" → VectorLogSink
     scenario: JointStation
-
-
-def _RootLink(urdf: Path) -> str:
-    root = ET.parse(urdf).getroot()
-    children = {j.find("child").get("link") for j in root.findall("joint")}
-    links = [link.get("name") for link in root.findall("link")
-             if link.get("name") not in children]
-    if len(links) != 1:
-        raise ScenarioError(f"robot: {urdf} must have one root link, has {links}")
-    return links[0]
-
-
-def UrdfJoints(urdf: Path) -> list[tuple[str, str]]:
-    """(name, type) of the one-DoF joints, in file order (continuous = revolute)."""
-    out = []
-    for joint in ET.parse(urdf).getroot().findall("joint"):
-        kind = joint.get("type")
-        if kind in ("revolute", "continuous", "prismatic"):
-            out.append((joint.get("name"),
-                        "prismatic" if kind == "prismatic" else "revolute"))
-    return out
 
 
 def _Selection(plant, joints, rotors) -> np.ndarray:
@@ -107,7 +85,7 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     plant = builder.AddSystem(MultibodyPlant(scenario.time_step))
     plant.set_name("plant")
     (instance,) = Parser(plant).AddModels(str(urdf))
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(_RootLink(urdf)))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(RootLink(urdf)))
     plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]
@@ -344,8 +322,7 @@ def LoopTable(loop: JointLoop, context) -> tuple[pd.DataFrame, dict]:
     columns = {}
     c = loop.scenario.controller
     for i, (joint, kind) in enumerate(zip(loop.joints, loop.joint_types)):
-        p = "m" if kind == "prismatic" else "rad"
-        e = "N" if kind == "prismatic" else "N·m"
+        p, e = UnitsOf(kind)
         signals = [("position", state.data()[i], p, "measurement"),
                    ("velocity", state.data()[n + i], f"{p}/s", "measurement"),
                    ("effort", loop.sinks["effort"].FindLog(context).data()[i], e,

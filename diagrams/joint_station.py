@@ -8,14 +8,13 @@ tests and the demo generate logs from (DESIGN.md rule 1). An effects overlay
 
 import dataclasses
 import math
-import tempfile
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.errors import ScenarioError
+from drakeloop.urdf import WithoutJointDynamics
 
 
 @dataclass(frozen=True)
@@ -101,13 +100,7 @@ def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
                 f"robot: '{scenario.robot}' is neither a file nor an asset") from None
     if not scenario.strip_joint_dynamics:
         return path
-    tree = ET.parse(path)
-    for joint in tree.getroot().iter("joint"):
-        for dynamics in joint.findall("dynamics"):
-            joint.remove(dynamics)
-    out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / path.name
-    tree.write(out)
-    return out
+    return WithoutJointDynamics(path)
 
 
 def _CheckList(values, name, length=None, positive=False):

@@ -22,6 +22,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from drakeloop.urdf import UnitsOf
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -37,8 +39,8 @@ class Parameter:
 
 
 def Unit(template: str, joint_type: str) -> str:
-    prismatic = joint_type == "prismatic"
-    return template.format(e="N" if prismatic else "N·m", p="m" if prismatic else "rad")
+    units = UnitsOf(joint_type)
+    return template.format(e=units.effort, p=units.position)
 
 
 class Effect:

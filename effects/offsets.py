@@ -9,6 +9,7 @@ from drakeloop.effects.base import (
     JointColumn,
     Parameter,
 )
+from drakeloop.urdf import UnitsOf
 
 
 def _OneEntry(source, index, size, name, sign):
@@ -65,7 +66,7 @@ class SensorBias(Effect):
         return problem.joints.index(self.joint)
 
     def Units(self, problem):
-        return {"bias": "m" if problem.JointType(self.joint) == "prismatic" else "rad"}
+        return {"bias": UnitsOf(problem.JointType(self.joint)).position}
 
     def Motion(self, problem, values, motion):
         q = motion.q.copy()

@@ -8,33 +8,13 @@ rotor inertia Drake takes from `<transmission>`'s `drake:rotor_inertia` and
 mass matrix diagonal and to the inverse dynamics.
 """
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 from drakeloop.errors import InputError
-
-
-def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
-    """(n,) rotor_inertia · gear_ratio² per joint (kg·m²), 0 where none is given."""
-    armature = np.zeros(len(joints))
-    root = ET.parse(urdf).getroot()
-    for transmission in root.iter("transmission"):
-        joint = transmission.find("joint")
-        actuator = transmission.find("actuator")
-        if joint is None or actuator is None or joint.get("name") not in joints:
-            continue
-        values = {}
-        for child in actuator:
-            drake = child.tag.startswith("{http://drake.mit.edu}")
-            tag = child.tag.split("}")[-1]
-            if drake and tag in ("rotor_inertia", "gear_ratio"):
-                values[tag] = float(child.get("value"))
-        armature[joints.index(joint.get("name"))] = (
-            values.get("rotor_inertia", 0.0) * values.get("gear_ratio", 1.0) ** 2)
-    return armature
+from drakeloop.urdf import ReflectedInertia
 
 
 class PinocchioRobot:

@@ -23,11 +23,11 @@ from drakeloop.diagrams.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     SimulateJointLoop,
-    UrdfJoints,
 )
 from drakeloop.diagrams.joint_station import RobotUrdf, WithEffects
 from drakeloop.errors import LogError
 from drakeloop.optimisation.gap.fit import Overlay
+from drakeloop.urdf import UrdfJoints
 
 
 class _Budget(Exception):

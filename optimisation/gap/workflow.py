@@ -17,7 +17,6 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from drakeloop.diagrams.joint_loop import UrdfJoints
 from drakeloop.diagrams.joint_station import EffectConfig, JointStation, RobotUrdf
 from drakeloop.effects import EFFECTS, MakeEffect
 from drakeloop.errors import InputError, LogError
@@ -35,6 +34,7 @@ from drakeloop.optimisation.gap.inverse import (
 from drakeloop.optimisation.gap.selection import SelectEffects
 from drakeloop.optimisation.gap.summary import FormatSummary
 from drakeloop.optimisation.gap.where import Conditions, Localise
+from drakeloop.urdf import UnitsOf, UrdfJoints
 
 MODES = ("inverse", "replay")
 NO_EFFECT = "no missing effect found"
@@ -115,7 +115,7 @@ def ModelSignals(scenario: JointStation, joints, types) -> dict[str, str]:
     """The signals a joint scenario knows, with their units."""
     out = {}
     for joint, kind in zip(joints, types):
-        p, e = ("m", "N") if kind == "prismatic" else ("rad", "N·m")
+        p, e = UnitsOf(kind)
         out |= {f"{joint}/position": p, f"{joint}/velocity": f"{p}/s",
                 f"{joint}/acceleration": f"{p}/s²", f"{joint}/effort": e,
                 f"{joint}/sensed_effort": e,

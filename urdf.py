@@ -1,0 +1,79 @@
+"""What drakeloop reads from a URDF itself (Drake and pinocchio parse the rest),
+and the units a joint's signals carry: one place for both.
+
+Joint types are "revolute" (continuous joints too) or "prismatic".
+"""
+
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from drakeloop.errors import ScenarioError
+
+
+class JointUnits(NamedTuple):
+    position: str  # "m" | "rad"
+    effort: str  # "N" | "N·m"
+
+
+def UnitsOf(joint_type: str) -> JointUnits:
+    """The position and effort units of a joint of `joint_type`."""
+    return JointUnits("m", "N") if joint_type == "prismatic" else JointUnits("rad", "N·m")
+
+
+def UrdfJoints(urdf: Path) -> list[tuple[str, str]]:
+    """(name, type) of the one-DoF joints, in file order (continuous = revolute)."""
+    out = []
+    for joint in ET.parse(urdf).getroot().findall("joint"):
+        kind = joint.get("type")
+        if kind in ("revolute", "continuous", "prismatic"):
+            out.append((joint.get("name"),
+                        "prismatic" if kind == "prismatic" else "revolute"))
+    return out
+
+
+def RootLink(urdf: Path) -> str:
+    """The one link that is no joint's child."""
+    root = ET.parse(urdf).getroot()
+    children = {j.find("child").get("link") for j in root.findall("joint")}
+    links = [link.get("name") for link in root.findall("link")
+             if link.get("name") not in children]
+    if len(links) != 1:
+        raise ScenarioError(f"robot: {urdf} must have one root link, has {links}")
+    return links[0]
+
+
+def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
+    """(n,) rotor_inertia · gear_ratio² per joint (kg·m²) from the transmissions'
+    `drake:rotor_inertia` and `drake:gear_ratio`, 0 where none is given."""
+    armature = np.zeros(len(joints))
+    root = ET.parse(urdf).getroot()
+    for transmission in root.iter("transmission"):
+        joint = transmission.find("joint")
+        actuator = transmission.find("actuator")
+        if joint is None or actuator is None or joint.get("name") not in joints:
+            continue
+        values = {}
+        for child in actuator:
+            drake = child.tag.startswith("{http://drake.mit.edu}")
+            tag = child.tag.split("}")[-1]
+            if drake and tag in ("rotor_inertia", "gear_ratio"):
+                values[tag] = float(child.get("value"))
+        armature[joints.index(joint.get("name"))] = (
+            values.get("rotor_inertia", 0.0) * values.get("gear_ratio", 1.0) ** 2)
+    return armature
+
+
+def WithoutJointDynamics(urdf: Path) -> Path:
+    """A copy of `urdf` without its joints' <dynamics> (damping, friction), in a
+    temporary folder; the file itself is never modified."""
+    tree = ET.parse(urdf)
+    for joint in tree.getroot().iter("joint"):
+        for dynamics in joint.findall("dynamics"):
+            joint.remove(dynamics)
+    out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / Path(urdf).name
+    tree.write(out)
+    return out
