@@ -37,7 +37,7 @@ from drakeloop.logs import (
     Log,
 )
 from drakeloop.optimisation.gap.selection import Scored, SelectEffects
-from drakeloop.optimisation.gap.summary import FormatSummary
+from drakeloop.optimisation.gap.summary import EffectsReport, FormatSummary
 from drakeloop.optimisation.gap.workflow import NO_EFFECT, GapSettings
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -462,11 +462,7 @@ def RunDiffDriveGap(scenario, logs, settings: GapSettings = GapSettings(), *,
         mode="diff_drive", scenario=scenario.name,
         logs=[r.name for r in problem.runs], channels=channels,
         result=NO_EFFECT if not effects else ", ".join(e.key for e in effects),
-        effects=[dict(name=e.name, target=e.target, signature=e.signature,
-                      parameters={p.name: dict(value=float(v[p.name]),
-                                               unit=e.Units(problem)[p.name])
-                                  for p in e.parameters})
-                 for e, v in zip(effects, values)],
+        effects=EffectsReport(problem, effects, values, selection.improvements),
         candidates=table, relative_error=error,
         cross_validated_error=dict(before=nominal, after=cv),
         reference_speed=problem.reference_speed,

@@ -1,5 +1,25 @@
-"""A gap report's summary as text, the same for joint and diff-drive results
-(what `drakeloop gap` prints; the HTML report shows the same numbers)."""
+"""What a gap report says of its result, the same for joint and diff-drive
+problems: the effects named with their values (`EffectsReport`) and the summary
+`drakeloop gap` prints (`FormatSummary`; the HTML report shows the same numbers)."""
+
+import math
+
+
+def EffectsReport(problem, effects, values, improvements, std=None) -> list[dict]:
+    """One entry per effect: name, target, the signature that suggests it, each
+    parameter's value and unit (and standard deviation where `std` gives one),
+    and the relative cut of the cross-validated error when it was added."""
+    out = []
+    for i, (effect, value, gain) in enumerate(zip(effects, values, improvements)):
+        units = effect.Units(problem)
+        parameters = {p.name: dict(value=float(value[p.name]), unit=units[p.name])
+                      for p in effect.parameters}
+        if std is not None:
+            for name, entry in parameters.items():
+                entry["std"] = float(std[i].get(name, math.nan))
+        out.append(dict(name=effect.name, target=effect.target, parameters=parameters,
+                        heldout_improvement=float(gain), signature=effect.signature))
+    return out
 
 
 def FormatSummary(report: dict) -> str:

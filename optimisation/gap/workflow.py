@@ -32,7 +32,7 @@ from drakeloop.optimisation.gap.inverse import (
     MotionFromPositions,
 )
 from drakeloop.optimisation.gap.selection import SelectEffects
-from drakeloop.optimisation.gap.summary import FormatSummary
+from drakeloop.optimisation.gap.summary import EffectsReport, FormatSummary
 from drakeloop.optimisation.gap.where import Conditions, Localise
 from drakeloop.urdf import UnitsOf, UrdfJoints
 
@@ -269,22 +269,6 @@ class JointSelection:
                                    self.rows, self.folds)
 
 
-def _EffectReport(problem, structure):
-    out = []
-    for effect, values, std, gain in zip(structure.effects, structure.values,
-                                         structure.std, structure.improvements):
-        units = effect.Units(problem)
-        out.append(dict(
-            name=effect.name, target=effect.target,
-            parameters={p.name: dict(value=float(values[p.name]),
-                                     unit=units[p.name],
-                                     std=float(std.get(p.name, np.nan)))
-                        for p in effect.parameters},
-            heldout_improvement=float(gain),
-            signature=effect.signature))
-    return out
-
-
 def _Where(problem, rows):
     """Localisation of the nominal model's residual."""
     residual, _ = gapfit.PredictionResidual(problem, [], [], rows)
@@ -350,7 +334,8 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         logs=[str(x.path) for x in logs],
         result=NO_EFFECT if not E else ", ".join(e.key for e in E),
         where=[w.AsDict() for w in where],
-        effects=_EffectReport(problem, structure),
+        effects=EffectsReport(problem, structure.effects, structure.values,
+                              structure.improvements, structure.std),
         candidates=table,
         relative_error=error,
         inverse_relative_error=inverse_error,
