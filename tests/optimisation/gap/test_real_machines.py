@@ -12,7 +12,7 @@ from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap import workflow as dut
 
-DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+DATA = Path(__file__).resolve().parents[3] / ".." / "shared" / "data"
 EMPS = DATA / "emps"
 KUKA = DATA / "kuka_lwr4"
 # Janot, Gautier, Brunot (2019), IDIM-LS on DATA_EMPS.mat (data README).
