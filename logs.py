@@ -147,7 +147,18 @@ def WriteLog(table: pd.DataFrame, path, columns: dict[str, ColumnSpec]) -> Path:
 
 
 def _ReadTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
-    """The raw columns, and (for .mat) the scalars stored beside them."""
+    """The raw columns, and (for .mat) the scalars stored beside them; a file
+    its reader cannot parse is a `LogError` naming it."""
+    try:
+        return _ParseTable(path)
+    except LogError:
+        raise
+    except Exception as e:  # each format's reader has its own exceptions
+        raise LogError(f"{path}: cannot be read as a {path.suffix} log: "
+                       f"{type(e).__name__}: {e}") from None
+
+
+def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
     if path.suffix == ".parquet":
         return pd.read_parquet(path), {}
     if path.suffix == ".csv":
@@ -299,6 +310,18 @@ def ReadRuns(path, sidecar=None) -> list[Log]:
     return runs
 
 
+def _Numbers(raw, name, path) -> np.ndarray:
+    """The column `name` as floats; a value that is not a number is a `LogError`
+    naming the column and the row."""
+    try:
+        return raw[name].to_numpy(dtype=float)
+    except (TypeError, ValueError):
+        numbers = pd.to_numeric(raw[name], errors="coerce")
+        row = int(np.argmax(numbers.isna().to_numpy() & raw[name].notna().to_numpy()))
+        raise LogError(f"{path}: column '{name}' row {row}: {raw[name].iloc[row]!r} is "
+                       "not a number") from None
+
+
 def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
     signals = [e["signal"] for e in entries.values() if "at" not in e]
     instants = [(e["signal"], e["at"]) for e in entries.values() if "at" in e]
@@ -308,8 +331,12 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
                          if instants.count((s, a)) > 1})
     if repeated:
         raise LogError(f"{sidecar}: signal(s) {repeated} mapped more than once")
-    t = (np.arange(len(raw)) * float(period) if period
-         else raw[time_name].to_numpy(dtype=float))
+    if not period and time_name not in raw.columns:
+        raise LogError(f"{path}: no time column '{time_name}' (the sidecar's `time`)"
+                       f"{_Near(time_name, raw.columns)}; columns: "
+                       f"{sorted(raw.columns)}")
+    t = np.arange(len(raw)) * float(period) if period else _Numbers(
+        raw, time_name, path)
     table = {"t": t}
     columns = {}
     elements = {}
@@ -338,7 +365,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
             values = np.full(len(t), np.nan)
             values[0 if entry["at"] == "first" else -1] = elements[name] * factor
         else:
-            values = raw[name].to_numpy(dtype=float) * factor
+            values = _Numbers(raw, name, path) * factor
         table[name] = values
         columns[name] = ColumnSpec(str(entry["signal"]), NormalUnit(entry["unit"]),
                                    entry["role"], scale, entry.get("at"),

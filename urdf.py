@@ -14,6 +14,22 @@ import numpy as np
 from drakeloop.errors import ScenarioError
 
 
+def CheckUrdf(urdf: Path) -> ET.Element:
+    """The root of the URDF at `urdf`; refuses a file that is not one."""
+    return _Root(urdf)
+
+
+def _Root(urdf: Path) -> ET.Element:
+    try:
+        root = ET.parse(urdf).getroot()
+    except (ET.ParseError, OSError) as e:
+        raise ScenarioError(f"robot: {urdf} cannot be read as a URDF: {e}") from None
+    if root.tag != "robot":
+        raise ScenarioError(f"robot: {urdf} is not a URDF (its root is <{root.tag}>, "
+                            "not <robot>)")
+    return root
+
+
 class JointUnits(NamedTuple):
     position: str  # "m" | "rad"
     effort: str  # "N" | "N·m"
@@ -27,7 +43,7 @@ def UnitsOf(joint_type: str) -> JointUnits:
 def UrdfJoints(urdf: Path) -> list[tuple[str, str]]:
     """(name, type) of the one-DoF joints, in file order (continuous = revolute)."""
     out = []
-    for joint in ET.parse(urdf).getroot().findall("joint"):
+    for joint in _Root(urdf).findall("joint"):
         kind = joint.get("type")
         if kind in ("revolute", "continuous", "prismatic"):
             out.append((joint.get("name"),
@@ -37,7 +53,7 @@ def UrdfJoints(urdf: Path) -> list[tuple[str, str]]:
 
 def RootLink(urdf: Path) -> str:
     """The one link that is no joint's child."""
-    root = ET.parse(urdf).getroot()
+    root = _Root(urdf)
     children = {j.find("child").get("link") for j in root.findall("joint")}
     links = [link.get("name") for link in root.findall("link")
              if link.get("name") not in children]
@@ -50,7 +66,7 @@ def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
     """(n,) rotor_inertia · gear_ratio² per joint (kg·m²) from the transmissions'
     `drake:rotor_inertia` and `drake:gear_ratio`, 0 where none is given."""
     armature = np.zeros(len(joints))
-    root = ET.parse(urdf).getroot()
+    root = _Root(urdf)
     for transmission in root.iter("transmission"):
         joint = transmission.find("joint")
         actuator = transmission.find("actuator")
@@ -70,6 +86,7 @@ def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
 def WithoutJointDynamics(urdf: Path) -> Path:
     """A copy of `urdf` without its joints' <dynamics> (damping, friction), in a
     temporary folder; the file itself is never modified."""
+    _Root(urdf)
     tree = ET.parse(urdf)
     for joint in tree.getroot().iter("joint"):
         for dynamics in joint.findall("dynamics"):

@@ -45,8 +45,8 @@ def main(argv=None) -> int:
     from drakeloop.errors import USER_ERRORS, SimulationDiverged
     try:
         return args.run(args)
-    except USER_ERRORS as e:
-        print(f"drakeloop: error: {e}", file=sys.stderr)
+    except USER_ERRORS as e:  # one line, however the message was wrapped
+        print(f"drakeloop: error: {' '.join(str(e).split())}", file=sys.stderr)
         return 2
     except SimulationDiverged as e:
         print(f"drakeloop: {e}", file=sys.stderr)

@@ -2,6 +2,8 @@
 `--set KEY=VALUE` (repeatable; KEY a dotted field of the scenario's setup, VALUE
 YAML) and `--scenario-text YAML` (fields of the setup, merged over the file)."""
 
+import math
+
 from drakeloop.errors import ScenarioError
 
 
@@ -23,9 +25,18 @@ def Load(args, *, name=None, overlay=None, duration=None):
     from drakeloop.diagrams.scenario import LoadScenario
     overrides = list(args.overrides)
     if duration is not None:
-        overrides.append(f"duration={duration!r}")
+        overrides.append(f"duration={YamlNumber(duration)}")
     return LoadScenario(name or args.scenario, text=args.scenario_text,
                         overrides=overrides, overlay=overlay)
+
+
+def YamlNumber(value: float) -> str:
+    """`value` as YAML writes it (.nan, .inf, -.inf for the non-finite)."""
+    if math.isnan(value):
+        return ".nan"
+    if math.isinf(value):
+        return ".inf" if value > 0 else "-.inf"
+    return repr(float(value))
 
 
 def NotFor(scenario, verb: str, kinds) -> ScenarioError:

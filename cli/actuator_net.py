@@ -6,7 +6,15 @@ import json
 from pathlib import Path
 
 from drakeloop.cli import _scenario_options
-from drakeloop.cli._common import CommaList, KeyValues, ProgressBar
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    CommaList,
+    KeyValues,
+    PositiveFloat,
+    PositiveInt,
+    ProgressBar,
+)
 from drakeloop.errors import InputError
 
 
@@ -31,13 +39,14 @@ def Register(verbs):
                          choices=["chirp", "multisine", "random_steps", "gait",
                                   "mixed"],
                          help="default: gait on the stand, mixed on a robot")
-    collect.add_argument("--amplitude", type=float, default=0.4,
+    collect.add_argument("--amplitude", type=PositiveFloat, default=0.4,
                          help="with --scenario: programme amplitude as a fraction "
                               "of the scenario's reference amplitude")
-    collect.add_argument("--duration", type=float, default=240.0, help="s")
-    collect.add_argument("--rate", type=float, default=400.0, help="Hz")
+    collect.add_argument("--duration", type=PositiveFloat, default=240.0, help="s")
+    collect.add_argument("--rate", type=PositiveFloat, default=400.0, help="Hz")
     collect.add_argument("--seed", type=int, default=0)
-    collect.add_argument("--out", required=True, type=Path, help="log file")
+    AddOutput(collect, file=True, help="log file (.parquet or .csv; its sidecar "
+              ".yaml is written beside it)")
     collect.set_defaults(run=_Collect)
 
     fidelity = sub.add_parser(
@@ -47,8 +56,8 @@ def Register(verbs):
     fidelity.add_argument("--scenario", default="arm6_sea",
                           help="joint scenario whose actuator is the true SEA")
     _scenario_options.Add(fidelity)
-    fidelity.add_argument("--duration", type=float, help="s, overrides the scenario")
-    fidelity.add_argument("--out", required=True, type=Path)
+    fidelity.add_argument("--duration", type=PositiveFloat, help="s, overrides the scenario")
+    AddOutput(fidelity)
     fidelity.set_defaults(run=_Fidelity)
 
     for name, run, text in (("train", _Train, "train on logs"),
@@ -59,15 +68,15 @@ def Register(verbs):
         verb.add_argument("--sidecar", type=Path)
         verb.add_argument("--anymal", type=Path,
                           help="a folder of ANYmal windows instead of --log")
-        verb.add_argument("--out", required=True, type=Path)
+        AddOutput(verb)
         verb.set_defaults(run=run)
         if name == "train":
             verb.add_argument("--history", default="0,0.01,0.02",
                               help="s, comma-separated delays")
             verb.add_argument("--hidden", default="32,32,32",
                               help="units per hidden layer, comma-separated")
-            verb.add_argument("--epochs", type=int, default=400)
-            verb.add_argument("--batch-size", type=int, default=256)
+            verb.add_argument("--epochs", type=PositiveInt, default=400)
+            verb.add_argument("--batch-size", type=PositiveInt, default=256)
             verb.add_argument("--seed", type=int, default=0)
         else:
             verb.add_argument("--model", required=True, type=Path)
@@ -80,7 +89,13 @@ def Register(verbs):
 
 
 def _Collect(args) -> int:
-    from drakeloop.logs import WriteLog
+    from drakeloop.logs import SidecarPath, WriteLog
+    if not args.rate > 0 or not args.duration > 0:
+        raise InputError(f"--rate {args.rate} Hz and --duration {args.duration} s "
+                         "must be > 0")
+    station = None if args.scenario is None else _JointStation(args)
+    CheckOutput(args.out, force=args.force, file=True, also=[SidecarPath(args.out)],
+                suffixes=(".parquet", ".csv"))
     if args.scenario is None:
         from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
         parameters = KeyValues(args.sea, "--sea") if args.actuator == "sea" else {}
@@ -93,7 +108,6 @@ def _Collect(args) -> int:
             raise InputError("--sea sets the stand's SEA; a scenario's actuator is "
                              "set in its file (actuator.parameters)")
         from drakeloop.diagrams.actuator_excitation import ExciteJoints
-        station = _JointStation(args)
         table, columns = ExciteJoints(
             station, programme=args.programme or "mixed", duration=args.duration,
             rate=args.rate, seed=args.seed, amplitude=args.amplitude)
@@ -111,7 +125,9 @@ def _JointStation(args, duration=None):
 
 def _Fidelity(args) -> int:
     from drakeloop.learning.actuator_net.fidelity import CompareActuators, PlotFidelity
-    result = CompareActuators(_JointStation(args, args.duration), args.model)
+    station = _JointStation(args, args.duration)
+    CheckOutput(args.out, force=args.force)
+    result = CompareActuators(station, args.model)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "fidelity.json").write_text(json.dumps(dict(
         rms=result.rms, joints=result.joints,
@@ -148,6 +164,7 @@ def _Train(args) -> int:
                              epochs=args.epochs, batch_size=args.batch_size,
                              seed=args.seed)
     series = _Series(args)
+    CheckOutput(args.out, force=args.force)
     with ProgressBar(total=settings.epochs, desc="training", unit="epoch",
                      mininterval=1.0) as bar:
         def Progress(epoch, train, val):
@@ -180,6 +197,7 @@ def _Evaluate(args) -> int:
     from drakeloop.systems.actuators.actuator_net_model import LoadModel
     model = LoadModel(args.model)
     one = _OneSeries(_Series(args), args.joint)
+    CheckOutput(args.out, force=args.force)
     start = int(len(one.t) * (1 - args.tail)) if args.tail else 0
     linear = FitLinearPd([one.Slice(start, None)],
                          TrainSettings(validation_fraction=1e-9))

@@ -1,10 +1,8 @@
 """`drakeloop compare contact-1d --out DIR`: the impedance loop against the QP
 baseline on the contact experiment and a tracking task, and three velocity IKs."""
 
-from pathlib import Path
-
 from drakeloop.cli import _scenario_options
-from drakeloop.cli._common import CommaList
+from drakeloop.cli._common import AddOutput, CheckOutput, CommaList
 
 
 def Register(verbs):
@@ -17,7 +15,7 @@ def Register(verbs):
                         help="comma-separated: impedance, qp")
     parser.add_argument("--duration", type=float,
                         help="s, of the contact experiment (default 15)")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser)
     parser.set_defaults(run=Run)
 
 
@@ -31,6 +29,7 @@ def Run(args) -> int:
     from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk
     station = _scenario_options.Load(args, name="contact_1d",
                                      duration=args.duration).setup
+    CheckOutput(args.out, force=args.force)
     results = CompareControllers(station, list(CommaList(args.controllers)),
                                  progress=lambda message: print(message, flush=True))
     print("velocity IK: a 1 m/s line with 1 rad/s joint limits", flush=True)

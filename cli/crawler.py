@@ -5,8 +5,15 @@ logs, its ONNX export and its evaluation against IVK."""
 import json
 from pathlib import Path
 
-from drakeloop.cli._common import ProgressBar
-from drakeloop.errors import InputError, OutputExists
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    NonNegativeInt,
+    PositiveFloat,
+    PositiveInt,
+    ProgressBar,
+)
+from drakeloop.errors import InputError
 
 VARIANTS = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
             "tether-sinusoidal")  # = learning.crawler.env.VARIANTS (tests/test_cli.py)
@@ -24,29 +31,30 @@ def Register(verbs):
     train.add_argument("--env", default="ideal", **env)
     train.add_argument("--residual", action="store_true",
                        help="learn a correction to IVK")
-    train.add_argument("--steps", type=int, required=True, help="environment steps")
-    train.add_argument("--workers", type=int, default=1,
+    train.add_argument("--steps", type=PositiveInt, required=True, help="environment steps")
+    train.add_argument("--workers", type=PositiveInt, default=1,
                        help="subprocess envs (on 2 cores one is faster: benchmarks/"
                             "crawler_env_cost.py)")
-    train.add_argument("--checkpoint-every", type=int, default=10_000,
+    train.add_argument("--checkpoint-every", type=PositiveInt, default=10_000,
                        help="environment steps between checkpoints")
     train.add_argument("--seed", type=int, default=0)
-    train.add_argument("--gamma", type=float,
+    train.add_argument("--gamma", type=PositiveFloat,
                        help="discount (default 0.9; the seed's: 0.99; a resumed run "
                             "keeps its own)")
     train.add_argument("--lr-schedule", default="linear",
                        choices=["linear", "constant"],
                        help="learning rate 1e-3 decaying to 0 over --steps, or held "
                             "(the seed's)")
-    train.add_argument("--out", required=True, type=Path)
+    AddOutput(train, resume=True, help="output folder; a folder of an earlier run "
+              "is resumed from its latest checkpoint")
     train.set_defaults(run=_Train)
 
     log = sub.add_parser("log", help="drive the crawler under IVK through random "
                                      "commands and log it")
     log.add_argument("--env", default="tether-constant", **env)
-    log.add_argument("--duration", type=float, default=120.0, help="s")
+    log.add_argument("--duration", type=PositiveFloat, default=120.0, help="s")
     log.add_argument("--seed", type=int, default=0)
-    log.add_argument("--out", required=True, type=Path, help=".csv or .parquet")
+    AddOutput(log, file=True, help=".csv or .parquet (its sidecar .yaml beside it)")
     log.set_defaults(run=_Log)
 
     export = sub.add_parser("export", help="write a trained policy's actor as "
@@ -59,22 +67,22 @@ def Register(verbs):
                                            "checkpoint of a training")
     reward.add_argument("--policy", required=True, type=Path, help="a trained folder")
     reward.add_argument("--env", default="ideal", **env)
-    reward.add_argument("--steps", type=int, default=10_000,
+    reward.add_argument("--steps", type=PositiveInt, default=10_000,
                         help="environment steps per checkpoint (a command every 250)")
     reward.add_argument("--seed", type=int, default=0)
     reward.add_argument("--threshold", type=float, default=0.9,
                         help="report the first checkpoint at this mean reward")
-    reward.add_argument("--out", required=True, type=Path, help=".csv")
+    AddOutput(reward, file=True, help=".csv")
     reward.set_defaults(run=_Reward)
 
     evaluate = sub.add_parser("eval", help="RMSE over a grid of commands")
     evaluate.add_argument("--policy", required=True, help="a trained folder or 'ivk'")
     evaluate.add_argument("--env", default="ideal", **env)
-    evaluate.add_argument("--grid", type=int, default=21,
+    evaluate.add_argument("--grid", type=PositiveInt, default=21,
                           help="commands per axis (v and ω)")
-    evaluate.add_argument("--settle", type=int, default=50,
+    evaluate.add_argument("--settle", type=NonNegativeInt, default=50,
                           help="steps before scoring each command")
-    evaluate.add_argument("--steps", type=int, default=200,
+    evaluate.add_argument("--steps", type=PositiveInt, default=200,
                           help="steps scored per command")
     evaluate.add_argument("--checkpoint", type=int,
                           help="steps of one of the policy's checkpoints to evaluate "
@@ -83,13 +91,14 @@ def Register(verbs):
                           help="the first cell's seed (headings, caster, noise)")
     evaluate.add_argument("--against", type=Path,
                           help="another eval's folder: comparison.png on shared scales")
-    evaluate.add_argument("--out", required=True, type=Path)
+    AddOutput(evaluate)
     evaluate.set_defaults(run=_Evaluate)
 
 
 def _Train(args) -> int:
     from drakeloop.learning.crawler.checkpoints import StepsToReward
     from drakeloop.learning.crawler.train import Train
+    CheckOutput(args.out, force=True)  # resumed, not refused: only writable
     with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
         model = Train(args.env, args.out, args.steps, residual=args.residual,
                       workers=args.workers, seed=args.seed, gamma=args.gamma,
@@ -108,8 +117,9 @@ def _Train(args) -> int:
 def _Log(args) -> int:
     from drakeloop.diagrams.crawler_log import DriveCrawler
     from drakeloop.learning.crawler.env import VARIANTS as PARAMS
-    if args.out.exists():
-        raise OutputExists(f"--out {args.out} exists; not overwriting it")
+    from drakeloop.logs import SidecarPath
+    CheckOutput(args.out, force=args.force, file=True, also=[SidecarPath(args.out)],
+                suffixes=(".parquet", ".csv"))
     path = DriveCrawler(PARAMS[args.env], args.out, duration=args.duration,
                         seed=args.seed)
     print(f"wrote {path.resolve()} (and its sidecar); compare it with "
@@ -129,8 +139,7 @@ def _Reward(args) -> int:
     from drakeloop.learning.crawler.checkpoints import StepsToReward
     from drakeloop.learning.crawler.evaluation import MeanReward, RewardOverTraining
     from drakeloop.learning.crawler.policy import Policy
-    if args.out.exists():
-        raise OutputExists(f"--out {args.out} exists; not overwriting it")
+    CheckOutput(args.out, force=args.force, file=True, suffixes=(".csv",))
     if not (args.policy / "training.csv").is_file():
         raise FileNotFoundError(f"--policy {args.policy}: no training.csv in it")
     with ProgressBar(desc="checkpoints", unit="policy") as bar:
@@ -159,6 +168,7 @@ def _Evaluate(args) -> int:
     if args.against is not None:
         other = json.loads((args.against / "evaluation.json").read_text())
     policy = Policy(args.policy, args.checkpoint)
+    CheckOutput(args.out, force=args.force)
     with ProgressBar(total=args.grid ** 2, desc="commands", unit="pair") as bar:
         result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,
                               steps=args.steps, seed=args.seed,

@@ -1,8 +1,11 @@
 """`drakeloop demo gap --out DIR`: the gap workflow on a log generated from the
 arm with friction its model lacks (seeded), found and reported."""
 
-from pathlib import Path
-
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    PositiveInt,
+)
 from drakeloop.cli.gap import RunJointGap
 
 
@@ -11,9 +14,9 @@ def Register(verbs):
         "demo", help="the gap workflow on a log generated with hidden friction")
     parser.add_argument("name", choices=["gap"])
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--workers", type=int, default=2,
+    parser.add_argument("--workers", type=PositiveInt, default=2,
                         help="processes fitting candidates in parallel")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser)
     parser.set_defaults(run=Run)
 
 
@@ -22,6 +25,7 @@ def Run(args) -> int:
     from drakeloop.diagrams.scenario import LoadScenario
     from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.workflow import GapSettings
+    CheckOutput(args.out, force=args.force)
     demo = MakeDemoLog(args.out, seed=args.seed)
     print("hidden in the 'measured' log (the model does not know):")
     for effect in demo.hidden:

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from drakeloop.cli import _scenario_options
-from drakeloop.cli._common import ProgressBar
+from drakeloop.cli._common import AddOutput, CheckOutput, ProgressBar
 
 
 def Register(verbs):
@@ -22,7 +22,7 @@ def Register(verbs):
                         help="the vanilla regulator of eq. 2.17")
     parser.add_argument("--meshcat", action="store_true",
                         help="also serve the scene live on localhost")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser)
     parser.set_defaults(run=Run)
 
 
@@ -35,10 +35,11 @@ def Run(args) -> int:
     if args.no_braking:
         overrides.append("impedance.use_braking=false")
     if args.duration is not None:
-        overrides.append(f"duration={args.duration!r}")
+        overrides.append(f"duration={_scenario_options.YamlNumber(args.duration)}")
     scenario = LoadScenario("contact_1d", text="\n".join(
         t for t in (text, args.scenario_text) if t), overrides=overrides,
         source=args.params)
+    CheckOutput(args.out, force=args.force)
     return RunContact(scenario.setup, args.out, meshcat=args.meshcat,
                       controller=args.controller)
 

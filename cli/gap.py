@@ -4,7 +4,15 @@ log disagree, which effect is missing, the model repaired, the gap shown shrinki
 from pathlib import Path
 
 from drakeloop.cli import _scenario_options
-from drakeloop.cli._common import CommaList, CommandLine, ProgressBar
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    CommaList,
+    CommandLine,
+    PositiveFloat,
+    PositiveInt,
+    ProgressBar,
+)
 from drakeloop.errors import InputError
 
 
@@ -28,10 +36,10 @@ def Register(verbs):
                              "replaying the log in the closed loop")
     parser.add_argument("--effects", help="comma-separated effect names to try "
                                           "(default: the whole library)")
-    parser.add_argument("--filter-cutoff", type=float, help="Hz (default 20)")
-    parser.add_argument("--workers", type=int, default=1,
+    parser.add_argument("--filter-cutoff", type=PositiveFloat, help="Hz (default 20)")
+    parser.add_argument("--workers", type=PositiveInt, default=1,
                         help="processes fitting candidates in parallel")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser)
     parser.set_defaults(run=Run)
 
 
@@ -49,6 +57,7 @@ def Run(args) -> int:
     from drakeloop.logs import ReadLog
     logs = [ReadLog(p, args.sidecar) for p in args.log]
     heldout = [ReadLog(p, args.sidecar) for p in args.heldout_log]
+    CheckOutput(args.out, force=args.force)
     return RunJointGap(scenario.setup, logs, settings, args.out, heldout=heldout)
 
 
@@ -77,6 +86,7 @@ def _DiffDrive(base, args, settings) -> int:
         raise InputError("--heldout-log and --mode are for joint scenarios; a "
                          "diff-drive gap holds out its last runs or its log's tail")
     logs = [run for p in args.log for run in ReadRuns(p, args.sidecar)]
+    CheckOutput(args.out, force=args.force)
     result = RunDiffDriveGap(base, logs, settings)
     written = WriteDiffDriveOutputs(result, args.out, command=CommandLine())
     print(result.Format())

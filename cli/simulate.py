@@ -4,6 +4,7 @@ for the arm's contact station, plots and a Meshcat recording) in DIR."""
 from pathlib import Path
 
 from drakeloop.cli import _scenario_options
+from drakeloop.cli._common import AddOutput, CheckOutput
 
 
 def Register(verbs):
@@ -16,7 +17,7 @@ def Register(verbs):
                         help="also serve the scene live on localhost")
     parser.add_argument("--effects", type=Path,
                         help="effects overlay (YAML) to add to the scenario")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser)
     parser.set_defaults(run=Run)
 
 
@@ -24,6 +25,7 @@ def Run(args) -> int:
     from drakeloop.diagrams.scenario import ContactStation, JointStation
     scenario = _scenario_options.Load(args, overlay=args.effects,
                                       duration=args.duration)
+    CheckOutput(args.out, force=args.force)
     if isinstance(scenario.setup, JointStation):
         return _SimulateJoints(scenario.setup, args.out)
     if isinstance(scenario.setup, ContactStation):

@@ -1,9 +1,13 @@
 """`drakeloop tune contact-1d --out DIR`: Bayesian-optimisation tuning (BoTorch)
 of the contact experiment's gains, resumable, re-checked on fresh seeds."""
 
-from pathlib import Path
-
-from drakeloop.cli._common import ProgressBar
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    PositiveFloat,
+    PositiveInt,
+    ProgressBar,
+)
 
 
 def Register(verbs):
@@ -12,10 +16,10 @@ def Register(verbs):
     parser.add_argument("name", choices=["contact-1d"])
     parser.add_argument("--controller", default="impedance",
                         choices=["impedance", "qp"])
-    parser.add_argument("--budget", type=int, default=30, help="evaluations")
-    parser.add_argument("--initial", type=int, default=10, help="Sobol points first")
-    parser.add_argument("--batch", type=int, default=1, help="points per round")
-    parser.add_argument("--repeats", type=int, default=1,
+    parser.add_argument("--budget", type=PositiveInt, default=30, help="evaluations")
+    parser.add_argument("--initial", type=PositiveInt, default=10, help="Sobol points first")
+    parser.add_argument("--batch", type=PositiveInt, default=1, help="points per round")
+    parser.add_argument("--repeats", type=PositiveInt, default=1,
                         help="evaluations per point")
     parser.add_argument("--acquisition", default="ucb", choices=["ucb", "qlognei"])
     parser.add_argument("--beta", type=float, default=2.0, help="UCB's β")
@@ -23,14 +27,14 @@ def Register(verbs):
     parser.add_argument("--backend", default="local", choices=["local", "ray"])
     parser.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
                                           "local one)")
-    parser.add_argument("--workers", type=int, default=1,
+    parser.add_argument("--workers", type=PositiveInt, default=1,
                         help="local processes (or Ray CPUs of a local cluster)")
-    parser.add_argument("--duration", type=float, help="s per run (default 15)")
-    parser.add_argument("--recheck", type=int, default=5,
+    parser.add_argument("--duration", type=PositiveFloat, help="s per run (default 15)")
+    parser.add_argument("--recheck", type=PositiveInt, default=5,
                         help="fresh seeds to re-check the best point on")
     parser.add_argument("--resume", action="store_true",
                         help="continue the run stored in --out")
-    parser.add_argument("--out", required=True, type=Path)
+    AddOutput(parser, resume=True)
     parser.set_defaults(run=Run)
 
 
@@ -42,6 +46,7 @@ def Run(args) -> int:
                              acquisition=args.acquisition, beta=args.beta,
                              seed=args.seed)
     settings.Check()
+    CheckOutput(args.out, force=args.resume, resumable=True)
     with ProgressBar(total=args.budget, desc="tuning", unit="eval") as bar:
         def Progress(record):
             cost = "failed" if record["status"] != "ok" else f"{record['cost']:.0f}"

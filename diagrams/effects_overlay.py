@@ -14,7 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from drakeloop.errors import OverlayError
+from drakeloop.effects import CheckEffectValues
+from drakeloop.errors import InputError, OverlayError
 
 
 @dataclass
@@ -31,7 +32,10 @@ def LoadEffectsOverlay(path) -> list[EffectConfig]:
     path = Path(path)
     if not path.is_file():
         raise OverlayError(f"effects overlay not found: {path}")
-    doc = yaml.safe_load(path.read_text()) or {}
+    try:
+        doc = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise OverlayError(f"{path}: not YAML: {e}") from None
     if not isinstance(doc, dict) or not isinstance(doc.get("effects"), list):
         raise OverlayError(f"{path}: an effects overlay needs a list 'effects'")
     effects = []
@@ -43,8 +47,18 @@ def LoadEffectsOverlay(path) -> list[EffectConfig]:
             raise OverlayError(f"{path}: effects[{i}]: unknown key(s) "
                                 f"{sorted(unknown)}")
         params = entry.get("parameters") or {}
-        effects.append(EffectConfig(str(entry.get("name", "")),
-                                    str(entry.get("target", "")),
+        if not isinstance(params, dict):
+            raise OverlayError(f"{path}: effects[{i}].parameters must be a mapping")
+        for key, value in params.items():
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise OverlayError(f"{path}: effects[{i}].parameters.{key} must be a "
+                                   f"number, got {value!r}")
+        name = str(entry.get("name", ""))
+        try:
+            CheckEffectValues(name, params)
+        except InputError as e:
+            raise OverlayError(f"{path}: effects[{i}] ({name}): {e}") from None
+        effects.append(EffectConfig(name, str(entry.get("target", "")),
                                     {k: float(v) for k, v in params.items()}))
     return effects
 

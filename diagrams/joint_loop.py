@@ -69,6 +69,19 @@ def _Selection(plant, joints, rotors) -> np.ndarray:
     return S
 
 
+def _CheckTarget(index, effect, joints, plant, urdf):
+    """Refuses an effect whose target the robot does not have."""
+    kind = effect.target_kind
+    joint = effect.target.split("/")[0] if kind == "position" else effect.target
+    if kind == "body":
+        if not plant.HasBodyNamed(effect.target):
+            raise ScenarioError(f"effects[{index}].target: no body '{effect.target}' "
+                                f"in {urdf}")
+    elif joint not in joints:
+        raise ScenarioError(f"effects[{index}].target: no joint '{joint}' in {urdf}; "
+                            f"its joints: {joints}")
+
+
 def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
                   log_period=None) -> JointLoop:
     """Builds the loop of `scenario` with its effects.
@@ -92,6 +105,8 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     n = len(joints)
     parts = EffectParts(builder, plant, instance, scenario.controller_period)
     effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
+    for i, effect in enumerate(effects):
+        _CheckTarget(i, effect, joints, plant, urdf)
     for effect in effects:
         effect.ModifyPlant(parts)
     plant.Finalize()

@@ -14,7 +14,7 @@ from pathlib import Path
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.errors import ScenarioError
-from drakeloop.urdf import WithoutJointDynamics
+from drakeloop.urdf import CheckUrdf, WithoutJointDynamics
 
 
 @dataclass(frozen=True)
@@ -98,12 +98,13 @@ def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
         except FileNotFoundError:
             raise ScenarioError(
                 f"robot: '{scenario.robot}' is neither a file nor an asset") from None
+    CheckUrdf(path)
     if not scenario.strip_joint_dynamics:
         return path
     return WithoutJointDynamics(path)
 
 
-def _CheckList(values, name, length=None, positive=False):
+def _CheckList(values, name, length=None, positive=False, minimum=None):
     if length is not None and len(values) != length:
         raise ScenarioError(f"{name} must have {length} entries, got {len(values)}")
     for i, v in enumerate(values):
@@ -111,6 +112,8 @@ def _CheckList(values, name, length=None, positive=False):
             raise ScenarioError(f"{name}[{i}] must be finite, got {v}")
         if positive and v <= 0:
             raise ScenarioError(f"{name}[{i}] must be > 0, got {v:g}")
+        if minimum is not None and v < minimum:
+            raise ScenarioError(f"{name}[{i}] must be >= {minimum:g}, got {v:g}")
 
 
 def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
@@ -120,6 +123,9 @@ def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
         value = getattr(scenario, name)
         if not (math.isfinite(value) and value > 0):
             raise ScenarioError(f"{name} must be > 0, got {value}")
+    if scenario.controller_period > scenario.duration:
+        raise ScenarioError(f"duration {scenario.duration:g} s is shorter than one "
+                            f"controller_period ({scenario.controller_period:g} s)")
     ratio = scenario.controller_period / scenario.time_step
     if abs(ratio - round(ratio)) > 1e-9:
         raise ScenarioError("controller_period must be a whole multiple of "
@@ -133,9 +139,10 @@ def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
     c = scenario.controller
     if c.position_gain:
         n = len(c.position_gain) if num_joints is None else num_joints
-        _CheckList(c.position_gain, "controller.position_gain", n)
-        _CheckList(c.velocity_gain, "controller.velocity_gain", n)
-        _CheckList(c.effort_gain, "controller.effort_gain", n)
+        # negative gains are positive feedback: the loop diverges
+        _CheckList(c.position_gain, "controller.position_gain", n, minimum=0.0)
+        _CheckList(c.velocity_gain, "controller.velocity_gain", n, minimum=0.0)
+        _CheckList(c.effort_gain, "controller.effort_gain", n, minimum=0.0)
         _CheckList(c.output_limit, "controller.output_limit", n, positive=True)
     r = scenario.reference
     if r.amplitude and num_joints is not None:

@@ -39,7 +39,8 @@ from drakeloop.diagrams.crawler_loop import CrawlerStation, ValidateCrawlerStati
 from drakeloop.diagrams.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadOverlayOf
 from drakeloop.diagrams.joint_station import JointStation, ValidateJointStation
-from drakeloop.errors import OverlayError, ScenarioError
+from drakeloop.effects import CheckEffectValues
+from drakeloop.errors import InputError, OverlayError, ScenarioError
 
 Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation]
 KINDS = typing.get_args(Setup)
@@ -55,9 +56,21 @@ class Scenario:
     setup: Setup = field(default_factory=ContactStation)
 
 
+MAX_DURATION = 1e5  # s (28 h): longer is a typo, not a run
+
+
 def ValidateScenario(scenario: Scenario) -> Scenario:
     """Raises `ScenarioError` naming the first bad field; returns the scenario."""
-    _VALIDATORS[type(scenario.setup)](scenario.setup)
+    setup = scenario.setup
+    _VALIDATORS[type(setup)](setup)
+    duration = getattr(setup, "duration", None)
+    if duration is not None and duration > MAX_DURATION:
+        raise ScenarioError(f"duration must be <= {MAX_DURATION:g} s, got {duration:g}")
+    for i, effect in enumerate(getattr(setup, "effects", ())):
+        try:
+            CheckEffectValues(effect.name, effect.parameters)
+        except InputError as e:
+            raise ScenarioError(f"effects[{i}] ({effect.name}): {e}") from None
     return scenario
 
 
@@ -125,8 +138,46 @@ def _Load(text: str, over, where: str):
         twin = yaml_load_typed(schema=_Twin(type(over)), data=text,
                                defaults=_ToTwin(over))
     except Exception as e:  # yaml_load_typed raises RuntimeError, TypeError...
-        raise ScenarioError(f"{where}: {e}") from e
+        culprit = _Culprit(text, over)
+        raise ScenarioError(f"{where}: {culprit + ': ' if culprit else ''}{e}") \
+            from None
     return _FromTwin(twin)
+
+
+def _Culprit(text: str, over) -> str | None:
+    """The dotted field whose value the loader refused (its messages do not
+    always name it), found by loading the fields one at a time."""
+    try:
+        document = yaml_load(data=text)
+    except Exception:
+        return None
+    if not isinstance(document, dict):
+        return None
+    cls, prefix = type(over), ""
+    if isinstance(over, Scenario):
+        setup = document.get("setup")
+        tag = setup.get("_tag", "")[1:] if isinstance(setup, dict) else ""
+        kinds = {k.__name__: k for k in KINDS}
+        if tag not in kinds:
+            return None
+        cls, document, prefix = kinds[tag], setup, ""
+    return _FirstRefused(cls, document, prefix)
+
+
+def _FirstRefused(cls, mapping: dict, prefix: str) -> str | None:
+    types = {f.name: f.type for f in dataclasses.fields(cls)}
+    for key, value in mapping.items():
+        if key == "_tag":
+            continue
+        try:
+            yaml_load_typed(schema=_Twin(cls), data=yaml.safe_dump({key: value}),
+                            defaults=_Twin(cls)())
+        except Exception:
+            kind = types.get(key)
+            if isinstance(value, dict) and dataclasses.is_dataclass(kind):
+                return _FirstRefused(kind, value, f"{prefix}{key}.") or prefix + key
+            return prefix + key
+    return None
 
 
 def _Setup(text: str, where: str) -> str:

@@ -5,6 +5,9 @@
 the workflow then tries it with the others without changes.
 """
 
+import difflib
+import math
+
 from drakeloop.effects.actuator import (
     ActuatorDelay,
     ActuatorLag,
@@ -40,8 +43,38 @@ for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
 
 def MakeEffect(name: str, target: str) -> Effect:
     if name not in EFFECTS:
-        raise InputError(f"unknown effect '{name}'; known: {sorted(EFFECTS)}")
+        raise InputError(f"unknown effect '{name}'{_DidYouMean(name, EFFECTS)}; "
+                         f"known: {sorted(EFFECTS)}")
     return EFFECTS[name](target)
 
 
-__all__ = ["EFFECTS", "Effect", "MakeEffect", "Parameter", "RegisterEffect", "Unit"]
+def _DidYouMean(name, known) -> str:
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def CheckEffectValues(name: str, values: dict) -> None:
+    """Refuses values of the effect `name` that it cannot take: an unknown
+    effect, a parameter missing, unknown, not finite, or negative where the
+    parameter cannot be (its lower bound is >= 0). Messages name the parameter."""
+    cls = MakeEffect(name, "").__class__
+    names = [p.name for p in cls.parameters]
+    for key in values:
+        if key not in names:
+            raise InputError(f"parameters: '{key}' is not a parameter of {name}"
+                             f"{_DidYouMean(key, names)}; its parameters: {names}")
+    for p in cls.parameters:
+        if p.name not in values:
+            raise InputError(f"parameters: {name} needs '{p.name}' ({p.unit})")
+        value = values[p.name]
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or \
+                not math.isfinite(value):
+            raise InputError(f"parameters.{p.name} must be a finite number, got "
+                             f"{value!r}")
+        if p.lower >= 0 and value < 0:
+            raise InputError(f"parameters.{p.name} of {name} must be >= 0, got "
+                             f"{value:g}")
+
+
+__all__ = ["EFFECTS", "CheckEffectValues", "Effect", "MakeEffect", "Parameter",
+           "RegisterEffect", "Unit"]

@@ -19,6 +19,7 @@ it exists. Proposals depend only on the seed and on earlier rounds' results, so
 `resume` re-runs exactly the evaluations a killed run had not finished.
 """
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Callable
@@ -53,8 +54,8 @@ class TunerSettings:
             raise InputError(
                 f"budget {self.budget} is smaller than the initial design "
                 f"({self.initial} points × {self.repeats} repeats)")
-        if self.beta <= 0:
-            raise InputError(f"beta must be > 0, got {self.beta}")
+        if not (math.isfinite(self.beta) and self.beta > 0):
+            raise InputError(f"beta must be a finite number > 0, got {self.beta}")
 
 
 def EvaluationSeed(seed: int, round_: int, candidate: int, repeat: int) -> int:

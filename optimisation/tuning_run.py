@@ -73,6 +73,8 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     if controller not in SPACES:
         raise InputError(f"--controller '{controller}': use one of {sorted(SPACES)}")
     settings.Check()
+    if recheck < 1:
+        raise InputError(f"--recheck must be >= 1 (fresh seeds), got {recheck}")
     if backend not in BACKENDS:
         raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
     scenario = TuningScenario(duration)

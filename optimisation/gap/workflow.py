@@ -12,6 +12,7 @@
    tail and on any held-out logs.
 """
 
+import math
 from dataclasses import asdict, dataclass
 from typing import Callable, NamedTuple
 
@@ -91,6 +92,12 @@ class GapSettings:
                              f"{self.heldout_fraction}")
         if self.folds < 2:
             raise InputError(f"folds must be >= 2, got {self.folds}")
+        if self.workers < 1:
+            raise InputError(f"workers must be >= 1, got {self.workers}")
+        if self.filter_cutoff is not None and not (
+                math.isfinite(self.filter_cutoff) and self.filter_cutoff > 0):
+            raise InputError(f"filter_cutoff must be a finite number > 0 (Hz), got "
+                             f"{self.filter_cutoff}")
         unknown = set(self.library) - set(EFFECTS)
         if unknown:
             raise InputError(f"library: unknown effect(s) {sorted(unknown)}; "
@@ -196,6 +203,9 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
             raise LogError(f"{log.path}: sampled every {other:.6g} s, "
                            f"{logs[0].path} every {h:.6g} s")
     cutoff = settings.filter_cutoff or min(20.0, 0.1 / h)
+    if cutoff >= 0.5 / h:
+        raise InputError(f"filter_cutoff {cutoff:g} Hz is at or above the Nyquist "
+                         f"frequency of the logs ({0.5 / h:g} Hz at {1 / h:g} Hz)")
     edge = settings.edge if settings.edge is not None else 4.0 / cutoff
     step = max(1, int(round(1.0 / (h * settings.fit_rate))))
     ts, motions, efforts, rows, segments = [], [], [], [], []

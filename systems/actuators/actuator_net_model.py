@@ -6,6 +6,8 @@ Saved as `weights.npz` (arrays only, read with `allow_pickle=False`) and
 """
 
 import json
+import math
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -89,6 +91,11 @@ class ActuatorNetModel:
         return folder
 
 
+def _IsNumber(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and \
+        math.isfinite(value)
+
+
 def LoadModel(folder) -> ActuatorNetModel:
     """Reads a model folder, checking every field and array.
 
@@ -104,6 +111,9 @@ def LoadModel(folder) -> ActuatorNetModel:
         meta = json.loads(meta_path.read_text())
     except json.JSONDecodeError as e:
         raise ModelFileError(f"{meta_path}: not JSON: {e}") from e
+    if not isinstance(meta, dict):
+        raise ModelFileError(f"{meta_path}: a JSON object of fields, got "
+                             f"{type(meta).__name__}")
     missing = METADATA_KEYS - set(meta)
     if missing:
         raise ModelFileError(f"{meta_path}: missing field(s) {sorted(missing)}")
@@ -118,16 +128,48 @@ def LoadModel(folder) -> ActuatorNetModel:
                              "this block's command interface [position_error, "
                              "velocity]")
     for key in ("sample_period", "effort_limit"):
-        if not (isinstance(meta[key], (int, float)) and meta[key] > 0):
-            raise ModelFileError(f"{meta_path}: {key} must be > 0, got {meta[key]}")
+        if not (_IsNumber(meta[key]) and meta[key] > 0):
+            raise ModelFileError(f"{meta_path}: {key} must be a finite number > 0, "
+                                 f"got {meta[key]!r}")
+    for key, kind in (("history", float), ("hidden", int)):
+        values = meta[key]
+        if not (isinstance(values, list) and values and all(
+                _IsNumber(v) and v >= 0 and (kind is float or v == int(v))
+                for v in values)):
+            raise ModelFileError(f"{meta_path}: {key} must be a list of "
+                                 f"{'delays >= 0 s' if kind is float else 'layer widths'}"
+                                 f", got {values!r}")
+    if 0 in meta["hidden"]:
+        raise ModelFileError(f"{meta_path}: hidden has a layer of width 0")
+    for key in ("output_mean", "output_std"):
+        if not _IsNumber(meta[key]):
+            raise ModelFileError(f"{meta_path}: {key} must be a finite number, got "
+                                 f"{meta[key]!r}")
+    if meta["output_std"] <= 0:
+        raise ModelFileError(f"{meta_path}: output_std must be > 0, got "
+                             f"{meta['output_std']}")
+    try:
+        HistorySteps(meta["history"], meta["sample_period"])
+    except InputError as e:
+        raise ModelFileError(f"{meta_path}: history: {e}") from None
     layers = len(meta["hidden"]) + 1
     expected = [f"layer{i}_{k}" for i in range(layers) for k in "Wb"]
-    with np.load(weights_path, allow_pickle=False) as archive:
-        names = sorted(archive.files)
-        if names != sorted(expected):
-            raise ModelFileError(f"{weights_path}: arrays {names}, expected "
-                                 f"{sorted(expected)}")
-        weights = [np.asarray(archive[name], float) for name in expected]
+    try:
+        with np.load(weights_path, allow_pickle=False) as archive:
+            names = sorted(archive.files)
+            if names != sorted(expected):
+                raise ModelFileError(f"{weights_path}: arrays {names}, expected "
+                                     f"{sorted(expected)}")
+            weights = [np.asarray(archive[name], float) for name in expected]
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as e:
+        if isinstance(e, ModelFileError):
+            raise
+        raise ModelFileError(f"{weights_path}: not a readable .npz of arrays ({e})") \
+            from None
+    for name, array in zip(expected, weights):
+        if not np.all(np.isfinite(array)):
+            raise ModelFileError(f"{weights_path}: {name} has values that are not "
+                                 "finite")
     width = 2 * len(meta["history"])
     sizes = [width, *meta["hidden"], 1]
     for i in range(layers):
@@ -137,8 +179,12 @@ def LoadModel(folder) -> ActuatorNetModel:
                 f"{weights_path}: layer{i} has W {W.shape}, b {b.shape}; expected "
                 f"({sizes[i + 1]}, {sizes[i]}) and ({sizes[i + 1]},)")
     for key in ("input_mean", "input_std"):
-        if len(meta[key]) != width:
-            raise ModelFileError(f"{meta_path}: {key} must have {width} entries")
+        if not (isinstance(meta[key], list) and len(meta[key]) == width
+                and all(map(_IsNumber, meta[key]))):
+            raise ModelFileError(f"{meta_path}: {key} must be {width} finite numbers")
+    if min(meta["input_std"]) <= 0:
+        raise ModelFileError(f"{meta_path}: input_std must be > 0 (it divides the "
+                             f"inputs), got {meta['input_std']}")
     return ActuatorNetModel(
         float(meta["sample_period"]), list(meta["history"]), weights,
         np.asarray(meta["input_mean"]), np.asarray(meta["input_std"]),

@@ -54,6 +54,10 @@ class SeriesElasticActuator(LeafSystem):
         self._n = num_joints
         self._h = period
         self._buffer_length = max_delay_steps + 1
+        unknown = set(parameters) - set(PARAMETERS)
+        if unknown:
+            raise InputError(f"unknown parameter(s) {sorted(unknown)}; "
+                             f"known: {PARAMETERS}")
         values = DEFAULTS | parameters
         self.DeclareNumericParameter(BasicVector([values[k] for k in PARAMETERS]))
         self._command, self._state = DeclareCommandPorts(self, num_joints)
