@@ -1,16 +1,17 @@
-"""The files of a training folder: checkpoints `checkpoints/ppo_<steps>_steps.zip`
-and the rollout table `training.csv` (steps, wall_s, mean_reward)."""
+"""The files of a training folder: weights checkpoints
+`checkpoints/ppo_<steps>_steps.pt` (`weights.SaveCheckpoint`) and the rollout
+table `training.csv` (steps, wall_s, mean_reward)."""
 
 from pathlib import Path
 
 
 def CheckpointSteps(path: Path) -> int:
-    """The steps of a checkpoint file `ppo_<steps>_steps.zip`."""
+    """The steps of a checkpoint file `ppo_<steps>_steps.pt` (or SB3's `.zip`)."""
     return int(path.stem.split("_")[1])
 
 
 def Checkpoints(out: Path) -> list[Path]:
-    return sorted((out / "checkpoints").glob("ppo_*_steps.zip"), key=CheckpointSteps)
+    return sorted((out / "checkpoints").glob("ppo_*_steps.pt"), key=CheckpointSteps)
 
 
 def LastWallTime(file: Path) -> float:

@@ -1,12 +1,12 @@
 """A trained crawler policy (or IVK) as a function observation → action."""
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import Checkpoints, CheckpointSteps
+from drakeloop.learning.crawler.checkpoints import CheckpointSteps, Checkpoints
+from drakeloop.learning.crawler.weights import POLICY_WEIGHTS, LoadPolicy
 from drakeloop.systems.controllers.residual_step import IvkAction, ResidualAction
 
 
@@ -14,29 +14,26 @@ class Policy:
     """A trained policy folder, or "ivk": the environment's observation → action
     in [−1, 1]. A residual policy keeps its correction r between calls: `reset`
     it when the environment is reset. `checkpoint`: the steps of one of the
-    folder's checkpoints, to act with instead of its final policy."""
+    folder's checkpoints, to act with instead of its final policy. Weights are
+    read without pickle (`weights.LoadPolicy`); `trust_pickle` allows a folder
+    that has only SB3's zips."""
 
-    def __init__(self, source, checkpoint: int | None = None):
+    def __init__(self, source, checkpoint: int | None = None, *, trust_pickle=False):
         self.residual, self.variant = False, None  # variant: trained on
         self._model, self._correction = None, np.zeros(2)
         if str(source) != "ivk":
             import torch
-            from stable_baselines3 import PPO
             torch.set_num_threads(1)  # one observation at a time: 0.7 ms, not 3
-            meta_file = Path(source) / "policy.json"
-            if not meta_file.is_file():
-                raise FileNotFoundError(f"{meta_file} does not exist: not a policy "
-                                        "trained by 'drakeloop crawler train'")
-            meta = json.loads(meta_file.read_text())
-            self.residual, self.variant = meta["residual"], meta.get("variant")
-            weights = Path(source) / "policy.zip"
+            weights = Path(source) / POLICY_WEIGHTS
             if checkpoint is not None:
-                weights = Path(source) / "checkpoints" / f"ppo_{checkpoint}_steps.zip"
-                if not weights.is_file():
+                weights = Path(source) / "checkpoints" / f"ppo_{checkpoint}_steps.pt"
+                if not weights.is_file() and not trust_pickle:
                     raise FileNotFoundError(
                         f"{weights} does not exist; the checkpoints are "
                         f"{[CheckpointSteps(p) for p in Checkpoints(Path(source))]}")
-            self._model = PPO.load(weights, device="cpu")
+            self._model, meta = LoadPolicy(Path(source), weights,
+                                            trust_pickle=trust_pickle)
+            self.residual, self.variant = bool(meta["residual"]), meta.get("variant")
         elif checkpoint is not None:
             raise InputError("a checkpoint of 'ivk': it has none")
 

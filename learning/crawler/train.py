@@ -19,13 +19,13 @@ from drakeloop.errors import InputError
 from drakeloop.learning.crawler.checkpoints import Checkpoints, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.residual import MakeEnv
+from drakeloop.learning.crawler.weights import (
+    POLICY_WEIGHTS,
+    PolicyKwargs,
+    ReadWeights,
+    SaveCheckpoint,
+)
 
-# Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
-# ±1 wheel actions: measured over 20k steps in the ideal variant (γ 0.99, a
-# constant learning rate), the deterministic policy's reward on five held
-# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at
-# 1. For the residual that is 0.09 of the wheel range after its scale.
-LOG_STD = -1.0
 # The discount (ours, not the seed's 0.99): an action moves the velocity
 # within a few steps, and a 10-step horizon keeps the advantages' variance
 # low. Measured, plain PPO in the ideal variant: mean rollout reward at 80k
@@ -59,42 +59,47 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     settings) to `steps` total environment steps (`gamma` None: `GAMMA`;
     `learning_rate`: one of `LEARNING_RATE_SCHEDULES`, the linear one over
     `steps`, so a run resumed with more steps goes on at a higher rate);
-    writes `policy.zip`, `policy.json`, `policy.onnx` and, row by row,
-    `training.csv` (steps, wall time, mean reward per rollout).
+    writes `run.json` (the settings, which a resumed run keeps), `policy.pt`
+    (weights, `weights`), `policy.json`, `policy.onnx`, SB3's `policy.zip` and,
+    row by row, `training.csv` (steps, wall time, mean reward per rollout);
+    every `checkpoint_every` steps a weights checkpoint (and SB3's zip).
     Resuming drops the rows past the checkpoint it resumes from (those
-    rollouts are run again)."""
+    rollouts are run again); it reads no pickle."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    from drakeloop.learning.crawler.features import ScaledObservation
     if learning_rate not in LEARNING_RATE_SCHEDULES:
         raise InputError(f"learning_rate '{learning_rate}': known are "
                          f"{LEARNING_RATE_SCHEDULES}")
     torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
+    run = dict(variant=variant, residual=residual, seed=seed,
+               gamma=GAMMA if gamma is None else gamma, learning_rate=learning_rate)
+    run = _EarlierRun(out, run)
     out.mkdir(parents=True, exist_ok=True)
-    vec = make_vec_env(MakeEnv, n_envs=workers, seed=seed,
+    (out / "run.json").write_text(json.dumps(run, indent=2))
+    vec = make_vec_env(MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(variant=variant, residual=residual),
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    settings = PPO_DEFAULTS | dict(gamma=run["gamma"])
+    if run["learning_rate"] == "linear":
+        settings["learning_rate"] = LinearDecay(LEARNING_RATE)
+    model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
+                policy_kwargs=PolicyKwargs(), **settings)
     checkpoints = Checkpoints(out)
     if checkpoints:
-        model = PPO.load(checkpoints[-1], env=vec)
+        state = ReadWeights(checkpoints[-1])
+        model.policy.load_state_dict(state["policy"])
+        model.policy.optimizer.load_state_dict(state["optimizer"])
+        model.num_timesteps = int(state["num_timesteps"])
         log = out / "training.csv"
         if log.exists():
             rows = log.read_text().strip().splitlines()
             kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
             log.write_text("\n".join([rows[0], *kept]) + "\n")
-    else:
-        settings = PPO_DEFAULTS | ({} if gamma is None else dict(gamma=gamma))
-        if learning_rate == "linear":
-            settings["learning_rate"] = LinearDecay(LEARNING_RATE)
-        model = PPO("MlpPolicy", vec, seed=seed, verbose=0, policy_kwargs=dict(
-            net_arch=[256, 256, 128], activation_fn=torch.nn.ReLU,
-            features_extractor_class=ScaledObservation,
-            log_std_init=LOG_STD), **settings)
 
     class Progress(BaseCallback):
         """Reports the step count, and appends one row per rollout to
@@ -120,18 +125,51 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
                         f"{np.mean(self._rewards):.5f}\n")
             self._rewards = []
 
+    class Checkpoint(BaseCallback):
+        """The weights checkpoint beside SB3's, at the same calls."""
+
+        def _on_step(self):
+            if self.n_calls % max(checkpoint_every // workers, 1) == 0:
+                SaveCheckpoint(self.model, out / "checkpoints" /
+                               f"ppo_{self.num_timesteps}_steps.pt")
+            return True
+
     done = model.num_timesteps
     if steps > done:
         model.learn(steps - done, reset_num_timesteps=False, callback=[
             CheckpointCallback(max(checkpoint_every // workers, 1),
                                str(out / "checkpoints"), name_prefix="ppo"),
-            Progress()])
+            Checkpoint(), Progress()])
     vec.close()
-    model.save(out / "policy.zip")
+    torch.save(model.policy.state_dict(), out / POLICY_WEIGHTS)
+    model.save(out / "policy.zip")  # for SB3 users; never read here
     (out / "policy.json").write_text(json.dumps(dict(
         variant=variant, residual=residual, steps=int(model.num_timesteps),
+        net_arch=PolicyKwargs()["net_arch"],
         seed=seed, gamma=model.gamma,
         learning_rate="linear" if callable(model.learning_rate) else "constant"),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")
     return model
+
+
+def _EarlierRun(out: Path, run: dict) -> dict:
+    """The settings of the run in `out` if there is one (a resumed run keeps
+    them; it must train the same variant the same way), else `run`."""
+    file = out / "run.json"
+    if not file.is_file():
+        if list((out / "checkpoints").glob("ppo_*_steps.zip")):
+            raise InputError(f"--out {out} holds SB3 checkpoints without weights "
+                             "files (a run of an earlier version): they are read only "
+                             "with pickle; train into a new folder")
+        return run
+    try:
+        earlier = json.loads(file.read_text())
+        changed = {k: (earlier[k], run[k]) for k in ("variant", "residual")
+                   if earlier[k] != run[k]}
+    except (json.JSONDecodeError, KeyError, TypeError) as e:
+        raise InputError(f"{file}: not a training run's settings ({e})") from None
+    if changed:
+        raise InputError(f"--out {out}: resuming a run of other settings "
+                         f"(was, asked): {changed}")
+    return earlier

@@ -35,8 +35,9 @@ def _RandomPolicy(folder, residual):
         for parameter in model.policy.parameters():
             parameter.copy_(0.3 * torch.randn(parameter.shape, generator=generator))
     folder.mkdir()
-    model.save(folder / "policy.zip")
-    (folder / "policy.json").write_text(json.dumps(dict(residual=residual)))
+    torch.save(model.policy.state_dict(), folder / "policy.pt")
+    (folder / "policy.json").write_text(json.dumps(dict(residual=residual,
+                                                        net_arch=[16, 16])))
     ExportOnnx(folder)
     return folder
 

@@ -1,0 +1,116 @@
+"""A crawler policy as weights plus JSON: what training writes and evaluation,
+export and resuming read. No pickle is ever read (`torch.load(...,
+weights_only=True)`); Stable-Baselines3's own zips (`policy.zip`, the
+checkpoints' `.zip`), which unpickle on load, are written beside them for SB3
+users and read only on an explicit `trust_pickle`.
+
+Files of a training folder: `run.json` (the run's settings), `policy.pt` (the
+final policy's state dict), `checkpoints/ppo_<steps>_steps.pt` (the policy's and
+the optimizer's state dicts and the step count), `policy.json` (what was trained).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.errors import InputError
+from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH
+
+# Exploration starts at std e^−1 ≈ 0.37 rather than SB3's 1, which saturates the
+# ±1 wheel actions: measured over 20k steps in the ideal variant (γ 0.99, a
+# constant learning rate), the deterministic policy's reward on five held
+# commands rose from 0.04 (wheels still) to 0.18 at e^−1 and stayed at 0.03 at
+# 1. For the residual that is 0.09 of the wheel range after its scale.
+LOG_STD = -1.0
+POLICY_WEIGHTS = "policy.pt"
+
+
+NET_ARCH = [256, 256, 128]  # the seed's appendix B
+
+
+def PolicyKwargs(net_arch=NET_ARCH) -> dict:
+    """The actor-critic: ReLU units (`net_arch`, default the seed's), the
+    observations scaled inside the network."""
+    import torch
+
+    from drakeloop.learning.crawler.features import ScaledObservation
+    return dict(net_arch=list(net_arch), activation_fn=torch.nn.ReLU,
+                features_extractor_class=ScaledObservation, log_std_init=LOG_STD)
+
+
+def Spaces(residual: bool):
+    """(observation, action) spaces of the environment, or of its residual
+    wrapper (the correction r appended)."""
+    import gymnasium as gym
+    high = np.append(OBSERVATION_HIGH, [1.0, 1.0] if residual else []).astype(np.float32)
+    return (gym.spaces.Box(-high, high, dtype=np.float32),
+            gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32))
+
+
+def MakePolicy(residual: bool, net_arch=NET_ARCH):
+    """An untrained SB3 `ActorCriticPolicy` of the crawler's architecture (on
+    the CPU), ready for `load_state_dict`."""
+    from stable_baselines3.common.policies import ActorCriticPolicy
+    observation, action = Spaces(residual)
+    return ActorCriticPolicy(observation, action, lambda _: 0.0,
+                             **PolicyKwargs(net_arch))
+
+
+def ReadWeights(path: Path) -> dict:
+    """The dict saved at `path` by `torch.save`, read without unpickling."""
+    import pickle
+
+    import torch
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} does not exist")
+    try:
+        return torch.load(path, map_location="cpu", weights_only=True)
+    except (pickle.UnpicklingError, RuntimeError, EOFError, ValueError) as e:
+        raise InputError(f"{path}: not a weights file (only tensors and plain "
+                         f"values are read, never code): "
+                         f"{str(e).splitlines()[0]}") from None
+
+
+def LoadPolicy(folder: Path, weights: Path, *, trust_pickle=False):
+    """(the policy, its policy.json) of a trained folder, from `weights` (a
+    `.pt` of the folder); with `trust_pickle`, a folder without weights files is
+    read from its SB3 zip instead, with a warning."""
+    meta_file = Path(folder) / "policy.json"
+    if not meta_file.is_file():
+        raise FileNotFoundError(f"{meta_file} does not exist: not a policy trained "
+                                "by 'drakeloop crawler train'")
+    try:
+        meta = json.loads(meta_file.read_text())
+        residual = bool(meta["residual"])
+        net_arch = [int(n) for n in meta.get("net_arch", NET_ARCH)]
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
+        raise InputError(f"{meta_file}: not a policy's metadata ({e})") from None
+    if not weights.is_file() and trust_pickle:
+        from stable_baselines3 import PPO
+        print(f"drakeloop: warning: reading {weights.with_suffix('.zip')} with "
+              "pickle (--trust-pickle): it can run any code it holds",
+              file=sys.stderr)
+        return PPO.load(weights.with_suffix(".zip"), device="cpu").policy, meta
+    if not weights.is_file():
+        raise InputError(f"{weights} does not exist; a folder trained before weights "
+                         "files were written has only SB3's zip, which is read with "
+                         "pickle: pass --trust-pickle if you trust its author")
+    state = ReadWeights(weights)
+    policy = MakePolicy(residual, net_arch)
+    try:
+        policy.load_state_dict(state["policy"] if "policy" in state else state)
+    except (RuntimeError, KeyError, TypeError) as e:
+        raise InputError(f"{weights}: not this architecture's weights: "
+                         f"{str(e).splitlines()[0]}") from None
+    return policy.eval(), meta
+
+
+def SaveCheckpoint(model, path: Path):
+    """The policy's and the optimizer's state dicts and the step count."""
+    import torch
+    torch.save(dict(policy=model.policy.state_dict(),
+                    optimizer=model.policy.optimizer.state_dict(),
+                    num_timesteps=int(model.num_timesteps)), path)
