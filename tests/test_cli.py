@@ -138,3 +138,22 @@ def test_the_crawler_verbs_offer_the_environments_variants():
     from drakeloop.cli import crawler
     from drakeloop.learning.crawler.env import VARIANTS
     assert set(crawler.VARIANTS) == set(VARIANTS)
+
+
+def test_a_payload_found_on_a_body_is_reported(tmp_path):
+    """The report writer handles an effect whose target is a body (the stand's
+    `tool`), not a joint: the hidden 0.8 kg is found and the report written."""
+    hidden = tmp_path / "hidden.yaml"
+    hidden.write_text(yaml.safe_dump(dict(effects=[dict(
+        name="payload_mass", target="tool", parameters=dict(mass=0.8))])))
+    assert dut.main(["simulate", "test_stand", "--effects", str(hidden),
+                     "--out", str(tmp_path / "true")]) == 0
+    out = tmp_path / "gap"
+    assert dut.main(["gap", "--scenario", "test_stand", "--log",
+                     str(tmp_path / "true" / "log.parquet"), "--effects",
+                     "payload_mass,effort_offset", "--out", str(out)]) == 0
+    report = json.loads((out / "gap_report.json").read_text())
+    (effect,) = report["effects"]
+    assert (effect["name"], effect["target"]) == ("payload_mass", "tool")
+    assert effect["parameters"]["mass"]["value"] == pytest.approx(0.8, rel=0.05)
+    assert "data:image/png;base64" in (out / "report.html").read_text()

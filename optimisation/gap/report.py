@@ -79,8 +79,11 @@ def _ResidualPlot(result):
         others = [k for k in range(len(s.effects)) if k != i]
         _, without = _Series(p, [s.effects[k] for k in others],
                              [s.values[k] for k in others], rows)
-        j = effect.JointIndex(p) if effect is not None else p.compared[0]
-        c = p.compared.index(j)
+        # the compared joint whose effort the effect changes most: an effect's
+        # target may be a joint, a sensed position or a body (a payload)
+        c = int(np.argmax(np.sqrt(np.mean((without - after) ** 2, axis=0)))) \
+            if effect is not None else 0
+        j = p.compared[c]
         variable = effect.exposed_by if effect is not None else "velocity"
         if variable in VARIABLES:
             x = getattr(p.motion, VARIABLES[variable])[rows, j]
