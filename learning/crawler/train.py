@@ -23,6 +23,7 @@ from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     PolicyKwargs,
     ReadWeights,
+    SaveAtomically,
     SaveCheckpoint,
 )
 
@@ -141,7 +142,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
                                str(out / "checkpoints"), name_prefix="ppo"),
             Checkpoint(), Progress()])
     vec.close()
-    torch.save(model.policy.state_dict(), out / POLICY_WEIGHTS)
+    SaveAtomically(model.policy.state_dict(), out / POLICY_WEIGHTS)
     model.save(out / "policy.zip")  # for SB3 users; never read here
     (out / "policy.json").write_text(json.dumps(dict(
         variant=variant, residual=residual, steps=int(model.num_timesteps),

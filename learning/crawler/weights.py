@@ -10,6 +10,7 @@ the optimizer's state dicts and the step count), `policy.json` (what was trained
 """
 
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -108,9 +109,19 @@ def LoadPolicy(folder: Path, weights: Path, *, trust_pickle=False):
     return policy.eval(), meta
 
 
+def SaveAtomically(value, path: Path):
+    """`torch.save` to a temporary file, then renamed: a run killed while it
+    writes leaves the previous file (or none), never a file cut short."""
+    import torch
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(path.name + ".partial")
+    torch.save(value, partial)
+    os.replace(partial, path)
+
+
 def SaveCheckpoint(model, path: Path):
     """The policy's and the optimizer's state dicts and the step count."""
-    import torch
-    torch.save(dict(policy=model.policy.state_dict(),
-                    optimizer=model.policy.optimizer.state_dict(),
-                    num_timesteps=int(model.num_timesteps)), path)
+    SaveAtomically(dict(policy=model.policy.state_dict(),
+                        optimizer=model.policy.optimizer.state_dict(),
+                        num_timesteps=int(model.num_timesteps)), path)
