@@ -80,6 +80,9 @@ def test_simulate_then_gap_finds_the_hidden_offset_and_the_overlay_repairs_it(
         report["where"][0])
     html = (out / "report.html").read_text()
     assert "data:image/png;base64" in html and "effort_offset" in html
+    # the report shows the summary the CLI prints, and no empty held-out table
+    assert "effort_offset on stand_joint: offset = " in html
+    assert "Held-out logs" not in html
     # The repaired model reproduces the true machine's effort.
     assert dut.main(["simulate", "test_stand", "--effects",
                      str(out / "effects_overlay.yaml"),

@@ -117,6 +117,7 @@ def WriteDiffDriveOutputs(result, out: Path, *, command="") -> list[Path]:
 <p>{html.escape(command)}</p>
 <p>{len(report['logs'])} run(s); compared through: {', '.join(report['channels'])}.</p>
 <p class="big">Result: <b>{html.escape(report['result'])}</b></p>
+<pre>{html.escape(result.Format())}</pre>
 <p>Relative error (each channel scaled by its spread): fitted {e['before']:.4f} →
 {e['after']:.4f}; held out {e['heldout_before']:.4f} → {e['heldout_after']:.4f}.</p>
 <h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters'])}

@@ -193,17 +193,20 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
                         for k, v in x["parameters"].items()),
                     heldout_improvement=x["heldout_improvement"])
                for x in report["effects"]]
+    heldout = "" if not report["heldout_logs"] else "<h2>Held-out logs</h2>" + HtmlTable(
+        report["heldout_logs"], ["log", "mode", "before", "after"])
     embedded = EmbeddedImages(images)
     page = HtmlPage(f"""
 <h1>Gap report</h1>
 <p>{html.escape(command)}</p>
 <p>Mode <b>{report['mode']}</b>; logs {html.escape(', '.join(report['logs']))}.</p>
 <p class="big">Result: <b>{html.escape(report['result'])}</b></p>
+<pre>{html.escape(result.Format())}</pre>
 <p>Relative error ‖measured − model‖/‖measured‖: fitted part
 {e['before']:.4f} → {e['after']:.4f}; held-out block {e['heldout_before']:.4f} →
 {e['heldout_after']:.4f}.</p>
 <h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement'])}
-<h2>Held-out logs</h2>{HtmlTable(report['heldout_logs'], ['log', 'mode', 'before', 'after'])}
+{heldout}
 <h2>Where the nominal model disagrees</h2>
 {HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction', 'lift'])}
 <h2>Plots</h2>{embedded}
