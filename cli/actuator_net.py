@@ -90,9 +90,6 @@ def Register(verbs):
 
 def _Collect(args) -> int:
     from drakeloop.logs import SidecarPath, WriteLog
-    if not args.rate > 0 or not args.duration > 0:
-        raise InputError(f"--rate {args.rate} Hz and --duration {args.duration} s "
-                         "must be > 0")
     station = None if args.scenario is None else _JointStation(args)
     CheckOutput(args.out, force=args.force, file=True, also=[SidecarPath(args.out)],
                 suffixes=(".parquet", ".csv"))

@@ -29,8 +29,8 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Gain, MatrixGain, RandomSource
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.scenario_fields import CheckFields
-from drakeloop.errors import InputError, ScenarioError
+from drakeloop.diagrams.scenario_fields import CheckFields, Field
+from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.wheel_velocity_servo import (
     SetServoGains,
     WheelVelocityServo,
@@ -69,7 +69,7 @@ class CrawlerStation:
     # needs up to 1.1 N·m (gravity and a 20 N tether), so it holds its speed on
     # the floor but not on the wall (0.066 m/s for 0.1 up, 0.124 down), as the
     # seed's operators see their crawler do (section 1.2)
-    servo_integral_limit: float = 0.5
+    servo_integral_limit: float = Field(0.5, unit="N·m", unbounded=True)  # inf: none
     time_step: float = 0.005  # s
     # SAP's default 1.0 regularises the stiff wheel contacts by an amount that
     # grows with the step (at 5 ms the wheels crept 17 % slower than at 1 ms);
@@ -105,8 +105,6 @@ class CrawlerLoop(NamedTuple):
 
 
 def _Surface(plant, params):
-    if params.surface not in SURFACES:
-        raise InputError(f"surface '{params.surface}': use one of {SURFACES}")
     friction = CoulombFriction(params.friction, params.friction)
     if params.surface == "floor":
         X_WS, normal = RigidTransform(), np.array([0.0, 0.0, 1.0])
@@ -136,8 +134,7 @@ def MakeCrawlerLoop(params: CrawlerStation = CrawlerStation(), *,
     """Input `command` [v, ω] (through IVK), or `wheel_speed_command` (2, rad/s)
     when `wheel_speed_input`; outputs `measured_velocity` [v̂, ω̂], `velocity`
     (true [v, ω]), `state` (the plant's)."""
-    if params.tether and params.tether not in MODES:
-        raise InputError(f"tether '{params.tether}': use '' or one of {MODES}")
+    ValidateCrawlerStation(params)
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=params.time_step, contact_model="point",

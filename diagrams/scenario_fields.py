@@ -9,10 +9,13 @@ from dataclasses import field
 from drakeloop.errors import ScenarioError
 
 
-def Field(default, *, unit="", minimum=None, length=None, positive=False):
-    """A dataclass field whose numbers must be finite, >= `minimum` (or > 0 if
-    `positive`), and, for a list, `length` long."""
-    metadata = dict(unit=unit, minimum=minimum, length=length, positive=positive)
+def Field(default, *, unit="", minimum=None, length=None, positive=False,
+          unbounded=False):
+    """A dataclass field whose numbers must be finite (or +inf if `unbounded`:
+    "no limit"), >= `minimum` (or > 0 if `positive`), and, for a list, `length`
+    long."""
+    metadata = dict(unit=unit, minimum=minimum, length=length, positive=positive,
+                    unbounded=unbounded)
     if isinstance(default, list):
         return field(default_factory=lambda: list(default), metadata=metadata)
     return field(default=default, metadata=metadata)
@@ -38,7 +41,7 @@ def _Check(value, name, metadata):
         return
     if not isinstance(value, (int, float)):
         return
-    if not math.isfinite(value):
+    if not math.isfinite(value) and not (metadata.get("unbounded") and value == math.inf):
         raise ScenarioError(f"{name} must be a finite number, got {value}")
     minimum = metadata.get("minimum")
     if minimum is not None and value < minimum:

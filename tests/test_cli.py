@@ -52,22 +52,29 @@ def test_unknown_scenario_name(tmp_path, capsys):
     assert "unknown scenario 'nowhere'" in capsys.readouterr().err
 
 
+def _SimulateThenGap(tmp_path, hidden_effect, effects) -> dict:
+    """Simulates the test stand with `hidden_effect` (as an overlay) into
+    tmp_path/true, runs `gap` on its log with the nominal scenario into
+    tmp_path/gap trying `effects`; returns the gap report."""
+    hidden = tmp_path / "hidden.yaml"
+    hidden.write_text(yaml.safe_dump(dict(effects=[hidden_effect])))
+    assert dut.main(["simulate", "test_stand", "--effects", str(hidden),
+                     "--out", str(tmp_path / "true")]) == 0
+    assert dut.main(["gap", "--scenario", "test_stand", "--log",
+                     str(tmp_path / "true" / "log.parquet"), "--effects", effects,
+                     "--out", str(tmp_path / "gap")]) == 0
+    return json.loads((tmp_path / "gap" / "gap_report.json").read_text())
+
+
 def test_simulate_then_gap_finds_the_hidden_offset_and_the_overlay_repairs_it(
         tmp_path, capsys):
     """A user's loop: simulate a 'true' machine (the scenario plus a hidden
     overlay), run `gap` on its log with the nominal scenario, then load the
     overlay `gap` wrote and see the gap close."""
-    hidden = tmp_path / "hidden.yaml"
-    hidden.write_text(yaml.safe_dump(dict(effects=[dict(
-        name="effort_offset", target="stand_joint", parameters=dict(offset=0.6))])))
-    assert dut.main(["simulate", "test_stand", "--effects", str(hidden),
-                     "--out", str(tmp_path / "true")]) == 0
     out = tmp_path / "gap"
-    assert dut.main(["gap", "--scenario", "test_stand", "--log",
-                     str(tmp_path / "true" / "log.parquet"), "--effects",
-                     "effort_offset,coulomb_friction,payload_mass",
-                     "--out", str(out)]) == 0
-    report = json.loads((out / "gap_report.json").read_text())
+    report = _SimulateThenGap(tmp_path, dict(
+        name="effort_offset", target="stand_joint", parameters=dict(offset=0.6)),
+        "effort_offset,coulomb_friction,payload_mass")
     assert {"mode", "where", "effects", "candidates", "relative_error"} <= set(report)
     assert set(report["relative_error"]) == {"before", "after", "heldout_before",
                                              "heldout_after"}
@@ -146,16 +153,10 @@ def test_the_crawler_verbs_offer_the_environments_variants():
 def test_a_payload_found_on_a_body_is_reported(tmp_path):
     """The report writer handles an effect whose target is a body (the stand's
     `tool`), not a joint: the hidden 0.8 kg is found and the report written."""
-    hidden = tmp_path / "hidden.yaml"
-    hidden.write_text(yaml.safe_dump(dict(effects=[dict(
-        name="payload_mass", target="tool", parameters=dict(mass=0.8))])))
-    assert dut.main(["simulate", "test_stand", "--effects", str(hidden),
-                     "--out", str(tmp_path / "true")]) == 0
     out = tmp_path / "gap"
-    assert dut.main(["gap", "--scenario", "test_stand", "--log",
-                     str(tmp_path / "true" / "log.parquet"), "--effects",
-                     "payload_mass,effort_offset", "--out", str(out)]) == 0
-    report = json.loads((out / "gap_report.json").read_text())
+    report = _SimulateThenGap(tmp_path, dict(
+        name="payload_mass", target="tool", parameters=dict(mass=0.8)),
+        "payload_mass,effort_offset")
     (effect,) = report["effects"]
     assert (effect["name"], effect["target"]) == ("payload_mass", "tool")
     assert effect["parameters"]["mass"]["value"] == pytest.approx(0.8, rel=0.05)

@@ -1,6 +1,6 @@
 """A crawler policy as weights plus JSON: what training writes and evaluation,
-export and resuming read. No pickle is ever read (`torch.load(...,
-weights_only=True)`); Stable-Baselines3's own zips (`policy.zip`, the
+export and resuming read. Weights are read with `torch.load(weights_only=True)`,
+so no code in a file runs; Stable-Baselines3's own zips (`policy.zip`, the
 checkpoints' `.zip`), which unpickle on load, are written beside them for SB3
 users and read only on an explicit `trust_pickle`.
 
@@ -61,15 +61,14 @@ def MakePolicy(residual: bool, net_arch=NET_ARCH):
 
 def ReadWeights(path: Path) -> dict:
     """The dict saved at `path` by `torch.save`, read without unpickling."""
-    import pickle
-
     import torch
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path} does not exist")
     try:
         return torch.load(path, map_location="cpu", weights_only=True)
-    except (pickle.UnpicklingError, RuntimeError, EOFError, ValueError) as e:
+    except Exception as e:  # the file's fault: torch refuses a pickle (Unpickling-
+        # Error) and a damaged file (RuntimeError, EOFError, ValueError, ...)
         raise InputError(f"{path}: not a weights file (only tensors and plain "
                          f"values are read, never code): "
                          f"{str(e).splitlines()[0]}") from None

@@ -42,7 +42,7 @@ class GapProblem(Protocol):
         """The chosen structure as the next round starts from it."""
 
 
-class Selection(NamedTuple):
+class SelectionResult(NamedTuple):
     structure: Scored  # the problem's own fit of the chosen effects
     table: list[dict]  # one row per candidate and round
     nominal_cv: float
@@ -75,7 +75,7 @@ def _Preferred(scored, tie: float):
     return close[0][0]
 
 
-def SelectEffects(problem: GapProblem, settings, *, progress=None) -> Selection:
+def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionResult:
     """Greedy forward selection over `settings.library` (all when empty) for at
     most `settings.max_effects` rounds; a round's best is kept if it cuts the
     cross-validated error by `settings.min_improvement` (relative) and
@@ -130,4 +130,4 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> Selection:
             improvements.append(gain)
     finally:
         executor.close()
-    return Selection(current, table, nominal_cv, improvements)
+    return SelectionResult(current, table, nominal_cv, improvements)

@@ -2,6 +2,7 @@
 payload is refused and its payload never runs; the weights give back the
 policy's actions."""
 
+import io
 import json
 import pathlib
 import zipfile
@@ -44,9 +45,10 @@ def test_a_pickled_weights_file_is_refused_and_its_payload_never_runs(tmp_path):
 
 def test_an_sb3_zip_is_not_read_without_trust_pickle(tmp_path, capsys):
     folder, marker = _Folder(tmp_path), tmp_path / "ran"
-    import pickle
+    payload = io.BytesIO()
+    torch.save(_Payload(marker), payload)  # a pickle, as SB3's zips hold them
     with zipfile.ZipFile(folder / "policy.zip", "w") as archive:
-        archive.writestr("data", pickle.dumps(_Payload(marker)))
+        archive.writestr("data", payload.getvalue())
     with pytest.raises(InputError, match="--trust-pickle"):
         Policy(folder)
     assert main(["crawler", "eval", "--policy", str(folder), "--grid", "1",
