@@ -6,6 +6,8 @@ output that exists). The CLI prints them as one line and exits 2. Anything else
 escaping a verb is a bug of ours and keeps its traceback (exit 1).
 """
 
+import difflib
+
 
 class InputError(ValueError):
     """Bad input: the message names the file, field, column or option at fault."""
@@ -32,6 +34,13 @@ class OutputExists(FileExistsError):
 
 
 USER_ERRORS = (InputError, FileNotFoundError, FileExistsError)
+
+
+def DidYouMean(name: str, options) -> str:
+    """The hint ` (did you mean 'x'?)` for the option x closest to a misspelt
+    `name`, or "" when none is close."""
+    close = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 class SimulationDiverged(RuntimeError):

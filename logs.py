@@ -31,7 +31,6 @@ in which units (`CheckSignals`). Simulated logs are written in the same format, 
 they can stand in for measured ones. Reading never writes to the input files.
 """
 
-import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,7 +39,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from drakeloop.errors import LogError
+from drakeloop.errors import DidYouMean, LogError
 
 FORMAT = "drakeloop-log/1"
 ROLES = ("input", "measurement", "reference", "internal")
@@ -187,11 +186,6 @@ def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
         f"{path}: unknown log suffix '{path.suffix}' (use one of {TABLE_SUFFIXES})")
 
 
-def _Near(name, options) -> str:
-    close = difflib.get_close_matches(name, list(options), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
 def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
     if not sidecar.is_file():
         raise LogError(f"sidecar not found: {sidecar} (every log needs one)")
@@ -297,7 +291,7 @@ def ReadRuns(path, sidecar=None) -> list[Log]:
     content = loadmat(str(path))
     if record not in content:
         raise LogError(f"{path}: no variable '{record}' (named by {sidecar.name}'s "
-                       f"record){_Near(record, content)}")
+                       f"record){DidYouMean(record, content)}")
     array = np.asarray(content[record]).ravel()
     if array.dtype.names is None:
         raise LogError(f"{path}: '{record}' is not a struct array")
@@ -333,7 +327,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
         raise LogError(f"{sidecar}: signal(s) {repeated} mapped more than once")
     if not period and time_name not in raw.columns:
         raise LogError(f"{path}: no time column '{time_name}' (the sidecar's `time`)"
-                       f"{_Near(time_name, raw.columns)}; columns: "
+                       f"{DidYouMean(time_name, raw.columns)}; columns: "
                        f"{sorted(raw.columns)}")
     t = np.arange(len(raw)) * float(period) if period else _Numbers(
         raw, time_name, path)
@@ -349,7 +343,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
     for name in [*([] if period else [time_name]), *entries]:
         if name not in raw.columns and name not in elements:
             raise LogError(f"{path}: column '{name}' named in {sidecar.name} is "
-                           f"not in the log{_Near(name, raw.columns)}; columns: "
+                           f"not in the log{DidYouMean(name, raw.columns)}; columns: "
                            f"{sorted(raw.columns)}")
     for name, entry in entries.items():
         scale = entry.get("scale", 1.0)
@@ -357,7 +351,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
             if scale not in scalars:
                 raise LogError(f"{sidecar}: columns.{name}.scale names '{scale}',"
                                f" which is not a scalar in {path.name}"
-                               f"{_Near(scale, scalars)}")
+                               f"{DidYouMean(scale, scalars)}")
             factor = scalars[scale]
         else:
             factor = float(scale)
@@ -405,7 +399,7 @@ def CheckSignals(log: Log, known: dict[str, str]) -> None:
         if spec.signal not in known:
             raise LogError(
                 f"{log.path}: column '{name}' maps to signal '{spec.signal}', "
-                f"which the model does not have{_Near(spec.signal, known)}; "
+                f"which the model does not have{DidYouMean(spec.signal, known)}; "
                 f"known signals: {sorted(known)}")
         want = NormalUnit(known[spec.signal])
         if spec.unit != want:

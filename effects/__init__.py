@@ -5,7 +5,6 @@
 the workflow then tries it with the others without changes.
 """
 
-import difflib
 import math
 
 from drakeloop.effects.actuator import (
@@ -23,7 +22,7 @@ from drakeloop.effects.inertial import PayloadMass
 from drakeloop.effects.mobile import MOBILE_EFFECTS
 from drakeloop.effects.offsets import EffortOffset, SensorBias
 from drakeloop.effects.transmission import Backlash, JointElasticity
-from drakeloop.errors import InputError
+from drakeloop.errors import DidYouMean, InputError
 
 EFFECTS: dict[str, type[Effect]] = {}
 
@@ -41,28 +40,27 @@ for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
     RegisterEffect(_cls)
 
 
-def MakeEffect(name: str, target: str) -> Effect:
+def EffectClass(name: str) -> type[Effect]:
     if name not in EFFECTS:
-        raise InputError(f"unknown effect '{name}'{_DidYouMean(name, EFFECTS)}; "
+        raise InputError(f"unknown effect '{name}'{DidYouMean(name, EFFECTS)}; "
                          f"known: {sorted(EFFECTS)}")
-    return EFFECTS[name](target)
+    return EFFECTS[name]
 
 
-def _DidYouMean(name, known) -> str:
-    close = difflib.get_close_matches(name, list(known), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+def MakeEffect(name: str, target: str) -> Effect:
+    return EffectClass(name)(target)
 
 
 def CheckEffectValues(name: str, values: dict) -> None:
     """Refuses values of the effect `name` that it cannot take: an unknown
     effect, a parameter missing, unknown, not finite, or negative where the
     parameter cannot be (its lower bound is >= 0). Messages name the parameter."""
-    cls = MakeEffect(name, "").__class__
+    cls = EffectClass(name)
     names = [p.name for p in cls.parameters]
     for key in values:
         if key not in names:
             raise InputError(f"parameters: '{key}' is not a parameter of {name}"
-                             f"{_DidYouMean(key, names)}; its parameters: {names}")
+                             f"{DidYouMean(key, names)}; its parameters: {names}")
     for p in cls.parameters:
         if p.name not in values:
             raise InputError(f"parameters: {name} needs '{p.name}' ({p.unit})")
@@ -76,5 +74,5 @@ def CheckEffectValues(name: str, values: dict) -> None:
                              f"{value:g}")
 
 
-__all__ = ["EFFECTS", "CheckEffectValues", "Effect", "MakeEffect", "Parameter",
-           "RegisterEffect", "Unit"]
+__all__ = ["EFFECTS", "CheckEffectValues", "Effect", "EffectClass", "MakeEffect",
+           "Parameter", "RegisterEffect", "Unit"]
