@@ -1,0 +1,225 @@
+"""How often the gap workflow names the effect hidden in a log it has never seen.
+
+Cases come from `tests/independent_stands.py`, a generator that shares no code
+with the effect library: per effect, N cases with random parameters over the
+ranges stated there, on the stands the effect applies to, at the noise levels
+asked; plus N clean logs per stand and noise level. For each case the workflow
+(inverse mode, default settings) names its first effect; the benchmark prints
+
+- the confusion matrix, true effect × named effect ("none" and "ambiguous" as
+  columns), and top-1 naming over all effects;
+- the parameter errors of the correctly named cases (the share within 10 %);
+- the false-effect rate on clean logs per noise level;
+- the held-out error ratio (before / after) where an effect was hidden,
+
+and writes them to `--out` (confusion.json, confusion.png). Cases run on
+`--workers` processes. Wall time: about 6 s per case on one core of the
+development machine (2 cores).
+
+    .venv/bin/python benchmarks/gap_confusion.py --cases 4 --out out/confusion
+"""
+
+import argparse
+import json
+import math
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import independent_stands as stands  # noqa: E402
+
+NONE, AMBIGUOUS = "none", "ambiguous"
+
+
+def _Cases(count, noises, seed):
+    rng = np.random.default_rng(seed)
+    cases = []
+    for name in stands.DRAWS:
+        for i in range(count):
+            options = [s for s, v in stands.STANDS.items()
+                       if not (name in stands.REVOLUTE_ONLY and v.kind != "revolute")]
+            stand = options[i % len(options)]
+            noise = noises[i % len(noises)]
+            cases.append(dict(effect=name, stand=stand, noise=noise,
+                              hidden=stands.DrawCase(name, stand, rng),
+                              seed=int(rng.integers(1 << 30))))
+    for stand in stands.STANDS:
+        for noise in noises:
+            for i in range(count):
+                cases.append(dict(effect=NONE, stand=stand, noise=noise, hidden=None,
+                                  seed=int(rng.integers(1 << 30))))
+    return cases
+
+
+def _TruthTarget(case, joints):
+    h = case["hidden"]
+    if h.name == "payload_mass":
+        return "tool"
+    if h.name == "sensor_bias":
+        return f"{joints[h.joint]}/position"
+    return joints[h.joint]
+
+
+def _Truth(case, peak=None):
+    """The parameters as the library names them (saturation: an absolute limit)."""
+    h = case["hidden"]
+    return dict(h.parameters)
+
+
+def _RunCase(case):
+    from drakeloop.diagrams.scenario import LoadSetup
+    from drakeloop.logs import ReadLog
+    from drakeloop.optimisation.gap.workflow import RunGap
+
+    started = time.perf_counter()
+    with tempfile.TemporaryDirectory() as folder:
+        hidden = [case["hidden"]] if case["hidden"] else []
+        scenario_path, log_path = stands.WriteStand(
+            folder, case["stand"], hidden, noise=case["noise"], seed=case["seed"])
+        scenario = LoadSetup(scenario_path)
+        log = ReadLog(log_path)
+        peak = None
+        if case["hidden"] is not None and case["hidden"].name == "effort_saturation":
+            clean = stands.Simulate(case["stand"], [], noise="none", seed=case["seed"],
+                                    velocity=False)[0]
+            peak = float(np.max(np.abs(clean[f"effort{case['hidden'].joint}"])))
+        report = RunGap(scenario, log).report
+    joints = stands.STANDS[case["stand"]].joints
+    effects = report["effects"]
+    named = NONE
+    if report.get("ambiguous"):
+        named = AMBIGUOUS
+    elif effects:
+        named = effects[0]["name"]
+    out = dict(effect=case["effect"], stand=case["stand"], noise=case["noise"],
+               named=named, named_target=effects[0]["target"] if effects else None,
+               effects=[e["name"] for e in effects],
+               relative_error=report["relative_error"],
+               seconds=time.perf_counter() - started)
+    if case["hidden"] is not None:
+        truth = _Truth(case)
+        if case["hidden"].name == "effort_saturation":
+            truth = dict(limit=truth["limit"] * peak)
+        out["truth"] = truth
+        out["true_target"] = _TruthTarget(case, joints)
+        if named == case["effect"] and out["named_target"] == out["true_target"]:
+            found = effects[0]["parameters"]
+            out["parameter_errors"] = {
+                k: abs(found[k]["value"] - v) / max(abs(v), 1e-12)
+                for k, v in truth.items()}
+    return out
+
+
+def Summarise(results):
+    names = list(stands.DRAWS)
+    columns = [*names, NONE, AMBIGUOUS]
+    rows = [*names, NONE]
+    matrix = np.zeros((len(rows), len(columns)), int)
+    for r in results:
+        named = r["named"] if r["named"] in columns else r["named"]
+        if named not in columns:
+            columns.append(named)
+            matrix = np.pad(matrix, ((0, 0), (0, 1)))
+        right_target = r["effect"] == NONE or r.get("named_target") == r.get("true_target")
+        col = columns.index(named) if (right_target or named in (NONE, AMBIGUOUS)) \
+            else columns.index(named)
+        matrix[rows.index(r["effect"]), col] += 1
+    hidden = [r for r in results if r["effect"] != NONE]
+    correct = [r for r in hidden if r["named"] == r["effect"]
+               and r["named_target"] == r["true_target"]]
+    errors = [max(r["parameter_errors"].values()) for r in correct
+              if "parameter_errors" in r]
+    within = sum(e <= 0.10 for e in errors)
+    clean = {}
+    for r in results:
+        if r["effect"] == NONE:
+            c = clean.setdefault(r["noise"], [0, 0])
+            c[0] += r["named"] != NONE
+            c[1] += 1
+    ratios = [r["relative_error"]["heldout_before"]
+              / max(r["relative_error"]["heldout_after"], 1e-12) for r in correct]
+    return dict(
+        columns=columns, rows=rows, matrix=matrix.tolist(),
+        top1=len(correct) / max(len(hidden), 1), cases=len(hidden),
+        parameters_within_10_percent=within / max(len(correct), 1),
+        parameter_error_quantiles=(np.quantile(errors, [0.5, 0.9, 1.0]).tolist()
+                                   if errors else []),
+        false_effect_rate={k: v[0] / v[1] for k, v in clean.items()},
+        heldout_ratio_median=float(np.median(ratios)) if ratios else math.nan,
+        heldout_ratio_min=float(np.min(ratios)) if ratios else math.nan)
+
+
+def Plot(summary, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    m = np.array(summary["matrix"], float)
+    share = m / np.maximum(m.sum(axis=1, keepdims=True), 1)
+    fig, ax = plt.subplots(figsize=(1.0 + 0.55 * len(summary["columns"]),
+                                    1.0 + 0.45 * len(summary["rows"])))
+    ax.imshow(share, cmap="Blues", vmin=0, vmax=1)
+    for i in range(m.shape[0]):
+        for j in range(m.shape[1]):
+            if m[i, j]:
+                ax.text(j, i, int(m[i, j]), ha="center", va="center",
+                        color="white" if share[i, j] > 0.5 else "black", fontsize=8)
+    ax.set_xticks(range(len(summary["columns"])), summary["columns"], rotation=60,
+                  ha="right", fontsize=8)
+    ax.set_yticks(range(len(summary["rows"])), summary["rows"], fontsize=8)
+    ax.set_xlabel("named first")
+    ax.set_ylabel("hidden")
+    ax.set_title(f"top-1 {summary['top1']:.0%} of {summary['cases']} cases; "
+                 f"parameters within 10 %: {summary['parameters_within_10_percent']:.0%}",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=4, help="cases per effect")
+    parser.add_argument("--noise", default="none,low,high",
+                        help=f"noise levels, of {sorted(stands.NOISE)}")
+    parser.add_argument("--effects", default="", help="only these effects (comma list)")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=Path("out/gap_confusion"))
+    args = parser.parse_args()
+    noises = args.noise.split(",")
+    cases = _Cases(args.cases, noises, args.seed)
+    if args.effects:
+        keep = set(args.effects.split(","))
+        cases = [c for c in cases if c["effect"] in keep]
+    args.out.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    results = []
+    with ProcessPoolExecutor(args.workers) as pool:
+        for r in pool.map(_RunCase, cases):
+            results.append(r)
+            print(f"{r['effect']:>18} {r['stand']:>9} {r['noise']:>5} -> "
+                  f"{r['named']:<18} {r.get('named_target') or ''} "
+                  f"{r.get('parameter_errors', '')}", flush=True)
+            (args.out / "cases.json").write_text(json.dumps(results, indent=1))
+    summary = Summarise(results)
+    summary["wall_seconds"] = time.perf_counter() - started
+    (args.out / "confusion.json").write_text(json.dumps(summary, indent=1))
+    Plot(summary, args.out / "confusion.png")
+    print(f"top-1 naming: {summary['top1']:.1%} of {summary['cases']} hidden cases")
+    print(f"parameters within 10 %: {summary['parameters_within_10_percent']:.1%} "
+          f"(error quantiles 50/90/100 %: {summary['parameter_error_quantiles']})")
+    print(f"false-effect rate on clean logs: {summary['false_effect_rate']}")
+    print(f"held-out error ratio where found: median {summary['heldout_ratio_median']:.2f},"
+          f" min {summary['heldout_ratio_min']:.2f}")
+    print(f"wall time {summary['wall_seconds']:.0f} s on {args.workers} workers; "
+          f"written to {args.out}")
+
+
+if __name__ == "__main__":
+    main()
