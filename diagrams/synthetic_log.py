@@ -1,7 +1,7 @@
 """Logs from a "true" machine: a scenario plus effects its model lacks, plus
 sensor noise. What the hidden-effect tests and the demo feed the gap workflow."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -24,15 +24,23 @@ class SensorNoise:
     effort: float = 0.0  # N or N·m
 
 
+PLANT_SUBSTEPS = 4  # plant steps per control period of the "true" machine
+
+
 def SimulateLog(scenario: JointStation, hidden_effects=(), *,
                 noise: SensorNoise = SensorNoise(), seed: int = 0):
     """Runs `scenario` with `hidden_effects` added; returns (table, columns).
 
-    Velocities are dropped from the log: like most drives' logs, it holds
-    positions, references and efforts, and the workflow differentiates.
+    The true machine's plant steps `PLANT_SUBSTEPS` times per control period
+    (logged once per period): a discrete plant stepping at the controller's own
+    period answers a held command half a sample early (its semi-implicit step
+    puts the period's acceleration at the period's start), which no continuous
+    machine does. Velocities are dropped from the log: like most drives' logs,
+    it holds positions, references and efforts, and the workflow differentiates.
     """
-    true = WithEffects(scenario, hidden_effects)
-    loop = MakeJointLoop(true)
+    true = replace(WithEffects(scenario, hidden_effects),
+                   time_step=scenario.controller_period / PLANT_SUBSTEPS)
+    loop = MakeJointLoop(true, log_period=scenario.controller_period)
     reference = MultisineReference(scenario, len(loop.joints))
     context = CreateLoopContext(loop, initial_position=reference.value(0.0).ravel())
     table, columns = SimulateJointLoop(loop, context, scenario.duration)

@@ -16,6 +16,10 @@ class _CommandEffect(Effect):
     holds the commanded effort (not a torque sensor's reading)."""
 
     stage = "command"
+    # "aligned": acts on the effort as the motion sees it (`AlignedEffort` of the
+    # gap's inverse problem: the box mean of the held command about each stamp);
+    # "held": on the held command itself.
+    acts_on = "aligned"
 
     @classmethod
     def Targets(cls, problem):
@@ -47,10 +51,21 @@ class ActuatorDelay(_CommandEffect):
         return {"delay": (0.0, min(MAX_DELAY, 0.02 * problem.duration))}
 
     def Grid(self, problem):
+        # Every half sample: the cost is not smooth enough in the delay for a
+        # coarse grid (a cost of delays far from the truth has local minima at the
+        # excitation's periods).
         lo, hi = self.Bounds(problem)["delay"]
-        return [{"delay": d} for d in np.linspace(lo, hi, 41)[1:]]
+        return [{"delay": d} for d in np.arange(0.5 * problem.h, hi, 0.5 * problem.h)]
+
+    def Unresolved(self, problem, values):
+        if values["delay"] < problem.h:
+            return (f"a delay of {values['delay'] * 1e3:.3g} ms is under one sample "
+                    f"({problem.h * 1e3:.3g} ms)")
+        return None
 
     def Command(self, problem, values, effort):
+        """Exact for any delay: the aligned effort is piecewise linear between
+        stamps, so its shift is a linear interpolation."""
         j = self.JointIndex(problem)
         out = effort.copy()
         out[:, j] = np.interp(problem.t - values["delay"], problem.t, effort[:, j])
@@ -78,12 +93,24 @@ class ActuatorLag(_CommandEffect):
         lo, hi = self.Bounds(problem)["time_constant"]
         return [{"time_constant": T} for T in np.geomspace(lo, hi, 30)]
 
+    def Unresolved(self, problem, values):
+        if values["time_constant"] < problem.h:
+            return (f"a time constant of {values['time_constant'] * 1e3:.3g} ms is "
+                    f"under one sample ({problem.h * 1e3:.3g} ms)")
+        return None
+
     def Command(self, problem, values, effort):
+        """The lag's exact response to the aligned effort, which is linear
+        between stamps (a first-order hold): y[k+1] = φ·y[k] + (1 − β)·e[k+1] +
+        (β − φ)·e[k], φ = exp(−h/T), β = (T/h)(1 − φ); at rest at the start."""
         j = self.JointIndex(problem)
-        alpha = 1.0 - np.exp(-problem.h / values["time_constant"])
+        T, h = values["time_constant"], problem.h
+        phi = np.exp(-h / T)
+        beta = T / h * (1.0 - phi)
         out = effort.copy()
-        out[:, j] = lfilter([alpha], [1.0, alpha - 1.0], effort[:, j],
-                            zi=[(1 - alpha) * effort[0, j]])[0]
+        e = effort[:, j]
+        out[:, j] = lfilter([1.0 - beta, beta - phi], [1.0, -phi], e,
+                            zi=[beta * e[0]])[0]
         return out
 
     def Insert(self, parts):
@@ -96,6 +123,7 @@ class EffortSaturation(_CommandEffect):
     """The joint's effort is clipped to ±limit whatever the command asks."""
 
     name = "effort_saturation"
+    acts_on = "held"
     parameters = (Parameter("limit", "{e}", 0.0, np.inf),)
     signature = "high_effort"
     exposed_by = "effort"

@@ -103,6 +103,11 @@ class Effect:
             else "revolute"
         return {p.name: Unit(p.unit, joint_type) for p in self.parameters}
 
+    def Unresolved(self, problem, values) -> str | None:
+        """Why `values` cannot be told from the log (a delay under one sample), or
+        None (default)."""
+        return None
+
     # Inverse-model hooks (arrays are (N, n): samples × model joints).
     def Motion(self, problem, values, motion):
         return motion

@@ -317,7 +317,10 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
     log_v = np.zeros((steps, n))
     log_u = np.zeros((steps, n))
     log_r = np.zeros((steps, n))
-    dt = h / SUBSTEPS
+    delay_s = delay.parameters["delay"] if delay is not None else 0.0
+    switch = delay_s % h
+    pieces = [(0.0, h)] if switch < 1e-12 or h - switch < 1e-12 else \
+        [(0.0, switch), (switch, h)]
     for k in range(steps):
         t = k * h
         q_meas = [x[j] + rng.normal(0, sigma_q) if sigma_q else x[j] for j in range(n)]
@@ -333,32 +336,27 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         log_q[k], log_v[k], log_u[k], log_r[k] = q_meas, v_meas, u, r
         if k == steps - 1:
             break
-        for i in range(SUBSTEPS):
-            tau_t = t + i * dt
-
-            def Applied(time):
-                if delay is not None:
-                    back = int(math.floor((time - delay.parameters["delay"]) / h + 1e-9))
-                    held = commands[max(0, min(back, k))]
-                    a = list(u)
-                    a[delay.joint] = held[delay.joint]
-                else:
-                    a = list(u)
-                if limit is not None:
-                    L = limit.parameters["limit"] * peak
-                    a[limit.joint] = max(-L, min(L, a[limit.joint]))
-                return a
-
-            k1 = Derivative(x, Applied(tau_t))
-            k2 = Derivative([a + 0.5 * dt * b for a, b in zip(x, k1)],
-                            Applied(tau_t + 0.5 * dt))
-            k3 = Derivative([a + 0.5 * dt * b for a, b in zip(x, k2)],
-                            Applied(tau_t + 0.5 * dt))
-            k4 = Derivative([a + dt * b for a, b in zip(x, k3)], Applied(tau_t + dt))
-            x = [a + dt / 6 * (b + 2 * c + 2 * d + e)
-                 for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
-            if not all(math.isfinite(a) for a in x):
-                raise FloatingPointError(f"{stand_name} diverged at t = {tau_t:.4f} s")
+        for start, stop in pieces:
+            # The applied effort is constant over each piece (a delayed command
+            # switches inside the period), so RK4 never steps over a switch.
+            a = list(u)
+            if delay is not None:
+                back = int(math.floor((t + 0.5 * (start + stop) - delay_s) / h))
+                a[delay.joint] = commands[max(0, min(back, k))][delay.joint]
+            if limit is not None:
+                L = limit.parameters["limit"] * peak
+                a[limit.joint] = max(-L, min(L, a[limit.joint]))
+            count = max(1, int(math.ceil(SUBSTEPS * (stop - start) / h - 1e-9)))
+            dt = (stop - start) / count
+            for _ in range(count):
+                k1 = Derivative(x, a)
+                k2 = Derivative([p + 0.5 * dt * d for p, d in zip(x, k1)], a)
+                k3 = Derivative([p + 0.5 * dt * d for p, d in zip(x, k2)], a)
+                k4 = Derivative([p + dt * d for p, d in zip(x, k3)], a)
+                x = [p + dt / 6 * (b + 2 * c + 2 * d + e)
+                     for p, b, c, d, e in zip(x, k1, k2, k3, k4)]
+        if not all(math.isfinite(p) for p in x):
+            raise FloatingPointError(f"{stand_name} diverged at t = {t:.4f} s")
     columns = {}
     unit_p, unit_e = ("m", "N") if s.kind == "prismatic" else ("rad", "N·m")
     for j, joint in enumerate(s.joints):

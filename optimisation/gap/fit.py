@@ -32,6 +32,9 @@ class StructureFit:
     values: list[dict[str, float]]
     std: list[dict[str, float]] = field(default_factory=list)
     cv_error: float = float("nan")
+    # Squared held-out residual per fold (what the selection's significance and
+    # ambiguity tests compare, fold by fold).
+    fold_sse: tuple = ()
     # Relative cut of the cross-validated error when each effect was added.
     improvements: list[float] = field(default_factory=list)
 
@@ -65,9 +68,16 @@ def _Apply(problem, effects, values, rows):
     commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]
     if commands:
         changed = sorted({e.JointIndex(problem) for e, _ in commands})
+        # Effects on the held command (a clip) act before the alignment, those on
+        # the effort's time course (a delay, a lag) after it.
         commanded = problem.raw_effort
         for effect, v in commands:
-            commanded = effect.Command(problem, v, commanded)
+            if effect.acts_on == "held":
+                commanded = effect.Command(problem, v, commanded)
+        commanded = problem.Align(commanded)
+        for effect, v in commands:
+            if effect.acts_on == "aligned":
+                commanded = effect.Command(problem, v, commanded)
         measured = measured.copy()
         measured[:, changed] = problem.Smooth(commanded[:, changed])
     columns = [effect.Columns(problem, v, sub) for effect, v in zip(effects, values)
@@ -240,18 +250,41 @@ def Folds(count: int, size: int, guard: int) -> list[tuple]:
     return folds
 
 
-def CrossValidatedError(problem, effects, nonlinear, rows, folds) -> float:
-    """Held-out relative error over the folds (positions into `rows`), θ fixed,
-    β refitted per fold."""
-    num, den = 0.0, 0.0
+def CrossValidated(problem, effects, nonlinear, rows, folds) -> tuple:
+    """(held-out relative error over the folds, squared held-out residual per
+    fold); `folds` are positions into `rows`, θ fixed, β refitted per fold."""
+    sse, den = [], 0.0
     lower, upper = _LinearBounds(problem, effects)
     target, phi, measured = _Apply(problem, effects, nonlinear, rows)
     for train, test in folds:
         beta = _SolveLinear(target[train], phi[train], lower, upper)
         r = _Residual(target[test], phi[test], beta)
-        num += float(np.sum(r ** 2))
+        sse.append(float(np.sum(r ** 2)))
         den += float(np.sum(measured[test] ** 2))
-    return float(np.sqrt(num / max(den, 1e-300)))
+    return float(np.sqrt(sum(sse) / max(den, 1e-300))), tuple(sse)
+
+
+def CrossValidatedError(problem, effects, nonlinear, rows, folds) -> float:
+    """The held-out relative error of `CrossValidated`."""
+    return CrossValidated(problem, effects, nonlinear, rows, folds)[0]
+
+
+def Contribution(problem, effects, values, rows, index) -> np.ndarray:
+    """(m,) RMS over `rows` of the effort effect `index` adds to the structure's
+    prediction, per compared joint, in units of each joint's spread."""
+    with_it, _ = PredictionResidual(problem, effects, values, rows)
+    others = [i for i in range(len(effects)) if i != index]
+    without, _ = PredictionResidual(problem, [effects[i] for i in others],
+                                    [values[i] for i in others], rows)
+    return np.sqrt(np.mean((with_it - without) ** 2, axis=0))
+
+
+def PredictionGap(problem, a, b, rows) -> np.ndarray:
+    """(m,) RMS over `rows` of the difference between the efforts two fitted
+    structures predict, per compared joint, in units of each joint's spread."""
+    ra, _ = PredictionResidual(problem, a.effects, a.values, rows)
+    rb, _ = PredictionResidual(problem, b.effects, b.values, rows)
+    return np.sqrt(np.mean((ra - rb) ** 2, axis=0))
 
 
 def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
@@ -272,8 +305,8 @@ def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
         use_grid=not (new is not None and start), max_nfev=30 if not start else 10)
     values, _ = ProjectedFit(problem, effects, nonlinear, rows)
     std = _Std(problem, effects, values, rows, result)
-    return StructureFit(list(effects), values, std,
-                        CrossValidatedError(problem, effects, nonlinear, rows, folds))
+    error, sse = CrossValidated(problem, effects, nonlinear, rows, folds)
+    return StructureFit(list(effects), values, std, error, sse)
 
 
 def CandidateEffects(problem, library) -> list[Effect]:

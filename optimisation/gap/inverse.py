@@ -97,6 +97,32 @@ def ZeroPhaseLowPass(x: np.ndarray, cutoff: float, h: float, order: int = 4):
     return sosfiltfilt(sos, x, axis=0)
 
 
+TIMINGS = ("held", "preceding", "sample")
+
+
+def AlignedEffort(u: np.ndarray, timing: str) -> np.ndarray:
+    """The effort the motion's central differences see at each stamp t[k].
+
+    A drive's command is held over the period after its stamp (zero-order hold,
+    `"held"`); the second difference of positions about t[k] (and the central
+    difference of a logged velocity) averages the acceleration over the periods
+    either side, so the effort they see is the mean (u[k−1] + u[k]) / 2: half a
+    sample later than the stamp, the delay a clean log would otherwise show. A
+    mean over the period before each stamp (`"preceding"`) is seen as
+    (u[k] + u[k+1]) / 2; a sensor's sample (`"sample"`) as itself. The result is
+    the box mean of the effort over [t[k] − h, t[k] + h]: piecewise linear between
+    stamps, so a fractional delay of it is exact by linear interpolation.
+    """
+    if timing not in TIMINGS:
+        raise InputError(f"effort timing must be one of {TIMINGS}, got '{timing}'")
+    out = np.array(u, float)
+    if timing == "held" and len(u) > 1:
+        out[1:] = 0.5 * (u[1:] + u[:-1])
+    elif timing == "preceding" and len(u) > 1:
+        out[:-1] = 0.5 * (u[1:] + u[:-1])
+    return out
+
+
 class InverseProblem:
     """The measured side of an inverse comparison.
 
@@ -104,7 +130,8 @@ class InverseProblem:
         t: (N,) s, uniformly sampled.
         motion: the measured motion (filtered), (N, n) each.
         effort: (N, n) measured effort (columns of joints not compared are unused).
-            It is low-passed with the same zero-phase filter as the positions
+            It is aligned with the motion (`AlignedEffort`, by `timing`) and
+            low-passed with the same zero-phase filter as the positions
             ("parallel filtering": both sides of the comparison see the same
             band); `raw_effort` keeps it as logged.
         model: the inverse model.
@@ -117,10 +144,12 @@ class InverseProblem:
         commanded: the compared joints whose effort is the command sent to the
             actuator (a drive's reported command), not a torque sensor's reading
             after it; only those can show actuator effects. Default: all.
+        timing: per joint, how its effort column relates to its stamps
+            (`AlignedEffort`); default "sample" for all.
     """
 
     def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows,
-                 segments=None, commanded=None):
+                 segments=None, commanded=None, timing=None):
         self.t = t
         self.segments = segments or [(0, len(t))]
         self.h = float(np.median(np.diff(t)))
@@ -128,7 +157,8 @@ class InverseProblem:
         self.motion = motion
         self.cutoff = cutoff
         self.raw_effort = effort
-        self.effort = self.Smooth(effort)
+        self.timing = list(timing or ["sample"] * effort.shape[1])
+        self.effort = self.Smooth(self.Align(effort))
         self.model = model
         self.joints = model.joints
         self.joint_types = joint_types
@@ -139,8 +169,34 @@ class InverseProblem:
         self.speed_scale = np.maximum(speed, 1e-6)
         self.payload_bodies = model.Bodies()[-1:]
         self.spread = np.maximum(np.std(self.effort[rows], axis=0), 1e-9)
+        self.noise_floor = self._NoiseFloor()
         self._base = np.full(effort.shape, np.nan)
         self._link = None
+
+    def _NoiseFloor(self) -> np.ndarray:
+        """(n,) the effort noise within the compared band (below `cutoff`), per
+        joint, in units of its spread: the aligned effort's power density between
+        twice the cutoff and 0.8 × Nyquist (where robot excitation has no power,
+        so what is there is noise: sensor, quantisation, the loop's answer to
+        encoder noise), taken as white down into the band (Welch, median over the
+        band)."""
+        from scipy.signal import welch
+
+        aligned = self.Align(self.raw_effort)
+        nyquist = 0.5 / self.h
+        out = np.zeros(aligned.shape[1])
+        if 2 * self.cutoff >= 0.8 * nyquist:
+            return out
+        for j in range(aligned.shape[1]):
+            density = []
+            for a, b in self.segments:
+                x = aligned[a:b, j]
+                f, p = welch(x - np.mean(x), fs=1.0 / self.h,
+                             nperseg=min(len(x), 1024))
+                band = (f >= 2 * self.cutoff) & (f <= 0.8 * nyquist)
+                density.append(np.median(p[band]))
+            out[j] = np.sqrt(np.mean(density) * self.cutoff) / self.spread[j]
+        return out
 
     def LinkTorque(self) -> np.ndarray:
         """(N, n) the link-side effort of the measured motion (no rotor inertia),
@@ -166,6 +222,15 @@ class InverseProblem:
     def Sign(self, v: np.ndarray, j: int) -> np.ndarray:
         """sign(v), smoothed over 0.5 % of the joint's speed range."""
         return np.tanh(v / (0.005 * self.speed_scale[j]))
+
+    def Align(self, effort: np.ndarray) -> np.ndarray:
+        """(N, n) `effort` as the motion sees it at the stamps (`AlignedEffort` per
+        joint and log)."""
+        out = np.empty_like(effort, dtype=float)
+        for a, b in self.segments:
+            for j, timing in enumerate(self.timing):
+                out[a:b, j] = AlignedEffort(effort[a:b, j], timing)
+        return out
 
     def Smooth(self, x: np.ndarray) -> np.ndarray:
         """The zero-phase low-pass of the positions, applied log by log."""

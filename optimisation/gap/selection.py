@@ -16,12 +16,17 @@ from drakeloop.effects import EFFECTS, Effect
 from drakeloop.optimisation.executor import MakeExecutor
 
 
+SIGNIFICANCE = 2.0  # standard errors of the fold-by-fold difference
+
+
 class Scored(NamedTuple):
-    """A structure's effects, fitted values and cross-validated error."""
+    """A structure's effects, fitted values and cross-validated error (and the
+    squared held-out residual per fold, where the problem gives it)."""
 
     effects: list
     values: list
     cv_error: float
+    fold_sse: tuple = ()
 
 
 class GapProblem(Protocol):
@@ -41,12 +46,43 @@ class GapProblem(Protocol):
     def Refit(self, chosen: Scored) -> Scored:
         """The chosen structure as the next round starts from it."""
 
+    # Optional: a problem without them names what cuts the error enough.
+    def Unresolved(self, fitted: Scored) -> str | None:
+        """Why the last effect of `fitted` cannot be named from this log."""
+
+    def PredictionGap(self, a: Scored, b: Scored) -> float:
+        """How far apart two fits' predictions are, in noise floors."""
+
 
 class SelectionResult(NamedTuple):
     structure: Scored  # the problem's own fit of the chosen effects
     table: list[dict]  # one row per candidate and round
     nominal_cv: float
     improvements: list[float]  # relative cut of the error as each was added
+    # Per round where the chosen effect had rivals the log cannot tell from it:
+    # dict(round, chosen=(effect, values, cv_error), alternatives=[...]).
+    ambiguous: list[dict] = []
+    stopped: str = ""  # why the selection stopped
+
+
+def _FoldDifference(a: Scored, b: Scored):
+    """(mean, standard error) over the folds of a's squared held-out residual
+    less b's, relative to b's total; None where the folds are not given."""
+    if not a.fold_sse or not b.fold_sse:
+        return None
+    d = np.subtract(a.fold_sse, b.fold_sse) / max(sum(b.fold_sse), 1e-300)
+    return float(np.mean(d)), float(np.std(d, ddof=1) / np.sqrt(len(d)))
+
+
+def Significant(worse: Scored, better: Scored) -> bool:
+    """Whether `better` beats `worse` on the folds by more than `SIGNIFICANCE`
+    standard errors of the fold-by-fold difference (true where folds are not
+    given)."""
+    difference = _FoldDifference(worse, better)
+    if difference is None:
+        return True
+    mean, se = difference
+    return mean > SIGNIFICANCE * se
 
 
 _STATE = {}  # per worker process: the problem
@@ -72,7 +108,7 @@ def _Preferred(scored, tie: float):
     close = [(r, c) for r, c in scored if r.cv_error <= best_error * (1 + tie)]
     close.sort(key=lambda rc: (len(rc[1].parameters), order[rc[1].name],
                                rc[0].cv_error))
-    return close[0][0]
+    return close[0]
 
 
 def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionResult:
@@ -86,6 +122,7 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
     current = problem.Nominal()
     nominal_cv = current.cv_error
     table, warm, improvements, done = [], {}, [], 0
+    ambiguous, stopped = [], "the most effects allowed are named"
     executor = MakeExecutor(settings.workers, initializer=_SetProblem,
                             initargs=(problem,))
     try:
@@ -93,6 +130,7 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
             chosen = {e.key for e in current.effects}
             remaining = [c for c in candidates if c.key not in chosen]
             if not remaining:
+                stopped = "every candidate is named"
                 break
             base = done
 
@@ -119,15 +157,73 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 scored.append((result, candidate))
                 warm[candidate.key] = {n: result.values[-1][n]
                                        for n in candidate.nonlinear_names}
+            scored = _Resolvable(problem, scored, table[-len(remaining):])
             if not scored:
+                stopped = "no candidate the log can resolve"
                 break
-            best = _Preferred(scored, settings.tie)
+            best, best_effect = _Preferred(scored, settings.tie)
+
+            def Improves(result, current=current):
+                gain = (current.cv_error - result.cv_error) / current.cv_error
+                return (gain >= settings.min_improvement
+                        and current.cv_error - result.cv_error >= settings.min_absolute)
+
+            if not Improves(best):
+                stopped = "no candidate cuts the held-out error enough"
+                break
+            if not Significant(current, best):
+                stopped = (f"{best_effect.key} cuts the held-out error, but not "
+                           "significantly over the folds")
+                break
+            rivals = _Rivals(problem, best, [(r, c) for r, c in scored
+                                              if r is not best and Improves(r)])
+            if rivals:
+                ambiguous.append(dict(
+                    round=round_index + 1, chosen=_Entry(best_effect, best),
+                    alternatives=[_Entry(c, r) for r, c in rivals]))
             gain = (current.cv_error - best.cv_error) / current.cv_error
-            if (gain < settings.min_improvement
-                    or current.cv_error - best.cv_error < settings.min_absolute):
-                break
             current = problem.Refit(best)
             improvements.append(gain)
     finally:
         executor.close()
-    return SelectionResult(current, table, nominal_cv, improvements)
+    return SelectionResult(current, table, nominal_cv, improvements, ambiguous,
+                           stopped)
+
+
+def _Resolvable(problem, scored, rows):
+    """The fits whose new effect the log can resolve; the reason is written into
+    the candidate's table row for the others."""
+    check = getattr(problem, "Unresolved", None)
+    if check is None:
+        return scored
+    keep = []
+    by_key = {(row["name"], row["target"]): row for row in rows}
+    for result, candidate in scored:
+        reason = check(result)
+        if reason:
+            by_key[(candidate.name, candidate.target)]["unresolved"] = reason
+        else:
+            keep.append((result, candidate))
+    return keep
+
+
+def _Rivals(problem, best, others):
+    """Fits the folds cannot tell from `best` (not significantly worse) whose
+    predictions differ from its by more than the noise floor: other explanations
+    of the same data, not the same one (a Stribeck friction whose peak fits to
+    nothing predicts what Coulomb friction does)."""
+    gap = getattr(problem, "PredictionGap", None)
+    rivals = []
+    for result, candidate in others:
+        if Significant(result, best):
+            continue
+        if gap is not None and gap(best, result) <= 1.0:
+            continue
+        rivals.append((result, candidate))
+    return rivals
+
+
+def _Entry(effect, result):
+    return dict(name=effect.name, target=effect.target,
+                parameters={k: float(v) for k, v in result.values[-1].items()},
+                cv_error=float(result.cv_error))

@@ -30,6 +30,15 @@ def FormatSummary(report: dict) -> str:
         values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
                            for k, v in effect["parameters"].items())
         lines.append(f"  {effect['name']} on {effect['target']}: {values}")
+    for entry in report.get("ambiguous", []):
+        chosen = entry["chosen"]
+        rivals = " or ".join(f"{a['name']} on {a['target']} ({_Values(a)}, "
+                             f"held-out {a['cv_error']:.4f})"
+                             for a in entry["alternatives"])
+        lines.append(f"  ambiguous (round {entry['round']}): {chosen['name']} on "
+                     f"{chosen['target']} (held-out {chosen['cv_error']:.4f}) "
+                     f"explains the log no better than {rivals}; an experiment "
+                     "that excites where they differ would tell them apart")
     e = report["relative_error"]
     lines.append(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
                  f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
@@ -43,3 +52,7 @@ def FormatSummary(report: dict) -> str:
             f"{f['before']['position']:.3f} -> {f['after']['position']:.3f} m, "
             f"yaw {f['before']['yaw']:.4f} -> {f['after']['yaw']:.4f} rad")
     return "\n".join(lines)
+
+
+def _Values(entry) -> str:
+    return ", ".join(f"{k} = {v:.4g}" for k, v in entry["parameters"].items())

@@ -191,6 +191,12 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
                            "'<joint>/sensed_effort' signal to compare; the model's "
                            f"joints are {joints}")
         commanded = [i for i in here if log.Has(f"{joints[i]}/effort")]
+        timing = ["sample"] * len(joints)
+        for i in here:
+            kind = "effort" if i in commanded else "sensed_effort"
+            spec = log.columns[log.Column(f"{joints[i]}/{kind}")]
+            timing[i] = ("preceding" if spec.over == "preceding"
+                         else "held" if kind == "effort" else "sample")
         if compared is not None and here != compared:
             raise LogError(f"{log.path}: measures effort on other joints than "
                            f"{logs[0].path}")
@@ -245,7 +251,7 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
             f"{edge:.3g} s at each end")
     problem = InverseProblem(t, motion, effort, model, types, compared, cutoff,
                              np.concatenate([fit_rows, heldout_rows]), segments,
-                             commanded=commanded)
+                             commanded=commanded, timing=timing)
     return problem, fit_rows, heldout_rows
 
 
@@ -265,8 +271,8 @@ class JointSelection:
         return gapfit.CandidateEffects(self.problem, library)
 
     def Nominal(self):
-        return gapfit.StructureFit([], [], [], gapfit.CrossValidatedError(
-            self.problem, [], [], self.rows, self.folds))
+        error, sse = gapfit.CrossValidated(self.problem, [], [], self.rows, self.folds)
+        return gapfit.StructureFit([], [], [], error, sse)
 
     def FitCandidate(self, current, candidate, start):
         return gapfit.FitStructure(
@@ -277,6 +283,36 @@ class JointSelection:
     def Refit(self, chosen):
         return gapfit.FitStructure(self.problem, chosen.effects, chosen.values,
                                    self.rows, self.folds)
+
+    def Unresolved(self, fitted):
+        """Why the last effect of `fitted` cannot be named from this log, or
+        None: a value the log cannot resolve (the effect's own rule), or an
+        effort below the log's noise floor on every compared joint."""
+        effect = fitted.effects[-1]
+        reason = effect.Unresolved(self.problem, fitted.values[-1])
+        if reason:
+            return reason
+        size = gapfit.Contribution(self.problem, fitted.effects, fitted.values,
+                                   self.rows, len(fitted.effects) - 1)
+        floor = self.problem.noise_floor[self.problem.compared]
+        if np.all(size <= floor):
+            return (f"its effort ({_Largest(size, self.problem)}) is below the noise "
+                    f"floor ({_Largest(floor, self.problem)})")
+        return None
+
+    def PredictionGap(self, a, b) -> float:
+        """How far apart two fitted structures' predictions are, in noise floors
+        (the largest over the compared joints; inf on a noise-free log)."""
+        gap = gapfit.PredictionGap(self.problem, a, b, self.rows)
+        floor = self.problem.noise_floor[self.problem.compared]
+        return float(np.max(gap / np.maximum(floor, 1e-12)))
+
+
+def _Largest(scaled, problem):
+    """The largest of per-compared-joint values in spread units, as effort."""
+    c = problem.compared
+    i = int(np.argmax(scaled))
+    return f"{scaled[i] * problem.spread[c[i]]:.3g} RMS on {problem.joints[c[i]]}"
 
 
 def _Where(problem, rows):
@@ -346,6 +382,13 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         where=[w.AsDict() for w in where],
         effects=EffectsReport(problem, structure.effects, structure.values,
                               structure.improvements, structure.std),
+        ambiguous=selection.ambiguous,
+        stopped=selection.stopped,
+        noise_floor={problem.joints[j]: float(problem.noise_floor[j]
+                                              * problem.spread[j])
+                     for j in problem.compared},
+        effort_timing={problem.joints[j]: problem.timing[j]
+                       for j in problem.compared},
         candidates=table,
         relative_error=error,
         inverse_relative_error=inverse_error,
