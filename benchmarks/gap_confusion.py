@@ -41,8 +41,9 @@ def _Cases(count, noises, seed):
     cases = []
     for name in stands.DRAWS:
         for i in range(count):
-            options = [s for s, v in stands.STANDS.items()
-                       if not (name in stands.REVOLUTE_ONLY and v.kind != "revolute")]
+            options = stands.STANDS_FOR.get(name) or [
+                s for s, v in stands.STANDS.items()
+                if not (name in stands.REVOLUTE_ONLY and v.kind != "revolute")]
             stand = options[i % len(options)]
             noise = noises[i % len(noises)]
             cases.append(dict(effect=name, stand=stand, noise=noise,

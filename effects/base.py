@@ -53,6 +53,9 @@ class Effect:
     signature: ClassVar[str]  # the operating condition that exposes it
     exposed_by: ClassVar[str]  # variable to plot the residual against
     description: ClassVar[str] = ""
+    # Load columns that are not smooth in the filtered motion (dry friction's
+    # sign): the gap's inverse model low-passes them like the measured effort.
+    filtered_columns: ClassVar[bool] = False
 
     def __init__(self, target: str):
         self.target = target

@@ -31,6 +31,7 @@ class CoulombFriction(Effect):
     """Dry friction of constant size opposing the joint's motion."""
 
     name = "coulomb_friction"
+    filtered_columns = True
     stage = "load"
     parameters = (Parameter("force", "{e}", 0.0, np.inf, linear=True),)
     signature = "near_velocity_reversal"
@@ -49,6 +50,7 @@ class ViscousFriction(Effect):
     """Friction proportional to the joint's velocity (the plant's joint damping)."""
 
     name = "viscous_friction"
+    filtered_columns = True
     stage = "load"
     parameters = (Parameter("coefficient", "{e}·s/{p}", 0.0, np.inf, linear=True),)
     signature = "high_speed"
@@ -69,6 +71,7 @@ class StribeckFriction(Effect):
     (Fc + ΔFs·exp(−(v/vs)²))·sign(v), static friction Fc + ΔFs ≥ Fc."""
 
     name = "stribeck_friction"
+    filtered_columns = True
     stage = "load"
     parameters = (Parameter("coulomb", "{e}", 0.0, np.inf, linear=True),
                   Parameter("static_excess", "{e}", 0.0, np.inf, linear=True),

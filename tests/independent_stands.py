@@ -16,6 +16,7 @@ or loose gear has its link behind the motor). Stands:
 - `pendulum`: one revolute joint about a horizontal axis, a 2 kg arm (centre of
   mass 0.15 m, 0.02 kg·m² about it), a rotor of 0.018 kg·m² reflected, a massless
   `tool` frame 0.3 m out;
+- `turntable`: the same arm about a vertical axis (no gravity load);
 - `cart`: a 5 kg carriage on a prismatic axis inclined 30° (gravity loads it);
 - `two_link`: a planar arm in a vertical plane, links 0.4 m / 3 kg and 0.3 m /
   1.5 kg, rotors 0.02 and 0.01 kg·m² reflected, `tool` at the second link's end.
@@ -57,6 +58,7 @@ class Stand:
     offset: tuple  # reference offset per joint (rad or m)
     amplitude: tuple  # reference amplitude per joint
     incline: float = 0.0  # rad, prismatic axis above the horizontal
+    vertical_axis: bool = False  # a revolute joint whose axis is along gravity
 
     @property
     def joints(self) -> list[str]:
@@ -67,6 +69,11 @@ STANDS = {
     "pendulum": Stand("pendulum", "revolute",
                       (Link(2.0, 0.15, 0.02, 0.3, 0.018),), gains=((30.0, 1.5),),
                       offset=(0.3,), amplitude=(0.6,)),
+    # The same arm turning about a vertical axis: its gear's load reverses with
+    # the motion (a gravity-loaded gear never opens its play).
+    "turntable": Stand("turntable", "revolute",
+                       (Link(2.0, 0.15, 0.02, 0.3, 0.018),), gains=((30.0, 1.5),),
+                       offset=(0.3,), amplitude=(0.6,), vertical_axis=True),
     "cart": Stand("cart", "prismatic", (Link(5.0, 0.0, 0.0, 0.0, 0.0),),
                   gains=((900.0, 40.0),), offset=(0.0,), amplitude=(0.15,),
                   incline=math.radians(30.0)),
@@ -113,6 +120,8 @@ DRAWS = {
     "backlash": lambda r, s: dict(width=_U(r, 0.01, 0.03)),
 }
 REVOLUTE_ONLY = {"joint_elasticity", "backlash"}
+# Stands each effect is drawn on (a loose gear shows only where its load reverses).
+STANDS_FOR = {"backlash": ("turntable", "two_link")}
 
 
 def DrawCase(name: str, stand: str, rng) -> Hidden:
@@ -157,6 +166,8 @@ class _Dynamics:
             inertia = k.inertia + k.mass * k.com ** 2
             # The arm along x at q = 0 turns about y: its centre of mass is at
             # height −com·sin q, V = −m·g·com·sin q, h = dV/dq.
+            if s.vertical_axis:
+                return [[inertia]], [0.0]
             return [[inertia]], [-k.mass * G * k.com * math.cos(q[0])]
         a, b = self.links
         c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -432,7 +443,7 @@ def WriteStand(folder: Path, stand_name: str, hidden=(), **kwargs):
     n = len(s.links)
     unit = "N" if s.kind == "prismatic" else "N·m"
     scenario = folder / f"{stand_name}.yaml"
-    gravity = [0.0, 0.0, -G]
+    gravity = [0.0, -G, 0.0] if s.vertical_axis else [0.0, 0.0, -G]
     scenario.write_text(
         "setup: !JointStation\n"
         f"  robot: {urdf}\n"

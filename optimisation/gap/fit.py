@@ -80,8 +80,18 @@ def _Apply(problem, effects, values, rows):
                 commanded = effect.Command(problem, v, commanded)
         measured = measured.copy()
         measured[:, changed] = problem.Smooth(commanded[:, changed])
-    columns = [effect.Columns(problem, v, sub) for effect, v in zip(effects, values)
-               if effect.linear_names]
+    columns = []
+    for effect, v in zip(effects, values):
+        if not effect.linear_names:
+            continue
+        if effect.filtered_columns:
+            # Parallel filtering: a nonlinear function of the velocity (dry
+            # friction's sign, a Stribeck peak a few samples wide) is low-passed
+            # like the measured effort it is compared with, so it is computed at
+            # every sample, filtered, then sampled at the rows.
+            columns.append(problem.Smooth(effect.Columns(problem, v, motion))[rows])
+        else:
+            columns.append(effect.Columns(problem, v, sub))
     c = problem.compared
     scale = problem.spread[c]
     target = (measured[rows][:, c] - model[:, c]) / scale

@@ -220,8 +220,10 @@ class InverseProblem:
         return float(self.speed_scale[j])
 
     def Sign(self, v: np.ndarray, j: int) -> np.ndarray:
-        """sign(v), smoothed over 0.5 % of the joint's speed range."""
-        return np.tanh(v / (0.005 * self.speed_scale[j]))
+        """sign(v), smoothed over 0.1 % of the joint's speed range (dry friction
+        columns are low-passed afterwards, so the sign may be sharp: a wider one
+        would blur a Stribeck peak)."""
+        return np.tanh(v / (0.001 * self.speed_scale[j]))
 
     def Align(self, effort: np.ndarray) -> np.ndarray:
         """(N, n) `effort` as the motion sees it at the stamps (`AlignedEffort` per
