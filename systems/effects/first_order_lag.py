@@ -8,11 +8,13 @@ from drakeloop.errors import InputError
 
 
 class FirstOrderLag(LeafSystem):
-    """y_k = y_{k−1} + α·(u_k − y_{k−1}), α = 1 − exp(−h/T), every `period` h.
-
-    The exact discretisation of T·ẏ + y = u for a held input. Drake's
-    `FirstOrderLowPassFilter` fixes T at construction; identification varies it in
-    the Context, hence this block.
+    """T·ẏ + y = u for a command held over each period h, exactly: the state is
+    the lag's output at the stamps, y[k+1] = φ·y[k] + (1 − φ)·u[k], φ =
+    exp(−h/T), and the output over [t[k], t[k+1]) is the mean of the continuous
+    response over it, u[k] + β·(y[k] − u[k]), β = (T/h)(1 − φ): the plant gets
+    the impulse a continuous lag would give it in every period. Drake's
+    `FirstOrderLowPassFilter` fixes T at construction; identification varies it
+    in the Context, hence this block.
 
     .. pydrake_system::
 
@@ -43,14 +45,18 @@ class FirstOrderLag(LeafSystem):
             raise InputError(f"time constant must be > 0, got {time_constant}")
         context.get_mutable_numeric_parameter(0).SetAtIndex(0, time_constant)
 
-    def _Next(self, context):
+    def _Phi(self, context):
         T = context.get_numeric_parameter(0).GetAtIndex(0)
-        alpha = 1.0 - math.exp(-self._period / T)
-        y = context.get_discrete_state(self._y).value()
-        return y + alpha * (self._u_port.Eval(context) - y)
+        phi = math.exp(-self._period / T)
+        return phi, T / self._period * (1.0 - phi)
 
     def _Update(self, context, discrete_state):
-        discrete_state.get_mutable_vector(self._y).SetFromVector(self._Next(context))
+        phi, _ = self._Phi(context)
+        y = context.get_discrete_state(self._y).value()
+        discrete_state.get_mutable_vector(self._y).SetFromVector(
+            phi * y + (1.0 - phi) * self._u_port.Eval(context))
 
     def _CalcOutput(self, context, output):
-        output.SetFromVector(self._Next(context))
+        _, beta = self._Phi(context)
+        u = self._u_port.Eval(context)
+        output.SetFromVector(u + beta * (context.get_discrete_state(self._y).value() - u))

@@ -62,6 +62,10 @@ def test_first_order_lag_step_response():
     # After 10 held steps: 1 − exp(−10h/T).
     assert context.get_discrete_state_vector().GetAtIndex(0) == pytest.approx(
         1 - math.exp(-10 * h / T))
+    # Over the next period it puts out the continuous response's mean over it:
+    # (1/h)∫ from 10h to 11h of (1 − exp(−t/T)) dt.
+    mean = 1 - T / h * (math.exp(-10 * h / T) - math.exp(-11 * h / T))
+    assert dut.GetOutputPort("y").Eval(context)[0] == pytest.approx(mean, rel=1e-12)
 
 
 def test_effort_limit_clips_symmetrically():

@@ -1,0 +1,123 @@
+"""The gap workflow on logs from `tests/independent_stands.py`: stands and effects
+written out by hand and integrated with RK4, sharing no code with the effect
+library (issue 17, item 5). Each case's truth is in the generator's own terms."""
+
+import numpy as np
+import pytest
+
+import independent_stands as stands
+from drakeloop.diagrams.scenario import LoadSetup
+from drakeloop.logs import ReadLog
+from drakeloop.optimisation.gap import workflow as dut
+from drakeloop.optimisation.gap.inverse import (
+    AlignedEffort,
+    InverseDynamicsModel,
+    Motion,
+)
+
+
+def _Gap(tmp_path, stand, hidden=(), **kwargs):
+    scenario, log = stands.WriteStand(tmp_path, stand, list(hidden), **kwargs)
+    return dut.RunGap(LoadSetup(scenario), ReadLog(log)).report
+
+
+@pytest.mark.parametrize("stand", sorted(stands.STANDS))
+def test_generator_dynamics_agree_with_pinocchio_on_its_urdf(tmp_path, stand):
+    """The hand-written M(q)q̈ + h(q, v) (plus the rotor) against RNEA on the URDF
+    the generator writes: two independent derivations of the same stand."""
+    path = tmp_path / "stand.urdf"
+    path.write_text(stands.Urdf(stand))
+    s = stands.STANDS[stand]
+    gravity = (0.0, -stands.G, 0.0) if s.vertical_axis else (0.0, 0.0, -stands.G)
+    model = InverseDynamicsModel(path, gravity)
+    rng = np.random.default_rng(1)
+    n = len(s.links)
+    q, v, a = rng.normal(size=(3, 6, n))
+    dynamics = stands._Dynamics(s, 0.0)
+    mine = []
+    for i in range(6):
+        M, h = dynamics.MassAndBias(list(q[i]), list(v[i]))
+        mine.append([sum(M[j][k] * a[i, k] for k in range(n)) + h[j]
+                     + s.links[j].rotor * a[i, j] for j in range(n)])
+    np.testing.assert_allclose(model.Effort(Motion(q, v, a)), mine, atol=1e-12)
+
+
+def test_held_command_is_seen_half_a_sample_late():
+    u = np.array([0.0, 2.0, 2.0, 6.0])
+    np.testing.assert_allclose(AlignedEffort(u, "held"), [0.0, 1.0, 2.0, 4.0])
+    np.testing.assert_allclose(AlignedEffort(u, "preceding"), [1.0, 2.0, 4.0, 6.0])
+    np.testing.assert_allclose(AlignedEffort(u, "sample"), u)
+
+
+@pytest.mark.parametrize("noise,velocity", [("none", True), ("low", True),
+                                            ("high", True), ("low", False)])
+def test_clean_log_names_nothing(tmp_path, noise, velocity):
+    """No effect, at any noise level, with or without a velocity column: the held
+    command's half sample is not a delay."""
+    report = _Gap(tmp_path, "pendulum", noise=noise, velocity=velocity)
+    assert report["effects"] == [], dut.FormatSummary(report)
+    assert report["result"] == dut.NO_EFFECT
+
+
+@pytest.mark.parametrize("name,parameters", [
+    ("actuator_delay", dict(delay=0.01337)),  # 13.37 samples
+    ("actuator_lag", dict(time_constant=0.0113)),
+])
+def test_delay_and_lag_are_told_apart_and_exact(tmp_path, name, parameters):
+    report = _Gap(tmp_path, "pendulum", [stands.Hidden(name, 0, parameters)],
+                  noise="none")
+    assert [e["name"] for e in report["effects"]] == [name], \
+        dut.FormatSummary(report)
+    (key, value), = parameters.items()
+    found = report["effects"][0]["parameters"][key]["value"]
+    assert found == pytest.approx(value, rel=0.01)
+    assert report["ambiguous"] == []
+
+
+def test_stribeck_peak_is_recovered(tmp_path):
+    """The peak's velocity is the least determined (the generator smooths its
+    sign over 0.005 rad/s, the model over 0.1 % of the speed range): 15 %."""
+    truth = dict(coulomb=0.7, static_excess=1.2, stribeck_velocity=0.08)
+    tolerance = dict(coulomb=0.05, static_excess=0.1, stribeck_velocity=0.15)
+    report = _Gap(tmp_path, "pendulum",
+                  [stands.Hidden("stribeck_friction", 0, truth)], noise="low")
+    effect = report["effects"][0]
+    assert effect["name"] == "stribeck_friction", dut.FormatSummary(report)
+    for key, value in truth.items():
+        assert effect["parameters"][key]["value"] == pytest.approx(
+            value, rel=tolerance[key]), key
+
+
+def test_coulomb_friction_on_a_prismatic_axis(tmp_path):
+    report = _Gap(tmp_path, "cart", [stands.Hidden("coulomb_friction", 0,
+                                                   dict(force=8.0))], noise="high")
+    assert [e["name"] for e in report["effects"]] == ["coulomb_friction"]
+    assert report["effects"][0]["parameters"]["force"]["value"] == \
+        pytest.approx(8.0, rel=0.05)
+
+
+def test_two_effects_on_a_two_joint_arm(tmp_path):
+    hidden = [stands.Hidden("viscous_friction", 1, dict(coefficient=0.5)),
+              stands.Hidden("payload_mass", "tool", dict(mass=0.8))]
+    report = _Gap(tmp_path, "two_link", hidden, noise="low")
+    found = {(e["name"], e["target"]): e["parameters"] for e in report["effects"]}
+    assert set(found) == {("viscous_friction", "joint2"), ("payload_mass", "tool")}, \
+        dut.FormatSummary(report)
+    assert found[("viscous_friction", "joint2")]["coefficient"]["value"] == \
+        pytest.approx(0.5, rel=0.05)
+    assert found[("payload_mass", "tool")]["mass"]["value"] == \
+        pytest.approx(0.8, rel=0.05)
+    e = report["relative_error"]
+    assert e["heldout_after"] * 3 <= e["heldout_before"]
+
+
+def test_elasticity_of_a_geared_joint(tmp_path):
+    """The rotor (0.018 kg·m² reflected) drives the arm through a spring; the
+    log holds the motor side."""
+    truth = dict(stiffness=120.0, damping=1.5)
+    report = _Gap(tmp_path, "pendulum",
+                  [stands.Hidden("joint_elasticity", 0, truth)], noise="low")
+    effect = report["effects"][0]
+    assert effect["name"] == "joint_elasticity", dut.FormatSummary(report)
+    assert effect["parameters"]["stiffness"]["value"] == pytest.approx(120.0, rel=0.1)
+    assert effect["parameters"]["damping"]["value"] == pytest.approx(1.5, rel=0.3)
