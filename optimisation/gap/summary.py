@@ -42,6 +42,12 @@ def FormatSummary(report: dict) -> str:
     e = report["relative_error"]
     lines.append(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
                  f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
+    if report.get("noise_floor"):
+        floors = ", ".join(f"{joint} {value:.3g} ({report['effort_timing'][joint]})"
+                           for joint, value in report["noise_floor"].items())
+        lines.append(f"effort noise floor (and timing): {floors}")
+    if report.get("stopped"):
+        lines.append(f"stopped: {report['stopped']}")
     for other in report.get("heldout_logs", []):
         lines.append(f"  held-out log {other['log']} ({other['mode']}): "
                      f"{other['before']:.3f} -> {other['after']:.3f}")

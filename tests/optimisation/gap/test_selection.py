@@ -72,3 +72,68 @@ def test_two_workers_select_as_one():
     one = dut.SelectEffects(ToyProblem(CUTS), GapSettings(workers=1))
     two = dut.SelectEffects(ToyProblem(CUTS), GapSettings(workers=2))
     assert _Keys(one) == _Keys(two) and one.table == two.table
+
+
+class FoldProblem(ToyProblem):
+    """Each key's squared held-out residual per fold is set by hand (the nominal
+    model's is 1 on each of four folds); `gaps` are the prediction gaps, in noise
+    floors, between two keys' fits; `unresolved` keys have a reason."""
+
+    def __init__(self, folds, gaps=None, unresolved=None):
+        self.folds, self.gaps, self.unresolved = folds, gaps or {}, unresolved or {}
+
+    def _Score(self, effects):
+        # Only the first effect counts: nothing after it helps.
+        sse = self.folds[effects[0].key] if effects else (1.0,) * 4
+        return dut.Scored(effects, [{p.name: 1.0 for p in e.parameters}
+                                    for e in effects], sum(sse) ** 0.5 / 2, sse)
+
+    def Candidates(self, library):
+        return [MakeEffect(*key.split("@")) for key in self.folds]
+
+    def Unresolved(self, fitted):
+        return self.unresolved.get(fitted.effects[-1].key)
+
+    def PredictionGap(self, a, b):
+        return self.gaps.get(frozenset((a.effects[-1].key, b.effects[-1].key)), 0.0)
+
+
+def test_a_cut_that_the_folds_do_not_agree_on_is_not_named():
+    """Mean squared residual 0.55 of the nominal's 1, but one fold is worse than
+    the nominal's: the fold-by-fold difference (mean 0.1125, standard error
+    0.085 of the total) is not two standard errors."""
+    result = dut.SelectEffects(FoldProblem({"viscous_friction@j": (0.1, 0.1, 0.1, 1.9)}),
+                               GapSettings(min_absolute=0.0))
+    assert _Keys(result) == []
+    assert "not significantly" in result.stopped
+
+
+def test_rivals_the_folds_cannot_separate_are_reported_as_ambiguous():
+    folds = {"actuator_delay@j": (0.10, 0.11, 0.09, 0.10),
+             "actuator_lag@j": (0.11, 0.10, 0.10, 0.09),
+             "coulomb_friction@j": (0.5, 0.5, 0.5, 0.5)}
+    gaps = {frozenset(("actuator_delay@j", "actuator_lag@j")): 3.0}
+    result = dut.SelectEffects(FoldProblem(folds, gaps), GapSettings(min_absolute=0.0))
+    # Equal parameter counts and errors: the library's order puts the delay first.
+    assert _Keys(result) == ["actuator_delay@j"]
+    entry, = result.ambiguous
+    assert entry["chosen"]["name"] == "actuator_delay"
+    assert [a["name"] for a in entry["alternatives"]] == ["actuator_lag"]
+
+
+def test_a_rival_that_predicts_the_same_is_not_an_alternative():
+    folds = {"coulomb_friction@j": (0.10, 0.10, 0.10, 0.10),
+             "stribeck_friction@j": (0.10, 0.10, 0.10, 0.0999)}
+    result = dut.SelectEffects(FoldProblem(folds), GapSettings(min_absolute=0.0))
+    assert _Keys(result) == ["coulomb_friction@j"]
+    assert result.ambiguous == []
+
+
+def test_an_effect_the_log_cannot_resolve_is_passed_over():
+    folds = {"actuator_delay@j": (0.01,) * 4, "viscous_friction@j": (0.2,) * 4}
+    result = dut.SelectEffects(FoldProblem(folds, unresolved={
+        "actuator_delay@j": "under one sample"}), GapSettings(min_absolute=0.0))
+    assert _Keys(result) == ["viscous_friction@j"]
+    row, = [r for r in result.table
+            if r["name"] == "actuator_delay" and r["round"] == 1]
+    assert row["unresolved"] == "under one sample"
