@@ -28,10 +28,11 @@ PLANT_SUBSTEPS = 4  # plant steps per control period of the "true" machine
 
 
 def SimulateLog(scenario: JointStation, hidden_effects=(), *,
-                noise: SensorNoise = SensorNoise(), seed: int = 0):
+                noise: SensorNoise = SensorNoise(), seed: int = 0,
+                plant_substeps: int = PLANT_SUBSTEPS):
     """Runs `scenario` with `hidden_effects` added; returns (table, columns).
 
-    The true machine's plant steps `PLANT_SUBSTEPS` times per control period
+    The true machine's plant steps `plant_substeps` times per control period
     (logged once per period): a discrete plant stepping at the controller's own
     period answers a held command half a sample early (its semi-implicit step
     puts the period's acceleration at the period's start), which no continuous
@@ -39,7 +40,7 @@ def SimulateLog(scenario: JointStation, hidden_effects=(), *,
     it holds positions, references and efforts, and the workflow differentiates.
     """
     true = replace(WithEffects(scenario, hidden_effects),
-                   time_step=scenario.controller_period / PLANT_SUBSTEPS)
+                   time_step=scenario.controller_period / plant_substeps)
     loop = MakeJointLoop(true, log_period=scenario.controller_period)
     reference = MultisineReference(scenario, len(loop.joints))
     context = CreateLoopContext(loop, initial_position=reference.value(0.0).ravel())

@@ -120,8 +120,12 @@ DRAWS = {
     "backlash": lambda r, s: dict(width=_U(r, 0.01, 0.03)),
 }
 REVOLUTE_ONLY = {"joint_elasticity", "backlash"}
-# Stands each effect is drawn on (a loose gear shows only where its load reverses).
-STANDS_FOR = {"backlash": ("turntable", "two_link")}
+# Stands each effect is drawn on where it is observable at all: a loose gear shows
+# only where its load reverses (not under gravity), a position sensor's bias only
+# where gravity's torque changes with position (not on the turntable, nor on the
+# cart, whose inclined axis has the same load everywhere).
+STANDS_FOR = {"backlash": ("turntable",),
+              "sensor_bias": ("pendulum", "two_link")}
 
 
 def DrawCase(name: str, stand: str, rng) -> Hidden:

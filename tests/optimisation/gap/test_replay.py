@@ -13,7 +13,8 @@ from drakeloop.optimisation.gap import workflow as dut
 def test_open_loop_replay_of_logged_efforts_recovers_hidden_damping(tmp_path):
     scenario = LoadSetup(FindAsset("scenarios/test_stand.yaml"))
     table, columns = SimulateLog(scenario, [EffectConfig(
-        "viscous_friction", "stand_joint", {"coefficient": 0.5})])
+        "viscous_friction", "stand_joint", {"coefficient": 0.5})],
+        plant_substeps=1)  # the replay's own simulator
     # The log as an effort-driven machine would record it: efforts are inputs.
     columns = {name: ColumnSpec(spec.signal, spec.unit, "input")
                if spec.signal.endswith("/effort") else spec
