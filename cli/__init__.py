@@ -20,11 +20,12 @@ from drakeloop.cli import (
     demo,
     experiment,
     gap,
+    gap_design,
     simulate,
     tune,
 )
 
-VERBS = (simulate, gap, demo, actuator_net, compare, tune, crawler, experiment)
+VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment)
 
 
 def Parser() -> argparse.ArgumentParser:
@@ -39,6 +40,9 @@ def Parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:2] == ["gap", "design"]:  # the design step of the gap verb
+        argv = ["gap-design", *argv[2:]]
     args = Parser().parse_args(argv)
     import matplotlib
     matplotlib.use("Agg")  # files only; chosen here, at the entry point

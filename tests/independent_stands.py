@@ -23,7 +23,7 @@ or loose gear has its link behind the motor). Stands:
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -200,10 +200,13 @@ def _Solve(M, r):
 
 
 def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
-             frequencies=FREQUENCIES, velocity=True):
+             frequencies=FREQUENCIES, amplitude=None, velocity=True):
     """Simulates the stand with `hidden` effects; returns (table, columns) as
-    `drakeloop.logs.WriteLog` takes them, columns as plain dicts."""
+    `drakeloop.logs.WriteLog` takes them, columns as plain dicts. `amplitude`
+    (per joint) replaces the stand's reference amplitude."""
     s = STANDS[stand_name]
+    if amplitude is not None:
+        s = replace(s, amplitude=tuple(amplitude))
     n = len(s.links)
     effects = {e.name: e for e in hidden}
     payload = effects["payload_mass"].parameters["mass"] if "payload_mass" in effects \
@@ -324,7 +327,8 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         # The limit is a fraction of the peak command of the same run without it.
         clean = Simulate(stand_name, [e for e in hidden if e.name != "effort_saturation"],
                          duration=duration, noise="none", seed=seed,
-                         frequencies=frequencies, velocity=False)[0]
+                         frequencies=frequencies, amplitude=s.amplitude,
+                         velocity=False)[0]
         peak = float(np.max(np.abs(clean[f"effort{limit.joint}"])))
     commands = []
     out = {"t": np.arange(steps) * h}
@@ -460,8 +464,8 @@ def WriteStand(folder: Path, stand_name: str, hidden=(), **kwargs):
         f"    output_unit: {unit}\n"
         "  reference:\n"
         f"    offset: {list(s.offset)}\n"
-        f"    amplitude: {list(s.amplitude)}\n"
-        f"    frequencies: {list(FREQUENCIES)}\n"
+        f"    amplitude: {list(kwargs.get('amplitude', s.amplitude))}\n"
+        f"    frequencies: {list(kwargs.get('frequencies', FREQUENCIES))}\n"
         f"  duration: {kwargs.get('duration', 20.0)}\n")
     table, columns = Simulate(stand_name, hidden, **kwargs)
     log = WriteLog(table, folder / "log.parquet",

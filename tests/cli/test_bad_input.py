@@ -260,6 +260,15 @@ CASES = [
      "is not empty"),
     (["gap", "--scenario", "{stand}", "--log", "{log}", "--set", "duration=-2"],
      "duration must be > 0"),
+    # gap design
+    (["gap", "design", "--scenario", "{stand}", "--report", "{tmp}/none.json"],
+     "none.json: no such file"),
+    (["gap", "design", "--scenario", "{stand}", "--report", "{tmp}/run.txt"],
+     "not JSON"),
+    (["gap", "design", "--scenario", "crawler_ideal", "--report", "{tmp}/run.txt"],
+     "scenario of kind CrawlerStation"),
+    (["gap", "design", "--scenario", "{stand}", "--report", "{tmp}/run.txt",
+      "--duration", "0"], "argument --duration"),
     # actuator-net
     (["actuator-net", "collect", "--rate", "0"], "argument --rate: must be a finite"),
     (["actuator-net", "collect", "--duration", "-5"], "argument --duration"),
