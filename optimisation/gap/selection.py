@@ -17,6 +17,7 @@ from drakeloop.optimisation.executor import MakeExecutor
 
 
 SIGNIFICANCE = 2.0  # standard errors of the fold-by-fold difference
+RIVAL_SHARE = 0.8  # of the chosen effect's cut a rival explanation must make
 
 
 class Scored(NamedTuple):
@@ -175,8 +176,8 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
                            "significantly over the folds")
                 break
-            rivals = _Rivals(problem, best, [(r, c) for r, c in scored
-                                              if r is not best and Improves(r)])
+            rivals = _Rivals(problem, current, best,
+                             [(r, c) for r, c in scored if r is not best and Improves(r)])
             if rivals:
                 ambiguous.append(dict(
                     round=round_index + 1, chosen=_Entry(best_effect, best),
@@ -186,6 +187,12 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
             improvements.append(gain)
     finally:
         executor.close()
+    # A rival that a later round named too explains something else, not the same.
+    named = {e.key for e in current.effects}
+    for entry in ambiguous:
+        entry["alternatives"] = [a for a in entry["alternatives"]
+                                 if f"{a['name']}@{a['target']}" not in named]
+    ambiguous = [entry for entry in ambiguous if entry["alternatives"]]
     return SelectionResult(current, table, nominal_cv, improvements, ambiguous,
                            stopped)
 
@@ -207,20 +214,29 @@ def _Resolvable(problem, scored, rows):
     return keep
 
 
-def _Rivals(problem, best, others):
-    """Fits the folds cannot tell from `best` (not significantly worse) whose
-    predictions differ from its by more than the noise floor: other explanations
-    of the same data, not the same one (a Stribeck friction whose peak fits to
-    nothing predicts what Coulomb friction does)."""
+MAX_RIVALS = 3
+
+
+def _Rivals(problem, current, best, others):
+    """Fits that explain at least `RIVAL_SHARE` of what `best` explains (its cut
+    of `current`'s error), that the folds cannot tell from `best` (not
+    significantly worse) and whose predictions differ from its by more than the
+    noise floor: other explanations of the same data, not the same one (a
+    Stribeck friction whose peak fits to nothing predicts what Coulomb friction
+    does). The `MAX_RIVALS` closest to `best`."""
     gap = getattr(problem, "PredictionGap", None)
+    cut = current.cv_error - best.cv_error
     rivals = []
     for result, candidate in others:
+        if current.cv_error - result.cv_error < RIVAL_SHARE * cut:
+            continue
         if Significant(result, best):
             continue
         if gap is not None and gap(best, result) <= 1.0:
             continue
         rivals.append((result, candidate))
-    return rivals
+    rivals.sort(key=lambda rc: rc[0].cv_error)
+    return rivals[:MAX_RIVALS]
 
 
 def _Entry(effect, result):

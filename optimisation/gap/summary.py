@@ -46,6 +46,9 @@ def FormatSummary(report: dict) -> str:
         floors = ", ".join(f"{joint} {value:.3g} ({report['effort_timing'][joint]})"
                            for joint, value in report["noise_floor"].items())
         lines.append(f"effort noise floor (and timing): {floors}")
+    if report.get("timing_offset_samples"):
+        lines.append(f"the commanded efforts fit best {report['timing_offset_samples']:+.2f} "
+                     "samples from that timing (reported, not applied)")
     if report.get("stopped"):
         lines.append(f"stopped: {report['stopped']}")
     for other in report.get("heldout_logs", []):

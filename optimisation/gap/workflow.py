@@ -12,6 +12,7 @@
    tail and on any held-out logs.
 """
 
+import copy
 import math
 from dataclasses import asdict, dataclass
 from typing import Callable, NamedTuple
@@ -328,6 +329,30 @@ def _Where(problem, rows):
     return Localise(t, residual, signals, conditions)
 
 
+def TimingOffset(problem, structure, rows) -> float | None:
+    """The shift of the compared efforts, in samples within ±1 of the stamped
+    convention (`AlignedEffort`), that fits the chosen structure best (its linear
+    parameters refitted): 0 for a log that keeps the convention, −0.5 for one
+    whose commands act at their stamps rather than over the period after them.
+    Reported, not applied (a shift beyond the convention is a delay, and the
+    selection decides on delays). None where the structure has command effects."""
+    if any(e.stage == "command" for e in structure.effects):
+        return None
+    nonlinear = [{n: v[n] for n in e.nonlinear_names}
+                 for e, v in zip(structure.effects, structure.values)]
+    shifted = copy.copy(problem)
+    costs = []
+    shifts = np.linspace(-1.0, 1.0, 41)
+    for shift in shifts:
+        shifted.effort = problem.effort.copy()
+        for j in problem.commanded:
+            shifted.effort[:, j] = np.interp(problem.t - shift * problem.h, problem.t,
+                                             problem.effort[:, j])
+        _, residual = gapfit.ProjectedFit(shifted, structure.effects, nonlinear, rows)
+        costs.append(float(np.sum(residual ** 2)))
+    return float(shifts[int(np.argmin(costs))])
+
+
 def _InverseErrors(problem, structure, fit_rows, heldout_rows):
     E, V = structure.effects, structure.values
     return dict(
@@ -389,6 +414,8 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
                      for j in problem.compared},
         effort_timing={problem.joints[j]: problem.timing[j]
                        for j in problem.compared},
+        timing_offset_samples=TimingOffset(problem, structure, fit_rows)
+        if problem.commanded else None,
         candidates=table,
         relative_error=error,
         inverse_relative_error=inverse_error,
