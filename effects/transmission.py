@@ -10,14 +10,12 @@ twist δ, q_link = q_motor − δ, with δ from the torque τ_link the gear tran
 (the link-side dynamics of the measured motion, to first order in δ):
 elasticity I·δ̈ + c·δ̇ + k·δ = τ_link, I the link's inertia about the joint (the
 link's own acceleration is the motor's less δ̈; the change of gravity with δ is
-neglected). For backlash,
-when τ_link reverses the teeth separate: the link coasts at the velocity it had
-while the motor crosses the gap of width b, then the teeth meet and the link
-takes the motor's velocity again (an impact, smoothed by the same zero-phase
-filter as the measured motion). A gear whose load never reverses, a
-gravity-loaded joint, never opens its gap and shows no backlash. The effort is
-then the link's dynamics at the link's motion plus the rotor's inertia at the
-motor's.
+neglected). For backlash, the link is replayed behind the measured motor
+(`ReplayLink`): across the gap of width b the teeth pass no torque and the link
+moves on its own load, in contact it follows the motor (the teeth are rigid
+within the analysis band); a gear whose load never reverses, a gravity-loaded joint, never opens
+its gap and shows no backlash. The effort is then the link's dynamics at the
+link's motion plus the rotor's inertia at the motor's.
 """
 
 import numpy as np
@@ -136,31 +134,68 @@ class Backlash(_Transmission):
         return {"width": (1e-4, max(2e-4, min(0.2, 0.5 * span)))}
 
     def Grid(self, problem):
-        return [{"width": w} for w in np.geomspace(*self.Bounds(problem)["width"], 30)]
+        return [{"width": w} for w in np.geomspace(*self.Bounds(problem)["width"], 16)]
 
     def Motion(self, problem, values, motion):
+        """The link replayed behind the measured motor through the gear's play
+        (`ReplayLink`), its velocity filtered like the measured motion's."""
         j = self.JointIndex(problem)
-        t = problem.t
-        q_motor, v_motor = motion.q[:, j], motion.v[:, j]
-        torque = problem.LinkTorque()[:, j]
-        v_link = v_motor.copy()
-        for start in np.flatnonzero(np.diff(np.sign(torque)) != 0) + 1:
-            coast = q_motor[start] + v_motor[start] * (t[start:] - t[start])
-            crossed = np.flatnonzero(np.abs(q_motor[start:] - coast)
-                                     >= values["width"])
-            end = start + (crossed[0] if len(crossed) else len(coast))
-            v_link[start:end] = v_motor[start]
+        inertia = problem.model.LinkInertia(j, np.mean(motion.q, axis=0))
+        # What the link needs besides its own inertia (gravity, Coriolis, the
+        # other joints' reaction), at the motor's motion: to first order in the
+        # gap, as the elasticity's.
+        needed = problem.LinkTorque()[:, j]
+        rest = needed - inertia * motion.a[:, j]
+        q_link = np.empty(len(problem.t))
+        v_link = np.empty(len(problem.t))
+        for a, b in problem.segments:
+            q_link[a:b], v_link[a:b] = ReplayLink(
+                motion.q[a:b, j], motion.v[a:b, j], needed[a:b], rest[a:b], inertia,
+                values["width"], problem.h)
         v_link = problem.Smooth(v_link)
-        q = motion.q.copy()
-        v = motion.v.copy()
-        a = motion.a.copy()
-        q[:, j] = q_motor[0] + np.concatenate(
-            [[0.0], np.cumsum(0.5 * (v_link[1:] + v_link[:-1]) * np.diff(t))])
+        q, v, a = motion.q.copy(), motion.v.copy(), motion.a.copy()
+        q[:, j] = q_link
         v[:, j] = v_link
-        a[:, j] = np.gradient(v_link, t)
+        a[:, j] = np.gradient(v_link, problem.t)
         a_motor = motion.a if motion.a_motor is None else motion.a_motor
         return motion._replace(q=q, v=v, a=a, a_motor=a_motor)
 
     def _Coupling(self, values):
         return dict(stiffness=BACKLASH_STIFFNESS, damping=BACKLASH_DAMPING,
                     backlash=values["width"])
+
+
+def ReplayLink(q_motor, v_motor, link_torque, rest, inertia, width, h):
+    """(q_link, v_link) of a link of `inertia` (kg·m²) behind the measured motor
+    (`q_motor`, `v_motor` every `h` s) through a gap of total `width` (rad).
+
+    The teeth are rigid within the analysis band (their resonance is far above
+    the motion filter's cutoff, so a replay that resolved it would ring where
+    the filtered data cannot): in contact the link follows the motor at the
+    contact side's offset; the teeth part when the torque the link needs
+    (`link_torque`, at the motor's motion) would have them pull; the free link
+    moves on its load (`rest`: what it needs besides its inertia) until the
+    twist reaches either side of the gap, where it takes the motor's velocity
+    (a plastic impact). Plain Python: the replay is sequential, about 15 ms per
+    20 000 samples."""
+    half = 0.5 * width
+    side = 1.0 if link_torque[0] >= 0 else -1.0
+    free = False
+    q, v = float(q_motor[0]) - side * half, float(v_motor[0])
+    qs = np.empty(len(q_motor))
+    vs = np.empty(len(q_motor))
+    for i, (qm, vm, needed, load) in enumerate(zip(
+            q_motor.tolist(), v_motor.tolist(), link_torque.tolist(), rest.tolist())):
+        if free:
+            v -= load / inertia * h
+            q += v * h
+            twist = qm - q
+            # Contact where the twist reaches a side while still closing on it.
+            if abs(twist) >= half and (vm - v) * twist > 0.0:
+                side = 1.0 if twist > 0 else -1.0
+                free = False
+        if not free:
+            q, v = qm - side * half, vm
+            free = needed * side < 0.0
+        qs[i], vs[i] = q, v
+    return qs, vs

@@ -121,3 +121,34 @@ def test_elasticity_of_a_geared_joint(tmp_path):
     assert effect["name"] == "joint_elasticity", dut.FormatSummary(report)
     assert effect["parameters"]["stiffness"]["value"] == pytest.approx(120.0, rel=0.1)
     assert effect["parameters"]["damping"]["value"] == pytest.approx(1.5, rel=0.3)
+
+
+def test_loose_gear_on_a_turntable(tmp_path):
+    """A gear with 0.02 rad of play whose load reverses (no gravity): named,
+    its width within 30 % (the replay's rigid teeth read the generator's
+    bouncing ones as a wider gap: 27 % here)."""
+    report = _Gap(tmp_path, "turntable", [stands.Hidden("backlash", 0,
+                                                        dict(width=0.02))])
+    effect = report["effects"][0]
+    assert effect["name"] == "backlash", dut.FormatSummary(report)
+    assert effect["parameters"]["width"]["value"] == pytest.approx(0.02, rel=0.3)
+    e = report["relative_error"]
+    assert e["heldout_after"] * 3 <= e["heldout_before"]
+
+
+def test_link_replay_crosses_the_gap_by_hand():
+    """The motor runs at +1 rad/s until sample 101, then at −1 rad/s; the link,
+    in contact on the + side (half the 0.0199 rad gap behind), is let go at
+    sample 100 where its torque reverses and coasts at +1 rad/s: from sample 101
+    the twist closes at 2 rad/s (2 mrad a sample) and reaches the other side at
+    sample 111, where the link takes the motor's speed, half the gap ahead."""
+    from drakeloop.effects.transmission import ReplayLink
+    h, half = 0.001, 0.00995
+    v_motor = np.where(np.arange(300) <= 100, 1.0, -1.0)
+    q_motor = np.concatenate([[0.0], np.cumsum(v_motor[:-1]) * h])
+    torque = np.where(np.arange(300) < 100, 1.0, -1.0)
+    q, v = ReplayLink(q_motor, v_motor, torque, np.zeros(300), 1.0, 2 * half, h)
+    np.testing.assert_allclose(q[:101], q_motor[:101] - half)
+    np.testing.assert_allclose(v[101:111], 1.0)  # coasting
+    np.testing.assert_allclose(v[111:], -1.0)
+    np.testing.assert_allclose(q[111:], q_motor[111:] + half)
