@@ -221,12 +221,16 @@ def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=Non
 
 
 def _Std(problem, effects, values, rows, nonlinear_result):
-    """Standard deviations: linear from (ΦᵀΦ)⁻¹σ², nonlinear from the Jacobian."""
+    """Standard deviations: linear from (ΦᵀΦ)⁻¹σ², nonlinear from the Jacobian,
+    σ² inflated by the residual's correlation: it is low-passed at the cutoff, so
+    rows closer than 1/(2·cutoff) are not independent."""
     target, phi, _ = _Apply(problem, effects, _Split(effects, values), rows)
     beta = np.array([v[n] for e, v in zip(effects, values) for n in e.linear_names])
     r = _Residual(target, phi, beta).ravel()
     dof = max(len(r) - len(beta), 1)
-    sigma2 = float(r @ r) / dof
+    spacing = float(np.median(np.diff(problem.t[rows]))) if len(rows) > 1 else 1.0
+    correlated = max(1.0, 1.0 / (2.0 * problem.cutoff * spacing))
+    sigma2 = float(r @ r) / dof * correlated
     std = [dict.fromkeys([p.name for p in e.parameters], np.nan) for e in effects]
     if len(beta):
         A = phi.reshape(-1, phi.shape[2])
