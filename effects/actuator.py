@@ -51,9 +51,8 @@ class ActuatorDelay(_CommandEffect):
         return {"delay": (0.0, min(MAX_DELAY, 0.02 * problem.duration))}
 
     def Grid(self, problem):
-        # Every half sample: the cost is not smooth enough in the delay for a
-        # coarse grid (a cost of delays far from the truth has local minima at the
-        # excitation's periods).
+        # Every half sample, so that the bounded search starts next to the
+        # optimum (a coarse grid left it to a local search over many samples).
         lo, hi = self.Bounds(problem)["delay"]
         return [{"delay": d} for d in np.arange(0.5 * problem.h, hi, 0.5 * problem.h)]
 

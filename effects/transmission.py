@@ -13,8 +13,8 @@ link's own acceleration is the motor's less δ̈; the change of gravity with δ 
 neglected). For backlash, the link is replayed behind the measured motor
 (`ReplayLink`): across the gap of width b the teeth pass no torque and the link
 moves on its own load, in contact it follows the motor (the teeth are rigid
-within the analysis band); a gear whose load never reverses, a gravity-loaded joint, never opens
-its gap and shows no backlash. The effort is then the link's dynamics at the
+within the analysis band); a gear whose load never reverses, a gravity-loaded
+joint, never opens its gap and shows no backlash. The effort is then the link's dynamics at the
 link's motion plus the rotor's inertia at the motor's.
 """
 

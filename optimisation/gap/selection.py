@@ -4,8 +4,10 @@ A problem (`GapProblem`: the joint-space inverse problem of `workflow`, the
 wheeled base of `diff_drive`) says which candidate effects it can take and how
 one structure is fitted and scored by cross-validation on its fitted rows; the
 selection here adds, round by round, the candidate that cuts that error most,
-with one tie-break rule (`_Preferred`) and one stopping rule. Candidate fits of
-a round run in parallel on `settings.workers` processes (`optimisation.executor`).
+with one tie-break rule (`_Preferred`) and one stopping rule (enough of a cut,
+significant over the folds, of an effect the log can resolve), and reports the
+rounds it could not decide (`ambiguous`). Candidate fits of a round run in
+parallel on `settings.workers` processes (`optimisation.executor`).
 """
 
 from typing import NamedTuple, Protocol
@@ -14,7 +16,6 @@ import numpy as np
 
 from drakeloop.effects import EFFECTS, Effect
 from drakeloop.optimisation.executor import MakeExecutor
-
 
 SIGNIFICANCE = 2.0  # standard errors of the fold-by-fold difference
 RIVAL_SHARE = 0.8  # of the chosen effect's cut a rival explanation must make
@@ -61,7 +62,8 @@ class SelectionResult(NamedTuple):
     nominal_cv: float
     improvements: list[float]  # relative cut of the error as each was added
     # Per round where the chosen effect had rivals the log cannot tell from it:
-    # dict(round, chosen=(effect, values, cv_error), alternatives=[...]).
+    # dict(round, chosen, alternatives), each effect as dict(name, target,
+    # parameters, cv_error).
     ambiguous: list[dict] = []
     stopped: str = ""  # why the selection stopped
 
@@ -114,9 +116,11 @@ def _Preferred(scored, tie: float):
 
 def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionResult:
     """Greedy forward selection over `settings.library` (all when empty) for at
-    most `settings.max_effects` rounds; a round's best is kept if it cuts the
+    most `settings.max_effects` rounds; a round's best (of the candidates the
+    log can resolve, `GapProblem.Unresolved`) is kept if it cuts the
     cross-validated error by `settings.min_improvement` (relative) and
-    `settings.min_absolute`."""
+    `settings.min_absolute`, significantly over the folds (`Significant`);
+    rivals it cannot be told from are recorded as `ambiguous` (`_Rivals`)."""
     library = {k: v for k, v in EFFECTS.items()
                if not settings.library or k in settings.library}
     candidates = problem.Candidates(library)

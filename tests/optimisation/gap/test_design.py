@@ -4,10 +4,10 @@ the log recorded under the designed excitation."""
 
 import json
 
+import independent_stands as stands
 import pytest
 import yaml
 
-import independent_stands as stands
 from drakeloop.cli import main
 from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.errors import InputError

@@ -2,10 +2,10 @@
 written out by hand and integrated with RK4, sharing no code with the effect
 library (issue 17, item 5). Each case's truth is in the generator's own terms."""
 
+import independent_stands as stands
 import numpy as np
 import pytest
 
-import independent_stands as stands
 from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap import workflow as dut
