@@ -5,6 +5,7 @@ import argparse
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 from drakeloop.errors import InputError, OutputExists
@@ -83,9 +84,11 @@ def CheckOutput(path: Path, *, force=False, file=False, also=(), resumable=False
 
 
 class ProgressBar:
-    """A tqdm bar on stderr that appears with its first use (an update, or a
-    read of its count), so that a verb whose checks fail prints only the error.
-    A context manager: closes the bar if it appeared."""
+    """Progress on stderr that appears with its first use (an update, or a read
+    of its count), so that a verb whose checks fail prints only the error: a
+    tqdm bar on a terminal, a few plain lines (`PlainProgress`) on a file or a
+    pipe, where a bar's carriage returns would fill a log. A context manager:
+    closes the bar if it appeared."""
 
     def __init__(self, **kwargs):
         self._kwargs, self._bar = kwargs, None
@@ -99,9 +102,55 @@ class ProgressBar:
 
     def __getattr__(self, name):
         if self._bar is None:
-            from tqdm import tqdm
-            self._bar = tqdm(**self._kwargs)
+            if sys.stderr.isatty():
+                from tqdm import tqdm
+                self._bar = tqdm(**self._kwargs)
+            else:
+                self._bar = PlainProgress(**self._kwargs)
         return getattr(self._bar, name)
+
+
+class PlainProgress:
+    """What a tqdm bar says, as plain lines for a log: one when work starts,
+    one each time another tenth of `total` is done (or every `QUIET_S` s while
+    the total is unknown), one at the end, each with the count, the rate and the
+    bar's postfix. The subset of tqdm's interface the verbs use."""
+
+    QUIET_S = 30.0
+
+    def __init__(self, desc="progress", total=None, unit="it", **_):
+        self.desc, self.total, self.unit, self.n = desc, total, unit, 0
+        self._postfix, self._tenths, self._last = "", 0, None
+        self._start = None
+
+    def set_postfix_str(self, text, refresh=True):
+        self._postfix = text
+
+    def update(self, count=1):
+        now = time.monotonic()
+        if self._start is None:
+            self._start, self._last = now, now
+            self._Line("started")
+        self.n += count
+        if self.total:
+            tenths = int(10 * self.n / self.total)
+            if tenths > self._tenths and self.n < self.total:
+                self._tenths = tenths
+                self._Line(f"{self.n:g}/{self.total:g} {self.unit} ({self.n / self.total:.0%})")
+        elif now - self._last >= self.QUIET_S:
+            self._last = now
+            self._Line(f"{self.n:g} {self.unit}")
+
+    def close(self):
+        if self._start is not None:
+            self._Line(f"done, {self.n:g} {self.unit}")
+
+    def _Line(self, what):
+        elapsed = time.monotonic() - self._start
+        rate = f", {self.n / elapsed:.3g} {self.unit}/s" if self.n and elapsed > 0 else ""
+        postfix = f" [{self._postfix}]" if self._postfix else ""
+        print(f"{self.desc}: {what} after {elapsed:.1f} s{rate}{postfix}",
+              file=sys.stderr, flush=True)
 
 
 def CommandLine() -> str:
