@@ -44,7 +44,8 @@ def Register(verbs):
                               "of the scenario's reference amplitude")
     collect.add_argument("--duration", type=PositiveFloat, default=240.0, help="s")
     collect.add_argument("--rate", type=PositiveFloat, default=400.0, help="Hz")
-    collect.add_argument("--seed", type=int, default=0)
+    collect.add_argument("--seed", type=int, default=0,
+                         help="seed of the excitation and the noise")
     AddOutput(collect, file=True, help="log file (.parquet or .csv; its sidecar "
               ".yaml is written beside it)")
     collect.set_defaults(run=_Collect)
@@ -52,7 +53,8 @@ def Register(verbs):
     fidelity = sub.add_parser(
         "fidelity", help="drive a robot with its true SEA, the ideal actuator and "
                          "the net; compare their joint motion")
-    fidelity.add_argument("--model", required=True, type=Path)
+    fidelity.add_argument("--model", required=True, type=Path,
+                          help="a trained actuator-net folder (weights + JSON)")
     fidelity.add_argument("--scenario", default="arm6_sea",
                           help="joint scenario whose actuator is the true SEA")
     _scenario_options.Add(fidelity)
@@ -65,7 +67,8 @@ def Register(verbs):
         verb = sub.add_parser(name, help=text)
         verb.add_argument("--log", action="append", type=Path, default=[],
                           help="actuator log (with sidecar); repeat for several")
-        verb.add_argument("--sidecar", type=Path)
+        verb.add_argument("--sidecar", type=Path,
+                          help="sidecar YAML of the log (default: next to it)")
         verb.add_argument("--anymal", type=Path,
                           help="a folder of ANYmal windows instead of --log")
         AddOutput(verb)
@@ -75,11 +78,15 @@ def Register(verbs):
                               help="s, comma-separated delays")
             verb.add_argument("--hidden", default="32,32,32",
                               help="units per hidden layer, comma-separated")
-            verb.add_argument("--epochs", type=PositiveInt, default=400)
-            verb.add_argument("--batch-size", type=PositiveInt, default=256)
-            verb.add_argument("--seed", type=int, default=0)
+            verb.add_argument("--epochs", type=PositiveInt, default=400,
+                              help="passes over the training data")
+            verb.add_argument("--batch-size", type=PositiveInt, default=256,
+                              help="samples per gradient step")
+            verb.add_argument("--seed", type=int, default=0,
+                              help="seed of the initial weights and the batches")
         else:
-            verb.add_argument("--model", required=True, type=Path)
+            verb.add_argument("--model", required=True, type=Path,
+                              help="a trained actuator-net folder (weights + JSON)")
             verb.add_argument("--joint", help="the joint to evaluate in a log of "
                                               "several")
             verb.add_argument("--tail", type=float, default=0.0,

@@ -37,7 +37,8 @@ def Register(verbs):
                             "crawler_env_cost.py)")
     train.add_argument("--checkpoint-every", type=PositiveInt, default=10_000,
                        help="environment steps between checkpoints")
-    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--seed", type=int, default=0,
+                       help="seed of the policy's weights and the environments")
     train.add_argument("--gamma", type=PositiveFloat,
                        help="discount (default 0.9; the seed's: 0.99; a resumed run "
                             "keeps its own)")
@@ -53,7 +54,8 @@ def Register(verbs):
                                      "commands and log it")
     log.add_argument("--env", default="tether-constant", **env)
     log.add_argument("--duration", type=PositiveFloat, default=120.0, help="s")
-    log.add_argument("--seed", type=int, default=0)
+    log.add_argument("--seed", type=int, default=0,
+                     help="seed of the environment (heading, caster, noise)")
     AddOutput(log, file=True, help=".csv or .parquet (its sidecar .yaml beside it)")
     log.set_defaults(run=_Log)
 
@@ -72,7 +74,8 @@ def Register(verbs):
     reward.add_argument("--env", default="ideal", **env)
     reward.add_argument("--steps", type=PositiveInt, default=10_000,
                         help="environment steps per checkpoint (a command every 250)")
-    reward.add_argument("--seed", type=int, default=0)
+    reward.add_argument("--seed", type=int, default=0,
+                        help="seed of the first episode's environment")
     reward.add_argument("--threshold", type=float, default=0.9,
                         help="report the first checkpoint at this mean reward")
     AddOutput(reward, file=True, help=".csv")

@@ -13,7 +13,8 @@ def Register(verbs):
     parser = verbs.add_parser(
         "demo", help="the gap workflow on a log generated with hidden friction")
     parser.add_argument("name", choices=["gap"])
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of the hidden effects' values and the noise")
     parser.add_argument("--workers", type=PositiveInt, default=2,
                         help="processes fitting candidates in parallel")
     AddOutput(parser)

@@ -15,16 +15,21 @@ def Register(verbs):
         "tune", help="Bayesian-optimisation tuning of the contact experiment's gains")
     parser.add_argument("name", choices=["contact-1d"])
     parser.add_argument("--controller", default="impedance",
-                        choices=["impedance", "qp"])
+                        choices=["impedance", "qp"],
+                        help="the controller whose gains are tuned")
     parser.add_argument("--budget", type=PositiveInt, default=30, help="evaluations")
     parser.add_argument("--initial", type=PositiveInt, default=10, help="Sobol points first")
     parser.add_argument("--batch", type=PositiveInt, default=1, help="points per round")
     parser.add_argument("--repeats", type=PositiveInt, default=1,
                         help="evaluations per point")
-    parser.add_argument("--acquisition", default="ucb", choices=["ucb", "qlognei"])
+    parser.add_argument("--acquisition", default="ucb", choices=["ucb", "qlognei"],
+                        help="BoTorch acquisition: upper confidence bound or "
+                             "log noisy expected improvement")
     parser.add_argument("--beta", type=float, default=2.0, help="UCB's β")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--backend", default="local", choices=["local", "ray"])
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of the Sobol points and the trials")
+    parser.add_argument("--backend", default="local", choices=["local", "ray"],
+                        help="where the evaluations run: local processes or Ray")
     parser.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
                                           "local one)")
     parser.add_argument("--workers", type=PositiveInt, default=1,
