@@ -73,8 +73,9 @@ def Localise(t, residual, signals, conditions, *, windows=20, top=12) -> list[Lo
         signals: m signal names.
         conditions: per signal, the masks of `Conditions`.
 
-    Returns the per-signal totals ("all", share of the whole residual), then the
-    conditions (lift > 1, share ≥ 10 %) and the worst time windows, by share.
+    Returns the conditions (lift > 1, share ≥ 10 %) and the worst time windows,
+    by share weighted by log lift, then the per-signal totals ("all", share of
+    the whole residual, lift 1).
     """
     energy = residual ** 2
     total = float(energy.sum()) or 1.0
@@ -104,4 +105,4 @@ def Localise(t, residual, signals, conditions, *, windows=20, top=12) -> list[Lo
                 found.append(Location(signal, "time_window", float(lo), float(hi),
                                       share, fraction, share / fraction))
     found.sort(key=lambda x: (x.share * np.log(max(x.lift, 1.0))), reverse=True)
-    return out + found[:top]
+    return found[:top] + out

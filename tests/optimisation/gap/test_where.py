@@ -31,13 +31,13 @@ def test_a_residual_at_the_reversals_is_located_there_with_its_share_and_lift():
     masks = dut.Conditions(t, q, v, a, effort=v)
     residual = np.where(masks["near_velocity_reversal"], 1.0, 0.0)[:, None]
     found = dut.Localise(t, residual, ["j/effort"], [masks])
-    assert found[0].condition == "all" and found[0].share == 1.0
+    assert found[-1].condition == "all" and found[-1].share == 1.0
     (reversal,) = [x for x in found if x.condition == "near_velocity_reversal"]
     # all the energy in a mask that holds 10 % of the time: share 1, lift 10
     assert reversal.share == 1.0
     assert reversal.lift == pytest.approx(1.0 / reversal.fraction)
     assert reversal.lift == pytest.approx(10.0, rel=0.03)
-    ranked = [x.condition for x in found[1:]]
+    ranked = [x.condition for x in found[:-1]]
     assert ranked[0] == "near_velocity_reversal"
     # high speed holds none of it: never listed
     assert "high_speed" not in ranked
