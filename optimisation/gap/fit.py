@@ -165,6 +165,15 @@ def RelativeError(problem, effects, values, rows) -> float:
     return float(np.linalg.norm(residual) / max(np.linalg.norm(measured), 1e-300))
 
 
+def PerSignalError(problem, effects, values, rows) -> dict[str, float]:
+    """Per compared joint `<joint>/effort`: RMS of measured − model over RMS of
+    measured on `rows` (each joint's own scale cancels)."""
+    residual, measured = PredictionResidual(problem, effects, values, rows)
+    return {f"{problem.joints[j]}/effort": float(
+        np.linalg.norm(residual[:, i]) / max(np.linalg.norm(measured[:, i]), 1e-300))
+        for i, j in enumerate(problem.compared)}
+
+
 def _Theta(effects, nonlinear, which):
     return np.array([nonlinear[i][n] for i in which for n in effects[i].nonlinear_names])
 

@@ -141,6 +141,26 @@ def JsonReady(value):
     return value
 
 
+def _PerSignalTable(report) -> str:
+    """Each compared signal's relative error before → after, on the fitted part,
+    the held-out block and each held-out log (inverse model)."""
+    if "per_signal" not in report:
+        return ""
+    columns = {"fitted": report["per_signal"]["fitted"],
+               "held-out block": report["per_signal"]["heldout"]}
+    for other in report["heldout_logs"]:
+        if "per_signal" in other:
+            columns[Path(other["log"]).name] = other["per_signal"]
+    rows = []
+    for signal in report["per_signal"]["fitted"]:
+        row = dict(signal=signal)
+        for name, table in columns.items():
+            row[name] = f"{table[signal]['before']:.3f} → {table[signal]['after']:.3f}"
+        rows.append(row)
+    return "<h2>Per signal (relative error before → after)</h2>" + HtmlTable(
+        rows, ["signal", *columns])
+
+
 def HtmlTable(rows, keys):
     head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
     body = ""
@@ -195,6 +215,7 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
                for x in report["effects"]]
     heldout = "" if not report["heldout_logs"] else "<h2>Held-out logs</h2>" + HtmlTable(
         report["heldout_logs"], ["log", "mode", "before", "after"])
+    heldout += _PerSignalTable(report)
     embedded = EmbeddedImages(images)
     page = HtmlPage(f"""
 <h1>Gap report</h1>

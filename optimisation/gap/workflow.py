@@ -353,6 +353,13 @@ def TimingOffset(problem, structure, rows) -> float | None:
     return float(shifts[int(np.argmin(costs))])
 
 
+def _PerSignal(problem, effects, values, rows) -> dict:
+    """signal → {before, after} (`fit.PerSignalError`, inverse model)."""
+    before = gapfit.PerSignalError(problem, [], [], rows)
+    after = gapfit.PerSignalError(problem, effects, values, rows)
+    return {k: dict(before=before[k], after=after[k]) for k in before}
+
+
 def _InverseErrors(problem, structure, fit_rows, heldout_rows):
     E, V = structure.effects, structure.values
     return dict(
@@ -394,7 +401,8 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         fresh = [MakeEffect(e.name, e.target) for e in E]
         entry = dict(log=str(other.path), mode="inverse",
                      before=gapfit.RelativeError(other_problem, [], [], rows),
-                     after=gapfit.RelativeError(other_problem, fresh, V, rows))
+                     after=gapfit.RelativeError(other_problem, fresh, V, rows),
+                     per_signal=_PerSignal(other_problem, fresh, V, rows))
         others.append(entry)
         if settings.mode == "replay":
             others.append(dict(log=str(other.path), mode="replay")
@@ -418,6 +426,8 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         if problem.commanded else None,
         candidates=table,
         relative_error=error,
+        per_signal=dict(fitted=_PerSignal(problem, E, V, fit_rows),
+                        heldout=_PerSignal(problem, E, V, heldout_rows)),
         inverse_relative_error=inverse_error,
         replay=None if replay is None else dict(
             kind=replay["kind"], compared=replay["compared"],

@@ -109,6 +109,11 @@ def test_two_effects_on_a_two_joint_arm(tmp_path):
         pytest.approx(0.8, rel=0.05)
     e = report["relative_error"]
     assert e["heldout_after"] * 3 <= e["heldout_before"]
+    # Per signal: RMS(measured − model) / RMS(measured), each joint on its own.
+    per_signal = report["per_signal"]["heldout"]
+    assert set(per_signal) == {"joint1/effort", "joint2/effort"}
+    for signal, errors in per_signal.items():
+        assert errors["after"] < errors["before"], signal
 
 
 def test_elasticity_of_a_geared_joint(tmp_path):
