@@ -106,6 +106,16 @@ class Effect:
             else "revolute"
         return {p.name: Unit(p.unit, joint_type) for p in self.parameters}
 
+    def Ridge(self) -> dict[str, float]:
+        """Linear parameters pulled towards 0 where the data barely sees them:
+        name → weight relative to the column's norm (default none)."""
+        return {}
+
+    def Physical(self, problem, values, rows=None) -> dict | None:
+        """`values` as a physical effect that predicts the same on the data
+        (default: as they are)."""
+        return values
+
     def Unresolved(self, problem, values) -> str | None:
         """Why `values` cannot be told from the log (a delay under one sample), or
         None (default)."""

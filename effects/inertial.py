@@ -1,4 +1,5 @@
-"""A payload nobody entered: a point mass on a body."""
+"""Mass-model errors: a payload nobody entered (a point mass on a body), and a
+body whose inertial parameters the URDF has wrong."""
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -40,3 +41,133 @@ class PayloadMass(Effect):
         body = parts.plant.GetBodyByName(self._body_name)
         return ContextSetter(parts.plant, lambda context, values: body.SetMass(
             context, max(values["mass"], 1e-9)))
+
+
+INERTIAL_NAMES = ("mass", "first_moment_x", "first_moment_y", "first_moment_z",
+                  "inertia_xx", "inertia_xy", "inertia_yy", "inertia_xz",
+                  "inertia_yz", "inertia_zz")
+RIDGE = 1e-4  # relative pull of each parameter towards the URDF's value
+UNSEEN = 1e-3  # singular value, of the largest, under which the motion sees nothing
+
+
+class InertialError(Effect):
+    """The URDF's mass model of a body is wrong: a change of its ten inertial
+    parameters (mass; first moment m·c; rotational inertia about the body frame's
+    origin), in the body's frame, linear in the joint torque regressor. What the
+    motion cannot see is held at the URDF's value (a ridge, `RIDGE`); a
+    correction that leaves the body physically impossible (its pseudo-inertia
+    not positive semidefinite: a negative mass, inertia breaking the triangle
+    inequalities) is not named (`Unresolved`)."""
+
+    name = "inertial_error"
+    stage = "load"
+    target_kind = "body"
+    parameters = tuple(
+        Parameter(n, "kg" if n == "mass" else "kg·m" if n.startswith("first")
+                  else "kg·m²", -np.inf, np.inf, linear=True) for n in INERTIAL_NAMES)
+    signature = "high_acceleration"
+    exposed_by = "acceleration"
+
+    @classmethod
+    def Targets(cls, problem):
+        return problem.model.JointBodies()
+
+    def Units(self, problem):
+        return {p.name: p.unit for p in self.parameters}
+
+    def Ridge(self):
+        return dict.fromkeys(INERTIAL_NAMES, RIDGE)
+
+    def _Joint(self, problem) -> int:
+        return problem.model.JointBodies().index(self.target)
+
+    def Columns(self, problem, values, motion):
+        j = self._Joint(problem)
+        return problem.model.Regressor(motion)[:, :, 10 * j:10 * j + 10]
+
+    def Unresolved(self, problem, values):
+        if self.Physical(problem, values) is None:
+            return (f"no physical {self.target} has the inertial parameters the "
+                    "motion shows")
+        return None
+
+    def Physical(self, problem, values, rows=None):
+        """`values` with what the motion cannot see (directions of the body's
+        regressor columns on `rows`, default the problem's, with singular values
+        under `UNSEEN` of the largest) moved as little as possible, relative to
+        the body's size, to make the corrected body physical (pseudo-inertia
+        positive semidefinite, SLSQP); None where no such body exists. What the
+        motion sees, and so the effort predicted, is unchanged."""
+        from scipy.optimize import minimize
+
+        nominal = problem.model.JointInertia(self.target)
+        change = np.array([values[n] for n in INERTIAL_NAMES])
+        rows = problem.rows if rows is None else rows
+        columns = self.Columns(problem, values, problem.Subset(rows))
+        _, singular, vt = np.linalg.svd(columns.reshape(-1, 10), full_matrices=False)
+        unseen = vt[singular < UNSEEN * singular[0]].T  # (10, k)
+        scale = _Scales(nominal)
+
+        def Lowest(z):
+            theta = nominal + change + (unseen @ z if unseen.size else 0.0)
+            return float(np.min(np.linalg.eigvalsh(PseudoInertia(theta))))
+
+        # A strictly physical body is asked for (margin) and one within round-off
+        # of the boundary accepted (floor), in units of the pseudo-inertia's size.
+        size = float(scale[-1])
+        floor, margin = -1e-6 * size, 1e-4 * size
+        if Lowest(np.zeros(unseen.shape[1])) >= floor:
+            return dict(values)
+        if not unseen.size:
+            return None
+        weights = (unseen / scale[:, None]).T @ (unseen / scale[:, None])
+        found = minimize(lambda z: float(z @ weights @ z), np.zeros(unseen.shape[1]),
+                         method="SLSQP", constraints=[dict(
+                             type="ineq", fun=lambda z: Lowest(z) - margin)],
+                         options=dict(maxiter=200, ftol=1e-12))
+        if Lowest(found.x) < floor:
+            return None
+        completed = change + unseen @ found.x
+        return {n: float(v) for n, v in zip(INERTIAL_NAMES, completed)}
+
+    def Insert(self, parts):
+        body = parts.plant.GetBodyByName(self.target)
+        plant = parts.plant
+
+        def Set(context, values):  # the URDF's inertia plus the change
+            nominal = body.default_spatial_inertia()
+            m = nominal.get_mass()
+            h = m * nominal.get_com()
+            G = nominal.CalcRotationalInertia().CopyToFullMatrix3()
+            d = np.array([values[n] for n in INERTIAL_NAMES])
+            dI = np.array([[d[4], d[5], d[7]], [d[5], d[6], d[8]], [d[7], d[8], d[9]]])
+            mass = max(m + d[0], 1e-9)
+            about_origin = (G + dI) / mass
+            body.SetSpatialInertiaInBodyFrame(context, SpatialInertia(
+                mass, (h + d[1:4]) / mass, UnitInertia(
+                    about_origin[0, 0], about_origin[1, 1], about_origin[2, 2],
+                    about_origin[0, 1], about_origin[0, 2], about_origin[1, 2])))
+        return ContextSetter(plant, Set)
+
+
+def _Scales(nominal) -> np.ndarray:
+    """Sizes of the ten parameters of a body (kg, kg·m, kg·m²), from its mass and
+    its extent (at least 5 cm)."""
+    mass = max(float(nominal[0]), 1e-3)
+    inertia = np.trace(PseudoInertia(nominal)[:3, :3])  # ½tr(I) per axis summed
+    length = max(np.sqrt(max(inertia, 0.0) / mass), 0.05)
+    return np.array([mass, *[mass * length] * 3, *[mass * length ** 2] * 6])
+
+
+def PseudoInertia(parameters) -> np.ndarray:
+    """The 4×4 pseudo-inertia [[½tr(I)·1 − I, h], [hᵀ, m]] of ten inertial
+    parameters (Wensing et al. 2017): positive semidefinite exactly when the
+    body is physical."""
+    m, h = parameters[0], np.asarray(parameters[1:4])
+    xx, xy, yy, xz, yz, zz = parameters[4:10]
+    inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    out = np.zeros((4, 4))
+    out[:3, :3] = 0.5 * np.trace(inertia) * np.eye(3) - inertia
+    out[:3, 3] = out[3, :3] = h
+    out[3, 3] = m
+    return out

@@ -147,9 +147,9 @@ def _Smoothed(v):
 class _Dynamics:
     """M(q) q̈ + h(q, v) = τ for a stand (link side), written out by hand."""
 
-    def __init__(self, stand: Stand, payload: float):
+    def __init__(self, stand: Stand, payload: float, links=None):
         self.stand = stand
-        links = list(stand.links)
+        links = list(links or stand.links)
         if payload:
             last = links[-1]
             mass = last.mass + payload
@@ -211,7 +211,10 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
     effects = {e.name: e for e in hidden}
     payload = effects["payload_mass"].parameters["mass"] if "payload_mass" in effects \
         else 0.0
-    true = _Dynamics(s, payload)
+    # A mass-model error: the true link has other mass, centre of mass, inertia.
+    wrong = {e.joint: e.parameters for e in hidden if e.name == "inertial_error"}
+    true = _Dynamics(s, payload, [replace(k, **wrong.get(j, {}))
+                                  for j, k in enumerate(s.links)])
     nominal = _Dynamics(s, 0.0)
     rotor = [k.rotor for k in s.links]
     two_inertia = {e.joint: e for e in hidden

@@ -103,22 +103,35 @@ def _Apply(problem, effects, values, rows):
 
 
 def _LinearBounds(problem, effects):
-    lower, upper = [], []
+    """(lower, upper, ridge) of the linear parameters, in order."""
+    lower, upper, ridge = [], [], []
     for effect in effects:
         bounds = effect.Bounds(problem)
+        weights = effect.Ridge()
         for name in effect.linear_names:
             lower.append(bounds[name][0])
             upper.append(bounds[name][1])
-    return np.array(lower), np.array(upper)
+            ridge.append(weights.get(name, 0.0))
+    return np.array(lower), np.array(upper), np.array(ridge)
 
 
-def _SolveLinear(target, phi, lower, upper):
+def _SolveLinear(target, phi, lower, upper, ridge=None):
+    """Bounded least squares; a parameter with a `ridge` weight r is pulled
+    towards 0 by an extra row √r·‖its column‖·β = 0 (a direction the data barely
+    sees stays where the model had it)."""
     if phi.shape[2] == 0:
         return np.zeros(0)
     A = phi.reshape(-1, phi.shape[2])
     b = target.ravel()
     norms = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
-    result = lsq_linear(A / norms, b, bounds=(lower * norms, upper * norms),
+    A = A / norms
+    if ridge is not None and np.any(ridge > 0):
+        pulled = np.flatnonzero(ridge > 0)
+        rows = np.zeros((len(pulled), A.shape[1]))
+        rows[np.arange(len(pulled)), pulled] = np.sqrt(ridge[pulled])
+        A = np.vstack([A, rows])
+        b = np.concatenate([b, np.zeros(len(pulled))])
+    result = lsq_linear(A, b, bounds=(lower * norms, upper * norms),
                         method="bvls" if A.shape[1] <= 30 else "trf")
     return result.x / norms
 
@@ -146,8 +159,8 @@ def _WithLinear(problem, effects, nonlinear, beta):
 def ProjectedFit(problem, effects, nonlinear, rows):
     """β for fixed θ on `rows`; returns (values with β, scaled residual)."""
     target, phi, _ = _Apply(problem, effects, nonlinear, rows)
-    lower, upper = _LinearBounds(problem, effects)
-    beta = _SolveLinear(target, phi, lower, upper)
+    lower, upper, ridge = _LinearBounds(problem, effects)
+    beta = _SolveLinear(target, phi, lower, upper, ridge)
     return _WithLinear(problem, effects, nonlinear, beta), _Residual(target, phi, beta)
 
 
@@ -277,10 +290,10 @@ def CrossValidated(problem, effects, nonlinear, rows, folds) -> tuple:
     """(held-out relative error over the folds, squared held-out residual per
     fold); `folds` are positions into `rows`, θ fixed, β refitted per fold."""
     sse, den = [], 0.0
-    lower, upper = _LinearBounds(problem, effects)
+    lower, upper, ridge = _LinearBounds(problem, effects)
     target, phi, measured = _Apply(problem, effects, nonlinear, rows)
     for train, test in folds:
-        beta = _SolveLinear(target[train], phi[train], lower, upper)
+        beta = _SolveLinear(target[train], phi[train], lower, upper, ridge)
         r = _Residual(target[test], phi[test], beta)
         sse.append(float(np.sum(r ** 2)))
         den += float(np.sum(measured[test] ** 2))

@@ -44,6 +44,7 @@ class InverseDynamicsModel:
         self.model, self.data = robot.model, robot.data
         self.joints, self.armature = robot.joints, robot.armature
         self._point_mass_models = {}
+        self._regressors = {}
 
     def _Rnea(self, model, data, motion: Motion) -> np.ndarray:
         out = np.empty_like(motion.q)
@@ -71,6 +72,38 @@ class InverseDynamicsModel:
         loaded, data = self._point_mass_models[body]
         return (self._Rnea(loaded, data, motion)
                 - self._Rnea(self.model, self.data, motion))
+
+    def Regressor(self, motion: Motion) -> np.ndarray:
+        """(N, n, 10·n) effort per unit of each joint body's ten inertial
+        parameters (pinocchio's joint torque regressor: mass, first moment,
+        rotational inertia about the joint frame's origin [xx, xy, yy, xz, yz,
+        zz], in the joint's frame; the rotor's armature is not among them).
+        The last few are kept (a fit calls it on the same rows many times)."""
+        key = hash((motion.q.tobytes(), motion.v.tobytes(), motion.a.tobytes()))
+        if key not in self._regressors:
+            out = np.empty((len(motion.q), self.model.nv, 10 * self.model.nv))
+            for i in range(len(out)):
+                out[i] = pin.computeJointTorqueRegressor(
+                    self.model, self.data, motion.q[i], motion.v[i], motion.a[i])
+            if len(self._regressors) >= 8:
+                self._regressors.pop(next(iter(self._regressors)))
+            self._regressors[key] = out
+        return self._regressors[key]
+
+    def JointBodies(self) -> list[str]:
+        """Per joint, the body it moves (the URDF's child link): the targets of
+        an inertial-parameter error."""
+        names = []
+        for j in range(1, self.model.njoints):
+            names.append(next(f.name for f in self.model.frames
+                              if f.type == pin.FrameType.BODY and f.parentJoint == j))
+        return names
+
+    def JointInertia(self, body: str) -> np.ndarray:
+        """The ten inertial parameters of `body`'s joint (all it carries), as
+        `Regressor` orders them."""
+        j = self.model.frames[self.model.getFrameId(body)].parentJoint
+        return self.model.inertias[j].toDynamicParameters()
 
     def LinkInertia(self, j: int, q=None) -> float:
         """The link-side inertia of joint j (no rotor), kg·m² or kg, at q (default

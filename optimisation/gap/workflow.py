@@ -381,6 +381,10 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
     structure, table, nominal_cv = selection.structure, selection.table, \
         selection.nominal_cv
     structure.improvements = selection.improvements
+    # What the data cannot see, completed so that every effect is physical (an
+    # inertial correction a body can have); the predictions are unchanged.
+    structure.values = [effect.Physical(problem, values, fit_rows) or values
+                        for effect, values in zip(structure.effects, structure.values)]
     inverse_error = _InverseErrors(problem, structure, fit_rows, heldout_rows)
     replay = None
     if settings.mode == "replay":

@@ -30,6 +30,15 @@ def _Uniform(rng, lo, hi, signed=False):
     return value * rng.choice([-1.0, 1.0]) if signed else value
 
 
+def _PointMassError(mass, x):
+    """The ten inertial parameters' change of a point mass at (x, 0, 0)."""
+    change = dict.fromkeys(("mass", "first_moment_x", "first_moment_y",
+                            "first_moment_z", "inertia_xx", "inertia_xy", "inertia_yy",
+                            "inertia_xz", "inertia_yz", "inertia_zz"), 0.0)
+    return change | dict(mass=mass, first_moment_x=mass * x, inertia_yy=mass * x ** 2,
+                         inertia_zz=mass * x ** 2)
+
+
 # name → (target, draw(rng) → parameters, relative tolerance per parameter,
 #         scenario change). Ranges: a small geared joint module (assets/test_stand).
 CASES = {
@@ -60,6 +69,12 @@ CASES = {
                           dict(limit=0.05), None),
     "payload_mass": ("tool", lambda r: dict(mass=_Uniform(r, 0.3, 1.5)),
                      dict(mass=0.05), None),
+    # The arm's mass model wrong by a point mass m at x along it (not at the
+    # tool, where a payload would sit): what the motion about the joint shows is
+    # the first moment m·x and the inertia m·x² about the axis.
+    "inertial_error": ("arm", lambda r: _PointMassError(_Uniform(r, 0.3, 0.6),
+                                                        _Uniform(r, 0.1, 0.25)),
+                       dict(first_moment_x=0.05, inertia_yy=0.10), None),
     "sensor_bias": (f"{JOINT}/position",
                     lambda r: dict(bias=_Uniform(r, 0.03, 0.08, True)),
                     dict(bias=0.10), None),
