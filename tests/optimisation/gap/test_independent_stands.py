@@ -157,3 +157,23 @@ def test_link_replay_crosses_the_gap_by_hand():
     np.testing.assert_allclose(v[101:111], 1.0)  # coasting
     np.testing.assert_allclose(v[111:], -1.0)
     np.testing.assert_allclose(q[111:], q_motor[111:] + half)
+
+
+def test_wrong_mass_model_is_named_and_physical(tmp_path):
+    """The true arm has 2.4 kg, its centre of mass at 0.17 m and 0.025 kg·m²
+    about it, where the URDF says 2 kg, 0.15 m and 0.02 kg·m²: the motion about
+    the joint shows the first moment (+0.108 kg·m) and the inertia about the axis
+    (+0.02936 kg·m²); what it cannot show is completed into a physical body."""
+    from drakeloop.effects.inertial import INERTIAL_NAMES, PseudoInertia
+    truth = dict(mass=2.4, com=0.17, inertia=0.025)
+    report = _Gap(tmp_path, "pendulum", [stands.Hidden("inertial_error", 0, truth)])
+    effect = report["effects"][0]
+    assert (effect["name"], effect["target"]) == ("inertial_error", "link1"), \
+        dut.FormatSummary(report)
+    change = {k: v["value"] for k, v in effect["parameters"].items()}
+    assert change["first_moment_x"] == pytest.approx(2.4 * 0.17 - 2.0 * 0.15, rel=0.02)
+    assert change["inertia_yy"] == pytest.approx(
+        0.025 + 2.4 * 0.17 ** 2 - 0.02 - 2.0 * 0.15 ** 2, rel=0.02)
+    nominal = np.array([2.0, 0.3, 0, 0, 1e-4, 0, 0.065, 0, 0, 0.065])
+    corrected = nominal + np.array([change[n] for n in INERTIAL_NAMES])
+    assert np.min(np.linalg.eigvalsh(PseudoInertia(corrected))) > -1e-6
