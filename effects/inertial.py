@@ -48,16 +48,21 @@ INERTIAL_NAMES = ("mass", "first_moment_x", "first_moment_y", "first_moment_z",
                   "inertia_yz", "inertia_zz")
 RIDGE = 1e-4  # relative pull of each parameter towards the URDF's value
 UNSEEN = 1e-3  # singular value, of the largest, under which the motion sees nothing
+KEPT = 0.8  # of the fitted effort change a physical body must keep to be named
 
 
 class InertialError(Effect):
     """The URDF's mass model of a body is wrong: a change of its ten inertial
     parameters (mass; first moment m·c; rotational inertia about the body frame's
     origin), in the body's frame, linear in the joint torque regressor. What the
-    motion cannot see is held at the URDF's value (a ridge, `RIDGE`); a
-    correction that leaves the body physically impossible (its pseudo-inertia
-    not positive semidefinite: a negative mass, inertia breaking the triangle
-    inequalities) is not named (`Unresolved`)."""
+    motion cannot see is held at the URDF's value (a ridge, `RIDGE`), then
+    completed so that the body is physical (`Physical`: its pseudo-inertia
+    positive semidefinite, so no negative mass, no inertia breaking the triangle
+    inequalities); a correction no physical body comes close to is not named
+    (`Unresolved`). Written here rather than taken from an identification
+    library: the fit is the gap workflow's own linear one, and the consistency a
+    small SLSQP on the 4×4 pseudo-inertia (no SDP solver among the
+    dependencies)."""
 
     name = "inertial_error"
     stage = "load"
@@ -86,18 +91,22 @@ class InertialError(Effect):
         return problem.model.Regressor(motion)[:, :, 10 * j:10 * j + 10]
 
     def Unresolved(self, problem, values):
-        if self.Physical(problem, values) is None:
-            return (f"no physical {self.target} has the inertial parameters the "
-                    "motion shows")
+        physical = self.Physical(problem, values)
+        if physical is None:
+            return (f"no physical {self.target} comes within {KEPT:.0%} of the "
+                    "effort change the motion shows")
         return None
 
     def Physical(self, problem, values, rows=None):
-        """`values` with what the motion cannot see (directions of the body's
+        """A physical body (pseudo-inertia positive semidefinite) for `values`:
+        first by moving what the motion cannot see (directions of the body's
         regressor columns on `rows`, default the problem's, with singular values
-        under `UNSEEN` of the largest) moved as little as possible, relative to
-        the body's size, to make the corrected body physical (pseudo-inertia
-        positive semidefinite, SLSQP); None where no such body exists. What the
-        motion sees, and so the effort predicted, is unchanged."""
+        under `UNSEEN` of the largest) as little as possible relative to the
+        body's size, which leaves the predicted effort unchanged; failing that,
+        the physical body whose effort on the data is closest to the fit's, if it
+        keeps `KEPT` of the effort change (the selection scored the unconstrained
+        fit; the reported errors are the physical body's). None otherwise. SLSQP
+        both times."""
         from scipy.optimize import minimize
 
         nominal = problem.model.JointInertia(self.target)
@@ -125,10 +134,29 @@ class InertialError(Effect):
                          method="SLSQP", constraints=[dict(
                              type="ineq", fun=lambda z: Lowest(z) - margin)],
                          options=dict(maxiter=200, ftol=1e-12))
-        if Lowest(found.x) < floor:
+        if Lowest(found.x) >= floor:
+            completed = change + unseen @ found.x
+            return {n: float(v) for n, v in zip(INERTIAL_NAMES, completed)}
+        # No completion of what the motion cannot see will do: the physical body
+        # whose effort on the data is closest to the fit's, if it keeps `KEPT`
+        # of the effort change the fit makes.
+        A = columns.reshape(-1, 10)
+        fitted = A @ change
+        start = change
+
+        def Cost(d):
+            return float(np.sum((A @ d - fitted) ** 2)
+                         + 1e-9 * np.sum(((d - change) / scale) ** 2))
+
+        found = minimize(Cost, start, method="SLSQP", constraints=[dict(
+            type="ineq", fun=lambda d: float(np.min(np.linalg.eigvalsh(
+                PseudoInertia(nominal + d)))) - margin)],
+            options=dict(maxiter=300, ftol=1e-14))
+        physical = float(np.min(np.linalg.eigvalsh(PseudoInertia(nominal + found.x))))
+        lost = np.linalg.norm(A @ found.x - fitted) / max(np.linalg.norm(fitted), 1e-300)
+        if physical < floor or lost > 1.0 - KEPT:
             return None
-        completed = change + unseen @ found.x
-        return {n: float(v) for n, v in zip(INERTIAL_NAMES, completed)}
+        return {n: float(v) for n, v in zip(INERTIAL_NAMES, found.x)}
 
     def Insert(self, parts):
         body = parts.plant.GetBodyByName(self.target)
