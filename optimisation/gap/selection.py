@@ -162,26 +162,28 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 scored.append((result, candidate))
                 warm[candidate.key] = {n: result.values[-1][n]
                                        for n in candidate.nonlinear_names}
-            scored = _Resolvable(problem, scored, table[-len(remaining):])
-            if not scored:
-                stopped = "no candidate the log can resolve"
-                break
-            best, best_effect = _Preferred(scored, settings.tie)
-
             def Improves(result, current=current):
                 gain = (current.cv_error - result.cv_error) / current.cv_error
                 return (gain >= settings.min_improvement
                         and current.cv_error - result.cv_error >= settings.min_absolute)
 
-            if not Improves(best):
+            # Only what would be named, or be a rival, is checked for resolvability.
+            scored = [(r, c) for r, c in scored if Improves(r)]
+            if not scored:
                 stopped = "no candidate cuts the held-out error enough"
                 break
+            scored = _Resolvable(problem, scored, table[-len(remaining):])
+            if not scored:
+                stopped = "no candidate that cuts the held-out error enough can be " \
+                          "resolved from the log"
+                break
+            best, best_effect = _Preferred(scored, settings.tie)
             if not Significant(current, best):
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
                            "significantly over the folds")
                 break
             rivals = _Rivals(problem, current, best,
-                             [(r, c) for r, c in scored if r is not best and Improves(r)])
+                             [(r, c) for r, c in scored if r is not best])
             if rivals:
                 ambiguous.append(dict(
                     round=round_index + 1, chosen=_Entry(best_effect, best),
