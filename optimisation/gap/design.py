@@ -119,6 +119,12 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
     return tuple(out)
 
 
+def _Given(limits) -> np.ndarray:
+    """Limits, with those a URDF leaves out (0 or infinite) as infinite."""
+    limits = np.asarray(limits, float)
+    return np.where((limits > 0) & np.isfinite(limits), limits, np.inf)
+
+
 def _Scaled(scenario, robot, model, frequencies):
     """The largest amplitudes (per joint) of a multisine with these tones that
     keep the reference within the position limits and its speed and nominal
@@ -136,14 +142,21 @@ def _Scaled(scenario, robot, model, frequencies):
     v = np.gradient(q, t, axis=0)
     a = np.gradient(v, t, axis=0)
     speed = np.max(np.abs(v), axis=0)
-    amplitude = np.minimum(room, MARGIN * robot.velocity_limit / speed)
-    limited = np.where(room <= MARGIN * robot.velocity_limit / speed, "position",
-                       "velocity")
+    # Where nothing limits a joint, the scenario's own amplitude stays.
+    room = _Given(room)
+    by_speed = MARGIN * _Given(robot.velocity_limit) / speed
+    amplitude = np.minimum(room, by_speed)
+    limited = np.where(room <= by_speed, "position", "velocity")
+    unlimited = ~np.isfinite(amplitude)
+    amplitude = np.where(unlimited, np.asarray(scenario.reference.amplitude, float),
+                         amplitude)
+    limited = np.where(unlimited, "the scenario (no limits given)", limited)
+    effort_limit = _Given(robot.effort_limit)
     for _ in range(30):
         effort = np.max(np.abs(model.Effort(Motion(offset + q * amplitude,
                                                    v * amplitude, a * amplitude))),
                         axis=0)
-        over = effort > MARGIN * robot.effort_limit
+        over = effort > MARGIN * effort_limit
         if not np.any(over):
             break
         amplitude = np.where(over, 0.85 * amplitude, amplitude)
