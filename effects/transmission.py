@@ -176,26 +176,33 @@ def ReplayLink(q_motor, v_motor, link_torque, rest, inertia, width, h):
     (`link_torque`, at the motor's motion) would have them pull; the free link
     moves on its load (`rest`: what it needs besides its inertia) until the
     twist reaches either side of the gap, where it takes the motor's velocity
-    (a plastic impact). Plain Python: the replay is sequential, about 15 ms per
-    20 000 samples."""
+    (a plastic impact). Contact runs are vectorised, the free flights a plain
+    Python loop (sequential, and short)."""
     half = 0.5 * width
+    n = len(q_motor)
     side = 1.0 if link_torque[0] >= 0 else -1.0
-    free = False
-    q, v = float(q_motor[0]) - side * half, float(v_motor[0])
-    qs = np.empty(len(q_motor))
-    vs = np.empty(len(q_motor))
-    for i, (qm, vm, needed, load) in enumerate(zip(
-            q_motor.tolist(), v_motor.tolist(), link_torque.tolist(), rest.tolist())):
-        if free:
-            v -= load / inertia * h
+    qs = np.empty(n)
+    vs = np.empty(n)
+    qm, vm, load = q_motor.tolist(), v_motor.tolist(), rest.tolist()
+    i = 0
+    while i < n:
+        # In contact from sample i until the torque the link needs would pull.
+        parting = np.flatnonzero(link_torque[i:] * side < 0.0)
+        j = i + int(parting[0]) if len(parting) else n - 1
+        qs[i:j + 1] = q_motor[i:j + 1] - side * half
+        vs[i:j + 1] = v_motor[i:j + 1]
+        if not len(parting):
+            break
+        q, v = float(qs[j]), float(vs[j])
+        # Free from j + 1 until the twist reaches a side while closing on it.
+        i = j + 1
+        while i < n:
+            v -= load[i] / inertia * h
             q += v * h
-            twist = qm - q
-            # Contact where the twist reaches a side while still closing on it.
-            if abs(twist) >= half and (vm - v) * twist > 0.0:
+            twist = qm[i] - q
+            if abs(twist) >= half and (vm[i] - v) * twist > 0.0:
                 side = 1.0 if twist > 0 else -1.0
-                free = False
-        if not free:
-            q, v = qm - side * half, vm
-            free = needed * side < 0.0
-        qs[i], vs[i] = q, v
+                break
+            qs[i], vs[i] = q, v
+            i += 1
     return qs, vs

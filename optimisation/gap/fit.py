@@ -74,12 +74,14 @@ def _Apply(problem, effects, values, rows):
         for effect, v in commands:
             if effect.acts_on == "held":
                 commanded = effect.Command(problem, v, commanded)
-        commanded = problem.Align(commanded)
+        commanded = problem.Align(commanded, changed)
         for effect, v in commands:
             if effect.acts_on == "aligned":
                 commanded = effect.Command(problem, v, commanded)
-        measured = measured.copy()
-        measured[:, changed] = problem.Smooth(commanded[:, changed])
+        measured_rows = measured[rows].copy()
+        measured_rows[:, changed] = problem.Smooth(commanded[:, changed])[rows]
+    else:
+        measured_rows = measured[rows]
     columns = []
     for effect, v in zip(effects, values):
         if not effect.linear_names:
@@ -89,12 +91,12 @@ def _Apply(problem, effects, values, rows):
             # friction's sign, a Stribeck peak a few samples wide) is low-passed
             # like the measured effort it is compared with, so it is computed at
             # every sample, filtered, then sampled at the rows.
-            columns.append(problem.Smooth(effect.Columns(problem, v, motion))[rows])
+            columns.append(problem.SmoothedColumn(effect, v, motion, rows, moved))
         else:
             columns.append(effect.Columns(problem, v, sub))
     c = problem.compared
     scale = problem.spread[c]
-    target = (measured[rows][:, c] - model[:, c]) / scale
+    target = (measured_rows[:, c] - model[:, c]) / scale
     if columns:
         phi = np.concatenate(columns, axis=2)[:, c, :] / scale[None, :, None]
     else:

@@ -10,6 +10,7 @@ accelerations from the log or from zero-phase filtering and differentiation), th
 measured effort, which joints are compared, and the rows the fit uses.
 """
 
+import functools
 from pathlib import Path
 from typing import NamedTuple
 
@@ -121,13 +122,17 @@ class InverseDynamicsModel:
         return names
 
 
+@functools.lru_cache(maxsize=16)
+def _Butterworth(order: int, normalised_cutoff: float) -> np.ndarray:
+    return butter(order, normalised_cutoff, output="sos")
+
+
 def ZeroPhaseLowPass(x: np.ndarray, cutoff: float, h: float, order: int = 4):
     """Butterworth low-pass run forwards and backwards (no phase lag), along axis 0."""
     nyquist = 0.5 / h
     if cutoff >= nyquist:
         return np.array(x, float)
-    sos = butter(order, cutoff / nyquist, output="sos")
-    return sosfiltfilt(sos, x, axis=0)
+    return sosfiltfilt(_Butterworth(order, cutoff / nyquist), x, axis=0)
 
 
 TIMINGS = ("held", "preceding", "sample")
@@ -204,6 +209,7 @@ class InverseProblem:
         self.spread = np.maximum(np.std(self.effort[rows], axis=0), 1e-9)
         self.noise_floor = self._NoiseFloor()
         self._base = np.full(effort.shape, np.nan)
+        self._smoothed = {}
         self._link = None
 
     def _NoiseFloor(self) -> np.ndarray:
@@ -258,14 +264,33 @@ class InverseProblem:
         would blur a Stribeck peak)."""
         return np.tanh(v / (0.001 * self.speed_scale[j]))
 
-    def Align(self, effort: np.ndarray) -> np.ndarray:
+    def Align(self, effort: np.ndarray, joints=None) -> np.ndarray:
         """(N, n) `effort` as the motion sees it at the stamps (`AlignedEffort` per
-        joint and log)."""
-        out = np.empty_like(effort, dtype=float)
+        joint and log); only `joints` (indices, default all) are aligned, the
+        others are returned as given."""
+        out = np.array(effort, dtype=float)
         for a, b in self.segments:
-            for j, timing in enumerate(self.timing):
-                out[a:b, j] = AlignedEffort(effort[a:b, j], timing)
+            for j in range(effort.shape[1]) if joints is None else joints:
+                out[a:b, j] = AlignedEffort(effort[a:b, j], self.timing[j])
         return out
+
+    def SmoothedColumn(self, effect, values, motion, rows, moved) -> np.ndarray:
+        """(R, n, k) the load columns of a one-joint effect computed at every
+        sample, low-passed like the effort, at `rows`; cached for the problem's
+        own motion (`moved` False) and the effect's nonlinear values."""
+        key = (effect.key, tuple(sorted((n, float(values[n]))
+                                        for n in effect.nonlinear_names)))
+        full = None if moved else self._smoothed.get(key)
+        if full is None:
+            j = effect.JointIndex(self)
+            columns = effect.Columns(self, values, motion)
+            full = np.zeros_like(columns)
+            full[:, j, :] = self.Smooth(columns[:, j, :])
+            if not moved:
+                if len(self._smoothed) >= 64:
+                    self._smoothed.pop(next(iter(self._smoothed)))
+                self._smoothed[key] = full
+        return full[rows]
 
     def Smooth(self, x: np.ndarray) -> np.ndarray:
         """The zero-phase low-pass of the positions, applied log by log."""
