@@ -63,9 +63,6 @@ def Register(verbs):
                                            "policy.onnx in its folder")
     export.add_argument("--policy", required=True, type=Path,
                         help="a folder written by 'crawler train'")
-    export.add_argument("--trust-pickle", action="store_true",
-                        help="read a policy folder that has only SB3's zips (pickle: "
-                             "it can run code; only for folders you trust)")
     export.set_defaults(run=_Export)
 
     reward = sub.add_parser("reward", help="the deterministic mean reward of each "
@@ -79,9 +76,6 @@ def Register(verbs):
     reward.add_argument("--threshold", type=float, default=0.9,
                         help="report the first checkpoint at this mean reward")
     AddOutput(reward, file=True, help=".csv")
-    reward.add_argument("--trust-pickle", action="store_true",
-                        help="read a policy folder that has only SB3's zips (pickle: "
-                             "it can run code; only for folders you trust)")
     reward.set_defaults(run=_Reward)
 
     evaluate = sub.add_parser("eval", help="RMSE over a grid of commands")
@@ -101,9 +95,6 @@ def Register(verbs):
     evaluate.add_argument("--against", type=Path,
                           help="another eval's folder: comparison.png on shared scales")
     AddOutput(evaluate)
-    evaluate.add_argument("--trust-pickle", action="store_true",
-                        help="read a policy folder that has only SB3's zips (pickle: "
-                             "it can run code; only for folders you trust)")
     evaluate.set_defaults(run=_Evaluate)
 
 
@@ -141,7 +132,7 @@ def _Log(args) -> int:
 
 def _Export(args) -> int:
     from drakeloop.learning.crawler.export import ExportOnnx
-    print(f"wrote {ExportOnnx(args.policy, trust_pickle=args.trust_pickle).resolve()}")
+    print(f"wrote {ExportOnnx(args.policy).resolve()}")
     return 0
 
 
@@ -157,8 +148,7 @@ def _Reward(args) -> int:
             bar.total = total
             bar.update(done - bar.n)
         table = RewardOverTraining(args.policy, args.env, steps=args.steps,
-                                   seed=args.seed, progress=Progress,
-                                   trust_pickle=args.trust_pickle)
+                                   seed=args.seed, progress=Progress)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out, index=False)
     print(table.to_string(index=False))
@@ -178,7 +168,7 @@ def _Evaluate(args) -> int:
     other = None
     if args.against is not None:
         other = json.loads((args.against / "evaluation.json").read_text())
-    policy = Policy(args.policy, args.checkpoint, trust_pickle=args.trust_pickle)
+    policy = Policy(args.policy, args.checkpoint)
     CheckOutput(args.out, force=args.force)
     with ProgressBar(total=args.grid ** 2, desc="commands", unit="pair") as bar:
         result = EvaluateGrid(policy, args.env, grid=args.grid, settle=args.settle,

@@ -28,8 +28,7 @@ def MeanReward(policy: Policy, variant: str, *, steps=10_000, seed=0) -> float:
     return total / steps
 
 
-def RewardOverTraining(source, variant: str, *, steps=10_000, seed=0, progress=None,
-                       trust_pickle=False):
+def RewardOverTraining(source, variant: str, *, steps=10_000, seed=0, progress=None):
     """A table (steps, wall_s, mean_reward) of `MeanReward` for each checkpoint
     of a trained folder and its final policy, each with the training's steps
     and wall time at it (`training.csv`'s first rollout to end there or
@@ -42,7 +41,7 @@ def RewardOverTraining(source, variant: str, *, steps=10_000, seed=0, progress=N
     points = [(n, n) for n in points if n < final] + [(final, None)]
     rows = []
     for i, (n, checkpoint) in enumerate(points):
-        reward = MeanReward(Policy(source, checkpoint, trust_pickle=trust_pickle),
+        reward = MeanReward(Policy(source, checkpoint),
                             variant, steps=steps, seed=seed)
         later = training[training["steps"] >= n]
         wall = later["wall_s"].iloc[0] if len(later) else training["wall_s"].iloc[-1]

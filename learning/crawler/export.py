@@ -5,7 +5,7 @@ from pathlib import Path
 from drakeloop.learning.crawler.weights import POLICY_WEIGHTS, LoadPolicy
 
 
-def ExportOnnx(source, path=None, *, trust_pickle=False) -> Path:
+def ExportOnnx(source, path=None) -> Path:
     """Writes the deterministic actor of a trained policy folder (read from its
     weights, `weights.LoadPolicy`) or of a PPO model as ONNX: observation
     (batch, 4; a residual's 6, with r) float32 → the action mean (batch, 2),
@@ -16,8 +16,7 @@ def ExportOnnx(source, path=None, *, trust_pickle=False) -> Path:
     if hasattr(source, "policy"):
         policy = source.policy
     else:
-        policy, _ = LoadPolicy(Path(source), Path(source) / POLICY_WEIGHTS,
-                               trust_pickle=trust_pickle)
+        policy, _ = LoadPolicy(Path(source), Path(source) / POLICY_WEIGHTS)
     if path is None:
         path = Path(source) / "policy.onnx"
     actor = torch.nn.Sequential(policy.features_extractor, policy.mlp_extractor.policy_net,

@@ -15,10 +15,9 @@ class Policy:
     in [−1, 1]. A residual policy keeps its correction r between calls: `reset`
     it when the environment is reset. `checkpoint`: the steps of one of the
     folder's checkpoints, to act with instead of its final policy. Weights are
-    read without pickle (`weights.LoadPolicy`); `trust_pickle` allows a folder
-    that has only SB3's zips."""
+    read without pickle (`weights.LoadPolicy`)."""
 
-    def __init__(self, source, checkpoint: int | None = None, *, trust_pickle=False):
+    def __init__(self, source, checkpoint: int | None = None):
         self.residual, self.variant = False, None  # variant: trained on
         self._model, self._correction = None, np.zeros(2)
         if str(source) != "ivk":
@@ -27,12 +26,11 @@ class Policy:
             weights = Path(source) / POLICY_WEIGHTS
             if checkpoint is not None:
                 weights = Path(source) / "checkpoints" / f"ppo_{checkpoint}_steps.pt"
-                if not weights.is_file() and not trust_pickle:
+                if not weights.is_file():
                     raise FileNotFoundError(
                         f"{weights} does not exist; the checkpoints are "
                         f"{[CheckpointSteps(p) for p in Checkpoints(Path(source))]}")
-            self._model, meta = LoadPolicy(Path(source), weights,
-                                            trust_pickle=trust_pickle)
+            self._model, meta = LoadPolicy(Path(source), weights)
             self.residual, self.variant = bool(meta["residual"]), meta.get("variant")
         elif checkpoint is not None:
             raise InputError("a checkpoint of 'ivk': it has none")

@@ -2,7 +2,7 @@
 export and resuming read. Weights are read with `torch.load(weights_only=True)`,
 so no code in a file runs; Stable-Baselines3's own zips (`policy.zip`, the
 checkpoints' `.zip`), which unpickle on load, are written beside them for SB3
-users and read only on an explicit `trust_pickle`.
+users and never read by drakeloop.
 
 Files of a training folder: `run.json` (the run's settings), `policy.pt` (the
 final policy's state dict), `checkpoints/ppo_<steps>_steps.pt` (the policy's and
@@ -11,7 +11,6 @@ the optimizer's state dicts and the step count), `policy.json` (what was trained
 
 import json
 import os
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -74,10 +73,9 @@ def ReadWeights(path: Path) -> dict:
                          f"{str(e).splitlines()[0]}") from None
 
 
-def LoadPolicy(folder: Path, weights: Path, *, trust_pickle=False):
+def LoadPolicy(folder: Path, weights: Path):
     """(the policy, its policy.json) of a trained folder, from `weights` (a
-    `.pt` of the folder); with `trust_pickle`, a folder without weights files is
-    read from its SB3 zip instead, with a warning."""
+    `.pt` of the folder)."""
     meta_file = Path(folder) / "policy.json"
     if not meta_file.is_file():
         raise FileNotFoundError(f"{meta_file} does not exist: not a policy trained "
@@ -88,16 +86,11 @@ def LoadPolicy(folder: Path, weights: Path, *, trust_pickle=False):
         net_arch = [int(n) for n in meta.get("net_arch", NET_ARCH)]
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
         raise InputError(f"{meta_file}: not a policy's metadata ({e})") from None
-    if not weights.is_file() and trust_pickle:
-        from stable_baselines3 import PPO
-        print(f"drakeloop: warning: reading {weights.with_suffix('.zip')} with "
-              "pickle (--trust-pickle): it can run any code it holds",
-              file=sys.stderr)
-        return PPO.load(weights.with_suffix(".zip"), device="cpu").policy, meta
     if not weights.is_file():
-        raise InputError(f"{weights} does not exist; a folder trained before weights "
-                         "files were written has only SB3's zip, which is read with "
-                         "pickle: pass --trust-pickle if you trust its author")
+        raise InputError(f"{weights} does not exist; SB3's zips are never read (they "
+                         "unpickle, and a pickle can run any code it holds): a folder "
+                         "trained before weights files were written must be trained "
+                         "again")
     state = ReadWeights(weights)
     policy = MakePolicy(residual, net_arch)
     try:

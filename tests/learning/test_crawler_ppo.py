@@ -1,10 +1,13 @@
 """Crawler PPO: the residual action, resumable training, the learning rate
 schedule, the mean reward over training, the grid evaluation."""
 
+import io
 import json
+import zipfile
 
 import numpy as np
 import pytest
+import torch
 
 from drakeloop.cli import main
 from drakeloop.learning.crawler.checkpoints import StepsToReward
@@ -13,6 +16,7 @@ from drakeloop.learning.crawler.evaluation import MeanReward
 from drakeloop.learning.crawler.policy import Policy
 from drakeloop.learning.crawler.residual import ResidualIvk
 from drakeloop.learning.crawler.train import Train
+from drakeloop.learning.crawler.weights import ReadWeights
 from drakeloop.systems.controllers.residual_step import (
     RESIDUAL_INCREMENT,
     RESIDUAL_SCALE,
@@ -96,17 +100,19 @@ def test_training_resumes_from_its_checkpoint(tmp_path, capsys):
 
 def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
     """Four 512-step rollouts, each update at 1e-3 × the fraction of the run
-    still to go after it; a checkpoint holds the rate of the update before it."""
-    from stable_baselines3 import PPO
+    still to go after it; a checkpoint holds the rate of the update before it.
+    The final rate is read from SB3's zip, from its tensors-only optimizer
+    file (never its pickled `data`)."""
     Train("ideal", tmp_path, 2048, checkpoint_every=512)
     assert json.loads((tmp_path / "policy.json").read_text())["learning_rate"] == "linear"
 
-    def Rate(file):
-        return PPO.load(file, device="cpu").policy.optimizer.param_groups[0]["lr"]
-    rates = [Rate(tmp_path / "checkpoints" / f"ppo_{n}_steps.zip")
-             for n in (512, 1024, 1536, 2048)]
+    rates = [ReadWeights(tmp_path / "checkpoints" / f"ppo_{n}_steps.pt")
+             ["optimizer"]["param_groups"][0]["lr"] for n in (512, 1024, 1536, 2048)]
     np.testing.assert_allclose(rates, [1e-3, 7.5e-4, 5e-4, 2.5e-4], rtol=1e-12)
-    assert Rate(tmp_path / "policy.zip") == 0.0
+    with zipfile.ZipFile(tmp_path / "policy.zip") as archive:
+        final = torch.load(io.BytesIO(archive.read("policy.optimizer.pth")),
+                           map_location="cpu", weights_only=True)
+    assert final["param_groups"][0]["lr"] == 0.0
 
 
 class _Still:

@@ -43,17 +43,17 @@ def test_a_pickled_weights_file_is_refused_and_its_payload_never_runs(tmp_path):
     assert not marker.exists()
 
 
-def test_an_sb3_zip_is_not_read_without_trust_pickle(tmp_path, capsys):
+def test_an_sb3_zip_is_never_read(tmp_path, capsys):
     folder, marker = _Folder(tmp_path), tmp_path / "ran"
     payload = io.BytesIO()
     torch.save(_Payload(marker), payload)  # a pickle, as SB3's zips hold them
     with zipfile.ZipFile(folder / "policy.zip", "w") as archive:
         archive.writestr("data", payload.getvalue())
-    with pytest.raises(InputError, match="--trust-pickle"):
+    with pytest.raises(InputError, match="SB3's zips are never read"):
         Policy(folder)
     assert main(["crawler", "eval", "--policy", str(folder), "--grid", "1",
                  "--out", str(tmp_path / "eval")]) == 2
-    assert "--trust-pickle" in capsys.readouterr().err
+    assert "policy.pt does not exist" in capsys.readouterr().err
     assert not marker.exists() and not (tmp_path / "eval").exists()
 
 
