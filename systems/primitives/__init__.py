@@ -1,0 +1,1 @@
+"""Movement primitives: dynamic movement primitives and their Drake sources."""
