@@ -102,8 +102,7 @@ def RhythmicDmpSource_(T):
             phi, y, z, f, r = self._Split(context)
             frequency, amplitude = self._Commands(context)
             g = self._dmp.gains
-            psi = np.array([np.exp(self._concentration * (np.cos(phi - c) - 1.0))
-                            for c in self._centers])
+            psi = _VonMises(phi, self._centers, self._concentration)
             target = self._dmp.anchor + r * (self._dmp.weights @ psi) / psi.sum()
             rate = 2 * np.pi * f
             return (rate, rate * z, rate * g.alpha_z * (g.beta_z * (target - y) - z),
@@ -130,6 +129,13 @@ def RhythmicDmpSource_(T):
             output.SetFromVector([np.fmod(self._Split(context)[0], 2 * np.pi)])
 
     return Impl
+
+
+def _VonMises(phi, centers, h):
+    """ψᵢ(φ) (m,), for float or AutoDiffXd φ."""
+    if isinstance(phi, float):
+        return np.exp(h * (np.cos(phi - centers) - 1.0))
+    return np.array([np.exp(h * (np.cos(phi - c) - 1.0)) for c in centers])
 
 
 RhythmicDmpSource = RhythmicDmpSource_[None]
