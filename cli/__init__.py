@@ -18,6 +18,7 @@ from drakeloop.cli import (
     compare,
     crawler,
     demo,
+    dmp,
     experiment,
     gap,
     gap_design,
@@ -25,7 +26,8 @@ from drakeloop.cli import (
     tune,
 )
 
-VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment)
+VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment,
+         dmp)
 
 
 def Parser() -> argparse.ArgumentParser:

@@ -83,6 +83,20 @@ def _Model(folder):
     ).Save(folder)
 
 
+def _Primitives(tmp):
+    """dmp_good/, dmp_nan/ (a NaN weight) and dmp_text/ (not JSON)."""
+    from drakeloop.systems.primitives.discrete_dmp import Imitate
+    t = np.arange(0.0, 1.0, 0.01)
+    data = Imitate(t, t ** 2 * (3 - 2 * t), 5).ToJson() | dict(
+        signals=["stand_joint/position"], units=["rad"])
+    for name in ("dmp_good", "dmp_nan", "dmp_text"):
+        (tmp / name).mkdir()
+    (tmp / "dmp_good" / "dmp.json").write_text(json.dumps(data))
+    data["weights"][0][2] = float("nan")
+    (tmp / "dmp_nan" / "dmp.json").write_text(json.dumps(data))
+    (tmp / "dmp_text" / "dmp.json").write_text("weights: 1, 2\n")
+
+
 def _BadModel(tmp, name, change):
     folder = tmp / name
     _Model(folder)
@@ -175,6 +189,7 @@ def inputs(tmp_path_factory):
     (tmp / "other" / "trials.jsonl").write_text("")
     (tmp / "other" / "run.json").write_text(json.dumps(dict(controller="qp")))
     (tmp / "no_policy").mkdir()
+    _Primitives(tmp)
     (tmp / "untrained").mkdir()
     (tmp / "untrained" / "policy.json").write_text(json.dumps(dict(residual=False)))
     return files
@@ -338,11 +353,32 @@ CASES = [
     (["crawler", "reward", "--policy", "{tmp}/untrained"], "no training.csv in it"),
     (["crawler", "export", "--policy", "{tmp}/no_policy"], "policy.json does not exist"),
     (["crawler", "export", "--policy", "{tmp}/untrained"],
-     "policy.pt does not exist; a folder trained before"),
+     "policy.pt does not exist; SB3's zips are never read"),
     (["crawler", "log", "--out", "{existing}"], "not overwriting it"),
     (["crawler", "log", "--duration", "0"], "argument --duration"),
     (["crawler", "train", "--steps", "0"], "argument --steps: must be >= 1"),
     (["crawler", "train", "--steps", "10", "--workers", "0"], "argument --workers"),
+    # dmp: demonstrations, primitive files, goals and spans
+    (["dmp", "fit", "--log", "{tmp}/missing.csv"], "log not found"),
+    (["dmp", "fit", "--log", "{log}", "--signals", "stand_joint/positon"],
+     "did you mean 'stand_joint/position'?"),
+    (["dmp", "fit", "--log", "{log}", "--weights", "1"], "--weights must be at least 2"),
+    (["dmp", "fit", "--log", "{log}", "--weights", "0"], "argument --weights"),
+    (["dmp", "fit", "--log", "{log}", "--method", "gpr"], "argument --method"),
+    (["dmp", "fit", "--log", "{log}", "--out", "{full}"], "is not empty"),
+    (["dmp", "fit", "--log", "{tmp}/words.csv"], "row 2: 'lots' is not a number"),
+    (["dmp", "rollout", "--dmp", "{tmp}/no_policy"], "dmp.json does not exist"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_nan"], "dmp.json: weights must be finite"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_text"], "dmp.json: not JSON"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--goal", "1,2"],
+     "--goal needs 1 comma-separated numbers"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--goal", "nan"],
+     "--goal 'nan' must be finite"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--goal", "far"],
+     "--goal 'far' is not a number"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--tau", "0"], "argument --tau"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--span", "1e9"], "10 million"),
+    (["dmp", "rollout", "--dmp", "{tmp}/dmp_good", "--out", "{file}"], "is a file"),
     # demo, experiment and compare
     (["demo", "gap", "--workers", "0"], "argument --workers: must be >= 1"),
     (["demo", "gap", "--out", "{full}"], "is not empty"),
@@ -409,5 +445,5 @@ def test_the_matrix_covers_every_verb():
             "actuator-net collect",
             "actuator-net train", "actuator-net eval", "actuator-net fidelity",
             "crawler eval", "crawler reward", "crawler export", "crawler log",
-            "crawler train"} <= verbs
+            "crawler train", "dmp"} <= verbs
     assert len(CASES) >= 80

@@ -1,0 +1,1 @@
+"""drakeloop.learning.primitives: movement primitives fitted to demonstrations and improved by trial."""

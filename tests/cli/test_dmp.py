@@ -1,0 +1,44 @@
+"""`drakeloop dmp fit` and `rollout` as a user runs them: a logged demonstration
+is imitated, and rolled out to a new goal and duration as a log."""
+
+import json
+
+import numpy as np
+import pandas as pd
+
+from drakeloop.cli import main
+from drakeloop.logs import ColumnSpec, ReadLog, WriteLog
+
+
+def _Demonstration(path):
+    t = np.arange(0.0, 1.5005, 0.001)
+    s = t / 1.5
+    jerk = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    WriteLog(pd.DataFrame(dict(t=t, a=0.2 + 0.8 * jerk, b=-1.0 + 0.3 * jerk,
+                               u=np.cos(t))), path,
+             dict(a=ColumnSpec("shoulder/position", "rad", "measurement"),
+                  b=ColumnSpec("elbow/position", "rad", "measurement"),
+                  u=ColumnSpec("shoulder/effort", "N·m", "input")))
+    return t, jerk
+
+
+def test_a_logged_motion_is_imitated_and_rolled_out_to_a_new_goal(tmp_path, capsys):
+    t, jerk = _Demonstration(tmp_path / "demo.csv")
+    before = (tmp_path / "demo.csv").read_bytes()
+    assert main(["dmp", "fit", "--log", str(tmp_path / "demo.csv"), "--weights", "25",
+                 "--out", str(tmp_path / "fit")]) == 0
+    fit = json.loads((tmp_path / "fit" / "fit.json").read_text())
+    assert fit["signals"] == ["shoulder/position", "elbow/position"]  # not the effort
+    assert max(fit["rmse"].values()) < 1e-3
+    assert (tmp_path / "demo.csv").read_bytes() == before
+    assert main(["dmp", "rollout", "--dmp", str(tmp_path / "fit"), "--goal", "1.2,-0.1",
+                 "--tau", "3", "--out", str(tmp_path / "roll")]) == 0
+    log = ReadLog(tmp_path / "roll" / "rollout.csv")
+    position = log.Signal("shoulder/position_reference")
+    # Twice as slow, scaled to the new amplitudes: 1.0 and 0.9 rad instead of 0.8 and 0.3.
+    np.testing.assert_allclose(position[::2], 0.2 + 1.0 * jerk, atol=2e-3)
+    np.testing.assert_allclose(log.Signal("elbow/position_reference")[::2],
+                               -1.0 + 0.9 * jerk, atol=2e-3)
+    assert log.columns[log.Column("shoulder/velocity_reference")].unit == "rad/s"
+    assert (tmp_path / "roll" / "rollout.png").stat().st_size > 10_000
+    assert "shoulder/position: reproduction RMSE" in capsys.readouterr().out
