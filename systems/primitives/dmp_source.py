@@ -52,6 +52,8 @@ def DmpSource_(T):
             self._start_index = self.DeclareNumericParameter(BasicVector_[T](dmp.start))
             self._duration_index = self.DeclareNumericParameter(
                 BasicVector_[T]([dmp.duration]))
+            self._weights_index = self.DeclareNumericParameter(
+                BasicVector_[T](dmp.weights.ravel()))
             self.DeclareContinuousState(
                 BasicVector_[T](np.concatenate([[1.0], dmp.start, np.zeros(n)])))
             self.DeclareVectorOutputPort("desired_position", n, self._CalcPosition,
@@ -73,6 +75,11 @@ def DmpSource_(T):
             n = self._dmp.num_dofs
             context.get_mutable_numeric_parameter(self._start_index).SetFromVector(start)
             context.SetContinuousState(np.concatenate([[1.0], start, np.zeros(n)]))
+
+        def SetWeights(self, context, weights):
+            """weights: (n, m) as the primitive's."""
+            context.get_mutable_numeric_parameter(self._weights_index).SetFromVector(
+                np.asarray(weights).ravel())
 
         def SetDuration(self, context, duration):
             context.get_mutable_numeric_parameter(self._duration_index).SetFromVector(
@@ -101,7 +108,9 @@ def DmpSource_(T):
             basis = _Basis(x, self._centers, self._widths)
             scale = np.where(self._dmp.flat, 1.0, (goal - start) / np.where(
                 self._dmp.flat, 1.0, self._dmp.demonstrated_amplitude))
-            target = goal - (goal - start) * x + scale * (self._dmp.weights @ basis)
+            weights = context.get_numeric_parameter(self._weights_index).CopyToVector()
+            forcing = weights.reshape(self._dmp.weights.shape) @ basis
+            target = goal - (goal - start) * x + scale * forcing
             zdot = gains.alpha_z * (gains.beta_z * (target - y) - z) / tau
             return -gains.alpha_x * x / tau, z / tau, zdot
 
