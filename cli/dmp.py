@@ -5,8 +5,18 @@ task (`learning.primitives`)."""
 import math
 from pathlib import Path
 
-from drakeloop.cli._common import AddOutput, CheckOutput, CommaList, PositiveFloat, PositiveInt
+from drakeloop.cli import _scenario_options
+from drakeloop.cli._common import (
+    AddOutput,
+    CheckOutput,
+    CommaList,
+    PositiveFloat,
+    PositiveInt,
+    ProgressBar,
+)
 from drakeloop.errors import InputError
+
+TASKS = {"strike": "arm6_strike"}  # task → its default scenario
 
 
 def Register(verbs):
@@ -43,6 +53,30 @@ def Register(verbs):
                          help="sample period of the log in s (default 0.001)")
     AddOutput(rollout)
     rollout.set_defaults(run=_Rollout)
+
+    improve = sub.add_parser("improve", help="improve an imitated primitive on a task "
+                                             "by trial (resumable)")
+    improve.add_argument("--task", required=True, choices=sorted(TASKS),
+                         help="strike: arm6 strikes a ball to land on a target")
+    improve.add_argument("--scenario", help="the task's scenario (default "
+                                            "arm6_strike for strike)")
+    _scenario_options.Add(improve)
+    improve.add_argument("--budget", type=PositiveInt, default=50,
+                         help="rollouts (default 50; the demonstration's own is extra)")
+    improve.add_argument("--method", choices=("pibb", "bo", "cmaes"), default="pibb",
+                         help="PI^BB (default), BoTorch proposals, or CMA-ES (needs "
+                              "the benchmarks extra)")
+    improve.add_argument("--batch", type=PositiveInt, default=10,
+                         help="rollouts per update (default 10)")
+    improve.add_argument("--seed", type=int, default=0, help="of the search")
+    improve.add_argument("--workers", type=PositiveInt, default=1,
+                         help="rollouts run at once, one process each")
+    improve.add_argument("--no-recording", action="store_true",
+                         help="skip best_strike.html (a Meshcat recording)")
+    improve.add_argument("--resume", action="store_true",
+                         help="continue the run in --out (its rollouts are kept)")
+    AddOutput(improve, resume=True)
+    improve.set_defaults(run=_Improve)
 
 
 def _Numbers(text, option, count):
@@ -90,5 +124,56 @@ def _Rollout(args) -> int:
     CheckOutput(args.out, force=args.force)
     for path in WriteRollout(fitted, args.out, goal=goal, duration=args.tau,
                              span=span, period=args.period):
+        print(f"wrote {path}")
+    return 0
+
+
+def _Improve(args) -> int:
+    from drakeloop.diagrams.strike_station import StrikeStation
+    from drakeloop.learning.primitives.improvement import (
+        Improve,
+        ImprovementSettings,
+        RecordBestStrike,
+        _Build,
+    )
+    from drakeloop.optimisation.executor import MakeExecutor
+    scenario = _scenario_options.Load(args, name=args.scenario or TASKS[args.task])
+    if not isinstance(scenario.setup, StrikeStation):
+        raise _scenario_options.NotFor(scenario, "dmp improve --task strike",
+                                       (StrikeStation,))
+    settings = ImprovementSettings(method=args.method, budget=args.budget,
+                                   batch=args.batch, seed=args.seed)
+    settings.Check()
+    if args.method == "cmaes":
+        try:
+            import cma  # noqa: F401 (checked before any rollout)
+        except ImportError:
+            raise InputError("--method cmaes needs the cma package: pip install "
+                             "'drakeloop[benchmarks]'") from None
+    CheckOutput(args.out, force=args.resume, resumable=True)
+    executor = MakeExecutor(args.workers, initializer=_Build, initargs=(scenario.setup,))
+    try:
+        with ProgressBar(total=args.budget, desc=f"strike, {args.method}",
+                         unit="rollout") as bar:
+            summary = Improve(scenario.setup, args.out, settings=settings,
+                              resume=args.resume, executor=executor,
+                              progress=lambda done, total: bar.update(done - bar.n))
+    finally:
+        executor.close()
+    print(f"demonstration lands {100 * summary['demonstration_error_m']:.1f} cm from "
+          "the target")
+    for row in summary["after_batches"]:
+        print(f"after {row['rollouts']:4d} rollouts: best landing error "
+              f"{100 * row['best_error_m']:.1f} cm")
+    below = summary["first_below_2cm"]
+    print("below 2 cm " + (f"first at rollout {below}" if below else "not reached"))
+    written = [args.out / name for name in ("summary.json", "trials.jsonl",
+                                            "learning_curve.png", "best/dmp.json")]
+    if not args.no_recording:
+        written.append(RecordBestStrike(scenario.setup, args.out))
+    elif (args.out / "best_strike.html").exists():  # an earlier best's: not this one
+        (args.out / "best_strike.html").unlink()
+        print(f"removed {args.out / 'best_strike.html'} (of an earlier best)")
+    for path in written:
         print(f"wrote {path}")
     return 0

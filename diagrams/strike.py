@@ -13,12 +13,21 @@ weights in a fresh Context.
 from typing import NamedTuple
 
 import numpy as np
-from pydrake.geometry import Box, CollisionFilterDeclaration, Cylinder, GeometrySet, \
-    HalfSpace, Sphere
+from pydrake.geometry import (
+    Box,
+    CollisionFilterDeclaration,
+    Cylinder,
+    GeometrySet,
+    HalfSpace,
+    Sphere,
+)
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, ContactModel, \
-    CoulombFriction
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    ContactModel,
+    CoulombFriction,
+)
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus

@@ -42,3 +42,34 @@ def test_a_logged_motion_is_imitated_and_rolled_out_to_a_new_goal(tmp_path, caps
     assert log.columns[log.Column("shoulder/velocity_reference")].unit == "rad/s"
     assert (tmp_path / "roll" / "rollout.png").stat().st_size > 10_000
     assert "shoulder/position: reproduction RMSE" in capsys.readouterr().out
+
+
+def _Lines(path):
+    return path.read_text().splitlines()
+
+
+def test_strike_improvement_lowers_the_landing_error_and_resumes_where_it_stopped(
+        tmp_path, capsys):
+    """PI^BB, batches of 3: the demonstration lands 23.8 cm from the target; the
+    best of 6 rollouts, 8.1 cm (measured). Resumed to 9, the first run's records
+    stay as they were and only the 3 missing rollouts run."""
+    out = tmp_path / "improve"
+    argv = ["dmp", "improve", "--task", "strike", "--batch", "3", "--no-recording",
+            "--out", str(out)]
+    assert main(argv + ["--budget", "6"]) == 0
+    first = json.loads((out / "summary.json").read_text())
+    assert first["best_error_m"] < 0.5 * first["demonstration_error_m"]
+    assert first["demonstration_error_m"] > 0.2
+    kept = _Lines(out / "trials.jsonl")
+    assert main(argv + ["--budget", "9"]) == 2  # a folder that holds a run
+    assert "--resume" in capsys.readouterr().err
+    assert main(argv + ["--budget", "9", "--resume"]) == 0
+    lines = _Lines(out / "trials.jsonl")
+    assert lines[:len(kept)] == kept
+    trials = [json.loads(line) for line in lines if '"kind": "trial"' in line]
+    assert sorted((t["round"], t["candidate"]) for t in trials) == [
+        (r, c) for r in range(3) for c in range(3)]
+    again = json.loads((out / "summary.json").read_text())
+    assert again["best_error_m"] <= first["best_error_m"]
+    assert main(argv + ["--budget", "9", "--resume", "--seed", "1"]) == 2
+    assert "other settings" in capsys.readouterr().err
