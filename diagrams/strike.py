@@ -18,7 +18,6 @@ from pydrake.geometry import (
     CollisionFilterDeclaration,
     Cylinder,
     GeometrySet,
-    HalfSpace,
     Sphere,
 )
 from pydrake.math import RigidTransform
@@ -109,8 +108,10 @@ class Strike:
         plant.RegisterVisualGeometry(world, RigidTransform([*station.tee[:2], tee_top / 2]),
                                      Cylinder(TEE_RADIUS, tee_top), "tee",
                                      [0.3, 0.3, 0.3, 1.0])
-        plant.RegisterCollisionGeometry(world, RigidTransform(), HalfSpace(), "floor",
-                                        friction)
+        # A slab, not a HalfSpace: Drake warns on every build that rigid half
+        # spaces have no deformable contact.
+        plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -0.05]),
+                                        Box(10.0, 10.0, 0.1), "floor", friction)
         plant.RegisterVisualGeometry(world, RigidTransform([*station.target, 0.0005]),
                                      Cylinder(0.03, 0.001), "target", [0.1, 0.7, 0.1, 1])
         plant.Finalize()
