@@ -87,8 +87,10 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     """Builds the loop of `scenario` with its effects.
 
     Args:
-        reference: PiecewisePolynomial (n,) of position references; default the
-            scenario's multisine. Ignored when `effort` is given.
+        reference: PiecewisePolynomial (n,) of position references, or a
+            System with a `desired_position` (n,) output (a `DmpSource` or
+            `RhythmicDmpSource`, closed loop only); default the scenario's
+            multisine. Ignored when `effort` is given.
         effort: PiecewisePolynomial (n,) of commanded efforts (open loop: no
             controller).
         log_period: s, sample period of the sinks (default: the time step).
@@ -120,6 +122,10 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
         command = builder.AddSystem(TrajectorySource(effort)).get_output_port()
     elif scenario.actuator.kind != "controller":
         controller = None
+        if hasattr(reference, "GetOutputPort"):
+            raise ScenarioError(f"actuator.kind {scenario.actuator.kind}: a reference "
+                                "system drives the controller only (actuator.kind: "
+                                "controller)")
         if reference is None:
             reference = MultisineReference(scenario, n)
         source = builder.AddSystem(TrajectorySource(
@@ -139,10 +145,14 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
         controller.set_name("controller")
         if reference is None:
             reference = MultisineReference(scenario, n)
-        source = builder.AddSystem(TrajectorySource(reference))
+        if hasattr(reference, "GetOutputPort"):  # a System, e.g. a movement primitive
+            source = builder.AddSystem(reference)
+            reference_port = source.GetOutputPort("desired_position")
+        else:
+            source = builder.AddSystem(TrajectorySource(reference))
+            reference_port = source.get_output_port()
         source.set_name("reference")
-        builder.Connect(source.get_output_port(),
-                        controller.GetInputPort("position_reference"))
+        builder.Connect(reference_port, controller.GetInputPort("position_reference"))
         command = controller.GetOutputPort("effort")
 
     # Effort path: per-joint actuator stages, then into generalized forces.
@@ -181,8 +191,9 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
         sinks["controller_output"] = LogVectorOutput(
             controller.GetOutputPort("controller_output"), builder, period)
     if effort is None:
-        sinks["reference"] = LogVectorOutput(source.get_output_port(), builder,
-                                             period)
+        sinks["reference"] = LogVectorOutput(
+            reference_port if controller is not None else source.get_output_port(),
+            builder, period)
     builder.ExportOutput(select.get_output_port(), "measured_state")
     diagram = builder.Build()
     diagram.set_name("joint_loop")
