@@ -5,7 +5,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from drakeloop.systems.primitives.discrete_dmp import DiscreteDmp, PhaseBasis
+from drakeloop.systems.primitives.discrete_dmp import DiscreteDmp
 
 
 @TemplateSystem.define("DmpSource_", T_list=(float, AutoDiffXd))
@@ -46,6 +46,10 @@ def DmpSource_(T):
             self._dmp = dmp
             n = dmp.num_dofs
             self._centers, self._widths = dmp.Basis()
+            # k = 1 on flat DoFs, (g − y₀)/(g_d − y₀_d) on the others.
+            self._flat_scale = dmp.flat.astype(float)
+            self._inverse_amplitude = np.where(
+                dmp.flat, 0.0, 1.0 / np.where(dmp.flat, 1.0, dmp.demonstrated_amplitude))
             self._goal_port = self.DeclareVectorInputPort("goal", n)
             self._duration_port = self.DeclareVectorInputPort("duration", 1)
             self._goal_index = self.DeclareNumericParameter(BasicVector_[T](dmp.goal))
@@ -106,8 +110,7 @@ def DmpSource_(T):
             goal, start, tau = self._Inputs(context)
             gains = self._dmp.gains
             basis = _Basis(x, self._centers, self._widths)
-            scale = np.where(self._dmp.flat, 1.0, (goal - start) / np.where(
-                self._dmp.flat, 1.0, self._dmp.demonstrated_amplitude))
+            scale = self._flat_scale + (goal - start) * self._inverse_amplitude  # k
             weights = context.get_numeric_parameter(self._weights_index).CopyToVector()
             forcing = weights.reshape(self._dmp.weights.shape) @ basis
             target = goal - (goal - start) * x + scale * forcing
@@ -137,9 +140,11 @@ def DmpSource_(T):
 
 
 def _Basis(x, centers, widths):
-    """discrete_dmp.PhaseBasis at one phase x, for float or AutoDiffXd x."""
+    """discrete_dmp.PhaseBasis at one phase x, for float (written out for one
+    phase, without PhaseBasis's broadcasting) or AutoDiffXd x."""
     if isinstance(x, float):
-        return PhaseBasis(x, centers, widths)
+        psi = np.exp(-widths * (x - centers) ** 2)
+        return x * psi / max(psi.sum(), 1e-300)
     psi = np.array([np.exp(-h * (x - c) ** 2) for c, h in zip(centers, widths)])
     return x * psi / psi.sum()
 
