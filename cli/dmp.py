@@ -71,6 +71,10 @@ def Register(verbs):
     improve.add_argument("--seed", type=int, default=0, help="of the search")
     improve.add_argument("--workers", type=PositiveInt, default=1,
                          help="rollouts run at once, one process each")
+    improve.add_argument("--backend", default="local", choices=["local", "ray"],
+                         help="local processes (default) or Ray tasks")
+    improve.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
+                                           "local one with --workers CPUs)")
     improve.add_argument("--no-recording", action="store_true",
                          help="skip best_strike.html (a Meshcat recording)")
     improve.add_argument("--resume", action="store_true",
@@ -136,7 +140,7 @@ def _Improve(args) -> int:
         RecordBestStrike,
         _Build,
     )
-    from drakeloop.optimisation.executor import MakeExecutor
+    from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
     scenario = _scenario_options.Load(args, name=args.scenario or TASKS[args.task])
     if not isinstance(scenario.setup, StrikeStation):
         raise _scenario_options.NotFor(scenario, "dmp improve --task strike",
@@ -151,7 +155,11 @@ def _Improve(args) -> int:
             raise InputError("--method cmaes needs the cma package: pip install "
                              "'drakeloop[benchmarks]'") from None
     CheckOutput(args.out, force=args.resume, resumable=True)
-    executor = MakeExecutor(args.workers, initializer=_Build, initargs=(scenario.setup,))
+    if args.backend == "ray":
+        executor = RayExecutor(args.address, _Build, (scenario.setup,), args.workers)
+    else:
+        executor = MakeExecutor(args.workers, initializer=_Build,
+                                initargs=(scenario.setup,))
     try:
         with ProgressBar(total=args.budget, desc=f"strike, {args.method}",
                          unit="rollout") as bar:
