@@ -21,8 +21,8 @@ overshoots the new goal by more than the demonstration overshot its own
 past a goal that moved closer). Where the demonstration returns near its start
 (|g_d − y₀_d| below `FLAT_AMPLITUDE` of its range, e.g. cos(2πt) over a
 period) the ratio is ill-posed and k = 1: the shape is kept as demonstrated.
-The term −(g − y₀) x cancels the spring's pull at the start, so a changed goal
-gives no jump in acceleration there.
+The term −(g − y₀) x cancels the spring's pull towards g at the start, so the
+acceleration there is the forcing's alone, wherever the goal is.
 
 Weights are in the units of the position (m or rad); times in s.
 """

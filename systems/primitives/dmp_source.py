@@ -33,9 +33,12 @@ def DmpSource_(T):
         are Context parameters (`SetGoal`, `SetDuration`, or the primitive's
         own by default); the `goal` and `duration` input ports override them
         wherever they are connected (a goal from a camera, a tempo from a
-        user). Either may change during the movement: position and velocity
-        stay continuous. The start y₀ is a parameter too (`SetStart`; the
-        default Context starts the state there, at rest).
+        user). Either may change during the movement: a new goal keeps
+        position and velocity continuous; a new τ keeps the position and
+        retimes the velocity at once (ẏ = z/τ). The start y₀ (`SetStart`; the
+        default Context starts the state there, at rest) and the weights
+        (`SetWeights`, so that trials of policy improvement reuse one diagram)
+        are parameters too.
 
         Args:
             dmp: the primitive (weights, start, goal, τ, gains).

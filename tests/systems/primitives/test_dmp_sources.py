@@ -55,7 +55,7 @@ def test_a_goal_on_the_port_overrides_the_parameter_and_is_reached():
     np.testing.assert_allclose(logged[:1001, :2], rollout.position, atol=1e-5)
 
 
-def test_a_goal_and_tempo_changed_mid_movement_keep_position_and_velocity_continuous():
+def test_a_goal_and_tempo_changed_mid_movement_keep_the_position_and_retime_the_velocity():
     dmp = Imitate(T, DEMONSTRATION, 12)
     source = DmpSource(dmp)
     simulator, _ = _Run(source, 0.4)
