@@ -8,7 +8,12 @@ rollouts, how many seeds were below 2 cm at 50, and the wall time. Each run
 keeps its folder (`OUT/<method>_<seed>`), and a rerun resumes them.
 
     .venv/bin/pip install -e '.[benchmarks]'   # cma
-    .venv/bin/python benchmarks/dmp_strike.py [OUT] [--workers 2]
+    .venv/bin/python benchmarks/dmp_strike.py [OUT] [--workers 2] [--methods pibb,bo]
+        [--budget 100] [--seeds 5]
+
+A BO round (its GP and qLogNEI proposal of 10 points in 16 dimensions, one thread
+per worker) costs minutes beside another worker, so BO may be run to a smaller
+budget; the table says what each method ran.
 """
 
 import argparse
@@ -24,7 +29,7 @@ CHECKPOINTS = (25, 50, 100)
 
 
 def Run(job):
-    method, seed, out = job
+    method, seed, out, budget = job
     from threadpoolctl import threadpool_limits
 
     from drakeloop.diagrams.scenario import LoadScenario
@@ -33,10 +38,10 @@ def Run(job):
     folder = Path(out) / f"{method}_{seed}"
     start = time.perf_counter()
     Improve(LoadScenario("arm6_strike").setup, folder, resume=folder.exists(),
-            settings=ImprovementSettings(method=method, budget=BUDGET, batch=BATCH,
+            settings=ImprovementSettings(method=method, budget=budget, batch=BATCH,
                                          seed=seed))
     costs = [json.loads(line)["cost"] for line in (folder / "trials.jsonl").open()
-             if '"kind": "trial"' in line]
+             if '"kind": "trial"' in line][:budget]
     demonstration = json.loads((folder / "summary.json").read_text())[
         "demonstration_error_m"]
     return method, seed, np.minimum.accumulate(costs), demonstration, \
@@ -47,23 +52,29 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("out", nargs="?", default="/tmp/dmp_strike_benchmark")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--methods", default=",".join(METHODS))
+    parser.add_argument("--budget", type=int, default=BUDGET)
+    parser.add_argument("--seeds", type=int, default=len(SEEDS))
     args = parser.parse_args()
-    jobs = [(m, s, args.out) for m in METHODS for s in SEEDS]
+    methods, seeds = args.methods.split(","), range(args.seeds)
+    jobs = [(m, s, args.out, args.budget) for m in methods for s in seeds]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(Run, jobs))
-    print(f"strike, {BUDGET} rollouts in batches of {BATCH}, seeds {list(SEEDS)}; "
+    print(f"strike, {args.budget} rollouts in batches of {BATCH}, seeds {list(seeds)}; "
           f"demonstration {100 * results[0][3]:.1f} cm from the target")
-    print(f"{'method':8s} " + " ".join(f"{'median @' + str(n):>11s}" for n in CHECKPOINTS)
+    checkpoints = [n for n in CHECKPOINTS if n <= args.budget]
+    print(f"{'method':8s} " + " ".join(f"{'median @' + str(n):>11s}" for n in checkpoints)
           + f" {'<2 cm @50':>10s} {'first <2 cm (median)':>21s} {'wall s':>7s}")
-    for method in METHODS:
+    for method in methods:
         rows = [r for r in results if r[0] == method]
         curves = np.array([r[2] for r in rows])
         below = [int(np.argmax(c < 0.02)) + 1 if np.any(c < 0.02) else None for c in curves]
         reached = sorted(b for b in below if b is not None)
-        first = f"{np.median(reached):.0f} ({len(reached)}/5)" if reached else "never"
+        first = (f"{np.median(reached):.0f} ({len(reached)}/{len(rows)})" if reached
+                 else "never")
         print(f"{method:8s} " + " ".join(
-            f"{100 * np.median(curves[:, n - 1]):9.1f}cm" for n in CHECKPOINTS)
-            + f" {sum(c[49] < 0.02 for c in curves):8d}/5 {first:>21s}"
+            f"{100 * np.median(curves[:, n - 1]):9.1f}cm" for n in checkpoints)
+            + f" {sum(c[49] < 0.02 for c in curves):8d}/{len(rows)} {first:>21s}"
             + f" {sum(r[4] for r in rows):7.0f}")
 
 

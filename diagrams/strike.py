@@ -112,6 +112,9 @@ class Strike:
         # spaces have no deformable contact.
         plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -0.05]),
                                         Box(10.0, 10.0, 0.1), "floor", friction)
+        h = station.pedestal_height  # seen only: the base is welded in place
+        plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, h / 2]),
+                                     Cylinder(0.08, h), "pedestal", [0.4, 0.4, 0.45, 1.0])
         plant.RegisterVisualGeometry(world, RigidTransform([*station.target, 0.0005]),
                                      Cylinder(0.03, 0.001), "target", [0.1, 0.7, 0.1, 1])
         plant.Finalize()
