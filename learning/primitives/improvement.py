@@ -116,8 +116,12 @@ class _Search:
             return np.array(self._cma.ask())
         low = self.theta0 - BO_BOX * self.sigma
         if round_ == 0:  # a scrambled Sobol design, the demonstration first
+            import warnings
+
             from scipy.stats import qmc
-            unit = qmc.Sobol(len(self.theta0), seed=s.seed).random(s.batch)
+            with warnings.catch_warnings():  # its balance wants 2ⁿ points; a batch is not
+                warnings.simplefilter("ignore", UserWarning)
+                unit = qmc.Sobol(len(self.theta0), seed=s.seed).random(s.batch)
             unit[0] = 0.5
         else:
             from drakeloop.optimisation.bayes_tuner import ProposeBatch, TunerSettings
