@@ -18,9 +18,11 @@ scaled: y − y₀ = k (y_d − y₀_d) exactly (the system is linear in G − y
 scales by k). A goal moved closer to the start shrinks the motion, so it never
 overshoots the new goal by more than the demonstration overshot its own
 (movement_primitives' issue 70: with f unscaled, the demonstrated force pushes
-past a goal that moved closer). Where the demonstration returns near its start
-(|g_d − y₀_d| below `FLAT_AMPLITUDE` of its range, e.g. cos(2πt) over a
-period) the ratio is ill-posed and k = 1: the shape is kept as demonstrated.
+past a goal that moved closer). Where the demonstration's net displacement is
+less than half its range (|g_d − y₀_d| below `FLAT_AMPLITUDE` of it: a wave, a
+hump, cos(2πt) over a period) the motion is mostly shape and the ratio blows it
+up (with the threshold at 5 %, 4 s of arm6's multisine rolled out to a new goal
+swung the pan to −4 rad); there k = 1 and the shape is kept as demonstrated.
 The term −(g − y₀) x cancels the spring's pull towards g at the start, so the
 acceleration there is the forcing's alone, wherever the goal is.
 
@@ -39,7 +41,7 @@ from drakeloop.errors import InputError
 from drakeloop.systems.primitives._transformation import Respond
 
 FORMAT = "drakeloop-dmp/1"
-FLAT_AMPLITUDE = 0.05  # |g_d − y₀_d| / range of the demonstration below which k = 1
+FLAT_AMPLITUDE = 0.5  # |g_d − y₀_d| / range of the demonstration below which k = 1
 
 
 @dataclass(frozen=True)
