@@ -135,10 +135,10 @@ def _Rollout(args) -> int:
 def _Improve(args) -> int:
     from drakeloop.diagrams.strike_station import StrikeStation
     from drakeloop.learning.primitives.improvement import (
+        BuildWorker,
         Improve,
         ImprovementSettings,
         RecordBestStrike,
-        _Build,
     )
     from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
     scenario = _scenario_options.Load(args, name=args.scenario or TASKS[args.task])
@@ -156,9 +156,9 @@ def _Improve(args) -> int:
                              "'drakeloop[benchmarks]'") from None
     CheckOutput(args.out, force=args.resume, resumable=True)
     if args.backend == "ray":
-        executor = RayExecutor(args.address, _Build, (scenario.setup,), args.workers)
+        executor = RayExecutor(args.address, BuildWorker, (scenario.setup,), args.workers)
     else:
-        executor = MakeExecutor(args.workers, initializer=_Build,
+        executor = MakeExecutor(args.workers, initializer=BuildWorker,
                                 initargs=(scenario.setup,))
     try:
         with ProgressBar(total=args.budget, desc=f"strike, {args.method}",

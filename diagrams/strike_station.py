@@ -37,7 +37,8 @@ class StrikeStation:
     swing_duration: float = 0.8  # s
     weights_per_joint: int = 8
     improved_joints: list[int] = field(default_factory=lambda: [0, 5])
-    exploration: float = 0.1  # rad the swing's target moves per weight's σ₀ (improvement.Exploration)
+    # rad: how far one weight's σ₀ moves the swing's target (improvement.Exploration)
+    exploration: float = 0.1
     flight_limit: float = 2.5  # s simulated at most
     time_step: float = 0.001  # s, the plant's and the controller's
 

@@ -1,1 +1,2 @@
-"""drakeloop.learning.primitives: movement primitives fitted to demonstrations and improved by trial."""
+"""drakeloop.learning.primitives: movement primitives fitted to demonstrations and
+improved by trial."""

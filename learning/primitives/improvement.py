@@ -12,8 +12,10 @@ resumed run proposes the same rounds again and runs only the rollouts missing.
 
 The demonstration itself is rolled out once first (its landing error is
 reported; that rollout is not in the budget). Files: `run.json` (settings),
-`trials.jsonl`, `summary.json` (best landing error after each batch), `learning_curve.png`, `best/dmp.json` (the improved
-primitive, readable by `drakeloop dmp rollout`), `best_strike.html` (Meshcat).
+`trials.jsonl`, `summary.json` (best landing error after each batch),
+`learning_curve.png`, `best/dmp.json` (the improved primitive, readable by
+`drakeloop dmp rollout`), `best_strike.html` (Meshcat, written by
+`RecordBestStrike`).
 """
 
 import dataclasses
@@ -48,10 +50,11 @@ class ImprovementSettings:
             raise InputError(f"--budget must be >= 1, got {self.budget}")
 
 
-_STRIKE = []  # the worker's task, built once by _Build
+_STRIKE = []  # the worker's task, built once by BuildWorker
 
 
-def _Build(station):
+def BuildWorker(station):
+    """The executor's initializer: builds this worker's `Strike` once."""
     from drakeloop.diagrams.strike import Strike
     _STRIKE[:] = [Strike(station)]
 
@@ -145,7 +148,7 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
             executor=None, progress=None) -> dict:
     """Runs (or resumes) the improvement of the strike and writes its files;
     returns the summary. `executor`: from `MakeExecutor(workers,
-    initializer=_Build, initargs=(station,))` (default: one, here)."""
+    initializer=BuildWorker, initargs=(station,))` (default: one, here)."""
     from drakeloop.diagrams.strike import Demonstration
     from drakeloop.optimisation.executor import MakeExecutor
     settings.Check()
@@ -159,7 +162,7 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
     theta0 = dmp.weights[joints].ravel()
     search = _Search(settings, theta0, Exploration(dmp, joints, station.exploration))
     own = executor is None
-    executor = executor or MakeExecutor(1, initializer=_Build, initargs=(station,))
+    executor = executor or MakeExecutor(1, initializer=BuildWorker, initargs=(station,))
     rounds, trials = store.Rounds(), {(t["round"], t["candidate"]): t
                                       for t in store.Trials()}
     done, round_ = 0, 0
