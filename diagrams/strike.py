@@ -6,7 +6,7 @@ tee; the rollout ends where the ball first touches the floor.
         ▲ weights                                   ▲     tee, floor; frictional
         │ (Context parameter)        estimated_state └──── point contact)
 
-Built once (`MakeStrike`); each rollout (`Strike.Landing`) sets the primitive's
+Built once (`Strike(station)`); each rollout (`Strike.Landing`) sets the primitive's
 weights in a fresh Context.
 """
 
