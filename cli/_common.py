@@ -48,6 +48,15 @@ def AddOutput(parser, *, file=False, help=None, resume=False):
                                  "replace an existing --out")
 
 
+def AddBackend(parser):
+    """`--backend local|ray` and `--address` (a Ray cluster), for verbs whose
+    evaluations run through `optimisation.executor`."""
+    parser.add_argument("--backend", default="local", choices=["local", "ray"],
+                        help="where the evaluations run: local processes or Ray")
+    parser.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
+                                          "local one)")
+
+
 def CheckOutput(path: Path, *, force=False, file=False, also=(), resumable=False,
                 suffixes=()):
     """Refuses, before any work, an output that holds earlier results (a

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from drakeloop.cli import _scenario_options
 from drakeloop.cli._common import (
+    AddBackend,
     AddOutput,
     CheckOutput,
     CommaList,
@@ -71,10 +72,7 @@ def Register(verbs):
     improve.add_argument("--seed", type=int, default=0, help="of the search")
     improve.add_argument("--workers", type=PositiveInt, default=1,
                          help="rollouts run at once, one process each")
-    improve.add_argument("--backend", default="local", choices=["local", "ray"],
-                         help="local processes (default) or Ray tasks")
-    improve.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
-                                           "local one with --workers CPUs)")
+    AddBackend(improve)
     improve.add_argument("--no-recording", action="store_true",
                          help="skip best_strike.html (a Meshcat recording)")
     improve.add_argument("--resume", action="store_true",
@@ -148,12 +146,6 @@ def _Improve(args) -> int:
     settings = ImprovementSettings(method=args.method, budget=args.budget,
                                    batch=args.batch, seed=args.seed)
     settings.Check()
-    if args.method == "cmaes":
-        try:
-            import cma  # noqa: F401 (checked before any rollout)
-        except ImportError:
-            raise InputError("--method cmaes needs the cma package: pip install "
-                             "'drakeloop[benchmarks]'") from None
     CheckOutput(args.out, force=args.resume, resumable=True)
     if args.backend == "ray":
         executor = RayExecutor(args.address, BuildWorker, (scenario.setup,), args.workers)

@@ -2,6 +2,7 @@
 of the contact experiment's gains, resumable, re-checked on fresh seeds."""
 
 from drakeloop.cli._common import (
+    AddBackend,
     AddOutput,
     CheckOutput,
     PositiveFloat,
@@ -28,10 +29,7 @@ def Register(verbs):
     parser.add_argument("--beta", type=float, default=2.0, help="UCB's β")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the Sobol points and the trials")
-    parser.add_argument("--backend", default="local", choices=["local", "ray"],
-                        help="where the evaluations run: local processes or Ray")
-    parser.add_argument("--address", help="HOST:PORT of a Ray cluster (default: a "
-                                          "local one)")
+    AddBackend(parser)
     parser.add_argument("--workers", type=PositiveInt, default=1,
                         help="local processes (or Ray CPUs of a local cluster)")
     parser.add_argument("--duration", type=PositiveFloat, help="s per run (default 15)")

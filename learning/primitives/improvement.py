@@ -152,15 +152,16 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
     from drakeloop.diagrams.strike import Demonstration
     from drakeloop.optimisation.executor import MakeExecutor
     settings.Check()
+    dmp = Demonstration(station)
+    joints = list(station.improved_joints)
+    theta0 = dmp.weights[joints].ravel()
+    # Before any file is written: CMA-ES may be refused for want of `cma`.
+    search = _Search(settings, theta0, Exploration(dmp, joints, station.exploration))
     out = Path(out)
     store = TrialStore(out, resume=resume)
     run = dict(task="strike", station=dataclasses.asdict(station),
                **{k: v for k, v in vars(settings).items()})
     _CheckRun(out, run, resume)
-    dmp = Demonstration(station)
-    joints = list(station.improved_joints)
-    theta0 = dmp.weights[joints].ravel()
-    search = _Search(settings, theta0, Exploration(dmp, joints, station.exploration))
     own = executor is None
     executor = executor or MakeExecutor(1, initializer=BuildWorker, initargs=(station,))
     rounds, trials = store.Rounds(), {(t["round"], t["candidate"]): t

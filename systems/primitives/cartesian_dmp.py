@@ -28,6 +28,7 @@ from drakeloop.systems.primitives.discrete_dmp import (
     Imitate,
     PhaseBasis,
     PhaseCenters,
+    RidgeWeights,
 )
 
 
@@ -142,5 +143,5 @@ def ImitatePose(times, positions, orientations, num_weights: int, *,
                + error[0] * x[:, None])
     centers, widths = PhaseCenters(num_weights, gains.alpha_x, gains.overlap)
     Phi = PhaseBasis(x, centers, widths)
-    weights = np.linalg.solve(Phi.T @ Phi + 1e-10 * np.eye(num_weights), Phi.T @ forcing).T
+    weights = RidgeWeights(Phi, forcing)
     return CartesianDmp(position, weights, Q[0], Q[-1], gains)

@@ -202,14 +202,9 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
         positions: (N, n) or (N,).
         num_weights: m per DoF.
     """
-    times = np.asarray(times, dtype=float)
-    Y = np.asarray(positions, dtype=float)
-    Y = Y[:, None] if Y.ndim == 1 else Y
-    if times.ndim != 1 or len(times) != len(Y) or len(times) < 3:
-        raise InputError(f"a demonstration needs matching times and positions (at "
-                         f"least 3 samples), got {times.shape} and {Y.shape}")
-    if np.any(np.diff(times) <= 0) or not np.all(np.isfinite(Y)):
-        raise InputError("a demonstration needs increasing times and finite positions")
+    times, Y = DemonstrationArrays(times, positions, 3, "a demonstration")
+    if np.any(np.diff(times) <= 0):
+        raise InputError("a demonstration needs increasing times")
     if method not in ("lwr", "ridge"):
         raise InputError(f"method must be 'lwr' or 'ridge', got {method!r}")
     t = times - times[0]
@@ -224,8 +219,7 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     centers, widths = PhaseCenters(num_weights, gains.alpha_x, gains.overlap)
     if method == "ridge":
         Phi = PhaseBasis(x, centers, widths)
-        weights = np.linalg.solve(Phi.T @ Phi + regularization * np.eye(num_weights),
-                                  Phi.T @ forcing).T
+        weights = RidgeWeights(Phi, forcing, regularization)
     else:
         psi = np.exp(-widths * (x[:, None] - centers) ** 2)  # (N, m)
         weights = ((psi * x[:, None]).T @ forcing
@@ -234,6 +228,26 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     span = np.ptp(Y, axis=0)
     flat = np.abs(amplitude) < FLAT_AMPLITUDE * np.maximum(span, 1e-12)
     return DiscreteDmp(weights, start, goal, tau, amplitude, flat, gains)
+
+
+def DemonstrationArrays(times, positions, minimum: int, what: str):
+    """(times (N,), positions (N, n)) as floats, checked: matching lengths, at
+    least `minimum` samples, finite positions; `what` names it in errors."""
+    times = np.asarray(times, dtype=float)
+    Y = np.asarray(positions, dtype=float)
+    Y = Y[:, None] if Y.ndim == 1 else Y
+    if times.ndim != 1 or len(times) != len(Y) or len(times) < minimum:
+        raise InputError(f"{what} needs matching times and positions (at least "
+                         f"{minimum} samples), got {times.shape} and {Y.shape}")
+    if not np.all(np.isfinite(Y)):
+        raise InputError(f"{what} needs finite positions")
+    return times, Y
+
+
+def RidgeWeights(Phi, targets, regularization: float = 1e-10) -> np.ndarray:
+    """Weights (n, m) minimising ‖Φ wᵀ − targets‖² + λ‖w‖², Φ (N, m), targets (N, n)."""
+    return np.linalg.solve(Phi.T @ Phi + regularization * np.eye(Phi.shape[1]),
+                           Phi.T @ targets).T
 
 
 def DmpFromJson(data: dict, source="dmp.json") -> DiscreteDmp:

@@ -21,9 +21,13 @@ import numpy as np
 
 from drakeloop.errors import InputError
 from drakeloop.systems.primitives._transformation import Respond
-from drakeloop.systems.primitives.discrete_dmp import DmpGains, Trajectory
-
-FORMAT = "drakeloop-dmp/1"
+from drakeloop.systems.primitives.discrete_dmp import (
+    FORMAT,
+    DemonstrationArrays,
+    DmpGains,
+    RidgeWeights,
+    Trajectory,
+)
 
 
 def VonMisesBasis(num_weights: int, overlap: float):
@@ -129,15 +133,10 @@ def ImitatePeriod(times, positions, num_weights: int, *, gains: DmpGains = DmpGa
     derivatives (exact for a periodic demonstration); the anchor g is the mean
     position; the weights fit the target G by ridge regression.
     """
-    times = np.asarray(times, dtype=float)
-    Y = np.asarray(positions, dtype=float)
-    Y = Y[:, None] if Y.ndim == 1 else Y
-    if times.ndim != 1 or len(times) != len(Y) or len(times) < 4:
-        raise InputError(f"a period needs matching times and positions (at least 4 "
-                         f"samples), got {times.shape} and {Y.shape}")
+    times, Y = DemonstrationArrays(times, positions, 4, "a period")
     h = np.diff(times)
-    if np.any(h <= 0) or np.ptp(h) > 1e-6 * h[0] or not np.all(np.isfinite(Y)):
-        raise InputError("a period needs uniformly spaced times and finite positions")
+    if np.any(h <= 0) or np.ptp(h) > 1e-6 * h[0]:
+        raise InputError("a period needs uniformly spaced times")
     N = len(times)
     period = N * h[0]
     tau = period / (2 * np.pi)
@@ -150,6 +149,5 @@ def ImitatePeriod(times, positions, num_weights: int, *, gains: DmpGains = DmpGa
     target = Y + (tau ** 2 * acceleration + a * tau * velocity) / (a * b)
     centers, concentration = VonMisesBasis(num_weights, gains.overlap)
     Phi = PeriodicBasis((times - times[0]) / tau, centers, concentration)
-    weights = np.linalg.solve(Phi.T @ Phi + regularization * np.eye(num_weights),
-                              Phi.T @ (target - anchor)).T
+    weights = RidgeWeights(Phi, target - anchor, regularization)
     return RhythmicDmp(weights, anchor, period, gains)

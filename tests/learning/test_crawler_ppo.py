@@ -1,13 +1,11 @@
 """Crawler PPO: the residual action, resumable training, the learning rate
 schedule, the mean reward over training, the grid evaluation."""
 
-import io
 import json
 import zipfile
 
 import numpy as np
 import pytest
-import torch
 
 from drakeloop.cli import main
 from drakeloop.learning.crawler.checkpoints import StepsToReward
@@ -110,8 +108,8 @@ def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
              ["optimizer"]["param_groups"][0]["lr"] for n in (512, 1024, 1536, 2048)]
     np.testing.assert_allclose(rates, [1e-3, 7.5e-4, 5e-4, 2.5e-4], rtol=1e-12)
     with zipfile.ZipFile(tmp_path / "policy.zip") as archive:
-        final = torch.load(io.BytesIO(archive.read("policy.optimizer.pth")),
-                           map_location="cpu", weights_only=True)
+        (tmp_path / "final_optimizer.pth").write_bytes(archive.read("policy.optimizer.pth"))
+    final = ReadWeights(tmp_path / "final_optimizer.pth")
     assert final["param_groups"][0]["lr"] == 0.0
 
 
