@@ -25,7 +25,8 @@ may be given by several such columns. `over: preceding` says a column's value is
 its mean over the interval that ends at its stamp (a speed differenced from
 encoder counts), not a value held until the next stamp (the default).
 A top-level `record: NAME` reads a MATLAB struct array NAME, one run per element
-(its fields the columns): `ReadRuns`.
+(its fields the columns): `ReadRuns`. A ROS 2 bag (a rosbag2 folder, sqlite3 or
+MCAP) is a log too: its sidecar maps a topic and a field to each column (bags.py).
 Signals are `<target>/<kind>`; the model that reads the log says which it knows and
 in which units (`CheckSignals`). Simulated logs are written in the same format, so
 they can stand in for measured ones. Reading never writes to the input files.
@@ -39,6 +40,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from drakeloop.bags import IsBag, ParseBagSettings, ReadBag
 from drakeloop.errors import DidYouMean, LogError
 
 FORMAT = "drakeloop-log/1"
@@ -186,7 +188,8 @@ def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
         f"{path}: unknown log suffix '{path.suffix}' (use one of {TABLE_SUFFIXES})")
 
 
-def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
+def _ParseSidecar(sidecar: Path):
+    """(time column, column entries, sample_period, record, BagSettings or None)."""
     if not sidecar.is_file():
         raise LogError(f"sidecar not found: {sidecar} (every log needs one)")
     try:
@@ -196,7 +199,7 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
     if not isinstance(doc, dict):
         raise LogError(f"{sidecar}: expected a mapping with 'columns'")
     unknown = set(doc) - {"format", "time", "sample_period", "columns",
-                          "description", "record"}
+                          "description", "record", "bag"}
     if unknown:
         raise LogError(f"{sidecar}: unknown key(s) {sorted(unknown)}")
     if doc.get("format", FORMAT) != FORMAT:
@@ -213,7 +216,7 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
             if key not in entry:
                 raise LogError(f"{sidecar}: columns.{name} has no '{key}'")
         extra = set(entry) - {"signal", "unit", "role", "scale", "description",
-                              "at", "over"}
+                              "at", "over", "topic", "field"}
         if extra:
             raise LogError(f"{sidecar}: columns.{name}: unknown key(s) "
                            f"{sorted(extra)}")
@@ -233,7 +236,14 @@ def _ParseSidecar(sidecar: Path) -> tuple[str, dict[str, dict]]:
     if period is not None and not (isinstance(period, (int, float)) and period > 0):
         raise LogError(f"{sidecar}: sample_period must be a number > 0 (s), got "
                        f"{period!r}")
-    return str(doc.get("time", "t")), columns, period, doc.get("record")
+    bag = None
+    if "bag" in doc or any("topic" in e or "field" in e for e in columns.values()):
+        for key in ("time", "sample_period", "record"):
+            if key in doc:
+                raise LogError(f"{sidecar}: '{key}' is for tables; a bag's rows are "
+                               "its bag.base topic's stamps")
+        bag = ParseBagSettings(doc.get("bag"), columns, sidecar)
+    return str(doc.get("time", "t")), columns, period, doc.get("record"), bag
 
 
 def _Vectors(fields: dict, where: str) -> tuple[pd.DataFrame, dict[str, float]]:
@@ -265,24 +275,34 @@ def ReadLog(path, sidecar=None) -> Log:
             increasing, NaN or infinite values, an unknown scale name.
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise LogError(f"log not found: {path}")
+    if path.is_dir() and not IsBag(path):
+        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries, period, record = _ParseSidecar(sidecar)
+    time_name, entries, period, record, bag = _ParseSidecar(sidecar)
     if record is not None:
         raise LogError(f"{sidecar}: 'record: {record}' holds several runs; read "
                        "them with ReadRuns")
-    return _Log(path, sidecar, *_ReadTable(path), time_name, entries, period)
+    if IsBag(path) != (bag is not None):
+        raise LogError(
+            f"{sidecar}: maps each column to a topic and field, but {path} is not a "
+            "ROS 2 bag folder" if bag is not None else
+            f"{path} is a ROS 2 bag: each column of {sidecar.name} needs a topic "
+            "and a field (see drakeloop/bags.py)")
+    raw = (ReadBag(path, sidecar, entries, bag, time_name) if bag is not None
+           else _ReadTable(path))
+    return _Log(path, sidecar, *raw, time_name, entries, period)
 
 
 def ReadRuns(path, sidecar=None) -> list[Log]:
     """The runs of a MATLAB struct array (the sidecar's `record`), one Log each
     (its `path` is `file.mat[k]`), or [ReadLog(...)] without a `record`."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise LogError(f"log not found: {path}")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries, period, record = _ParseSidecar(sidecar)
+    time_name, entries, period, record, _ = _ParseSidecar(sidecar)
     if record is None:
         return [ReadLog(path, sidecar)]
     if path.suffix != ".mat":

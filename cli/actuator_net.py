@@ -66,7 +66,8 @@ def Register(verbs):
                             ("eval", _Evaluate, "evaluate a model on a log")):
         verb = sub.add_parser(name, help=text)
         verb.add_argument("--log", action="append", type=Path, default=[],
-                          help="actuator log (with sidecar); repeat for several")
+                          help="actuator log or ROS 2 bag folder (with sidecar); "
+                               "repeat for several")
         verb.add_argument("--sidecar", type=Path,
                           help="sidecar YAML of the log (default: next to it)")
         verb.add_argument("--anymal", type=Path,

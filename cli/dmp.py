@@ -27,7 +27,7 @@ def Register(verbs):
 
     fit = sub.add_parser("fit", help="fit a discrete primitive to a logged demonstration")
     fit.add_argument("--log", required=True, type=Path, help="the demonstration (.csv, "
-                                                             ".parquet or .mat)")
+                     ".parquet, .mat, .npz or a ROS 2 bag folder)")
     fit.add_argument("--sidecar", type=Path,
                      help="its sidecar (default: the log's name with .yaml)")
     fit.add_argument("--signals", help="comma-separated signals to imitate (default: "

@@ -1,7 +1,7 @@
 """The package's layers, read from its source (ast): no import runs up a floor,
 no modules import each other in a circle (DESIGN.md, "Layers").
 
-Floors, bottom up: the root modules (errors, logs, urdf, assets) ← systems ←
+Floors, bottom up: the root modules (errors, logs, bags, urdf, assets) ← systems ←
 effects ← diagrams ← optimisation, learning ← cli. Imports inside functions count
 as much as those at the top of a module.
 """
