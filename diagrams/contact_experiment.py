@@ -21,6 +21,7 @@ from drakeloop.diagrams.contact_metrics import (
 )
 from drakeloop.diagrams.contact_station import ROBOTS, ContactStation
 from drakeloop.diagrams.impedance_loop import ApplyEffects, MakeImpedanceLoop
+from drakeloop.diagrams.meshcat_view import BodyOrigins, FramePoints
 from drakeloop.errors import InputError, SimulationDiverged
 from drakeloop.logs import ColumnSpec
 from drakeloop.systems.arm_kinematics import ArmKinematics
@@ -120,6 +121,10 @@ class ContactExperiment:
         self._simulator.set_monitor(
             lambda root: monitor(self._loop.GetMyContextFromRoot(root)))
         self._initial = self._diagram.CreateDefaultContext()
+        if meshcat is not None:
+            plant = self._loop.GetSubsystemByName("plant")
+            FramePoints(meshcat, BodyOrigins(plant, plant.GetMyContextFromRoot(
+                self._initial)))
 
     def SetGains(self, context, gains: dict):
         """Puts `gains` (name → value, names from `TUNABLE`) in the loop's part

@@ -180,6 +180,10 @@ class Strike:
             return EventStatus.Succeeded()
         simulator.set_monitor(Monitor)
         if meshcat is not None:
+            from drakeloop.diagrams.meshcat_view import BodyOrigins, FramePoints
+            plant_context = self.plant.GetMyContextFromRoot(context)
+            FramePoints(meshcat, [*BodyOrigins(self.plant, plant_context),
+                                  [*s.target, 0.0]])
             meshcat.StartRecording()
         simulator.AdvanceTo(s.flight_limit)
         if meshcat is not None:
