@@ -114,21 +114,30 @@ def test_a_bag_reads_as_the_same_log_as_its_parquet(friction_log, tmp_path, stor
         np.testing.assert_array_equal(from_bag.table[name], from_table.table[name])
 
 
-def test_gap_names_the_same_effect_and_value_from_a_bag(friction_log, tmp_path):
-    bag = WriteLogAsBag(friction_log, tmp_path / "run", StoragePlugin.MCAP)
-    reports = []
-    for log, out in ((friction_log, "from_parquet"), (bag, "from_bag")):
-        assert main(["gap", "--scenario", "test_stand", "--log", str(log),
-                     "--out", str(tmp_path / out)]) == 0
-        reports.append(json.loads((tmp_path / out / "gap_report.json").read_text()))
-    effects = [[(e["name"], e["target"], {k: p["value"] for k, p in
-                                          e["parameters"].items()})
-                for e in report["effects"]] for report in reports]
-    assert [e[:2] for e in effects[0]] == [("viscous_friction", "stand_joint")]
-    assert [e[:2] for e in effects[1]] == [e[:2] for e in effects[0]]
-    assert effects[1][0][2]["coefficient"] == pytest.approx(
-        effects[0][0][2]["coefficient"], rel=1e-9)
-    assert effects[0][0][2]["coefficient"] == pytest.approx(0.6, rel=0.05)
+def _GapEffects(log, out):
+    assert main(["gap", "--scenario", "test_stand", "--log", str(log),
+                 "--out", str(out)]) == 0
+    report = json.loads((out / "gap_report.json").read_text())
+    return [(e["name"], e["target"], {k: p["value"] for k, p in
+                                      e["parameters"].items()})
+            for e in report["effects"]]
+
+
+@pytest.fixture(scope="module")
+def parquet_effects(friction_log):
+    return _GapEffects(friction_log, friction_log.parent / "gap")
+
+
+@STORAGES
+def test_gap_names_the_same_effect_and_value_from_a_bag(
+        friction_log, parquet_effects, tmp_path, storage):
+    bag = WriteLogAsBag(friction_log, tmp_path / "run", storage)
+    effects = _GapEffects(bag, tmp_path / "gap")
+    assert [e[:2] for e in parquet_effects] == [("viscous_friction", "stand_joint")]
+    assert parquet_effects[0][2]["coefficient"] == pytest.approx(0.6, rel=0.05)
+    assert [e[:2] for e in effects] == [e[:2] for e in parquet_effects]
+    assert effects[0][2]["coefficient"] == pytest.approx(
+        parquet_effects[0][2]["coefficient"], rel=1e-9)
 
 
 def test_actuator_net_trains_the_same_weights_from_a_bag(tmp_path):
