@@ -4,6 +4,7 @@ experiment's gains, its outputs and its re-check.
 The output folder gets `trials.jsonl` (every proposal and evaluation, as they
 happen), `run.json` (the settings; a resumed run must match them), `best.yaml`
 (the best point's gains as scenario fields, for `drakeloop experiment --params`),
+`status.json` (partial until the run's last output is written, then complete),
 `summary.json` (best point, its re-check over fresh seeds, the default gains over
 the same seeds), `best_so_far.png`, `best_forces.png` (the force traces of the
 successive best-so-far points, as figure 3.5 of the thesis) and `table.md`
@@ -34,6 +35,7 @@ from drakeloop.optimisation.contact_tuning import (
 from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
 from drakeloop.optimisation.parametrisation import SPACES
 from drakeloop.optimisation.trial_store import TrialStore
+from drakeloop.run_status import MarkRun
 
 BACKENDS = ("local", "ray")
 RECHECK_STREAM = 2 ** 31 - 1  # the "round" of the re-check's seeds
@@ -82,6 +84,7 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     store = TrialStore(out, resume=resume)
     _CheckRun(out, dict(controller=controller, duration=scenario.duration,
                         backend=backend, **vars(settings)), resume)
+    MarkRun(out, "partial", evaluations=len(store.Trials()), budget=settings.budget)
     executor = MakeTuningExecutor(backend, workers, address, scenario, controller)
     try:
         Tuner(space, settings, executor, EvaluateContactTask, store, progress).Run()
@@ -90,6 +93,8 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
             raise RuntimeError(f"{store.path}: no point had all its repeats succeed")
         summary = _Summarise(out, store, best, space, settings, scenario, controller,
                              executor, recheck)
+        MarkRun(out, "complete", evaluations=summary["evaluations"],
+                budget=settings.budget)
     finally:
         executor.close()
     return summary

@@ -26,6 +26,7 @@ from drakeloop.learning.crawler.weights import (
     SaveAtomically,
     SaveCheckpoint,
 )
+from drakeloop.run_status import MarkRun
 
 # The discount (ours, not the seed's 0.99): an action moves the velocity
 # within a few steps, and a 10-step horizon keeps the advantages' variance
@@ -60,7 +61,8 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     settings) to `steps` total environment steps (`gamma` None: `GAMMA`;
     `learning_rate`: one of `LEARNING_RATE_SCHEDULES`, the linear one over
     `steps`, so a run resumed with more steps goes on at a higher rate);
-    writes `run.json` (the settings, which a resumed run keeps), `policy.pt`
+    writes `run.json` (the settings, which a resumed run keeps), `status.json`
+    (partial until the policy is exported, then complete), `policy.pt`
     (weights, `weights`), `policy.json`, `policy.onnx`, SB3's `policy.zip` and,
     row by row, `training.csv` (steps, wall time, mean reward per rollout);
     every `checkpoint_every` steps a weights checkpoint (and SB3's zip).
@@ -82,6 +84,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     run = _EarlierRun(out, run)
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
+    MarkRun(out, "partial", target_steps=steps)
     vec = make_vec_env(MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(variant=variant, residual=residual),
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
@@ -151,6 +154,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         learning_rate="linear" if callable(model.learning_rate) else "constant"),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")
+    MarkRun(out, "complete", steps=int(model.num_timesteps))
     return model
 
 

@@ -12,8 +12,8 @@ resumed run proposes the same rounds again and runs only the rollouts missing.
 
 The demonstration itself is rolled out once first (its landing error is
 reported; that rollout is not in the budget). Files: `run.json` (settings),
-`trials.jsonl`, `summary.json` (best landing error after each batch),
-`learning_curve.png`, `best/dmp.json` (the improved primitive, readable by
+`trials.jsonl`, `status.json` (partial until the summary is written, then
+complete), `summary.json` (best landing error after each batch), `learning_curve.png`, `best/dmp.json` (the improved primitive, readable by
 `drakeloop dmp rollout`), `best_strike.html` (Meshcat, written by
 `RecordBestStrike`).
 """
@@ -28,6 +28,7 @@ import numpy as np
 
 from drakeloop.errors import InputError
 from drakeloop.optimisation.trial_store import TrialStore
+from drakeloop.run_status import MarkRun
 
 METHODS = ("pibb", "bo", "cmaes")
 FAILED_COST = 10.0  # m, the landing error given to a rollout the simulator refused
@@ -162,6 +163,7 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
     run = dict(task="strike", station=dataclasses.asdict(station),
                **{k: v for k, v in vars(settings).items()})
     _CheckRun(out, run, resume)
+    MarkRun(out, "partial", rollouts=len(store.Trials()), budget=settings.budget)
     own = executor is None
     executor = executor or MakeExecutor(1, initializer=BuildWorker, initargs=(station,))
     rounds, trials = store.Rounds(), {(t["round"], t["candidate"]): t
@@ -205,7 +207,9 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
         if own:
             executor.close()
     ordered = [trials[k] for k in sorted(trials)][:settings.budget]
-    return _Summarise(out, demonstration, ordered, dmp, joints, settings)
+    summary = _Summarise(out, demonstration, ordered, dmp, joints, settings)
+    MarkRun(out, "complete", rollouts=len(ordered), budget=settings.budget)
+    return summary
 
 
 def _CheckRun(out: Path, run: dict, resume: bool):

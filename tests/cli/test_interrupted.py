@@ -33,6 +33,10 @@ def _KillWhen(argv, ready, timeout=300.0):
         process.wait()
 
 
+def _State(out):
+    return json.loads((out / "status.json").read_text())["state"]
+
+
 def _Records(path):
     if not path.exists():
         return []
@@ -50,7 +54,9 @@ def test_tuning_killed_after_some_evaluations_resumes_without_repeats(tmp_path, 
                                 for r in _Records(store)) >= after)
     killed = [r for r in _Records(store) if r.get("kind") == "trial"]
     assert len(killed) < 6  # it did stop early
+    assert _State(out) == "partial"
     assert main([*argv, "--resume"]) == 0
+    assert _State(out) == "complete"
     trials = [r for r in _Records(store) if r["kind"] == "trial"]
     keys = [(t["round"], t["candidate"], t["repeat"]) for t in trials]
     assert len(trials) == 6 and len(set(keys)) == 6  # none lost, none repeated
@@ -66,10 +72,32 @@ def test_crawler_training_killed_after_a_checkpoint_resumes_from_it(tmp_path):
     checkpoints = out / "checkpoints"
     _KillWhen(argv, lambda: len(list(checkpoints.glob("ppo_*_steps.pt"))) >= 1)
     assert not (out / "policy.json").exists()  # killed before the end
+    assert _State(out) == "partial"
     assert main(argv) == 0
+    assert _State(out) == "complete"
     meta = json.loads((out / "policy.json").read_text())
     assert meta["steps"] == 1024
     rows = (out / "training.csv").read_text().strip().splitlines()[1:]
     steps = [int(r.split(",")[0]) for r in rows]
     assert steps == sorted(set(steps)) and steps[-1] == 1024  # no rollout twice
     assert os.path.getsize(out / "policy.pt") > 0
+
+
+@pytest.mark.parametrize("after", [1, 4])
+def test_strike_improvement_killed_mid_batch_resumes_without_repeats(tmp_path, after):
+    out = tmp_path / "strike"
+    argv = ["dmp", "improve", "--task", "strike", "--budget", "6", "--batch", "3",
+            "--no-recording", "--out", str(out)]
+    store = out / "trials.jsonl"
+    _KillWhen(argv, lambda: sum(r.get("kind") == "trial"
+                                for r in _Records(store)) >= after)
+    killed = [r for r in _Records(store) if r.get("kind") == "trial"]
+    assert len(killed) < 6 and _State(out) == "partial"
+    assert not (out / "summary.json").exists()
+    assert main([*argv, "--resume"]) == 0
+    trials = [r for r in _Records(store) if r["kind"] == "trial"]
+    keys = [(t["round"], t["candidate"]) for t in trials]
+    assert len(trials) == 6 and len(set(keys)) == 6  # none lost, none repeated
+    assert trials[:len(killed)] == killed
+    assert _State(out) == "complete"
+    assert json.loads((out / "summary.json").read_text())["rollouts"] == 6
