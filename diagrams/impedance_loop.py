@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 from pydrake.common import RandomDistribution
+from pydrake.common.eigen_geometry import AngleAxis, Quaternion
 from pydrake.geometry import (
     MeshcatVisualizer,
     MeshcatVisualizerParams,
@@ -32,7 +33,7 @@ from pydrake.multibody.tree import (
     PdControllerGains,
     SpatialInertia,
 )
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, Gain, RandomSource, ZeroOrderHold
 from pydrake.trajectories import PiecewisePose
 
@@ -232,6 +233,20 @@ def ApplyEffects(loop: Diagram, root_context) -> None:
         handle.Set(root_context, values)
 
 
+def _CheckMotionStart(motion, X_WT0, position_tolerance=1e-3, angle_tolerance=0.01):
+    """A motion that starts away from the tool would yank the arm at t = 0."""
+    pose = motion.GetOutputPort("desired_pose").Eval(motion.CreateDefaultContext())
+    X_WD = RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])), pose[:3])
+    offset = np.linalg.norm(X_WD.translation() - X_WT0.translation())
+    angle = AngleAxis(X_WT0.rotation().InvertAndCompose(X_WD.rotation()).matrix()
+                      ).angle()
+    if offset > position_tolerance or angle > angle_tolerance:
+        raise InputError(
+            f"the motion starts {1e3 * offset:.1f} mm and {np.degrees(angle):.2f}° "
+            f"from the tool's start pose (p = {np.round(X_WT0.translation(), 4)} m); "
+            "start it there (StartGeometry(scenario).X_WT0)")
+
+
 def StartGeometry(scenario: ContactStation) -> ContactGeometry:
     """Where the scenario's runs start (from a station built for the purpose)."""
     return AddArmStation(DiagramBuilder(), scenario, torque_controlled=True).geometry
@@ -247,7 +262,8 @@ def ContactReference(scenario: ContactStation, geometry: ContactGeometry) -> Pie
 
 
 def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
-                      trajectory: PiecewisePose | None = None) -> Diagram:
+                      trajectory: PiecewisePose | None = None,
+                      motion: LeafSystem | None = None) -> Diagram:
     """Builds the arm, world, servo, sensor and impedance controller of a scenario.
 
     Subsystems: "plant", "scene_graph", "servo", "ft_sensor", "motion_generator",
@@ -263,16 +279,30 @@ def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
         meshcat: if given, the scene (and contact forces) are drawn there.
         trajectory: the tool's reference pose over time (default: the contact
             experiment's, `ContactReference`).
+        motion: instead of a trajectory, a system with the motion generator's
+            `desired_pose` and `desired_velocity` outputs (e.g. a
+            `CartesianDmpSource`); it must start at the tool's start pose
+            (`StartGeometry(scenario).X_WT0`), within 1 mm and 0.01 rad.
+
+    Raises:
+        InputError: both `trajectory` and `motion`, or a motion that starts
+            elsewhere than the tool.
     """
     ValidateContactStation(scenario)
+    if trajectory is not None and motion is not None:
+        raise InputError("give the impedance loop a trajectory or a motion, not both")
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario)
     plant, arm, sensor = station.plant, station.arm, station.sensor
     geometry, kinematics = station.geometry, station.kinematics
     robot = ROBOTS[scenario.robot]
 
-    motion = builder.AddNamedSystem("motion_generator", MotionGenerator(
-        trajectory or ContactReference(scenario, geometry), scenario.motion_period))
+    if motion is None:
+        motion = MotionGenerator(trajectory or ContactReference(scenario, geometry),
+                                 scenario.motion_period)
+    else:
+        _CheckMotionStart(motion, geometry.X_WT0)
+    builder.AddNamedSystem("motion_generator", motion)
 
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
             .inverse())  # the tool frame's body is the sensor frame S

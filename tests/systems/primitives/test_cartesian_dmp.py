@@ -49,3 +49,48 @@ def test_a_new_goal_orientation_is_reached_and_held():
     assert _Angle(pose.orientation[-1], goal) < 1e-6
     np.testing.assert_allclose(pose.angular_velocity[-1], 0.0, atol=1e-5)
     np.testing.assert_allclose(pose.position[-1], [0.5, 0.5, 0.0], atol=1e-6)
+
+
+def _Source(dmp, period, duration, goal=None):
+    """The CartesianDmpSource's pose and velocity held over each step to
+    `duration` (read halfway through it)."""
+    from pydrake.systems.analysis import Simulator
+
+    from drakeloop.systems.primitives.cartesian_dmp_source import CartesianDmpSource
+    source = CartesianDmpSource(dmp, period)
+    simulator = Simulator(source)
+    context = simulator.get_mutable_context()
+    if goal is not None:
+        source.SetGoal(context, *goal)
+    poses, velocities = [], []
+    for k in range(round(duration / period) + 1):
+        simulator.AdvanceTo((k + 0.5) * period)
+        poses.append(source.GetOutputPort("desired_pose").Eval(context))
+        velocities.append(source.GetOutputPort("desired_velocity").Eval(context))
+    return np.array(poses), np.array(velocities)
+
+
+def test_the_source_steps_as_the_rollout_integrates():
+    position, orientation = _Demonstration()
+    dmp = dut.ImitatePose(T, position, orientation, 40)
+    poses, velocities = _Source(dmp, 0.002, 1.5)
+    times = np.arange(len(poses)) * 0.002
+    rollout = dmp.Rollout(times)
+    np.testing.assert_allclose(poses[:, :3], rollout.position, atol=1e-9)
+    # the same quaternion up to sign (the source reports w ≥ 0)
+    assert _Angle(poses[:, 3:], rollout.orientation).max() < 1e-9
+    np.testing.assert_allclose(velocities[:, 3:], rollout.angular_velocity, atol=1e-9)
+    # and the demonstration's end is reached, at rest
+    np.testing.assert_allclose(poses[-1, :3], position[-1], atol=2e-3)
+    assert _Angle(poses[-1, 3:], orientation[-1]) < 2e-3
+    assert np.abs(velocities[-1]).max() < 0.05
+
+
+def test_the_source_reaches_a_goal_set_in_its_context():
+    position, orientation = _Demonstration()
+    dmp = dut.ImitatePose(T, position, orientation, 40)
+    goal_orientation = dut.FromRotationVector(np.array([0.0, 0.0, -2.0]))
+    poses, _ = _Source(dmp, 0.002, 3.0, goal=([0.3, -0.4, 0.2], goal_orientation))
+    np.testing.assert_allclose(poses[-1, :3], [0.3, -0.4, 0.2], atol=1e-4)
+    assert _Angle(poses[-1, 3:], goal_orientation) < 1e-4
+    np.testing.assert_allclose(np.linalg.norm(poses[:, 3:], axis=1), 1.0, atol=1e-12)
