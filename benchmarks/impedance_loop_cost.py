@@ -7,7 +7,8 @@ holding it (zero velocity command), in 5 interleaved rounds of 1 simulated s
 each. Prints the real-time factors and the ratios of wall time per simulated
 second from the fastest round of each (this machine is shared: a round's time
 varies by up to 2× with its neighbours' load; the fastest is the least
-disturbed), and the median round's ratio beside it.
+disturbed), and the median round's ratio beside it; then where a tick of each
+goes (`tick_profile.TickProfile`: self time per function, µs per 2 ms tick).
 
     .venv/bin/python benchmarks/impedance_loop_cost.py
 """
@@ -18,6 +19,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
+from tick_profile import TickProfile
 
 from drakeloop.diagrams.contact_station import ContactStation
 from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
@@ -83,7 +85,11 @@ def main():
         costs = np.array(rounds[name])
         print(f"{label} / plant and servo alone: {costs.min() / base_costs.min():.2f}x"
               f" fastest rounds, {np.median(costs / base_costs):.2f}x median round"
-              + (" (target <= 1.5x)" if name == "fused" else ""))
+              + (" (target <= 1.2x)" if name == "fused" else ""))
+    ticks = round(ROUND / ContactStation().controller_period)
+    for name, simulator in simulators.items():
+        print(f"where a tick goes, {name} (one round more, under cProfile):")
+        print("\n".join(TickProfile(lambda: _Timed(simulator, ROUND), ticks)))
 
 
 if __name__ == "__main__":

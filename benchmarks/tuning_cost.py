@@ -2,10 +2,11 @@
 
 Prints, measured in this one run on the tuning scenario (the contact experiment
 with a noisy sensor, 15 s per run): the time of one evaluation; the wall time of
-a batch of 4 evaluations with 1 and 2 local workers and with Ray (a local
-cluster of 2 CPUs), each as a speed-up over 4 × one evaluation; and the
-tuner's overhead per round (GP fit and acquisition, q = 1 and q = 2 after 20
-evaluations) relative to one evaluation.
+a batch of 8 evaluations on 1 and 2 local workers and on Ray (a local cluster of
+2 CPUs), each executor warm (its workers built their diagram in their
+initializer, before the batch); the speed-up of 2 local workers over 1 and
+Ray's time over the local pool's; and the tuner's overhead per round (GP fit and
+acquisition, q = 1 and q = 2 after 20 evaluations) relative to one evaluation.
 
     .venv/bin/python benchmarks/tuning_cost.py
 """
@@ -23,30 +24,39 @@ from drakeloop.optimisation.contact_tuning import (
 )
 from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
 
+BATCH = 8
+
 
 def main():
     scenario = TuningScenario()
-    Configure(scenario, "impedance")
     gains = DefaultGains(scenario, "impedance")
-    EvaluateContactTask(dict(gains=gains, seed=0))  # builds the diagram
+    Configure(scenario, "impedance")
+    EvaluateContactTask(dict(gains=gains, seed=0))  # imports, first-run caches
     start = time.perf_counter()
     EvaluateContactTask(dict(gains=gains, seed=1))
     one = time.perf_counter() - start
     print(f"one evaluation: {one:.2f} s")
-    tasks = [dict(gains=gains, seed=seed) for seed in range(2, 6)]
+    tasks = [dict(gains=gains, seed=seed) for seed in range(2, 2 + BATCH)]
+    initargs = (scenario, "impedance")
+    walls = {}
     for name, make in (
-            ("1 local worker", lambda: MakeExecutor(1)),
-            ("2 local workers", lambda: MakeExecutor(
-                2, initializer=Configure, initargs=(scenario, "impedance"))),
-            ("Ray, 2 CPUs", lambda: RayExecutor(None, Configure,
-                                                (scenario, "impedance"), 2))):
+            ("1 local worker", lambda: MakeExecutor(1, initializer=Configure,
+                                                    initargs=initargs)),
+            ("2 local workers", lambda: MakeExecutor(2, initializer=Configure,
+                                                     initargs=initargs)),
+            ("Ray, 2 CPUs", lambda: RayExecutor(None, Configure, initargs, 2))):
         executor = make()
-        executor.map(EvaluateContactTask, tasks[:2])  # warm: workers build once
+        executor.map(EvaluateContactTask, tasks[:2])  # every worker started
         start = time.perf_counter()
         executor.map(EvaluateContactTask, tasks)
-        wall = time.perf_counter() - start
+        walls[name] = time.perf_counter() - start
         executor.close()
-        print(f"batch of 4, {name}: {wall:.1f} s, speed-up {4 * one / wall:.2f}×")
+        print(f"batch of {BATCH}, {name}: {walls[name]:.1f} s "
+              f"({walls[name] / BATCH:.2f} s per evaluation)")
+    local = walls["1 local worker"] / walls["2 local workers"]
+    ray = walls["Ray, 2 CPUs"] / walls["2 local workers"]
+    print(f"2 local workers over 1: {local:.2f}× faster (target >= 1.8×); "
+          f"Ray / local pool: {ray:.2f} (target <= 1.10)")
     rng = np.random.default_rng(0)
     X = rng.uniform(size=(20, 7))
     costs = 1000 + 500 * np.sum((X - 0.4) ** 2, axis=1) + rng.normal(0, 30, 20)

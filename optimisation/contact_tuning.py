@@ -17,8 +17,7 @@ from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import SimulationDiverged
 
 SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
-_CONFIG = {}
-_EXPERIMENTS = {}
+_EXPERIMENT = {}  # "current": this process's ContactExperiment (Configure)
 
 
 def TuningScenario(duration: float | None = None) -> ContactStation:
@@ -29,24 +28,21 @@ def TuningScenario(duration: float | None = None) -> ContactStation:
 
 
 def Configure(scenario: ContactStation, controller: str):
-    """Sets what `EvaluateContactTask` runs in this process (an executor's
-    initializer)."""
-    _CONFIG.update(scenario=copy.deepcopy(scenario), controller=controller)
+    """Builds the experiment that `EvaluateContactTask` runs in this process (an
+    executor's initializer: each worker builds its diagram once, before its first
+    trial, and keeps it)."""
+    _EXPERIMENT["current"] = ContactExperiment(copy.deepcopy(scenario), controller)
 
 
 def EvaluateContactTask(task: dict) -> dict:
     """{status, cost, metrics, reason, duration} of one run with task["gains"]
     and task["seed"]; a diverged or failed simulation is status "failed" with
     its reason, never a cost."""
-    key = id(_CONFIG.get("scenario")), _CONFIG.get("controller")
-    if key not in _EXPERIMENTS:
-        if not _CONFIG:
-            raise RuntimeError("Configure(scenario, controller) first")
-        _EXPERIMENTS[key] = ContactExperiment(_CONFIG["scenario"],
-                                              _CONFIG["controller"])
+    if "current" not in _EXPERIMENT:
+        raise RuntimeError("Configure(scenario, controller) first")
     start = time.perf_counter()
     try:
-        run = _EXPERIMENTS[key].Run(task["gains"], seed=task["seed"])
+        run = _EXPERIMENT["current"].Run(task["gains"], seed=task["seed"])
     except (SimulationDiverged, RuntimeError) as e:
         return dict(status="failed", cost=None, metrics=None, reason=str(e),
                     duration=time.perf_counter() - start)

@@ -46,7 +46,6 @@ METRICS = ("peak_force", "settling_time", "contact_loss_time", "transient_qualit
 def MakeTuningExecutor(backend, workers, address, scenario, controller):
     if backend not in BACKENDS:
         raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
-    Configure(scenario, controller)  # for the serial executor, in this process
     if backend == "ray":
         return RayExecutor(address, Configure, (scenario, controller), workers)
     return MakeExecutor(workers, initializer=Configure,

@@ -30,7 +30,6 @@ def test_ray_backend_gives_the_same_costs_as_the_local_pool():
     scenario = TuningScenario(1.5)
     gains = DefaultGains(scenario, "impedance")
     tasks = [dict(gains=gains, seed=seed) for seed in (11, 12, 13)]
-    Configure(scenario, "impedance")
     local = MakeExecutor(2, initializer=Configure, initargs=(scenario, "impedance"))
     ray = RayExecutor(None, Configure, (scenario, "impedance"), workers=2)
     try:
