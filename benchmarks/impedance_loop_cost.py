@@ -3,8 +3,9 @@
 Runs the contact experiment's scenario until the contact has settled (3 s), then
 times (a) the loop with the fused controller, (b) the loop with the wired-up
 blocks, (c) the plant and servo alone, started in the same settled state and
-holding it (zero velocity command), in 5 interleaved rounds of 1 simulated s
-each. Prints the real-time factors and the ratios of wall time per simulated
+holding it (zero velocity command), (d) the same with the force sensor's wrench
+read every 2 ms tick (the plant's reaction forces, which (c) never computes), in
+5 interleaved rounds of 1 simulated s each. Prints the real-time factors and the ratios of wall time per simulated
 second from the fastest round of each (this machine is shared: a round's time
 varies by up to 2× with its neighbours' load; the fastest is the least
 disturbed), and the median round's ratio beside it; then where a tick of each
@@ -18,7 +19,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from tick_profile import TickProfile
 
 from drakeloop.diagrams.contact_station import ContactStation
@@ -41,12 +42,16 @@ def _SettledLoop(fused):
     return diagram, simulator
 
 
-def _PlantAndServo(settled_diagram, settled_context):
+def _PlantAndServo(settled_diagram, settled_context, read_sensor=False):
     builder = DiagramBuilder()
-    station = AddArmStation(builder, ContactStation())
+    scenario = ContactStation()
+    station = AddArmStation(builder, scenario)
     hold = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
     builder.Connect(hold.get_output_port(),
                     station.servo.GetInputPort("velocity_command"))
+    if read_sensor:
+        LogVectorOutput(station.sensor.GetOutputPort("wrench"), builder,
+                        scenario.controller_period)
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
@@ -64,7 +69,9 @@ def main():
     fused_diagram, fused = _SettledLoop(True)
     _, wired = _SettledLoop(False)
     base_diagram, base = _PlantAndServo(fused_diagram, fused.get_context())
-    simulators = dict(fused=fused, wired=wired, plant_and_servo=base)
+    _, read = _PlantAndServo(fused_diagram, fused.get_context(), read_sensor=True)
+    simulators = dict(fused=fused, wired=wired, plant_and_servo=base,
+                      with_sensor_read=read)
     rounds = {name: [] for name in simulators}
     for _ in range(ROUNDS):
         for name, simulator in simulators.items():
@@ -80,12 +87,15 @@ def main():
         print(f"{name:>16}: real-time factor {1 / min(costs):6.2f}  "
               f"({1e3 * min(costs):6.1f} ms per simulated s; rounds "
               + ", ".join(f"{1e3 * c:.0f}" for c in costs) + ")")
-    base_costs = np.array(rounds["plant_and_servo"])
-    for name, label in (("fused", "fused controller"), ("wired", "wired-up blocks ")):
-        costs = np.array(rounds[name])
-        print(f"{label} / plant and servo alone: {costs.min() / base_costs.min():.2f}x"
-              f" fastest rounds, {np.median(costs / base_costs):.2f}x median round"
-              + (" (target <= 1.2x)" if name == "fused" else ""))
+    for base, base_label in (("plant_and_servo", "plant and servo alone"),
+                             ("with_sensor_read", "plant, servo, sensor read")):
+        base_costs = np.array(rounds[base])
+        for name, label in (("fused", "fused controller"), ("wired", "wired-up blocks ")):
+            costs = np.array(rounds[name])
+            print(f"{label} / {base_label}: {costs.min() / base_costs.min():.2f}x "
+                  f"fastest rounds, {np.median(costs / base_costs):.2f}x median round"
+                  + (" (target <= 1.2x)" if (name, base) == ("fused", "plant_and_servo")
+                     else ""))
     ticks = round(ROUND / ContactStation().controller_period)
     for name, simulator in simulators.items():
         print(f"where a tick goes, {name} (one round more, under cProfile):")
