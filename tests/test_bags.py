@@ -143,12 +143,19 @@ def test_gap_names_the_same_effect_and_value_from_a_bag(
 def test_actuator_net_trains_the_same_weights_from_a_bag(tmp_path):
     log = tmp_path / "stand.parquet"
     assert main(["actuator-net", "collect", "--duration", "8", "--out", str(log)]) == 0
-    bag = WriteLogAsBag(log, tmp_path / "stand_bag", StoragePlugin.SQLITE3)
-    for source, out in ((log, "net_parquet"), (bag, "net_bag")):
+    sources = dict(parquet=log, **{
+        storage.name.lower(): WriteLogAsBag(log, tmp_path / f"bag_{storage.name}",
+                                            storage)
+        for storage in (StoragePlugin.SQLITE3, StoragePlugin.MCAP)})
+    for name, source in sources.items():
         assert main(["actuator-net", "train", "--log", str(source), "--epochs", "3",
-                     "--out", str(tmp_path / out)]) == 0
-    with np.load(tmp_path / "net_parquet" / "weights.npz") as a, \
-            np.load(tmp_path / "net_bag" / "weights.npz") as b:
+                     "--out", str(tmp_path / f"net_{name}")]) == 0
+    for name in ("sqlite3", "mcap"):
+        _SameWeights(tmp_path / "net_parquet", tmp_path / f"net_{name}")
+
+
+def _SameWeights(a_folder, b_folder):
+    with np.load(a_folder / "weights.npz") as a, np.load(b_folder / "weights.npz") as b:
         assert sorted(a.files) == sorted(b.files)
         for name in a.files:
             np.testing.assert_array_equal(a[name], b[name])
