@@ -184,8 +184,8 @@ def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
         if len(lengths) > 1:
             raise LogError(f"{path}: arrays of different lengths")
         return pd.DataFrame(columns), scalars
-    raise LogError(
-        f"{path}: unknown log suffix '{path.suffix}' (use one of {TABLE_SUFFIXES})")
+    raise LogError(f"{path}: unknown log suffix '{path.suffix}' (use one of "
+                   f"{TABLE_SUFFIXES}, or a ROS 2 bag's folder)")
 
 
 def _ParseSidecar(sidecar: Path):
@@ -279,6 +279,9 @@ def ReadLog(path, sidecar=None) -> Log:
         raise LogError(f"log not found: {path}")
     if path.is_dir() and not IsBag(path):
         raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
+    if path.suffix in (".mcap", ".db3") and IsBag(path.parent):
+        raise LogError(f"{path}: a ROS 2 bag's storage file; give the bag's folder "
+                       f"({path.parent}) as the log")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
     time_name, entries, period, record, bag = _ParseSidecar(sidecar)
     if record is not None:

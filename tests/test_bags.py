@@ -307,6 +307,9 @@ def test_a_bag_and_a_table_refuse_each_others_sidecars(friction_log, tmp_path, c
         ReadLog(bag)
     with pytest.raises(LogError, match="but .* is not a ROS 2 bag folder"):
         ReadLog(friction_log, _Sidecar(bag, dict(q=Q)))
+    (storage,) = [p for p in bag.iterdir() if p.suffix == ".mcap"]
+    with pytest.raises(LogError, match="a ROS 2 bag's storage file; give the bag's"):
+        ReadLog(storage, bag.with_suffix(".yaml"))
     (tmp_path / "empty").mkdir()
     assert main(["gap", "--scenario", "test_stand", "--log", str(tmp_path / "empty"),
                  "--out", str(tmp_path / "out")]) == 2
