@@ -112,6 +112,14 @@ class _Search:
                                           CMA_stds=list(np.asarray(sigma) / scale),
                                           verbose=-9))
 
+    @property
+    def replays_recorded_rounds(self) -> bool:
+        """BO's proposals follow from the rollouts told alone, so a resumed run
+        takes a recorded round as it was instead of proposing it again (a GP fit
+        and an acquisition: minutes at 50 points); PI^BB's and CMA-ES's asks
+        advance their random state, so they ask again (cheap) and are checked."""
+        return self.settings.method == "bo"
+
     def Ask(self, round_: int) -> np.ndarray:
         s = self.settings
         if s.method == "pibb":
@@ -177,7 +185,10 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
                                  **executor.map(_Rollout, [theta0])[0])
             store.Append(demonstration)
         while done < settings.budget:
-            proposals = search.Ask(round_)
+            if round_ in rounds and search.replays_recorded_rounds:
+                proposals = np.asarray(rounds[round_], dtype=float)
+            else:
+                proposals = search.Ask(round_)
             if round_ in rounds:
                 if not np.allclose(rounds[round_], proposals, rtol=0, atol=1e-12):
                     raise InputError(f"{store.path}: round {round_} holds other "

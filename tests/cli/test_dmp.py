@@ -73,3 +73,25 @@ def test_strike_improvement_lowers_the_landing_error_and_resumes_where_it_stoppe
     assert again["best_error_m"] <= first["best_error_m"]
     assert main(argv + ["--budget", "9", "--resume", "--seed", "1"]) == 2
     assert "other settings" in capsys.readouterr().err
+
+
+def test_a_resumed_bo_improvement_takes_its_recorded_rounds_without_proposing_again(
+        tmp_path, monkeypatch):
+    """BO's proposals follow from the rollouts alone: resumed from 6 to 9
+    rollouts, round 1 (a GP fit and an acquisition) is read from the store, and
+    only round 2 is proposed."""
+    from drakeloop.optimisation import bayes_tuner
+    out = tmp_path / "bo"
+    argv = ["dmp", "improve", "--task", "strike", "--method", "bo", "--batch", "3",
+            "--no-recording", "--out", str(out)]
+    assert main(argv + ["--budget", "6"]) == 0
+    kept = _Lines(out / "trials.jsonl")
+    proposed = []
+    propose = bayes_tuner.ProposeBatch
+    monkeypatch.setattr(bayes_tuner, "ProposeBatch",
+                        lambda *a, **k: proposed.append(len(a[1])) or propose(*a, **k))
+    assert main(argv + ["--budget", "9", "--resume"]) == 0
+    assert proposed == [6]  # round 2 only, from the 6 rollouts done
+    lines = _Lines(out / "trials.jsonl")
+    assert lines[:len(kept)] == kept
+    assert sum('"kind": "trial"' in line for line in lines) == 9
