@@ -16,6 +16,7 @@ for the generated C (a second), into a cache folder keyed by the sources' hash:
 """
 
 import ctypes
+import fcntl
 import functools
 import hashlib
 import os
@@ -51,10 +52,10 @@ def _Prefix() -> Path:
 def _Build(name: str, sources: list[Path], compile: list[str],
            link: list[str] = (), versions: str = "") -> Path:
     """Compiles `sources` (in parallel, one process each) and links them into
-    CacheFolder()/<name>-<hash>.so unless it is there (built in a temporary
-    folder, then renamed: concurrent builds are safe). The hash covers the
-    sources, the headers beside them, the commands and `versions` (of the
-    libraries linked)."""
+    CacheFolder()/<name>-<hash>.so unless it is there (under a file lock, in a
+    temporary folder, then renamed: concurrent callers build it once). The hash
+    covers the sources, the headers beside them, the commands and `versions` (of
+    the libraries linked)."""
     compiler = Compiler()
     if compiler is None:
         raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
@@ -68,6 +69,16 @@ def _Build(name: str, sources: list[Path], compile: list[str],
     if target.exists():
         return target
     target.parent.mkdir(parents=True, exist_ok=True)
+    # One build at a time per target: a second process (a test worker beside the
+    # first) waits for the first's build and loads it instead of compiling again.
+    with open(target.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not target.exists():
+            _Compile(compiler, sources, compile, link, target)
+    return target
+
+
+def _Compile(compiler, sources, compile, link, target):
     with tempfile.TemporaryDirectory(dir=target.parent) as work:
         objects = [Path(work) / f"{i}.o" for i in range(len(sources))]
         jobs = [subprocess.Popen([compiler, *compile, "-c", str(source), "-o",
@@ -85,7 +96,6 @@ def _Build(name: str, sources: list[Path], compile: list[str],
             raise RuntimeError(f"building {target.name} failed:\n" + "\n".join(
                 f"{source}:\n{text[-4000:]}" for source, text in errors))
         os.replace(partial, target)
-    return target
 
 
 @functools.cache
