@@ -107,16 +107,22 @@ class CartesianDmp:
         centers, widths = PhaseCenters(self.weights.shape[1], g.alpha_x, g.overlap)
         x = np.exp(-g.alpha_x * times / tau)
         forcing = PhaseBasis(x, centers, widths) @ self.weights.T
-        pull_at_start = RotationVector(Multiply(goal, Conjugate(self.start)))
         q, eta = self.start.copy(), np.zeros(3)
         orientation, omega = np.empty((len(times), 4)), np.empty((len(times), 3))
         for k in range(len(times)):
             orientation[k], omega[k] = q, eta / tau
-            error = RotationVector(Multiply(goal, Conjugate(q)))
-            eta = eta + h / tau * g.alpha_z * (
-                g.beta_z * (error - pull_at_start * x[k] + forcing[k]) - eta)
-            q = Multiply(FromRotationVector(h * eta / tau), q)
+            q, eta = OrientationStep(q, eta, x[k], forcing[k], goal, self.start, g, h, tau)
         return Pose(times, linear.position, orientation, omega)
+
+
+def OrientationStep(q, eta, x, forcing, goal, start, gains: DmpGains, h, tau):
+    """(q, η) one step of h s on from (q, η) at phase x with the forcing f(x)
+    (3,): semi-implicit Euler for η, then q turned on the sphere."""
+    error = RotationVector(Multiply(goal, Conjugate(q)))
+    pull_at_start = RotationVector(Multiply(goal, Conjugate(start)))
+    eta = eta + h / tau * gains.alpha_z * (
+        gains.beta_z * (error - pull_at_start * x + forcing) - eta)
+    return Multiply(FromRotationVector(h * eta / tau), q), eta
 
 
 def ImitatePose(times, positions, orientations, num_weights: int, *,

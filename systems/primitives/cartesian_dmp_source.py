@@ -5,13 +5,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drakeloop.systems.primitives._transformation import FirstOrderHold
-from drakeloop.systems.primitives.cartesian_dmp import (
-    CartesianDmp,
-    Conjugate,
-    FromRotationVector,
-    Multiply,
-    RotationVector,
-)
+from drakeloop.systems.primitives.cartesian_dmp import CartesianDmp, OrientationStep
 from drakeloop.systems.primitives.discrete_dmp import PhaseBasis, PhaseCenters
 
 
@@ -46,7 +40,6 @@ class CartesianDmpSource(LeafSystem):
         g, tau = linear.gains, linear.duration
         self._tau, self._decay = tau, np.exp(-g.alpha_x * self._period / tau)
         self._hold = FirstOrderHold(g.alpha_z, g.beta_z, tau, self._period)
-        self._linear_basis = linear.Basis()
         self._angular_basis = PhaseCenters(dmp.weights.shape[1], dmp.gains.alpha_x,
                                            dmp.gains.overlap)
         self._goal_index = self.DeclareNumericParameter(
@@ -73,12 +66,6 @@ class CartesianDmpSource(LeafSystem):
     def _Split(self, context):
         return context.get_discrete_state(self._state).value()
 
-    def _LinearTarget(self, x, goal):
-        linear = self._dmp.position
-        forcing = linear.weights @ PhaseBasis(np.array([x]), *self._linear_basis)[0]
-        start = linear.start
-        return goal - (goal - start) * x + linear.Scale(start, goal) * forcing
-
     def _Step(self, context, state):
         s = self._Split(context)
         x, y, z, q, eta = s[0], s[1:4], s[4:7], s[7:11], s[11:14]
@@ -86,15 +73,14 @@ class CartesianDmpSource(LeafSystem):
         goal_position, goal_orientation = goal[:3], goal[3:]
         x_next = x * self._decay
         Phi, G0, G1 = self._hold
-        yz = (Phi @ np.vstack([y, z]) + np.outer(G0, self._LinearTarget(x, goal_position))
-              + np.outer(G1, self._LinearTarget(x_next, goal_position)))
-        dmp, g, h, tau = self._dmp, self._dmp.gains, self._period, self._tau
-        forcing = dmp.weights @ PhaseBasis(np.array([x]), *self._angular_basis)[0]
-        error = RotationVector(Multiply(goal_orientation, Conjugate(q)))
-        pull_at_start = RotationVector(Multiply(goal_orientation, Conjugate(dmp.start)))
-        eta = eta + h / tau * g.alpha_z * (
-            g.beta_z * (error - pull_at_start * x + forcing) - eta)
-        q = Multiply(FromRotationVector(h * eta / tau), q)
+        linear = self._dmp.position
+        yz = (Phi @ np.vstack([y, z])
+              + np.outer(G0, linear.Target(x, goal=goal_position))
+              + np.outer(G1, linear.Target(x_next, goal=goal_position)))
+        dmp = self._dmp
+        forcing = dmp.weights @ PhaseBasis(x, *self._angular_basis)
+        q, eta = OrientationStep(q, eta, x, forcing, goal_orientation, dmp.start,
+                                 dmp.gains, self._period, self._tau)
         state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([[x_next], yz[0], yz[1], q / np.linalg.norm(q), eta]))
 
