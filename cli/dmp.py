@@ -138,7 +138,7 @@ def _Improve(args) -> int:
         ImprovementSettings,
         RecordBestStrike,
     )
-    from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
+    from drakeloop.optimisation.executor import MakeBackendExecutor
     scenario = _scenario_options.Load(args, name=args.scenario or TASKS[args.task])
     if not isinstance(scenario.setup, StrikeStation):
         raise _scenario_options.NotFor(scenario, "dmp improve --task strike",
@@ -147,11 +147,8 @@ def _Improve(args) -> int:
                                    batch=args.batch, seed=args.seed)
     settings.Check()
     CheckOutput(args.out, force=args.resume, resumable=True)
-    if args.backend == "ray":
-        executor = RayExecutor(args.address, BuildWorker, (scenario.setup,), args.workers)
-    else:
-        executor = MakeExecutor(args.workers, initializer=BuildWorker,
-                                initargs=(scenario.setup,))
+    executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
+                                   initializer=BuildWorker, initargs=(scenario.setup,))
     try:
         with ProgressBar(total=args.budget, desc=f"strike, {args.method}",
                          unit="rollout") as bar:

@@ -111,6 +111,19 @@ def _RayTask(fn, item, initializer, initargs):
     return fn(item)
 
 
+BACKENDS = ("local", "ray")
+
+
+def MakeBackendExecutor(backend: str, workers: int, *, address=None, initializer=None,
+                        initargs=()):
+    """`MakeExecutor` for backend "local", `RayExecutor` (at `address`) for "ray"."""
+    if backend not in BACKENDS:
+        raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
+    if backend == "ray":
+        return RayExecutor(address, initializer, initargs, workers)
+    return MakeExecutor(workers, initializer=initializer, initargs=initargs)
+
+
 def MakeExecutor(workers: int = 1, *, initializer=None, initargs=()):
     if workers < 1:
         raise InputError(f"workers must be >= 1, got {workers}")

@@ -32,24 +32,14 @@ from drakeloop.optimisation.contact_tuning import (
     GainsAsParams,
     TuningScenario,
 )
-from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
+from drakeloop.optimisation.executor import BACKENDS, MakeBackendExecutor
 from drakeloop.optimisation.parametrisation import SPACES
 from drakeloop.optimisation.trial_store import TrialStore
 from drakeloop.run_status import MarkRun
 
-BACKENDS = ("local", "ray")
 RECHECK_STREAM = 2 ** 31 - 1  # the "round" of the re-check's seeds
 METRICS = ("peak_force", "settling_time", "contact_loss_time", "transient_quality",
            "settling_quality")
-
-
-def MakeTuningExecutor(backend, workers, address, scenario, controller):
-    if backend not in BACKENDS:
-        raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
-    if backend == "ray":
-        return RayExecutor(address, Configure, (scenario, controller), workers)
-    return MakeExecutor(workers, initializer=Configure,
-                        initargs=(scenario, controller))
 
 
 def _CheckRun(out: Path, run: dict, resume: bool):
@@ -84,7 +74,8 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     _CheckRun(out, dict(controller=controller, duration=scenario.duration,
                         backend=backend, **vars(settings)), resume)
     MarkRun(out, "partial", evaluations=len(store.Trials()), budget=settings.budget)
-    executor = MakeTuningExecutor(backend, workers, address, scenario, controller)
+    executor = MakeBackendExecutor(backend, workers, address=address,
+                                   initializer=Configure, initargs=(scenario, controller))
     try:
         Tuner(space, settings, executor, EvaluateContactTask, store, progress).Run()
         best = BestPoint(store.Trials(), settings.repeats)
