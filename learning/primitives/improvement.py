@@ -13,7 +13,8 @@ resumed run proposes the same rounds again and runs only the rollouts missing.
 The demonstration itself is rolled out once first (its landing error is
 reported; that rollout is not in the budget). Files: `run.json` (settings),
 `trials.jsonl`, `status.json` (partial until the summary is written, then
-complete), `summary.json` (best landing error after each batch), `learning_curve.png`, `best/dmp.json` (the improved primitive, readable by
+complete), `summary.json` (best landing error after each batch),
+`learning_curve.png`, `best/dmp.json` (the improved primitive, readable by
 `drakeloop dmp rollout`), `best_strike.html` (Meshcat, written by
 `RecordBestStrike`).
 """
