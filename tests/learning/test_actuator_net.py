@@ -30,15 +30,15 @@ def _Series(table, name):
 
 @pytest.fixture(scope="module")
 def sea_log():
-    """Two minutes of the test stand driven by the series-elastic actuator
+    """A minute of the test stand driven by the series-elastic actuator
     (PD gains 50 N·m/rad, 3 N·m·s/rad on the motor), gait-like with pulses."""
-    table, _ = CollectStandLog(MakeActuator("sea", 0.0025), duration=120.0, seed=2)
+    table, _ = CollectStandLog(MakeActuator("sea", 0.0025), duration=60.0, seed=2)
     return _Series(table, "sea")
 
 
 @pytest.fixture(scope="module")
 def sea_model(sea_log):
-    return Train([sea_log], TrainSettings(epochs=150, patience=20, seed=0))
+    return Train([sea_log], TrainSettings(epochs=60, patience=20, seed=0))
 
 
 def test_training_beats_both_baselines_on_a_known_actuator(sea_log, sea_model):

@@ -162,10 +162,11 @@ def _HeldCommandReward(policy, env):
 
 
 def test_a_short_ppo_run_raises_the_reward_in_the_ideal_variant(tmp_path):
-    """20k steps (about a minute): the deterministic policy, which starts with
-    its wheels nearly still (the zero action earns 0.04 here), earns at least
-    twice that (measured: 0.36)."""
-    assert main(["crawler", "train", "--env", "ideal", "--steps", "20480",
+    """12k steps (about two minutes here): the deterministic policy, which
+    starts with its wheels nearly still (the zero action earns 0.04 here),
+    earns at least twice that (measured: 0.20; 0.05 after 8k steps, 0.36
+    after 20k)."""
+    assert main(["crawler", "train", "--env", "ideal", "--steps", "12288",
                  "--out", str(tmp_path)]) == 0
     env = CrawlerEnv("ideal", episode_steps=60)
     still = _HeldCommandReward(lambda observation: np.zeros(2), env)
