@@ -4,7 +4,9 @@ completely (DESIGN.md rule 1).
 A `Scenario` holds its `setup`, one of the kinds in `KINDS` (a kind-tagged union,
 as manipulation's `Scenario` holds its drivers): the arm's `ContactStation`, a
 robot's `JointStation`, a `DiffDriveBase` for the gap workflow, the
-`CrawlerStation`, the `StrikeStation` of the movement primitives. A new kind of robot or task adds a member here, never a schema.
+`CrawlerStation`, the `StrikeStation` of the movement primitives, the
+`SoftQuadrupedStation` of model-based RL. A new kind of robot or task adds a
+member here, never a schema.
 A file says which with Drake's YAML tag:
 
     setup: !JointStation
@@ -39,18 +41,23 @@ from drakeloop.diagrams.crawler_loop import CrawlerStation, ValidateCrawlerStati
 from drakeloop.diagrams.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadOverlayOf
 from drakeloop.diagrams.joint_station import JointStation, ValidateJointStation
+from drakeloop.diagrams.soft_quadruped_loop import (
+    SoftQuadrupedStation,
+    ValidateSoftQuadrupedStation,
+)
 from drakeloop.diagrams.strike_station import StrikeStation, ValidateStrikeStation
 from drakeloop.effects import CheckEffectValues
 from drakeloop.errors import InputError, OverlayError, ScenarioError
 
 Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation,
-                     StrikeStation]
+                     StrikeStation, SoftQuadrupedStation]
 KINDS = typing.get_args(Setup)
 _VALIDATORS = {ContactStation: ValidateContactStation,
                JointStation: ValidateJointStation,
                DiffDriveBase: ValidateDiffDriveBase,
                CrawlerStation: ValidateCrawlerStation,
-               StrikeStation: ValidateStrikeStation}
+               StrikeStation: ValidateStrikeStation,
+               SoftQuadrupedStation: ValidateSoftQuadrupedStation}
 _EARLIER_KINDS = {"joint_loop": "JointStation", "diff_drive": "DiffDriveBase"}
 
 
