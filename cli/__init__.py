@@ -22,12 +22,13 @@ from drakeloop.cli import (
     experiment,
     gap,
     gap_design,
+    mbrl,
     simulate,
     tune,
 )
 
 VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment,
-         dmp)
+         dmp, mbrl)
 
 
 def Parser() -> argparse.ArgumentParser:
