@@ -98,7 +98,12 @@ def _Train(args) -> int:
         PlotValves,
         PredictionError,
     )
-    from drakeloop.learning.mbrl.train import LoadEpisodes, MbrlSettings, TrainMbrl
+    from drakeloop.learning.mbrl.train import (
+        CheckRun,
+        LoadEpisodes,
+        MbrlSettings,
+        TrainMbrl,
+    )
     scenario = _scenario_options.Load(args, name=args.scenario or "soft_quadruped")
     if not isinstance(scenario.setup, SoftQuadrupedStation):
         raise _scenario_options.NotFor(scenario, "mbrl train", (SoftQuadrupedStation,))
@@ -110,6 +115,7 @@ def _Train(args) -> int:
         seed=args.seed, workers=args.workers, backend=args.backend,
         address=args.address).Check()
     CheckOutput(args.out, force=args.resume, resumable=True)
+    CheckRun(args.out, settings, scenario.setup, args.resume)
     with ProgressBar(total=settings.iterations + 1, desc="mbrl", unit="iteration") as bar:
         bar.update(0)  # the clock starts with the random episodes
         def Progress(text):
@@ -150,20 +156,28 @@ def _Eval(args) -> int:
     import json
 
     from drakeloop.diagrams.soft_quadruped_loop import SoftQuadrupedStation
+    from drakeloop.learning.mbrl.dynamics import LoadModel
     from drakeloop.learning.mbrl.evaluation import (
         Evaluate,
         LatestModel,
         WriteEvaluation,
     )
     model = LatestModel(args.model)
+    LoadModel(model)  # refused here, before any work, if it is not one
     run = model.parent.parent / "run.json"
-    recorded = json.loads(run.read_text()) if run.exists() else {}
+    try:
+        recorded = json.loads(run.read_text()) if run.exists() else {}
+        params = SoftQuadrupedStation(**recorded["scenario"]) if "scenario" in recorded \
+            else None
+    except (json.JSONDecodeError, TypeError) as e:
+        raise InputError(f"{run}: not a run record of 'drakeloop mbrl train': {e}") from None
     def Pick(name, default):
         given = getattr(args, name)
         return given if given is not None else recorded.get(name, default)
     episode_steps = Pick("episode_steps", 300)
     CheckOutput(args.out, force=args.force)
     with ProgressBar(total=2 * args.episodes, desc="mbrl eval", unit="episode") as bar:
+        bar.update(0)
         def Progress(text):
             bar.set_postfix_str(text)
             bar.update(1)
@@ -172,8 +186,7 @@ def _Eval(args) -> int:
                           planner=Pick("planner", "shooting"),
                           sequences=Pick("sequences", 5000), horizon=Pick("horizon", 25),
                           particles=recorded.get("particles", 5), seed=args.seed,
-                          params=SoftQuadrupedStation(**recorded["scenario"])
-                          if "scenario" in recorded else None, progress=Progress)
+                          params=params, progress=Progress)
     period = recorded.get("scenario", {}).get("control_period", 0.35)
     for name in ("mpc", "gait"):
         r = result[name]

@@ -242,7 +242,11 @@ def LoadModel(folder):
     except FileNotFoundError as e:
         raise InputError(f"{e.filename}: not found (a model folder holds model.json "
                          "and weights.pt)") from None
-    except (KeyError, TypeError, ValueError, RuntimeError, json.JSONDecodeError,
-            pickle.UnpicklingError) as e:
-        raise InputError(f"{folder}: not a model saved by drakeloop mbrl: {e}") from None
+    except pickle.UnpicklingError:
+        raise InputError(f"{folder / 'weights.pt'}: holds more than tensors; not loaded "
+                         "(unpickling it could run code)") from None
+    except (KeyError, TypeError, ValueError, RuntimeError, json.JSONDecodeError) as e:
+        first = (str(e).splitlines() or [""])[0][:200]
+        raise InputError(f"{folder}: not a model saved by drakeloop mbrl "
+                         f"({type(e).__name__}: {first})") from None
     return model

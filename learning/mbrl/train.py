@@ -199,7 +199,13 @@ def _Folder(out, iteration):
     return Path(out) / (RANDOM if iteration < 0 else f"iteration_{iteration:02d}")
 
 
-def _CheckRun(out: Path, record: dict, resume: bool):
+def CheckRun(out, settings: MbrlSettings, params, resume: bool) -> dict:
+    """Before any work: the settings, and that `out` holds no run unless
+    `resume`, and then one made with the same settings and scenario; returns
+    the run's record. InputError names the option or the file at fault."""
+    settings.Check()
+    record = dict(settings.Record(), scenario=dataclasses.asdict(params))
+    out = Path(out)
     path = out / "run.json"
     if path.exists():
         if not resume:
@@ -208,6 +214,8 @@ def _CheckRun(out: Path, record: dict, resume: bool):
             recorded = json.loads(path.read_text())
         except json.JSONDecodeError as e:
             raise InputError(f"{path}: not a run record: {e}") from None
+        if not isinstance(recorded, dict):
+            raise InputError(f"{path}: not a run record (a mapping)")
         mine = json.loads(json.dumps(record))
         changed = sorted(k for k in set(mine) | set(recorded)
                          if mine.get(k) != recorded.get(k))
@@ -217,6 +225,7 @@ def _CheckRun(out: Path, record: dict, resume: bool):
                                          f"{mine.get(k)} here" for k in changed) + ")")
     elif resume and out.exists() and any(out.iterdir()):
         raise InputError(f"{out}: no run.json, nothing to resume")
+    return record
 
 
 def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
@@ -227,12 +236,10 @@ def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
     `summary.json`): per iteration the episodes' rewards, their mean and spread,
     and the wall time spent fitting, simulating and planning. `progress(text)`
     is told each finished part."""
-    settings.Check()
     if params is None:
         params = LoadScenario("soft_quadruped").setup
+    record = CheckRun(out, settings, params, resume)
     out = Path(out)
-    record = dict(settings.Record(), scenario=dataclasses.asdict(params))
-    _CheckRun(out, record, resume)
     out.mkdir(parents=True, exist_ok=True)
     if not (out / "run.json").exists():
         _WriteAtomically(out / "run.json",

@@ -12,6 +12,7 @@ folder), {tmp} (the folder of them all) and the bad files below.
 import hashlib
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -190,9 +191,35 @@ def inputs(tmp_path_factory):
     (tmp / "other" / "run.json").write_text(json.dumps(dict(controller="qp")))
     (tmp / "no_policy").mkdir()
     _Primitives(tmp)
+    _MbrlInputs(tmp, files)
     (tmp / "untrained").mkdir()
     (tmp / "untrained" / "policy.json").write_text(json.dumps(dict(residual=False)))
     return files
+
+
+def _MbrlInputs(tmp, files):
+    """A model whose weights.pt carries a pickle payload (it would create
+    `pwned` beside it), one of an unknown kind, and a run made with seed 5."""
+    import torch
+
+    from drakeloop.learning.mbrl.dynamics import MlpDynamics
+    MlpDynamics(16, 8, (4,)).Save(tmp / "mbrl_pickle")
+    torch.save([_Payload(tmp / "pwned")], tmp / "mbrl_pickle" / "weights.pt")
+    MlpDynamics(16, 8, (4,)).Save(tmp / "mbrl_kind")
+    record = json.loads((tmp / "mbrl_kind" / "model.json").read_text())
+    (tmp / "mbrl_kind" / "model.json").write_text(json.dumps(dict(record, kind="gp")))
+    (tmp / "mbrl_other").mkdir()
+    (tmp / "mbrl_other" / "run.json").write_text(json.dumps(dict(seed=5)))
+    for name in ("mbrl_pickle", "mbrl_kind", "mbrl_other"):
+        files[name] = tmp / name
+
+
+class _Payload:
+    def __init__(self, path):
+        self.path = str(path)
+
+    def __reduce__(self):
+        return (Path.touch, (Path(self.path),))
 
 
 CASES = [
@@ -408,6 +435,24 @@ CASES = [
     (["experiment", "contact-1d", "--out", "{full}"], "is not empty"),
     (["compare", "contact-1d", "--duration", "inf"], "duration must be"),
     (["compare", "contact-1d", "--controllers", "impedance,lqr"], "lqr"),
+    # mbrl: options, scenarios, outputs, resumes, models (a pickle never runs)
+    (["mbrl", "train", "--env", "drakeloop/Walker-v0"], "argument --env"),
+    (["mbrl", "train", "--hidden", "0"], "argument --hidden"),
+    (["mbrl", "train", "--planner", "mppi"], "argument --planner"),
+    (["mbrl", "train", "--sequences", "0"], "argument --sequences"),
+    (["mbrl", "train", "--scenario", "{stand}"], "scenario of kind JointStation"),
+    (["mbrl", "train", "--set", "friction=-1"], "friction must be >= 0"),
+    (["mbrl", "train", "--set", "time_step=1"], "time_step (1.0 s) must be <="),
+    (["mbrl", "train", "--set", "supply_pressure=nan"], "supply_pressure"),
+    (["mbrl", "train", "--out", "{full}"], "is not empty"),
+    (["mbrl", "train", "--resume", "--out", "{full}"], "no run.json, nothing to resume"),
+    (["mbrl", "train", "--resume", "--out", "{mbrl_other}"],
+     "the run was made with other settings"),
+    (["mbrl", "eval", "--model", "{full}"], "neither a model folder"),
+    (["mbrl", "eval", "--model", "{mbrl_pickle}"], "holds more than tensors; not loaded"),
+    (["mbrl", "eval", "--model", "{mbrl_kind}"], "kind 'gp'"),
+    (["mbrl", "eval", "--model", "{mbrl_pickle}", "--episodes", "0"],
+     "argument --episodes"),
 ]
 
 
@@ -457,5 +502,5 @@ def test_the_matrix_covers_every_verb():
             "actuator-net collect",
             "actuator-net train", "actuator-net eval", "actuator-net fidelity",
             "crawler eval", "crawler reward", "crawler export", "crawler log",
-            "crawler train", "dmp"} <= verbs
+            "crawler train", "dmp", "mbrl"} <= verbs
     assert len(CASES) >= 80
