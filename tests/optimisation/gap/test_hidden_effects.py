@@ -159,7 +159,8 @@ def test_realistic_noise_does_not_hide_friction(tmp_path):
 
 def test_same_seed_same_report(tmp_path):
     hidden = [EffectConfig("effort_offset", JOINT, {"offset": 0.5})]
-    a = _Run(tmp_path / "a", _Scenario(), hidden, seed=3).report
-    b = _Run(tmp_path / "b", _Scenario(), hidden, seed=3).report
+    short = WithOverrides(_Scenario(), {"duration": 8.0})  # sameness needs no length
+    a = _Run(tmp_path / "a", short, hidden, seed=3).report
+    b = _Run(tmp_path / "b", short, hidden, seed=3).report
     assert a["effects"] == b["effects"]
     assert a["relative_error"] == b["relative_error"]
