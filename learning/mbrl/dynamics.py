@@ -77,6 +77,7 @@ class _Model:
         self.hidden, self.seed, self.extra = tuple(hidden), seed, extra
         torch.manual_seed(seed)
         self.nets = self._Nets()
+        self._folded = None  # MlpDynamics.Step's folded layers, made at first use
         self.inputs = Normaliser(np.zeros(observation_size + action_size),
                                  np.ones(observation_size + action_size))
         self.targets = Normaliser(np.zeros(observation_size), np.ones(observation_size))
@@ -116,13 +117,23 @@ class MlpDynamics(_Model):
         """Adam on minibatches; returns each epoch's mean loss (eq. 12)."""
         x, y = self._Fitted(observations, actions, next_observations)
         (net,) = self.nets
+        self._folded = None
         return _Train(net, lambda out, target: 0.5 * ((out - target) ** 2).sum(-1).mean(),
                       x, y, epochs, batch_size, learning_rate, self.seed)
 
     @torch.no_grad()
     def Step(self, o, a, generator=None):
-        (net,) = self.nets
-        return o + self.targets.Invert(net(self._Input(o, a)))
+        """o + Δo, through the network with the normalisers folded into its
+        first and last layers (`_Fold`: the same map up to round-off, without the
+        normalising arithmetic on every row, which cost as much as the layers)."""
+        if self._folded is None:
+            self._folded = _Fold(self.nets[0], self.inputs, self.targets,
+                                 self.observation_size)
+        first_o, first_a, first_b, middle, last_w, last_b = self._folded
+        h = torch.addmm(first_b, o, first_o).addmm_(a, first_a).relu_()
+        for w, b in middle:
+            h = torch.addmm(b, h, w).relu_()
+        return torch.addmm(last_b, h, last_w).add_(o)
 
 
 class EnsembleDynamics(_Model):
@@ -183,6 +194,26 @@ class EnsembleDynamics(_Model):
                     mean.shape, generator=generator)
             out[k::self.members] = o[k::self.members] + self.targets.Invert(mean)
         return out
+
+
+@torch.no_grad()
+def _Fold(net, inputs, targets, observation_size):
+    """The layers of `net` as (W_o, W_a, b) of the first on raw [o, a] (W x +
+    b on (x − m)/s is (W/s) x + b − (W/s) m), the middle ones' (W, b), and the
+    last one's (W, b) giving raw Δo (s_t (W h + b) + m_t), the weights transposed
+    for addmm; float32."""
+    linears = [m for m in net if isinstance(m, torch.nn.Linear)]
+    m, s = (torch.from_numpy(v).double() for v in (inputs.mean, inputs.std))
+    w = linears[0].weight.double() / s
+    b = linears[0].bias.double() - w @ m
+    layers = [(w, b)] + [(l.weight.double(), l.bias.double()) for l in linears[1:]]
+    mt, st = (torch.from_numpy(v).double() for v in (targets.mean, targets.std))
+    w, b = layers[-1]
+    layers[-1] = (st[:, None] * w[:observation_size], st * b[:observation_size] + mt)
+    if len(layers) == 1:
+        raise ValueError("the folded step needs at least one hidden layer")
+    (w0, b0), *middle, (wl, bl) = [(w.T.float().contiguous(), b.float()) for w, b in layers]
+    return (w0[:observation_size], w0[observation_size:], b0, middle, wl, bl)
 
 
 def _BoundLogVariance(raw, low=-10.0, high=0.5):

@@ -65,6 +65,18 @@ def test_the_mlp_learns_a_known_linear_system_to_five_percent():
     assert np.all(error < 0.05 * spread), error / spread
 
 
+def test_the_folded_step_is_the_normalised_network_to_round_off():
+    model = MlpDynamics(3, 2, hidden=(16, 8), seed=1)
+    model.Fit(*_LinearData(500, 0), epochs=3)
+    o, a, _ = (torch.from_numpy(x) for x in _LinearData(50, 3))
+    with torch.no_grad():  # eqs. 10–11 written out
+        x = (torch.cat([o, a], 1) - torch.from_numpy(model.inputs.mean)) / torch.from_numpy(
+            model.inputs.std)
+        reference = o + model.nets[0](x) * torch.from_numpy(model.targets.std) \
+            + torch.from_numpy(model.targets.mean)
+    torch.testing.assert_close(model.Step(o, a), reference, rtol=1e-5, atol=1e-6)
+
+
 def test_a_saved_model_loads_back_to_the_same_predictions(tmp_path):
     model = EnsembleDynamics(3, 2, hidden=(16,), seed=4, members=3)
     model.Fit(*_LinearData(300, 0), epochs=2)

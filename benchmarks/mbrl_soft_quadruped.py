@@ -1,0 +1,140 @@
+"""MBRL on the soft quadruped, side by side in one run: random shooting and CEM
+(Algorithm 2 with data aggregation) against the open-loop benchmark gait and
+against SB3 PPO given the same environment steps (and `--ppo-factor` times as
+many); the planner's speed against the seed's 3 Hz budget; where training's
+time goes.
+
+Prints, measured in this run:
+1. planner speed, one thread: random shooting of 15,000 sequences × 25 steps
+   through a 1 × 300 network (the seed's largest setting) and of the run's own
+   setting, as a ratio to the 333 ms budget; CEM at equal model evaluations;
+2. per planner, per iteration: mean ± std of the episodes' returns (Σ forward
+   mm/s per step), and the seconds spent fitting, simulating and planning;
+3. the final models' MPC over `--eval-episodes` fresh episodes (mean, COV) as a
+   fraction of the benchmark gait's on the same seeds;
+4. PPO (SB3 defaults, n_steps = one episode) after the same number of steps as an
+   MBRL run, and after `--ppo-factor` times as many: its deterministic policy's
+   mean return on the same seeds.
+
+The defaults fit about half an hour on two cores: 100-step episodes (35 s),
+10 random episodes, 5 iterations of 3, 2000 sequences × 10 steps (the seed: 300
+steps, 5 iterations of 5, 5000 × 25 on a laptop over about 3 hours).
+
+    .venv/bin/python benchmarks/mbrl_soft_quadruped.py [--workers 2] [--out DIR]
+"""
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from drakeloop.learning.mbrl.dynamics import MlpDynamics
+from drakeloop.learning.mbrl.env import SoftQuadrupedEnv
+from drakeloop.learning.mbrl.evaluation import Evaluate, LatestModel
+from drakeloop.learning.mbrl.mpc import MpcPolicy
+from drakeloop.learning.mbrl.planners import Cem, RandomShooting
+from drakeloop.learning.mbrl.train import MbrlSettings, RolloutEpisode, TrainMbrl
+
+BUDGET_S = 1 / 3  # the seed's 3 Hz
+
+
+def PlannerSpeed(sequences, horizon):
+    torch.set_num_threads(1)
+    model = MlpDynamics(16, 8, (300,))
+    observation = np.zeros(16, np.float32)
+    rows = []
+    for name, planner in (
+            ("shooting", RandomShooting(8, sequences, horizon)),
+            ("cem", Cem(8, sequences // 5, sequences // 50, 5, horizon))):
+        policy = MpcPolicy(model, planner, 0.35)
+        policy(observation)
+        start = time.perf_counter()
+        for _ in range(3):
+            policy(observation)
+        rows.append((name, (time.perf_counter() - start) / 3))
+    return rows
+
+
+def Ppo(steps, episode_steps, seeds, seed=0):
+    from stable_baselines3 import PPO
+    torch.set_num_threads(1)
+    env = SoftQuadrupedEnv(episode_steps=episode_steps)
+    model = PPO("MlpPolicy", env, n_steps=episode_steps, batch_size=episode_steps // 2,
+                seed=seed, verbose=0)
+    start = time.perf_counter()
+    model.learn(steps)
+    wall = time.perf_counter() - start
+    returns = [float(RolloutEpisode(env, lambda o: model.predict(o, deterministic=True)[0],
+                                    s)["rewards"].sum()) for s in seeds]
+    return float(np.mean(returns)), float(np.std(returns)), wall
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--episode-steps", type=int, default=100)
+    parser.add_argument("--random-episodes", type=int, default=10)
+    parser.add_argument("--iterations", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=3)
+    parser.add_argument("--sequences", type=int, default=2000)
+    parser.add_argument("--horizon", type=int, default=10)
+    parser.add_argument("--eval-episodes", type=int, default=5)
+    parser.add_argument("--ppo-factor", type=int, default=4)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+    out = args.out or Path(tempfile.mkdtemp(prefix="mbrl_bench_"))
+    print(f"runs in {out}")
+
+    print("1. planner speed (one thread, untrained 1 × 300 network)")
+    for sequences, horizon in ((15000, 25), (args.sequences, args.horizon)):
+        for name, seconds in PlannerSpeed(sequences, horizon):
+            print(f"   {name:8s} {sequences:5d} × {horizon:2d}: {1000 * seconds:6.0f} ms, "
+                  f"{seconds / BUDGET_S:.2f} × the 333 ms budget")
+
+    results = {}
+    steps = None
+    for planner in ("shooting", "cem"):
+        settings = MbrlSettings(
+            iterations=args.iterations, random_episodes=args.random_episodes,
+            episodes_per_iteration=args.episodes, episode_steps=args.episode_steps,
+            planner=planner, sequences=args.sequences, horizon=args.horizon,
+            workers=args.workers)
+        start = time.perf_counter()
+        summary = TrainMbrl(out / planner, settings)
+        wall = time.perf_counter() - start
+        rows = summary["iterations"]
+        steps = sum(r["steps"] for r in rows)
+        print(f"2. {planner}: {steps} environment steps, {wall:.0f} s on "
+              f"{args.workers} workers")
+        for r in rows:
+            print(f"   iteration {r['iteration']:2d}: return {r['mean']:7.1f} ± "
+                  f"{r['std']:5.1f}   fit {r['fit_s']:5.1f} s, simulate "
+                  f"{r['simulate_s']:6.1f} s, plan {r['plan_s']:6.1f} s")
+        seeds = 1000
+        evaluation = Evaluate(LatestModel(out / planner), settings.env,
+                              episodes=args.eval_episodes,
+                              episode_steps=args.episode_steps, planner=planner,
+                              sequences=args.sequences, horizon=args.horizon,
+                              particles=1, seed=seeds)
+        results[planner] = evaluation
+        m, g = evaluation["mpc"], evaluation["gait"]
+        print(f"3. {planner} MPC over {args.eval_episodes} fresh episodes: "
+              f"{m['mean']:.1f} (COV {m['cov']:.2f}); gait {g['mean']:.1f} (COV "
+              f"{g['cov']:.2f}); MPC / gait {evaluation['mpc_over_gait']:.2f}")
+    gait = results["shooting"]["gait"]["mean"]
+    seeds = range(1000, 1000 + args.eval_episodes)
+    for factor in (1, args.ppo_factor):
+        mean, std, wall = Ppo(factor * steps, args.episode_steps, seeds)
+        print(f"4. PPO after {factor * steps} steps ({wall:.0f} s): return {mean:.1f} ± "
+              f"{std:.1f}, {mean / gait:.2f} of the gait")
+    (out / "benchmark.json").write_text(json.dumps(
+        {k: {n: v for n, v in r.items() if not n.endswith("_valves")}
+         for k, r in results.items()}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
