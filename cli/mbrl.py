@@ -13,6 +13,7 @@ from drakeloop.cli._common import (
     PositiveInt,
     ProgressBar,
 )
+from drakeloop.errors import InputError
 
 ENVS = ("drakeloop/SoftQuadruped-v0", "drakeloop/SoftQuadrupedContinuous-v0")
 
@@ -127,8 +128,9 @@ def _Train(args) -> int:
     rows = summary["iterations"]
     for row in rows:
         name = "random" if row["iteration"] < 0 else f"iteration {row['iteration']}"
+        episodes = f"{row['episodes']} episode" + "s" * (row["episodes"] != 1)
         print(f"{name:>12}: mean return {row['mean']:8.1f} ± {row['std']:.1f} "
-              f"({row['episodes']} episodes; fit {row['fit_s']:.0f} s, simulate "
+              f"({episodes}; fit {row['fit_s']:.0f} s, simulate "
               f"{row['simulate_s']:.0f} s, plan {row['plan_s']:.0f} s)")
     written = [args.out / "summary.json", args.out / "progress.csv"]
     PlotRewards(rows, args.out / "rewards.png")
