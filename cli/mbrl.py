@@ -15,6 +15,7 @@ from drakeloop.cli._common import (
 )
 from drakeloop.errors import InputError
 
+# learning.mbrl.env.ENV_IDS, written out so that --help imports no Drake (tested)
 ENVS = ("drakeloop/SoftQuadruped-v0", "drakeloop/SoftQuadrupedContinuous-v0")
 
 
