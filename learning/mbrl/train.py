@@ -118,20 +118,18 @@ def _RunEpisode(job):
     env = _WORKER["env"]
     seed = EpisodeSeed(record["seed"], iteration, episode)
     rng = np.random.default_rng(seed)
-    if model_folder is None:
+    if model_folder is None:  # the random policy: valves open with p = 0.5
         def Act(observation):
             u = rng.random(env.action_space.shape)
             return u if env.continuous else (u < 0.5).astype(float)
-        policy = None
     else:
         planner = MakePlanner(record["planner"], env.action_space.shape[0],
                               binary=not env.continuous, horizon=record["horizon"],
                               sequences=record["sequences"],
                               particles=record["particles"] if record["model"] ==
                               "ensemble" else 1, seed=seed)
-        policy = MpcPolicy(LoadModel(model_folder), planner, env.control_period)
-        policy.reset()
-        Act = policy
+        Act = MpcPolicy(LoadModel(model_folder), planner, env.control_period)
+        Act.reset()
     return RolloutEpisode(env, Act, seed)
 
 
