@@ -64,7 +64,8 @@ def Register(verbs):
                        help="hidden layer widths, comma-separated (default 300)")
     train.add_argument("--epochs", type=PositiveInt, default=60,
                        help="passes over the data per fit (default 60)")
-    train.add_argument("--seed", type=NonNegativeInt, default=0)
+    train.add_argument("--seed", type=NonNegativeInt, default=0,
+                       help="of the episodes and the model fits (default 0)")
     train.add_argument("--workers", type=PositiveInt, default=1,
                        help="episodes run at once, one process each")
     AddBackend(train)
@@ -77,7 +78,8 @@ def Register(verbs):
                                            "episode by episode from the same seeds")
     evaluate.add_argument("--model", required=True, type=Path,
                           help="a run of 'mbrl train' (its last model) or a model folder")
-    evaluate.add_argument("--episodes", type=PositiveInt, default=5)
+    evaluate.add_argument("--episodes", type=PositiveInt, default=5,
+                          help="episodes of each, the MPC and the gait (default 5)")
     evaluate.add_argument("--episode-steps", type=PositiveInt,
                           help="default: the run's")
     evaluate.add_argument("--planner", choices=("shooting", "cem"),
