@@ -1,7 +1,7 @@
 """MBRL on the soft quadruped, side by side in one run: random shooting and CEM
 (Algorithm 2 with data aggregation) against the open-loop benchmark gait and
-against SB3 PPO given the same environment steps (and `--ppo-factor` times as
-many); the planner's speed against the seed's 3 Hz budget; where training's
+against SB3 PPO's learning curve over as many environment steps and more; the
+planner's speed against the seed's 3 Hz budget; where training's
 time goes.
 
 Prints, measured in this run:
@@ -12,9 +12,11 @@ Prints, measured in this run:
    mm/s per step), and the seconds spent fitting, simulating and planning;
 3. the final models' MPC over `--eval-episodes` fresh episodes (mean, COV) as a
    fraction of the benchmark gait's on the same seeds;
-4. PPO (SB3 defaults, n_steps = one episode) after the same number of steps as an
-   MBRL run, and after `--ppo-factor` times as many: its deterministic policy's
-   mean return on the same seeds.
+4. PPO (SB3 defaults, n_steps = one episode) to `--ppo-factor` times an MBRL
+   run's steps, its deterministic policy's mean return on the same seeds every
+   `--ppo-every` steps;
+5. the environment steps each method needed to reach the gait's mean return
+   (MBRL: an iteration's episodes; PPO: its evaluations) and their ratio.
 
 The defaults fit about half an hour on two cores: 100-step episodes (35 s),
 10 random episodes, 5 iterations of 3, 2000 sequences × 10 steps (the seed: 300
@@ -59,18 +61,30 @@ def PlannerSpeed(sequences, horizon):
     return rows
 
 
-def Ppo(steps, episode_steps, seeds, seed=0):
+def PpoCurve(total, every, episode_steps, seeds, seed=0):
+    """SB3 PPO trained in chunks of `every` steps up to `total`, its deterministic
+    policy's mean return on `seeds` after each: [(steps, mean, std, wall s)]."""
     from stable_baselines3 import PPO
     torch.set_num_threads(1)
     env = SoftQuadrupedEnv(episode_steps=episode_steps)
     model = PPO("MlpPolicy", env, n_steps=episode_steps, batch_size=episode_steps // 2,
                 seed=seed, verbose=0)
-    start = time.perf_counter()
-    model.learn(steps)
-    wall = time.perf_counter() - start
-    returns = [float(RolloutEpisode(env, lambda o: model.predict(o, deterministic=True)[0],
-                                    s)["rewards"].sum()) for s in seeds]
-    return float(np.mean(returns)), float(np.std(returns)), wall
+    curve, wall = [], 0.0
+    while model.num_timesteps < total:
+        start = time.perf_counter()
+        model.learn(every, reset_num_timesteps=False)
+        wall += time.perf_counter() - start
+        returns = [float(RolloutEpisode(
+            env, lambda o: model.predict(o, deterministic=True)[0], s)["rewards"].sum())
+            for s in seeds]
+        curve.append((model.num_timesteps, float(np.mean(returns)),
+                      float(np.std(returns)), wall))
+    return curve
+
+
+def FirstAt(pairs, threshold):
+    """The first steps whose return reaches `threshold`, or None."""
+    return next((steps for steps, value in pairs if value >= threshold), None)
 
 
 def main():
@@ -82,7 +96,8 @@ def main():
     parser.add_argument("--sequences", type=int, default=2000)
     parser.add_argument("--horizon", type=int, default=10)
     parser.add_argument("--eval-episodes", type=int, default=5)
-    parser.add_argument("--ppo-factor", type=int, default=4)
+    parser.add_argument("--ppo-factor", type=int, default=5)
+    parser.add_argument("--ppo-every", type=int, default=1250)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
@@ -95,7 +110,7 @@ def main():
             print(f"   {name:8s} {sequences:5d} × {horizon:2d}: {1000 * seconds:6.0f} ms, "
                   f"{seconds / BUDGET_S:.2f} × the 333 ms budget")
 
-    results = {}
+    results, mbrl_rows = {}, {}
     steps = None
     for planner in ("shooting", "cem"):
         settings = MbrlSettings(
@@ -108,6 +123,8 @@ def main():
         wall = time.perf_counter() - start
         rows = summary["iterations"]
         steps = sum(r["steps"] for r in rows)
+        mbrl_rows[planner] = (list(zip(np.cumsum([r["steps"] for r in rows]).tolist(),
+                                       [r["mean"] for r in rows])), steps)
         print(f"2. {planner}: {steps} environment steps, {wall:.0f} s on "
               f"{args.workers} workers")
         for r in rows:
@@ -127,10 +144,23 @@ def main():
               f"{g['cov']:.2f}); MPC / gait {evaluation['mpc_over_gait']:.2f}")
     gait = results["shooting"]["gait"]["mean"]
     seeds = range(1000, 1000 + args.eval_episodes)
-    for factor in (1, args.ppo_factor):
-        mean, std, wall = Ppo(factor * steps, args.episode_steps, seeds)
-        print(f"4. PPO after {factor * steps} steps ({wall:.0f} s): return {mean:.1f} ± "
-              f"{std:.1f}, {mean / gait:.2f} of the gait")
+    curve = PpoCurve(args.ppo_factor * steps, args.ppo_every, args.episode_steps, seeds)
+    print(f"4. PPO, its deterministic policy on the same {args.eval_episodes} seeds:")
+    for done, mean, std, wall in curve:
+        print(f"   after {done:6d} steps ({wall:4.0f} s of training): return "
+              f"{mean:7.1f} ± {std:5.1f}, {mean / gait:.2f} of the gait")
+    ppo_first = FirstAt([(done, mean) for done, mean, _, _ in curve], gait)
+    for planner, (rows, _) in mbrl_rows.items():
+        first = FirstAt(rows, gait)
+        if first is None:
+            print(f"5. {planner}: never reached the gait's mean return in training")
+        elif ppo_first is None:
+            print(f"5. {planner} reached the gait's return after {first} steps; PPO not "
+                  f"within {curve[-1][0]}: ratio > {curve[-1][0] / first:.1f}")
+        else:
+            print(f"5. {planner} reached the gait's return after {first} steps, PPO after "
+                  f"{ppo_first}: PPO needed {ppo_first / first:.1f}× the steps "
+                  f"(to the resolution of {args.ppo_every} steps)")
     (out / "benchmark.json").write_text(json.dumps(
         {k: {n: v for n, v in r.items() if not n.endswith("_valves")}
          for k, r in results.items()}, indent=1))
