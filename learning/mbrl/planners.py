@@ -7,8 +7,8 @@ o_{t+1})` over the horizon (averaged over `particles` per sequence, for an
 ensemble's trajectory sampling) and returns (first action, predicted return).
 Actions are binary (0/1 valves) or duty cycles in [0, 1].
 
-Ours: mbrl-lib's planners are tied to its own model and environment wrappers;
-these are the few lines of the seed's algorithm over any `Step`.
+Ours: the few lines of the seed's algorithm over any `Step`. mbrl-lib, which has
+CEM and MPPI optimisers, is a peer to compare with, not a core dependency.
 """
 
 import numpy as np
