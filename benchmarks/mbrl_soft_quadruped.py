@@ -67,6 +67,7 @@ def PpoCurve(total, every, episode_steps, seeds, seed=0):
     from stable_baselines3 import PPO
     torch.set_num_threads(1)
     env = SoftQuadrupedEnv(episode_steps=episode_steps)
+    judge = SoftQuadrupedEnv(episode_steps=episode_steps)  # PPO's own stays mid-rollout
     model = PPO("MlpPolicy", env, n_steps=episode_steps, batch_size=episode_steps // 2,
                 seed=seed, verbose=0)
     curve, wall = [], 0.0
@@ -75,7 +76,7 @@ def PpoCurve(total, every, episode_steps, seeds, seed=0):
         model.learn(every, reset_num_timesteps=False)
         wall += time.perf_counter() - start
         returns = [float(RolloutEpisode(
-            env, lambda o: model.predict(o, deterministic=True)[0], s)["rewards"].sum())
+            judge, lambda o: model.predict(o, deterministic=True)[0], s)["rewards"].sum())
             for s in seeds]
         curve.append((model.num_timesteps, float(np.mean(returns)),
                       float(np.std(returns)), wall))
