@@ -195,8 +195,9 @@ def _Eval(args) -> int:
     period = recorded.get("scenario", {}).get("control_period", 0.35)
     for name in ("mpc", "gait"):
         r = result[name]
+        cov = "n/a" if r["cov"] is None else f"{r['cov']:.2f}"  # None: a zero mean
         print(f"{name:>5}: mean return {r['mean']:.1f} ± {r['std']:.1f} (COV "
-              f"{r['cov']:.2f}) over {args.episodes} episodes of {episode_steps} steps")
+              f"{cov}) over {args.episodes} episodes of {episode_steps} steps")
     if result["mpc_over_gait"] is not None:
         print(f"MPC / benchmark gait: {result['mpc_over_gait']:.2f}")
     for path in WriteEvaluation(result, args.out, period):
