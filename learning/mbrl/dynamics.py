@@ -10,12 +10,11 @@ deviation of the training data: Δo_norm = (Δo − μ) / σ. (Eq. 11 as printed
 
 Both models share `Step(o, a)` (torch tensors, N × 16 and N × 8, float32; the
 batch's row i uses member i mod members), `Fit`, `Save` and `Load`: a model is
-its weights (`weights.pt`, read back with `torch.load(weights_only=True)`) and
-`model.json`, no pickle.
+its weights (`weights.npz`: network k's tensor `name` as array "k.name", read
+with `allow_pickle=False`) and `model.json`, no pickle.
 """
 
 import json
-import pickle
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +94,9 @@ class _Model:
     def Save(self, folder):
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
-        torch.save([net.state_dict() for net in self.nets], folder / "weights.pt")
+        np.savez(folder / "weights.npz", **{
+            f"{k}.{name}": tensor.numpy() for k, net in enumerate(self.nets)
+            for name, tensor in net.state_dict().items()})
         (folder / "model.json").write_text(json.dumps(dict(
             kind=self.kind, observation_size=self.observation_size,
             action_size=self.action_size, hidden=list(self.hidden), seed=self.seed,
@@ -264,18 +265,20 @@ def LoadModel(folder):
                     record["hidden"], record["seed"], **record["extra"])
         model.inputs = Normaliser.FromJson(record["inputs"])
         model.targets = Normaliser.FromJson(record["targets"])
-        states = torch.load(folder / "weights.pt", weights_only=True)
-        if len(states) != len(model.nets):
-            raise InputError(f"{folder / 'weights.pt'}: {len(states)} networks, "
-                             f"model.json says {len(model.nets)}")
-        for net, state in zip(model.nets, states):
-            net.load_state_dict(state)
+        weights = folder / "weights.npz"
+        with np.load(weights, allow_pickle=False) as data:
+            expected = {f"{k}.{name}" for k, net in enumerate(model.nets)
+                        for name in net.state_dict()}
+            if set(data.files) != expected:
+                raise InputError(f"{weights}: holds more than tensors; not loaded (its "
+                                 f"arrays are not those of model.json's {len(model.nets)} "
+                                 "network(s))")
+            for k, net in enumerate(model.nets):
+                net.load_state_dict({name: torch.from_numpy(data[f"{k}.{name}"])
+                                     for name in net.state_dict()})
     except FileNotFoundError as e:
         raise InputError(f"{e.filename}: not found (a model folder holds model.json "
-                         "and weights.pt)") from None
-    except pickle.UnpicklingError:
-        raise InputError(f"{folder / 'weights.pt'}: holds more than tensors; not loaded "
-                         "(unpickling it could run code)") from None
+                         "and weights.npz)") from None
     except (KeyError, TypeError, ValueError, RuntimeError, json.JSONDecodeError) as e:
         first = (str(e).splitlines() or [""])[0][:200]
         raise InputError(f"{folder}: not a model saved by drakeloop mbrl "

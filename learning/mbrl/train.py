@@ -11,7 +11,7 @@ or lost:
     random/episodes.npz      the random episodes (observations E × (T+1) × 16,
                              actions E × T × 8, rewards E × T)
     iteration_NN/model/      the model fitted to the data before iteration NN
-                             (weights.pt + model.json)
+                             (weights.npz + model.json)
     iteration_NN/episodes.npz, summary.json   its MPC episodes, rewards, times
     progress.csv             one row per finished iteration
 

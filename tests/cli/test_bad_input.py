@@ -198,13 +198,13 @@ def inputs(tmp_path_factory):
 
 
 def _MbrlInputs(tmp, files):
-    """A model whose weights.pt carries a pickle payload (it would create
+    """A model whose weights.npz is torch's zip with a pickle payload (it would create
     `pwned` beside it), one of an unknown kind, and a run made with seed 5."""
     import torch
 
     from drakeloop.learning.mbrl.dynamics import MlpDynamics
     MlpDynamics(16, 8, (4,)).Save(tmp / "mbrl_pickle")
-    torch.save([_Payload(tmp / "pwned")], tmp / "mbrl_pickle" / "weights.pt")
+    torch.save([_Payload(tmp / "pwned")], tmp / "mbrl_pickle" / "weights.npz")
     MlpDynamics(16, 8, (4,)).Save(tmp / "mbrl_kind")
     record = json.loads((tmp / "mbrl_kind" / "model.json").read_text())
     (tmp / "mbrl_kind" / "model.json").write_text(json.dumps(dict(record, kind="gp")))
