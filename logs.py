@@ -25,7 +25,11 @@ may be given by several such columns. `over: preceding` says a column's value is
 its mean over the interval that ends at its stamp (a speed differenced from
 encoder counts), not a value held until the next stamp (the default).
 A top-level `record: NAME` reads a MATLAB struct array NAME, one run per element
-(its fields the columns): `ReadRuns`. A ROS 2 bag (a rosbag2 folder, sqlite3 or
+(its fields the columns): `ReadRuns`. A folder of text files with one value a line
+is a log too: the sidecar's `text` maps a name to `{file, per_sample}`, and a file
+of `per_sample: n` values per sample gives the columns `name[0]` … `name[n-1]`
+(the Panda's exciting trajectory: `positions: {file: exciting_traj_positions.txt,
+per_sample: 7}`). A ROS 2 bag (a rosbag2 folder, sqlite3 or
 MCAP) is a log too: its sidecar maps a topic and a field to each column (bags.py).
 Signals are `<target>/<kind>`; the model that reads the log says which it knows and
 in which units (`CheckSignals`). Simulated logs are written in the same format, so
@@ -189,7 +193,8 @@ def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
 
 
 def _ParseSidecar(sidecar: Path):
-    """(time column, column entries, sample_period, record, BagSettings or None)."""
+    """(time column, column entries, sample_period, record, BagSettings or None,
+    text files or None)."""
     if not sidecar.is_file():
         raise LogError(f"sidecar not found: {sidecar} (every log needs one)")
     try:
@@ -199,7 +204,7 @@ def _ParseSidecar(sidecar: Path):
     if not isinstance(doc, dict):
         raise LogError(f"{sidecar}: expected a mapping with 'columns'")
     unknown = set(doc) - {"format", "time", "sample_period", "columns",
-                          "description", "record", "bag"}
+                          "description", "record", "bag", "text"}
     if unknown:
         raise LogError(f"{sidecar}: unknown key(s) {sorted(unknown)}")
     if doc.get("format", FORMAT) != FORMAT:
@@ -243,7 +248,65 @@ def _ParseSidecar(sidecar: Path):
                 raise LogError(f"{sidecar}: '{key}' is for tables; a bag's rows are "
                                "its bag.base topic's stamps")
         bag = ParseBagSettings(doc.get("bag"), columns, sidecar)
-    return str(doc.get("time", "t")), columns, period, doc.get("record"), bag
+    text = _ParseTextFiles(doc["text"], sidecar) if "text" in doc else None
+    if text is not None and (bag is not None or "record" in doc):
+        raise LogError(f"{sidecar}: 'text' (a folder of text files) cannot go with "
+                       f"{'a bag' if bag is not None else 'record'}")
+    return (str(doc.get("time", "t")), columns, period, doc.get("record"), bag,
+            text)
+
+
+def _ParseTextFiles(text, sidecar: Path) -> dict[str, tuple[str, int]]:
+    """The sidecar's `text`: name → (file in the log's folder, values per sample)."""
+    if not isinstance(text, dict) or not text:
+        raise LogError(f"{sidecar}: 'text' must map names to {{file, per_sample}}")
+    files = {}
+    for name, entry in text.items():
+        where = f"{sidecar}: text.{name}"
+        if not isinstance(entry, dict) or not isinstance(entry.get("file"), str):
+            raise LogError(f"{where} must be a mapping with a 'file'")
+        extra = set(entry) - {"file", "per_sample"}
+        if extra:
+            raise LogError(f"{where}: unknown key(s) {sorted(extra)}")
+        n = entry.get("per_sample", 1)
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise LogError(f"{where}.per_sample must be an integer >= 1, got {n!r}")
+        if Path(entry["file"]).name != entry["file"]:
+            raise LogError(f"{where}.file must be a file name in the log's folder, "
+                           f"got '{entry['file']}'")
+        files[str(name)] = (entry["file"], n)
+    return files
+
+
+def _ReadTextFiles(folder: Path, files: dict[str, tuple[str, int]],
+                   sidecar: Path) -> tuple[pd.DataFrame, dict[str, float]]:
+    """The columns of a folder of text files, one value a line."""
+    columns, length = {}, None
+    for name, (file, n) in files.items():
+        path = folder / file
+        if not path.is_file():
+            raise LogError(f"{path}: not found (named by {sidecar.name}'s "
+                           f"text.{name}){DidYouMean(file, [p.name for p in folder.iterdir()])}")
+        try:
+            values = np.loadtxt(path, dtype=float, ndmin=1)
+        except ValueError as e:
+            raise LogError(f"{path}: {e}") from None
+        if values.ndim != 1:
+            raise LogError(f"{path}: expected one value a line, got {values.shape[1]}"
+                           " a line")
+        if len(values) % n:
+            raise LogError(f"{path}: {len(values)} values are not a whole number of "
+                           f"samples of {n} (text.{name}.per_sample)")
+        samples = values.reshape(-1, n)
+        if length is not None and len(samples) != length[1]:
+            raise LogError(f"{path}: {len(samples)} samples, but {length[0]} has "
+                           f"{length[1]}")
+        length = length or (file, len(samples))
+        if n == 1:
+            columns[name] = samples[:, 0]
+        else:
+            columns |= {f"{name}[{i}]": samples[:, i] for i in range(n)}
+    return pd.DataFrame(columns), {}
 
 
 def _Vectors(fields: dict, where: str) -> tuple[pd.DataFrame, dict[str, float]]:
@@ -277,13 +340,19 @@ def ReadLog(path, sidecar=None) -> Log:
     path = Path(path)
     if not path.exists():
         raise LogError(f"log not found: {path}")
-    if path.is_dir() and not IsBag(path):
-        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
     if path.suffix in (".mcap", ".db3") and IsBag(path.parent):
         raise LogError(f"{path}: a ROS 2 bag's storage file; give the bag's folder "
                        f"({path.parent}) as the log")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries, period, record, bag = _ParseSidecar(sidecar)
+    time_name, entries, period, record, bag, text = _ParseSidecar(sidecar)
+    if text is not None:
+        if not path.is_dir():
+            raise LogError(f"{sidecar}: 'text' reads a folder of text files, but "
+                           f"{path} is not a folder")
+        return _Log(path, sidecar, *_ReadTextFiles(path, text, sidecar), time_name,
+                    entries, period)
+    if path.is_dir() and not IsBag(path):
+        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
     if record is not None:
         raise LogError(f"{sidecar}: 'record: {record}' holds several runs; read "
                        "them with ReadRuns")
@@ -305,7 +374,7 @@ def ReadRuns(path, sidecar=None) -> list[Log]:
     if not path.exists():
         raise LogError(f"log not found: {path}")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
-    time_name, entries, period, record, _ = _ParseSidecar(sidecar)
+    time_name, entries, period, record, *_ = _ParseSidecar(sidecar)
     if record is None:
         return [ReadLog(path, sidecar)]
     if path.suffix != ".mat":

@@ -25,8 +25,9 @@ def Register(verbs):
                              "assets/scenarios or a .yaml")
     _scenario_options.Add(parser)
     parser.add_argument("--log", required=True, action="append", type=Path,
-                        help="measured log (.parquet, .csv, .mat, .npz, or a ROS 2 "
-                             "bag folder); repeat to fit several")
+                        help="measured log (.parquet, .csv, .mat, .npz, a ROS 2 bag "
+                             "folder or a folder of text files); repeat to fit "
+                             "several")
     parser.add_argument("--sidecar", type=Path,
                         help="sidecar YAML for the logs (default: next to each log)")
     parser.add_argument("--heldout-log", action="append", type=Path, default=[],

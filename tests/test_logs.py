@@ -199,3 +199,57 @@ def test_bad_instant_and_interval_keys_are_named(tmp_path):
     with pytest.raises(dut.LogError, match=r"columns.vlArray \(at: first\) must name "
                                            "one element"):
         dut.ReadRuns(path)
+
+
+def _TextFolder(folder, n=5):
+    """A folder like the Panda's: time, and two joints' positions one value a line,
+    joint 0 first in each sample."""
+    folder.mkdir()
+    t = 0.001 * np.arange(n) ** 1.1  # jittered, increasing
+    (folder / "time.txt").write_text("\n".join(f"{x:.9g}" for x in t) + "\n")
+    q = np.stack([np.arange(n) * 0.1, -np.arange(n) * 0.2], axis=1)
+    (folder / "q.txt").write_text("\n".join(f"{x:.9g}" for x in q.ravel()) + "\n")
+    sidecar = folder.parent / "text.yaml"
+    sidecar.write_text(yaml.safe_dump(dict(
+        format="drakeloop-log/1", time="time",
+        text=dict(time=dict(file="time.txt"), q=dict(file="q.txt", per_sample=2)),
+        columns={"q[0]": dict(signal="a/position", unit="rad", role="measurement"),
+                 "q[1]": dict(signal="b/position", unit="rad", role="measurement")})))
+    return folder, sidecar, t
+
+
+def test_a_folder_of_text_files_reads_sample_by_sample(tmp_path):
+    folder, sidecar, t = _TextFolder(tmp_path / "run")
+    log = dut.ReadLog(folder, sidecar)
+    np.testing.assert_allclose(log.t, t, rtol=1e-8)
+    np.testing.assert_allclose(log.Signal("a/position"), [0, 0.1, 0.2, 0.3, 0.4])
+    np.testing.assert_allclose(log.Signal("b/position"), [0, -0.2, -0.4, -0.6, -0.8])
+
+
+def test_bad_text_folders_are_named(tmp_path):
+    folder, sidecar, _ = _TextFolder(tmp_path / "run")
+    with pytest.raises(dut.LogError, match="is not a folder"):
+        dut.ReadLog(folder / "q.txt", sidecar)
+    (folder / "q.txt").write_text("0\n1\n2\n")
+    with pytest.raises(dut.LogError, match=r"q.txt: 3 values are not a whole number "
+                       r"of samples of 2 \(text.q.per_sample\)"):
+        dut.ReadLog(folder, sidecar)
+    (folder / "q.txt").write_text("0\n1\nlots\n3\n")
+    with pytest.raises(dut.LogError, match=r"q.txt: .*'lots'"):
+        dut.ReadLog(folder, sidecar)
+    (folder / "q.txt").write_text("0\n1\n")
+    with pytest.raises(dut.LogError, match=r"time.txt: 5 samples, but q.txt has 1"):
+        dut.ReadLog(folder, sidecar)
+    (folder / "q.txt").unlink()
+    with pytest.raises(dut.LogError, match=r"run/q.txt: not found \(named by "
+                       r"text.yaml's text.q\)"):
+        dut.ReadLog(folder, sidecar)
+    doc = yaml.safe_load(sidecar.read_text())
+    doc["text"]["q"] = dict(file="q.txt", per_sample=0)
+    sidecar.write_text(yaml.safe_dump(doc))
+    with pytest.raises(dut.LogError, match=r"text.q.per_sample must be an integer"):
+        dut.ReadLog(folder, sidecar)
+    doc["text"]["q"] = dict(file="../q.txt", per_sample=2)
+    sidecar.write_text(yaml.safe_dump(doc))
+    with pytest.raises(dut.LogError, match=r"text.q.file must be a file name"):
+        dut.ReadLog(folder, sidecar)
