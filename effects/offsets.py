@@ -68,6 +68,16 @@ class SensorBias(Effect):
     def Units(self, problem):
         return {"bias": UnitsOf(problem.JointType(self.joint)).position}
 
+    def Unresolved(self, problem, values):
+        """A bias at the end of its range (an encoder 0.2 rad off would be seen
+        at once): the log wants more than a bias can be, so it is another effect
+        (a gravity-model error on the Panda's joint 7)."""
+        limit = self.parameters[0].upper
+        if abs(values["bias"]) >= 0.99 * limit:
+            return (f"its bias ends at the edge of its range (±{limit:g}): the log "
+                    "wants more than an encoder's bias can be")
+        return None
+
     def Motion(self, problem, values, motion):
         q = motion.q.copy()
         q[:, self.JointIndex(problem)] -= values["bias"]

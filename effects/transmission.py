@@ -36,7 +36,8 @@ class _Transmission(Effect):
     @classmethod
     def Targets(cls, problem):
         return [problem.joints[j] for j in problem.compared
-                if problem.JointType(problem.joints[j]) == "revolute"]
+                if problem.JointType(problem.joints[j]) == "revolute"
+                and j not in problem.link_measured]
 
     def _LinkMotion(self, problem, values, motion, twist):
         j = self.JointIndex(problem)

@@ -16,6 +16,7 @@ contiguous time blocks (never random samples: neighbouring samples leak).
 """
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import least_squares, lsq_linear
@@ -35,6 +36,10 @@ class StructureFit:
     # Squared held-out residual per fold (what the selection's significance and
     # ambiguity tests compare, fold by fold).
     fold_sse: tuple = ()
+    # The same per compared signal: per fold, a tuple of each signal's squared
+    # held-out residual; and each signal's own cross-validated relative error.
+    signal_sse: tuple = ()
+    signal_cv: tuple = ()
     # Relative cut of the cross-validated error when each effect was added.
     improvements: list[float] = field(default_factory=list)
 
@@ -288,23 +293,35 @@ def Folds(count: int, size: int, guard: int) -> list[tuple]:
     return folds
 
 
-def CrossValidated(problem, effects, nonlinear, rows, folds) -> tuple:
-    """(held-out relative error over the folds, squared held-out residual per
-    fold); `folds` are positions into `rows`, θ fixed, β refitted per fold."""
-    sse, den = [], 0.0
+class CrossValidation(NamedTuple):
+    error: float  # held-out relative error over the folds, all compared signals
+    fold_sse: tuple  # squared held-out residual per fold
+    signal_sse: tuple  # per fold, each compared signal's squared residual
+    signal_error: tuple  # each compared signal's held-out relative error
+
+
+def CrossValidated(problem, effects, nonlinear, rows, folds) -> CrossValidation:
+    """The held-out errors over the folds; `folds` are positions into `rows`, θ
+    fixed, β refitted per fold."""
+    per_fold, den = [], 0.0
     lower, upper, ridge = _LinearBounds(problem, effects)
     target, phi, measured = _Apply(problem, effects, nonlinear, rows)
     for train, test in folds:
         beta = _SolveLinear(target[train], phi[train], lower, upper, ridge)
         r = _Residual(target[test], phi[test], beta)
-        sse.append(float(np.sum(r ** 2)))
-        den += float(np.sum(measured[test] ** 2))
-    return float(np.sqrt(sum(sse) / max(den, 1e-300))), tuple(sse)
+        per_fold.append(np.sum(r ** 2, axis=0))
+        den = den + np.sum(measured[test] ** 2, axis=0)
+    total = np.sum(per_fold, axis=0)
+    return CrossValidation(
+        float(np.sqrt(total.sum() / max(np.sum(den), 1e-300))),
+        tuple(float(x.sum()) for x in per_fold),
+        tuple(tuple(float(v) for v in x) for x in per_fold),
+        tuple(float(v) for v in np.sqrt(total / np.maximum(den, 1e-300))))
 
 
 def CrossValidatedError(problem, effects, nonlinear, rows, folds) -> float:
     """The held-out relative error of `CrossValidated`."""
-    return CrossValidated(problem, effects, nonlinear, rows, folds)[0]
+    return CrossValidated(problem, effects, nonlinear, rows, folds).error
 
 
 def Contribution(problem, effects, values, rows, index) -> np.ndarray:
@@ -343,8 +360,9 @@ def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
         use_grid=not (new is not None and start), max_nfev=30 if not start else 10)
     values, _ = ProjectedFit(problem, effects, nonlinear, rows)
     std = _Std(problem, effects, values, rows, result)
-    error, sse = CrossValidated(problem, effects, nonlinear, rows, folds)
-    return StructureFit(list(effects), values, std, error, sse)
+    cv = CrossValidated(problem, effects, nonlinear, rows, folds)
+    return StructureFit(list(effects), values, std, cv.error, cv.fold_sse,
+                        cv.signal_sse, cv.signal_error)
 
 
 def CandidateEffects(problem, library) -> list[Effect]:

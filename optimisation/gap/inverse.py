@@ -184,10 +184,12 @@ class InverseProblem:
             after it; only those can show actuator effects. Default: all.
         timing: per joint, how its effort column relates to its stamps
             (`AlignedEffort`); default "sample" for all.
+        link_measured: the joints whose position is measured on the link, after
+            the gear (the gear's twist cannot show in their motion). Default none.
     """
 
     def __init__(self, t, motion, effort, model, joint_types, compared, cutoff, rows,
-                 segments=None, commanded=None, timing=None):
+                 segments=None, commanded=None, timing=None, link_measured=()):
         self.t = t
         self.segments = segments or [(0, len(t))]
         self.h = float(np.median(np.diff(t)))
@@ -202,6 +204,7 @@ class InverseProblem:
         self.joint_types = joint_types
         self.compared = list(compared)
         self.commanded = list(compared if commanded is None else commanded)
+        self.link_measured = list(link_measured)
         self.rows = rows
         speed = np.quantile(np.abs(motion.v[rows]), 0.99, axis=0)
         self.speed_scale = np.maximum(speed, 1e-6)

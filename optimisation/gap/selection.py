@@ -23,12 +23,15 @@ RIVAL_SHARE = 0.8  # of the chosen effect's cut a rival explanation must make
 
 class Scored(NamedTuple):
     """A structure's effects, fitted values and cross-validated error (and the
-    squared held-out residual per fold, where the problem gives it)."""
+    squared held-out residual per fold, where the problem gives it; and both per
+    compared signal, where it has several)."""
 
     effects: list
     values: list
     cv_error: float
     fold_sse: tuple = ()
+    signal_sse: tuple = ()  # per fold, per signal
+    signal_cv: tuple = ()  # per signal
 
 
 class GapProblem(Protocol):
@@ -68,24 +71,47 @@ class SelectionResult(NamedTuple):
     stopped: str = ""  # why the selection stopped
 
 
-def _FoldDifference(a: Scored, b: Scored):
+def _FoldSse(s: Scored, signal: int | None):
+    if signal is None:
+        return s.fold_sse
+    return tuple(fold[signal] for fold in s.signal_sse)
+
+
+def _FoldDifference(a: Scored, b: Scored, signal: int | None = None):
     """(mean, standard error) over the folds of a's squared held-out residual
-    less b's, relative to b's total; None where the folds are not given."""
-    if not a.fold_sse or not b.fold_sse:
+    less b's (all signals, or the one `signal`), relative to b's total; None
+    where the folds are not given."""
+    sa, sb = _FoldSse(a, signal), _FoldSse(b, signal)
+    if not sa or not sb:
         return None
-    d = np.subtract(a.fold_sse, b.fold_sse) / max(sum(b.fold_sse), 1e-300)
+    d = np.subtract(sa, sb) / max(sum(sb), 1e-300)
     return float(np.mean(d)), float(np.std(d, ddof=1) / np.sqrt(len(d)))
 
 
-def Significant(worse: Scored, better: Scored) -> bool:
-    """Whether `better` beats `worse` on the folds by more than `SIGNIFICANCE`
-    standard errors of the fold-by-fold difference (true where folds are not
-    given)."""
-    difference = _FoldDifference(worse, better)
+def Significant(worse: Scored, better: Scored, signal: int | None = None) -> bool:
+    """Whether `better` beats `worse` on the folds (all signals, or the one
+    `signal`) by more than `SIGNIFICANCE` standard errors of the fold-by-fold
+    difference (true where folds are not given)."""
+    difference = _FoldDifference(worse, better, signal)
     if difference is None:
         return True
     mean, se = difference
     return mean > SIGNIFICANCE * se
+
+
+def _Cuts(current: Scored, result: Scored, settings) -> list[int | None]:
+    """Where `result` cuts `current`'s cross-validated error enough: None for the
+    error over all signals, an index for one signal's own (an effect on one
+    joint of a seven-joint arm is judged on that joint as well as on the whole,
+    where it is diluted seven times); each by `settings.min_improvement`
+    (relative) and `settings.min_absolute`."""
+    pairs = [(None, current.cv_error, result.cv_error)]
+    if len(current.signal_cv) > 1 and len(result.signal_cv) == len(current.signal_cv):
+        pairs += list(zip(range(len(current.signal_cv)), current.signal_cv,
+                          result.signal_cv))
+    return [where for where, before, after in pairs
+            if before - after >= settings.min_absolute
+            and (before - after) >= settings.min_improvement * before]
 
 
 _STATE = {}  # per worker process: the problem
@@ -118,8 +144,9 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
     """Greedy forward selection over `settings.library` (all when empty) for at
     most `settings.max_effects` rounds; a round's best (of the candidates the
     log can resolve, `GapProblem.Unresolved`) is kept if it cuts the
-    cross-validated error by `settings.min_improvement` (relative) and
-    `settings.min_absolute`, significantly over the folds (`Significant`);
+    cross-validated error (over all signals, or one signal's own: `_Cuts`) by
+    `settings.min_improvement` (relative) and `settings.min_absolute`,
+    significantly over the folds (`Significant`; the preferred of those that do);
     rivals it cannot be told from are recorded as `ambiguous` (`_Rivals`)."""
     library = {k: v for k, v in EFFECTS.items()
                if not settings.library or k in settings.library}
@@ -162,13 +189,8 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 scored.append((result, candidate))
                 warm[candidate.key] = {n: result.values[-1][n]
                                        for n in candidate.nonlinear_names}
-            def Improves(result, current=current):
-                gain = (current.cv_error - result.cv_error) / current.cv_error
-                return (gain >= settings.min_improvement
-                        and current.cv_error - result.cv_error >= settings.min_absolute)
-
             # Only what would be named, or be a rival, is checked for resolvability.
-            scored = [(r, c) for r, c in scored if Improves(r)]
+            scored = [(r, c) for r, c in scored if _Cuts(current, r, settings)]
             if not scored:
                 stopped = "no candidate cuts the held-out error enough"
                 break
@@ -177,11 +199,14 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = "no candidate that cuts the held-out error enough can be " \
                           "resolved from the log"
                 break
-            best, best_effect = _Preferred(scored, settings.tie)
-            if not Significant(current, best):
+            significant = [(r, c) for r, c in scored if any(
+                Significant(current, r, where) for where in _Cuts(current, r, settings))]
+            if not significant:
+                best_effect = _Preferred(scored, settings.tie)[1]
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
-                           "significantly over the folds")
+                           "significantly over the folds (nor does any other)")
                 break
+            best, best_effect = _Preferred(significant, settings.tie)
             rivals = _Rivals(problem, current, best,
                              [(r, c) for r, c in scored if r is not best])
             if rivals:

@@ -125,6 +125,7 @@ def ModelSignals(scenario: JointStation, joints, types) -> dict[str, str]:
     for joint, kind in zip(joints, types):
         p, e = UnitsOf(kind)
         out |= {f"{joint}/position": p, f"{joint}/velocity": f"{p}/s",
+                f"{joint}/link_position": p, f"{joint}/link_velocity": f"{p}/s",
                 f"{joint}/acceleration": f"{p}/s²", f"{joint}/effort": e,
                 f"{joint}/sensed_effort": e,
                 f"{joint}/position_reference": p,
@@ -149,10 +150,32 @@ def _Resample(log: Log) -> _Uniform:
     return _Uniform(grid - t[0], lambda s: np.interp(grid, t, log.Signal(s)))
 
 
-def _Stack(uniform, log, joints, kind):
-    if not all(log.Has(f"{j}/{kind}") for j in joints):
+def _Stack(uniform, log, joints, kinds):
+    """(N, n) of each joint's signal of its kind; None unless every joint has it."""
+    if not all(log.Has(f"{j}/{k}") for j, k in zip(joints, kinds)):
         return None
-    return np.stack([uniform.get(f"{j}/{kind}") for j in joints], axis=1)
+    return np.stack([uniform.get(f"{j}/{k}") for j, k in zip(joints, kinds)], axis=1)
+
+
+def LinkMeasured(log: Log, joints) -> list[int]:
+    """The joints whose position the log measures after the gear, on the link
+    (`<joint>/link_position`: a link-side encoder, as the Panda's q), not at the
+    drive; the gear's twist cannot show in their motion.
+
+    Raises:
+        LogError: a joint with neither kind of position, or with both.
+    """
+    both = [j for j in joints
+            if log.Has(f"{j}/position") and log.Has(f"{j}/link_position")]
+    if both:
+        raise LogError(f"{log.path}: joint(s) {both} have both a 'position' (at the "
+                       "drive) and a 'link_position' column; map one")
+    missing = [f"{j}/position" for j in joints
+               if not log.Has(f"{j}/position") and not log.Has(f"{j}/link_position")]
+    if missing:
+        raise LogError(f"{log.path}: the inverse comparison needs {missing} (or "
+                       "'<joint>/link_position' where it is measured on the link)")
+    return [i for i, j in enumerate(joints) if log.Has(f"{j}/link_position")]
 
 
 def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
@@ -173,13 +196,15 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
     model = InverseDynamicsModel(urdf, scenario.gravity)
     if model.joints != joints:
         raise LogError(f"{urdf}: joint order differs between parsers")
-    compared = None
+    compared = link_measured = None
     pieces = []
     for log in logs:
         CheckSignals(log, ModelSignals(scenario, joints, types))
-        missing = [f"{j}/position" for j in joints if not log.Has(f"{j}/position")]
-        if missing:
-            raise LogError(f"{log.path}: the inverse comparison needs {missing}")
+        link = LinkMeasured(log, joints)
+        if link_measured is not None and link != link_measured:
+            raise LogError(f"{log.path}: measures link-side positions on other "
+                           f"joints than {logs[0].path}")
+        link_measured = link
         both = [j for j in joints
                 if log.Has(f"{j}/effort") and log.Has(f"{j}/sensed_effort")]
         if both:
@@ -219,10 +244,11 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
     offset, start = 0.0, 0
     for log, uniform in pieces:
         t = uniform.t
-        q = _Stack(uniform, log, joints, "position")
+        link = ["link_" if i in link_measured else "" for i in range(len(joints))]
+        q = _Stack(uniform, log, joints, [f"{k}position" for k in link])
         motions.append(MotionFromPositions(
-            t, q, cutoff, v=_Stack(uniform, log, joints, "velocity"),
-            a=_Stack(uniform, log, joints, "acceleration")))
+            t, q, cutoff, v=_Stack(uniform, log, joints, [f"{k}velocity" for k in link]),
+            a=_Stack(uniform, log, joints, ["acceleration"] * len(joints))))
         effort = np.zeros_like(q)
         for i in compared:
             kind = "effort" if i in commanded else "sensed_effort"
@@ -252,7 +278,8 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
             f"{edge:.3g} s at each end")
     problem = InverseProblem(t, motion, effort, model, types, compared, cutoff,
                              np.concatenate([fit_rows, heldout_rows]), segments,
-                             commanded=commanded, timing=timing)
+                             commanded=commanded, timing=timing,
+                             link_measured=link_measured)
     return problem, fit_rows, heldout_rows
 
 
@@ -272,8 +299,9 @@ class JointSelection:
         return gapfit.CandidateEffects(self.problem, library)
 
     def Nominal(self):
-        error, sse = gapfit.CrossValidated(self.problem, [], [], self.rows, self.folds)
-        return gapfit.StructureFit([], [], [], error, sse)
+        cv = gapfit.CrossValidated(self.problem, [], [], self.rows, self.folds)
+        return gapfit.StructureFit([], [], [], cv.error, cv.fold_sse, cv.signal_sse,
+                                   cv.signal_error)
 
     def FitCandidate(self, current, candidate, start):
         return gapfit.FitStructure(
@@ -388,6 +416,9 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
     inverse_error = _InverseErrors(problem, structure, fit_rows, heldout_rows)
     replay = None
     if settings.mode == "replay":
+        if problem.link_measured:
+            raise LogError(f"{log.path}: replay compares the drive's position; "
+                           "'<joint>/link_position' is for the inverse comparison")
         from drakeloop.optimisation.gap.replay import ReplayComparison, ReplayErrors
         split = problem.t[heldout_rows[0]] - problem.t[problem.segments[-1][0]]
         replay = ReplayComparison(scenario, log, structure, problem, settings,
