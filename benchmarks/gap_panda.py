@@ -1,0 +1,98 @@
+"""The gap workflow on the Panda's exciting trajectory beside Gaz et al.'s model.
+
+Runs `RunGap` on ../shared/data/panda (the nominal model: the paper's inertial
+parameters p̂, no friction) and prints, per joint, the held-out torque error (RMS
+of measured − model over RMS of measured, on the last 25 % of the log) of the
+nominal model, of the published model (p̂ and the sigmoid friction of the
+supplementary Table I) and of ours; and each joint's Coulomb-equivalent friction
+(c of the least-squares fit τ_f ≈ c·sign(q̇) + o along the logged velocities) of
+the published sigmoid and of what the workflow named. Both models are scored on
+the workflow's own filtered motion and effort, so the comparison is like for like.
+
+    .venv/bin/python benchmarks/gap_panda.py
+"""
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.scenario import LoadSetup
+from drakeloop.logs import ReadLog
+from drakeloop.optimisation.gap.workflow import GapSettings, RunGap
+
+PANDA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "panda"
+# Supplementary Table I: τ_f = ϕ1 / (1 + exp(−ϕ2 (q̇ + ϕ3))) − ϕ1 / (1 + exp(−ϕ2 ϕ3)).
+PHI = np.array([[0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489],
+                [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336],
+                [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047,
+                 0.0035526]])
+FRICTION = ("coulomb_friction", "viscous_friction", "stribeck_friction")
+
+
+def Published(v):
+    a, k, s = PHI
+    return a / (1 + np.exp(-k * (v + s))) - a / (1 + np.exp(-k * s))
+
+
+def Named(effects, joint, v):
+    """The friction laws named on `joint` at velocities v (N·m)."""
+    out = np.zeros_like(v)
+    for effect in effects:
+        if effect["target"] != joint or effect["name"] not in FRICTION:
+            continue
+        p = {k: x["value"] for k, x in effect["parameters"].items()}
+        if effect["name"] == "coulomb_friction":
+            out += p["force"] * np.sign(v)
+        elif effect["name"] == "viscous_friction":
+            out += p["coefficient"] * v
+        else:
+            out += (p["coulomb"] + p["static_excess"]
+                    * np.exp(-(v / p["stribeck_velocity"]) ** 2)) * np.sign(v)
+    return out
+
+
+def CoulombEquivalent(friction, v):
+    X = np.stack([np.sign(v), np.ones_like(v)], axis=1)
+    return float(np.linalg.lstsq(X, friction, rcond=None)[0][0])
+
+
+def main():
+    log = ReadLog(PANDA, FindAsset("sidecars/panda.yaml"))
+    start = time.perf_counter()
+    result = RunGap(LoadSetup(FindAsset("scenarios/panda.yaml")), log,
+                    GapSettings(workers=2))
+    wall = time.perf_counter() - start
+    problem, report = result.problem, result.report
+    rows, fit = result.heldout_rows, result.fit_rows
+    measured = problem.effort[rows]
+    published = problem.model.Effort(problem.Subset(rows)) + problem.Smooth(
+        Published(problem.motion.v))[rows]
+    scale = problem.spread[problem.compared]
+    total = np.linalg.norm((measured - published) / scale) / np.linalg.norm(
+        measured / scale)
+    per = report["per_signal"]["heldout"]
+    v = problem.motion.v[fit]
+    print(f"RunGap on the Panda: {wall:.0f} s on 2 workers; named: {report['result']}")
+    print("joint | held-out error % nominal | published | ours | "
+          "Coulomb-equivalent N·m published | ours")
+    for j, joint in enumerate(problem.joints):
+        err = per[f"{joint}/effort"]
+        own = np.sqrt(np.mean((measured[:, j] - published[:, j]) ** 2)) / np.sqrt(
+            np.mean(measured[:, j] ** 2))
+        ours = Named(report["effects"], joint, v[:, j])
+        named = any(x["target"] == joint and x["name"] in FRICTION
+                    for x in report["effects"])
+        print(f"{joint} | {100 * err['before']:.1f} | {100 * own:.1f} | "
+              f"{100 * err['after']:.1f} | "
+              f"{CoulombEquivalent(Published(v)[:, j], v[:, j]):.3f} | "
+              + (f"{CoulombEquivalent(ours, v[:, j]):.3f}" if named else "none named"))
+    e = report["relative_error"]
+    print(f"all joints (each scaled by its spread), held out: nominal "
+          f"{e['heldout_before']:.3f}, published {total:.3f}, ours "
+          f"{e['heldout_after']:.3f} ({e['heldout_after'] / total:.2f}× published)")
+
+
+if __name__ == "__main__":
+    main()
