@@ -17,6 +17,7 @@ _LONG_FIRST = ("learning/test_crawler_ppo.py",
                "systems/controllers/test_operational_space_qp_controller.py",
                "optimisation/gap/test_hidden_effects.py",
                "optimisation/gap/test_real_machines.py",
+               "optimisation/gap/test_panda.py",
                "optimisation/test_contact_tuning.py",
                "learning/test_actuator_fidelity.py",
                "learning/test_actuator_net.py")

@@ -137,3 +137,51 @@ def test_an_effect_the_log_cannot_resolve_is_passed_over():
     row, = [r for r in result.table
             if r["name"] == "actuator_delay" and r["round"] == 1]
     assert row["unresolved"] == "under one sample"
+
+
+def test_when_the_best_cut_is_not_significant_the_best_significant_one_is_named():
+    """Viscous friction cuts more (error 0.74 of 1) but one fold disagrees;
+    Coulomb friction cuts less (0.89) on every fold alike."""
+    folds = {"viscous_friction@j": (0.1, 0.1, 0.1, 1.9),
+             "coulomb_friction@j": (0.8, 0.8, 0.8, 0.8)}
+    result = dut.SelectEffects(FoldProblem(folds), GapSettings(min_absolute=0.0))
+    assert _Keys(result) == ["coulomb_friction@j"]
+
+
+class SignalProblem(ToyProblem):
+    """Two compared signals (two joints), each key's squared held-out residual per
+    fold and signal set by hand; the nominal's is 1 on the first signal and 0.01
+    on the second, per fold, and each signal's measured total is 4 (so their
+    cross-validated errors are 1 and 0.1, and 0.71 over both)."""
+
+    NOMINAL = ((1.0, 0.01),) * 4
+
+    def __init__(self, folds, per_signal=True):
+        self.folds, self.per_signal = folds, per_signal
+
+    def Candidates(self, library):
+        return [MakeEffect(*key.split("@")) for key in self.folds]
+
+    def _Score(self, effects):
+        per = self.folds[effects[0].key] if effects else self.NOMINAL
+        sse = tuple(sum(f) for f in per)
+        error = (sum(sse) / 8) ** 0.5
+        if not self.per_signal:
+            return dut.Scored(effects, [{}] * len(effects), error, sse)
+        signal = tuple((sum(f[i] for f in per) / 4) ** 0.5 for i in range(2))
+        return dut.Scored(effects, [{}] * len(effects), error, sse, per, signal)
+
+
+def test_an_effect_on_one_joint_is_judged_on_that_joints_signal_too():
+    """Coulomb friction on the second joint cuts its error from 0.1 to 0.06 (by
+    40 %, 0.04 absolute), on every fold, but the error over both signals by 0.3 %
+    only: named on the second joint's own cut, not without it."""
+    folds = {"coulomb_friction@j2": tuple((1.0, x) for x in
+                                          (0.0030, 0.0036, 0.0040, 0.0038))}
+    settings = GapSettings(min_improvement=0.03, min_absolute=0.005)
+    result = dut.SelectEffects(SignalProblem(folds), settings)
+    assert _Keys(result) == ["coulomb_friction@j2"]
+    assert result.improvements[0] == pytest.approx(1 - (4.0144 / 4.04) ** 0.5,
+                                                   rel=1e-6)
+    blind = dut.SelectEffects(SignalProblem(folds, per_signal=False), settings)
+    assert _Keys(blind) == []
