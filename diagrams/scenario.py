@@ -41,6 +41,7 @@ from drakeloop.diagrams.crawler_loop import CrawlerStation, ValidateCrawlerStati
 from drakeloop.diagrams.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadOverlayOf
 from drakeloop.diagrams.joint_station import JointStation, ValidateJointStation
+from drakeloop.diagrams.randomisation import CheckRandomisation, Distribution, Nominal
 from drakeloop.diagrams.soft_quadruped_loop import (
     SoftQuadrupedStation,
     ValidateSoftQuadrupedStation,
@@ -64,6 +65,9 @@ _EARLIER_KINDS = {"joint_loop": "JointStation", "diff_drive": "DiffDriveBase"}
 @dataclass(frozen=True)
 class Scenario:
     setup: Setup = field(default_factory=ContactStation)
+    # A dotted field of the setup → the distribution it is drawn from for each
+    # episode or trial (`randomisation`, `DrawSetup`); empty: the setup as it is.
+    randomise: dict[str, Distribution] = field(default_factory=dict)
 
 
 MAX_DURATION = 1e5  # s (28 h): longer is a typo, not a run
@@ -81,7 +85,34 @@ def ValidateScenario(scenario: Scenario) -> Scenario:
             CheckEffectValues(effect.name, effect.parameters)
         except InputError as e:
             raise ScenarioError(f"effects[{i}] ({effect.name}): {e}") from None
+    CheckRandomisation(setup, scenario.randomise)
     return scenario
+
+
+def DrawSetup(scenario: Scenario, rng, factor: float = 1.0):
+    """(the setup with every `randomise` entry drawn, {path: value drawn}); a
+    curriculum `factor` in [0, 1] narrows each draw about the setup's own value
+    (nominal + factor·(draw − nominal)). Entries are drawn in sorted order, so a
+    seed gives the same values whatever the file's order.
+
+    Raises:
+        ScenarioError: a drawn value the setup refuses (a normal draw of a
+            negative mass), naming the path and the value.
+    """
+    if not 0.0 <= factor <= 1.0:
+        raise ScenarioError(f"curriculum factor must be in [0, 1], got {factor}")
+    setup, draws = scenario.setup, {}
+    for path in sorted(scenario.randomise):
+        nominal = Nominal(setup, path)
+        sample = scenario.randomise[path].Sample(rng)
+        draws[path] = nominal + factor * (sample - nominal)
+    if not draws:
+        return setup, draws
+    try:
+        return WithOverrides(setup, draws), draws
+    except ScenarioError as e:
+        raise ScenarioError(f"randomise drew {draws}, which the setup refuses: {e}") \
+            from None
 
 
 # Drake's loader sets the fields of the object it fills one by one, which a
@@ -286,7 +317,7 @@ def LoadScenario(name_or_path, *, text: str = "", overrides=(), overlay=None,
     elif overlay is not None:
         raise ScenarioError(f"{path}: a {type(setup).__name__} takes no effects "
                             "overlay")
-    scenario = Scenario(dataclasses.replace(setup, **changes))
+    scenario = Scenario(dataclasses.replace(setup, **changes), scenario.randomise)
     try:
         return ValidateScenario(scenario)
     except ScenarioError as e:

@@ -11,6 +11,11 @@ ends the episode as terminated, with the reason in `info["failure"]`; otherwise
 `info["velocity"]` is the true [v, ω]. `reset(options={"command": [v, ω]})`
 holds one command for the episode (evaluation).
 
+Domain randomisation: the scenario's `randomise` (or the one given) is drawn at
+each reset from the environment's seeded generator, narrowed by the curriculum
+factor (`curriculum=`, or `reset(options={"curriculum": k})`), and the loop is
+rebuilt with the drawn setup (about 10 ms); `info["randomised"]` holds the values.
+
 Not `pydrake.gym.DrakeGymEnv`: it never calls `info_handler` and reports a
 solver failure as truncation (DESIGN.md). The diagram is built once; `reset`
 makes a fresh Context (the sensor noise seeded from `reset`'s seed).
@@ -22,7 +27,12 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.crawler_loop import MakeCrawlerLoop, StartPose
-from drakeloop.diagrams.scenario import LoadScenario
+from drakeloop.diagrams.scenario import (
+    DrawSetup,
+    LoadScenario,
+    Scenario,
+    ValidateScenario,
+)
 from drakeloop.errors import InputError
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
@@ -31,8 +41,8 @@ from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_
 # assets/scenarios/crawler_<variant>.yaml.
 VARIANT_NAMES = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
                  "tether-sinusoidal")
-VARIANTS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}").setup
-            for v in VARIANT_NAMES}
+SCENARIOS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}") for v in VARIANT_NAMES}
+VARIANTS = {v: scenario.setup for v, scenario in SCENARIOS.items()}
 
 
 def EnvId(variant: str) -> str:
@@ -42,18 +52,27 @@ def EnvId(variant: str) -> str:
 class CrawlerEnv(gym.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, variant="ideal", episode_steps=3000, command_every=250):
+    def __init__(self, variant="ideal", episode_steps=3000, command_every=250,
+                 randomise=None, curriculum=1.0):
         if variant not in VARIANTS:
             raise InputError(f"variant '{variant}': known are {sorted(VARIANTS)}")
         self.variant, self.params = variant, VARIANTS[variant]
+        self.nominal = ValidateScenario(Scenario(
+            self.params, SCENARIOS[variant].randomise if randomise is None
+            else dict(randomise)))
+        self.curriculum = curriculum
         self._episode_steps, self._command_every = episode_steps, command_every
-        self._loop = MakeCrawlerLoop(self.params, wheel_speed_input=True)
-        self._simulator = Simulator(self._loop.diagram)
-        self._input = self._loop.diagram.GetInputPort("wheel_speed_command")
-        self._measured = self._loop.diagram.GetOutputPort("measured_velocity")
+        self._Build(self.params)
         high = OBSERVATION_HIGH.astype(np.float32)
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+
+    def _Build(self, params):
+        self.params = params
+        self._loop = MakeCrawlerLoop(params, wheel_speed_input=True)
+        self._simulator = Simulator(self._loop.diagram)
+        self._input = self._loop.diagram.GetInputPort("wheel_speed_command")
+        self._measured = self._loop.diagram.GetOutputPort("measured_velocity")
 
     def _NewCommand(self):
         self._command = np.array([self.np_random.uniform(-0.2, 0.2),
@@ -67,6 +86,12 @@ class CrawlerEnv(gym.Env):
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
+        options = options or {}
+        self.curriculum = float(options.get("curriculum", self.curriculum))
+        draws = {}
+        if self.nominal.randomise:
+            params, draws = DrawSetup(self.nominal, self.np_random, self.curriculum)
+            self._Build(params)
         diagram, plant = self._loop.diagram, self._loop.plant
         context = diagram.CreateDefaultContext()
         diagram.SetRandomContext(context, RandomGenerator(
@@ -81,12 +106,15 @@ class CrawlerEnv(gym.Env):
         self._simulator.reset_context(context)
         self._simulator.Initialize()
         self._steps = 0
-        self._fixed = options is not None and "command" in options
+        self._fixed = "command" in options
         if self._fixed:  # an evaluation: one command, held
             self._command = np.asarray(options["command"], float)
         else:
             self._NewCommand()
-        return self._Observation(), {"heading": heading, "caster": caster}
+        info = {"heading": heading, "caster": caster}
+        if draws:
+            info |= {"randomised": draws, "curriculum": self.curriculum}
+        return self._Observation(), info
 
     def step(self, action):
         context = self._simulator.get_mutable_context()
