@@ -27,14 +27,10 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.crawler_loop import MakeCrawlerLoop, StartPose
-from drakeloop.diagrams.scenario import (
-    DrawSetup,
-    LoadScenario,
-    Scenario,
-    ValidateScenario,
-)
+from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
+from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
 # The six variants of the crawler seed (section 4.3), one scenario file each:
@@ -49,20 +45,18 @@ def EnvId(variant: str) -> str:
     return f"drakeloop/Crawler-{variant}-v0"
 
 
-class CrawlerEnv(gym.Env):
+class CrawlerEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, variant="ideal", episode_steps=3000, command_every=250,
                  randomise=None, curriculum=1.0):
         if variant not in VARIANTS:
             raise InputError(f"variant '{variant}': known are {sorted(VARIANTS)}")
-        self.variant, self.params = variant, VARIANTS[variant]
-        self.nominal = ValidateScenario(Scenario(
-            self.params, SCENARIOS[variant].randomise if randomise is None
-            else dict(randomise)))
-        self.curriculum = curriculum
+        self.variant = variant
+        self._InitRandomisation(VARIANTS[variant], SCENARIOS[variant].randomise
+                                if randomise is None else randomise, curriculum)
         self._episode_steps, self._command_every = episode_steps, command_every
-        self._Build(self.params)
+        self._Build(VARIANTS[variant])
         high = OBSERVATION_HIGH.astype(np.float32)
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
@@ -87,11 +81,7 @@ class CrawlerEnv(gym.Env):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         options = options or {}
-        self.curriculum = float(options.get("curriculum", self.curriculum))
-        draws = {}
-        if self.nominal.randomise:
-            params, draws = DrawSetup(self.nominal, self.np_random, self.curriculum)
-            self._Build(params)
+        randomised = self._DrawEpisode(options)
         diagram, plant = self._loop.diagram, self._loop.plant
         context = diagram.CreateDefaultContext()
         diagram.SetRandomContext(context, RandomGenerator(
@@ -111,10 +101,7 @@ class CrawlerEnv(gym.Env):
             self._command = np.asarray(options["command"], float)
         else:
             self._NewCommand()
-        info = {"heading": heading, "caster": caster}
-        if draws:
-            info |= {"randomised": draws, "curriculum": self.curriculum}
-        return self._Observation(), info
+        return self._Observation(), {"heading": heading, "caster": caster} | randomised
 
     def step(self, action):
         context = self._simulator.get_mutable_context()

@@ -11,7 +11,9 @@ return is the mean forward speed in mm/s times the number of steps). Episodes
 have a fixed length (300 steps, 105 s, the seed's table 4), truncated, never
 terminated, except when the simulator fails (the reason in `info["failure"]`).
 At reset the torso's heading is drawn within ±`heading_spread` rad, from the
-seed given to `reset`.
+seed given to `reset`; so is the setup, where the scenario (or `randomise=`)
+randomises it (`learning.randomised_episodes`: a chamber's fill time, a leg's
+stiffness, the ground's friction), `info["randomised"]` holding the values.
 """
 
 import gymnasium as gym
@@ -27,6 +29,7 @@ from drakeloop.diagrams.soft_quadruped_loop import (
     MakeSoftQuadrupedLoop,
 )
 from drakeloop.errors import InputError
+from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 
 X = 12  # the forward position's index in the observation
 ENV_IDS = {"drakeloop/SoftQuadruped-v0": False,
@@ -43,21 +46,20 @@ def _ObservationHigh(supply):
                     np.float32)
 
 
-class SoftQuadrupedEnv(gym.Env):
+class SoftQuadrupedEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, continuous=False, episode_steps=300, heading_spread=0.05,
-                 params=None):
+                 params=None, randomise=None, curriculum=1.0):
         if episode_steps < 1:
             raise InputError(f"episode_steps must be >= 1, got {episode_steps}")
         self.continuous, self.episode_steps = continuous, int(episode_steps)
         self._heading_spread = heading_spread
-        self.params = params if params is not None else LoadScenario(
-            "soft_quadruped").setup
-        self._loop = MakeSoftQuadrupedLoop(self.params)
-        self._simulator = Simulator(self._loop.diagram)
-        self._valve = self._loop.diagram.GetInputPort("valve")
-        self._observation = self._loop.diagram.GetOutputPort("observation")
+        scenario = LoadScenario("soft_quadruped")
+        self._InitRandomisation(
+            scenario.setup if params is None else params,
+            scenario.randomise if randomise is None else randomise, curriculum)
+        self._Build(self.nominal.setup)
         high = _ObservationHigh(self.params.supply_pressure)
         low = -high
         low[:VALVES] = -0.2 * self.params.supply_pressure
@@ -65,6 +67,13 @@ class SoftQuadrupedEnv(gym.Env):
         self.action_space = (gym.spaces.Box(0.0, 1.0, (VALVES,), dtype=np.float32)
                              if continuous else gym.spaces.MultiBinary(VALVES))
         assert OBSERVATION_SIZE == len(high)
+
+    def _Build(self, params):
+        self.params = params
+        self._loop = MakeSoftQuadrupedLoop(params)
+        self._simulator = Simulator(self._loop.diagram)
+        self._valve = self._loop.diagram.GetInputPort("valve")
+        self._observation = self._loop.diagram.GetOutputPort("observation")
 
     @property
     def control_period(self) -> float:
@@ -77,6 +86,7 @@ class SoftQuadrupedEnv(gym.Env):
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
+        randomised = self._DrawEpisode(options or {})
         diagram, plant = self._loop.diagram, self._loop.plant
         context = diagram.CreateDefaultContext()
         heading = float(self.np_random.uniform(-self._heading_spread,
@@ -89,7 +99,7 @@ class SoftQuadrupedEnv(gym.Env):
         self._simulator.Initialize()
         self._steps = 0
         self._last = self._Observe()
-        return self._last.copy(), {"heading": heading}
+        return self._last.copy(), {"heading": heading} | randomised
 
     def step(self, action):
         valve = np.clip(np.asarray(action, float).reshape(VALVES), 0.0, 1.0)

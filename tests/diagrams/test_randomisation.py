@@ -107,3 +107,17 @@ def test_the_crawler_environment_draws_its_setup_at_each_reset():
     _, nominal = env.reset(seed=11, options={"curriculum": 0.0})
     assert nominal["randomised"] == {"adhesion": 135.0, "friction": 0.8}
     assert CrawlerEnv("ideal").reset(seed=0)[1].keys() == {"heading", "caster"}
+
+
+def test_the_soft_quadruped_draws_its_chambers_and_ground_at_each_reset():
+    from drakeloop.learning.mbrl.env import SoftQuadrupedEnv
+    env = SoftQuadrupedEnv(episode_steps=2, randomise={
+        "fill_time_constant": LogUniform(0.06, 0.12), "friction": Uniform(0.6, 1.0)})
+    _, info = env.reset(seed=5)
+    assert env.params.fill_time_constant == info["randomised"]["fill_time_constant"]
+    assert 0.6 <= env.params.friction <= 1.0
+    first = env.step(np.ones(8))[0]
+    env.reset(seed=5)
+    np.testing.assert_array_equal(env.step(np.ones(8))[0], first)  # same draws
+    env.reset(seed=6)
+    assert not np.array_equal(env.step(np.ones(8))[0], first)
