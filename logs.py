@@ -344,6 +344,9 @@ def ReadLog(path, sidecar=None) -> Log:
         raise LogError(f"{path}: a ROS 2 bag's storage file; give the bag's folder "
                        f"({path.parent}) as the log")
     sidecar = Path(sidecar) if sidecar is not None else SidecarPath(path)
+    folder = path.is_dir() and not IsBag(path)
+    if folder and not sidecar.is_file():
+        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
     time_name, entries, period, record, bag, text = _ParseSidecar(sidecar)
     if text is not None:
         if not path.is_dir():
@@ -351,8 +354,9 @@ def ReadLog(path, sidecar=None) -> Log:
                            f"{path} is not a folder")
         return _Log(path, sidecar, *_ReadTextFiles(path, text, sidecar), time_name,
                     entries, period)
-    if path.is_dir() and not IsBag(path):
-        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml)")
+    if folder:
+        raise LogError(f"{path}: a folder, but not a ROS 2 bag (no metadata.yaml), "
+                       f"and {sidecar.name} has no 'text' files to read in it")
     if record is not None:
         raise LogError(f"{sidecar}: 'record: {record}' holds several runs; read "
                        "them with ReadRuns")

@@ -8,8 +8,10 @@ Prints, measured in this run:
 1. planner speed, one thread: random shooting of 15,000 sequences × 25 steps
    through a 1 × 300 network (the seed's largest setting) and of the run's own
    setting, as a ratio to the 333 ms budget; CEM at equal model evaluations;
-2. per planner, per iteration: mean ± std of the episodes' returns (Σ forward
-   mm/s per step), and the seconds spent fitting, simulating and planning;
+2. per variant (`--variants`: shooting and CEM on the MLP; `pets`, CEM on a
+   probabilistic ensemble with trajectory sampling; `continuous`, CEM on duty
+   cycles), per iteration: mean ± std of the episodes' returns (Σ forward mm/s
+   per step), and the seconds spent fitting, simulating and planning;
 3. the final models' MPC over `--eval-episodes` fresh episodes (mean, COV) as a
    fraction of the benchmark gait's on the same seeds;
 4. PPO (SB3 defaults, n_steps = one episode) to `--ppo-factor` times an MBRL
@@ -42,6 +44,13 @@ from drakeloop.learning.mbrl.planners import Cem, RandomShooting
 from drakeloop.learning.mbrl.train import MbrlSettings, RolloutEpisode, TrainMbrl
 
 BUDGET_S = 1 / 3  # the seed's 3 Hz
+# name → (planner, model, environment, particles per sequence)
+VARIANTS = {
+    "shooting": ("shooting", "mlp", "drakeloop/SoftQuadruped-v0", 1),
+    "cem": ("cem", "mlp", "drakeloop/SoftQuadruped-v0", 1),
+    "pets": ("cem", "ensemble", "drakeloop/SoftQuadruped-v0", 5),
+    "continuous": ("cem", "mlp", "drakeloop/SoftQuadrupedContinuous-v0", 1),
+}
 
 
 def PlannerSpeed(sequences, horizon):
@@ -97,9 +106,12 @@ def main():
     parser.add_argument("--sequences", type=int, default=2000)
     parser.add_argument("--horizon", type=int, default=10)
     parser.add_argument("--eval-episodes", type=int, default=5)
-    parser.add_argument("--ppo-factor", type=int, default=5)
+    parser.add_argument("--ppo-factor", type=int, default=5,
+                        help="PPO's steps as a multiple of an MBRL run's; 0: no PPO")
     parser.add_argument("--ppo-every", type=int, default=1250)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--variants", default="shooting,cem",
+                        help=f"comma-separated, of {sorted(VARIANTS)}")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     out = args.out or Path(tempfile.mkdtemp(prefix="mbrl_bench_"))
@@ -111,55 +123,64 @@ def main():
             print(f"   {name:8s} {sequences:5d} × {horizon:2d}: {1000 * seconds:6.0f} ms, "
                   f"{seconds / BUDGET_S:.2f} × the 333 ms budget")
 
+    variants = args.variants.split(",")
+    unknown = set(variants) - set(VARIANTS)
+    if unknown:
+        parser.error(f"--variants: unknown {sorted(unknown)}; known {sorted(VARIANTS)}")
     results, mbrl_rows = {}, {}
     steps = None
-    for planner in ("shooting", "cem"):
+    for variant in variants:
+        planner, model, env, particles = VARIANTS[variant]
         settings = MbrlSettings(
-            iterations=args.iterations, random_episodes=args.random_episodes,
+            env=env, iterations=args.iterations, random_episodes=args.random_episodes,
             episodes_per_iteration=args.episodes, episode_steps=args.episode_steps,
-            planner=planner, sequences=args.sequences, horizon=args.horizon,
-            workers=args.workers)
+            planner=planner, model=model, particles=particles,
+            sequences=args.sequences, horizon=args.horizon, workers=args.workers)
         start = time.perf_counter()
-        summary = TrainMbrl(out / planner, settings)
+        summary = TrainMbrl(out / variant, settings)
         wall = time.perf_counter() - start
         rows = summary["iterations"]
         steps = sum(r["steps"] for r in rows)
-        mbrl_rows[planner] = (list(zip(np.cumsum([r["steps"] for r in rows]).tolist(),
+        mbrl_rows[variant] = (list(zip(np.cumsum([r["steps"] for r in rows]).tolist(),
                                        [r["mean"] for r in rows])), steps)
-        print(f"2. {planner}: {steps} environment steps, {wall:.0f} s on "
+        print(f"2. {variant}: {steps} environment steps, {wall:.0f} s on "
               f"{args.workers} workers")
         for r in rows:
             print(f"   iteration {r['iteration']:2d}: return {r['mean']:7.1f} ± "
                   f"{r['std']:5.1f}   fit {r['fit_s']:5.1f} s, simulate "
                   f"{r['simulate_s']:6.1f} s, plan {r['plan_s']:6.1f} s")
         seeds = 1000
-        evaluation = Evaluate(LatestModel(out / planner), settings.env,
+        evaluation = Evaluate(LatestModel(out / variant), settings.env,
                               episodes=args.eval_episodes,
                               episode_steps=args.episode_steps, planner=planner,
                               sequences=args.sequences, horizon=args.horizon,
-                              particles=1, seed=seeds)
-        results[planner] = evaluation
+                              particles=particles, seed=seeds)
+        results[variant] = evaluation
         m, g = evaluation["mpc"], evaluation["gait"]
-        print(f"3. {planner} MPC over {args.eval_episodes} fresh episodes: "
+        print(f"3. {variant} MPC over {args.eval_episodes} fresh episodes: "
               f"{m['mean']:.1f} (COV {m['cov']:.2f}); gait {g['mean']:.1f} (COV "
               f"{g['cov']:.2f}); MPC / gait {evaluation['mpc_over_gait']:.2f}")
-    gait = results["shooting"]["gait"]["mean"]
+    gait = results[variants[0]]["gait"]["mean"]
     seeds = range(1000, 1000 + args.eval_episodes)
-    curve = PpoCurve(args.ppo_factor * steps, args.ppo_every, args.episode_steps, seeds)
-    print(f"4. PPO, its deterministic policy on the same {args.eval_episodes} seeds:")
+    curve = PpoCurve(args.ppo_factor * steps, args.ppo_every, args.episode_steps,
+                     seeds) if args.ppo_factor > 0 else []
+    if curve:
+        print(f"4. PPO, its deterministic policy on the same {args.eval_episodes} seeds:")
     for done, mean, std, wall in curve:
         print(f"   after {done:6d} steps ({wall:4.0f} s of training): return "
               f"{mean:7.1f} ± {std:5.1f}, {mean / gait:.2f} of the gait")
     ppo_first = FirstAt([(done, mean) for done, mean, _, _ in curve], gait)
-    for planner, (rows, _) in mbrl_rows.items():
+    for variant, (rows, _) in mbrl_rows.items():
         first = FirstAt(rows, gait)
         if first is None:
-            print(f"5. {planner}: never reached the gait's mean return in training")
+            print(f"5. {variant}: never reached the gait's mean return in training")
+        elif not curve:
+            print(f"5. {variant} reached the gait's return after {first} steps")
         elif ppo_first is None:
-            print(f"5. {planner} reached the gait's return after {first} steps; PPO not "
+            print(f"5. {variant} reached the gait's return after {first} steps; PPO not "
                   f"within {curve[-1][0]}: ratio > {curve[-1][0] / first:.1f}")
         else:
-            print(f"5. {planner} reached the gait's return after {first} steps, PPO after "
+            print(f"5. {variant} reached the gait's return after {first} steps, PPO after "
                   f"{ppo_first}: PPO needed {ppo_first / first:.1f}× the steps "
                   f"(to the resolution of {args.ppo_every} steps)")
     (out / "benchmark.json").write_text(json.dumps(
