@@ -3,11 +3,11 @@ maps a dotted field of its setup (as `--set` names it) to a distribution, drawn
 afresh for each episode or trial:
 
     setup: !CrawlerStation
-      mass: 7.0
+      adhesion: 135.0
     randomise:
-      mass: !Uniform {low: 5.95, high: 8.05}          # ±15 %
-      wheel_friction: !LogUniform {low: 0.4, high: 1.2}
-      plane_tilt: !Normal {mean: 0.0, std: 0.05}
+      adhesion: !Uniform {low: 114.75, high: 155.25}   # N per wheel, ±15 %
+      friction: !LogUniform {low: 0.4, high: 1.2}
+      tether_force: !Normal {mean: 10.0, std: 1.0}     # N
 
 `scenario.DrawSetup` samples every entry with a seeded numpy Generator and returns
 the new, validated setup and the values drawn (for the episode's log). A curriculum
