@@ -16,7 +16,8 @@ from drakeloop.cli._common import (
 from drakeloop.errors import InputError
 
 VARIANTS = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
-            "tether-sinusoidal")  # = learning.crawler.env.VARIANTS (tests/test_cli.py)
+            "tether-sinusoidal", "randomised")  # = learning.crawler.env.VARIANTS
+                                                 # (tests/test_cli.py)
 
 
 def Register(verbs):
@@ -37,6 +38,9 @@ def Register(verbs):
                             "crawler_env_cost.py)")
     train.add_argument("--checkpoint-every", type=PositiveInt, default=10_000,
                        help="environment steps between checkpoints")
+    train.add_argument("--curriculum", action="store_true",
+                       help="widen the variant's randomisation as training goes on "
+                            "(k = 0.3^(0.997^rollout), the ANYmal slides' rule)")
     train.add_argument("--seed", type=int, default=0,
                        help="seed of the policy's weights and the environments")
     train.add_argument("--gamma", type=PositiveFloat,
@@ -107,6 +111,7 @@ def _Train(args) -> int:
                       workers=args.workers, seed=args.seed, gamma=args.gamma,
                       learning_rate=args.lr_schedule,
                       checkpoint_every=args.checkpoint_every,
+                      curriculum=args.curriculum,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: "
           f"{(args.out / 'policy.zip').resolve()}")

@@ -33,10 +33,11 @@ from drakeloop.learning.crawler.reward import GaussianMixtureReward
 from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
-# The six variants of the crawler seed (section 4.3), one scenario file each:
+# The six variants of the crawler seed (section 4.3), and ours with the wheels'
+# contact randomised at each episode, one scenario file each:
 # assets/scenarios/crawler_<variant>.yaml.
 VARIANT_NAMES = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
-                 "tether-sinusoidal")
+                 "tether-sinusoidal", "randomised")
 SCENARIOS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}") for v in VARIANT_NAMES}
 VARIANTS = {v: scenario.setup for v, scenario in SCENARIOS.items()}
 

@@ -26,6 +26,7 @@ from drakeloop.learning.crawler.weights import (
     SaveAtomically,
     SaveCheckpoint,
 )
+from drakeloop.learning.curriculum import Curriculum
 from drakeloop.run_status import MarkRun
 
 # The discount (ours, not the seed's 0.99): an action moves the velocity
@@ -56,7 +57,8 @@ def LinearDecay(initial: float):
 
 
 def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
-          gamma=None, learning_rate="linear", checkpoint_every=10_000, progress=None):
+          gamma=None, learning_rate="linear", checkpoint_every=10_000,
+          curriculum=False, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its
     settings) to `steps` total environment steps (`gamma` None: `GAMMA`;
     `learning_rate`: one of `LEARNING_RATE_SCHEDULES`, the linear one over
@@ -66,6 +68,10 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     (weights, `weights`), `policy.json`, `policy.onnx`, SB3's `policy.zip` and,
     row by row, `training.csv` (steps, wall time, mean reward per rollout);
     every `checkpoint_every` steps a weights checkpoint (and SB3's zip).
+    `curriculum`: the variant's randomisation is narrowed by the factor of
+    `learning.curriculum.Curriculum` at the rollout's index (the steps done
+    over the steps per rollout, so a resumed run continues it), set in every
+    environment before each rollout and written to `curriculum.json`.
     Resuming drops the rows past the checkpoint it resumes from (those
     rollouts are run again); it reads no pickle."""
     import torch
@@ -80,7 +86,8 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
     run = dict(variant=variant, residual=residual, seed=seed,
-               gamma=GAMMA if gamma is None else gamma, learning_rate=learning_rate)
+               gamma=GAMMA if gamma is None else gamma, learning_rate=learning_rate,
+               curriculum=bool(curriculum))
     run = _EarlierRun(out, run)
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
@@ -89,6 +96,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
                        env_kwargs=dict(variant=variant, residual=residual),
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     settings = PPO_DEFAULTS | dict(gamma=run["gamma"])
+    rollout_steps = settings["n_steps"] * workers
     if run["learning_rate"] == "linear":
         settings["learning_rate"] = LinearDecay(LEARNING_RATE)
     model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
@@ -110,6 +118,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         `training.csv`: total steps, wall seconds, the rollout's mean reward."""
 
         def _on_training_start(self):
+            self._SetCurriculum()
             self._rewards, self._start = [], time.perf_counter()
             self._file = out / "training.csv"
             if not self._file.exists():
@@ -128,6 +137,15 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
                 f.write(f"{self.num_timesteps},{wall:.1f},"
                         f"{np.mean(self._rewards):.5f}\n")
             self._rewards = []
+            self._SetCurriculum()
+
+        def _SetCurriculum(self):
+            if not run.get("curriculum"):
+                return
+            stage = Curriculum(iteration=self.num_timesteps // rollout_steps)
+            self.training_env.env_method("set_wrapper_attr", "curriculum",
+                                         stage.factor)
+            (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
 
     class Checkpoint(BaseCallback):
         """The weights checkpoint beside SB3's, at the same calls."""
@@ -170,8 +188,9 @@ def _EarlierRun(out: Path, run: dict) -> dict:
         return run
     try:
         earlier = json.loads(file.read_text())
-        changed = {k: (earlier[k], run[k]) for k in ("variant", "residual")
-                   if earlier[k] != run[k]}
+        changed = {k: (earlier.get(k, False), run[k])
+                   for k in ("variant", "residual", "curriculum")
+                   if earlier.get(k, False) != run[k]}
     except (json.JSONDecodeError, KeyError, TypeError) as e:
         raise InputError(f"{file}: not a training run's settings ({e})") from None
     if changed:

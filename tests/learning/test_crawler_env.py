@@ -54,7 +54,7 @@ def test_ivk_as_a_policy_tracks_and_earns_reward(variant):
 
 def test_every_variant_has_a_versioned_id():
     assert RegisterEnvironments() == RegisterEnvironments()  # again: a no-op
-    assert sorted(VARIANTS) == ["ideal", "noisy", "tether-constant", "tether-impulse",
-                                "tether-sinusoidal", "wall-noisy"]
+    assert sorted(VARIANTS) == ["ideal", "noisy", "randomised", "tether-constant",
+                                "tether-impulse", "tether-sinusoidal", "wall-noisy"]
     for variant in VARIANTS:
         assert EnvId(variant) in gym.registry

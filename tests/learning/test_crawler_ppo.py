@@ -113,6 +113,32 @@ def test_the_learning_rate_decays_linearly_to_zero_over_the_run(tmp_path):
     assert final["param_groups"][0]["lr"] == 0.0
 
 
+def test_a_curriculum_run_narrows_its_randomisation_and_resumes_it(tmp_path):
+    """The randomised variant over two 512-step rollouts, then resumed for a
+    third: the factor follows the rollout count (0.3^(0.997^i)), and a resumed
+    run keeps the setting."""
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from drakeloop.errors import InputError
+    from drakeloop.learning.crawler.residual import MakeEnv
+    Train("randomised", tmp_path, 1024, curriculum=True, checkpoint_every=512)
+    stage = json.loads((tmp_path / "curriculum.json").read_text())
+    assert stage["iteration"] == 2
+    assert stage["factor"] == pytest.approx(0.3 ** (0.997 ** 2), rel=1e-12)
+    Train("randomised", tmp_path, 1536, curriculum=True, checkpoint_every=512)
+    assert json.loads((tmp_path / "curriculum.json").read_text())["iteration"] == 3
+    with pytest.raises(InputError, match="other settings"):
+        Train("randomised", tmp_path, 2048, curriculum=False)
+    # The factor reaches the environment inside SB3's wrappers, and its draws.
+    vec = make_vec_env(MakeEnv, n_envs=1, seed=0,
+                       env_kwargs=dict(variant="randomised", residual=False))
+    vec.env_method("set_wrapper_attr", "curriculum", 0.0)
+    assert vec.get_attr("curriculum") == [0.0]
+    vec.reset()
+    assert vec.get_attr("params")[0].friction == 0.8  # k = 0: the nominal
+    vec.close()
+
+
 class _Still:
     """Wheels held still."""
 
