@@ -40,7 +40,8 @@ def Register(verbs):
                        help="environment steps between checkpoints")
     train.add_argument("--curriculum", action="store_true",
                        help="widen the variant's randomisation as training goes on "
-                            "(k = 0.3^(0.997^rollout), the ANYmal slides' rule)")
+                            "(k = 0.3^(0.997^i), i = steps // 512: the ANYmal "
+                            "slides' rule)")
     train.add_argument("--seed", type=int, default=0,
                        help="seed of the policy's weights and the environments")
     train.add_argument("--gamma", type=PositiveFloat,

@@ -69,9 +69,11 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     row by row, `training.csv` (steps, wall time, mean reward per rollout);
     every `checkpoint_every` steps a weights checkpoint (and SB3's zip).
     `curriculum`: the variant's randomisation is narrowed by the factor of
-    `learning.curriculum.Curriculum` at the rollout's index (the steps done
-    over the steps per rollout, so a resumed run continues it), set in every
-    environment before each rollout and written to `curriculum.json`.
+    `learning.curriculum.Curriculum` at iteration steps done // 512 (a rollout
+    of one worker; the steps come with the checkpoint, so a resumed run, on
+    any number of workers, continues it), set in every environment before each
+    rollout and written to `curriculum.json`. It widens the randomisation only:
+    the crawler's reward has no penalty terms to scale.
     Resuming drops the rows past the checkpoint it resumes from (those
     rollouts are run again); it reads no pickle."""
     import torch
@@ -96,7 +98,9 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
                        env_kwargs=dict(variant=variant, residual=residual),
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     settings = PPO_DEFAULTS | dict(gamma=run["gamma"])
-    rollout_steps = settings["n_steps"] * workers
+    # The curriculum's iteration: one per n_steps environment steps (a rollout
+    # of one worker), whatever the workers, so a resume on more keeps its place.
+    curriculum_steps = settings["n_steps"]
     if run["learning_rate"] == "linear":
         settings["learning_rate"] = LinearDecay(LEARNING_RATE)
     model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
@@ -142,7 +146,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         def _SetCurriculum(self):
             if not run.get("curriculum"):
                 return
-            stage = Curriculum(iteration=self.num_timesteps // rollout_steps)
+            stage = Curriculum(iteration=self.num_timesteps // curriculum_steps)
             self.training_env.env_method("set_wrapper_attr", "curriculum",
                                          stage.factor)
             (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
