@@ -55,10 +55,13 @@ class SoftQuadrupedEnv(RandomisedEpisodes, gym.Env):
             raise InputError(f"episode_steps must be >= 1, got {episode_steps}")
         self.continuous, self.episode_steps = continuous, int(episode_steps)
         self._heading_spread = heading_spread
-        scenario = LoadScenario("soft_quadruped")
-        self._InitRandomisation(
-            scenario.setup if params is None else params,
-            scenario.randomise if randomise is None else randomise, curriculum)
+        # The scenario file's randomisation goes with its own setup only.
+        default = {}
+        if params is None:
+            scenario = LoadScenario("soft_quadruped")
+            params, default = scenario.setup, scenario.randomise
+        self._InitRandomisation(params, default if randomise is None else randomise,
+                                curriculum)
         self._Build(self.nominal.setup)
         high = _ObservationHigh(self.params.supply_pressure)
         low = -high
