@@ -12,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from drakeloop.errors import InputError
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 
@@ -62,6 +63,55 @@ class ArmKinematics(PinocchioRobot):
             self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
         return X.rotation, X.translation, J
 
+    def ToolPoseAndJacobianExpression(self, q, frame_id=None):
+        """`ToolPoseAndJacobian` written out in numpy, for code that is traced
+        (`controllers._traced`): it runs on (n,) arrays of floats or of
+        Symbols, through +, −, ×, sin and cos only, and equals pinocchio's to
+        round-off. Pinocchio's own expressions (`pinocchio.casadi`) are not in
+        the pip wheel. The joints must be revolute or prismatic (any axis).
+
+        Raises:
+            InputError: a joint on the frame's chain of another kind.
+        """
+        fid = self.tool_frame_id if frame_id is None else frame_id
+        frame = self.model.frames[fid]
+        chain, joint = [], frame.parentJoint
+        while joint > 0:
+            chain.append(joint)
+            joint = self.model.parents[joint]
+        R, p = np.eye(3), np.zeros(3)
+        columns = {}
+        for joint in reversed(chain):
+            kind, axis = _JointAxis(self.model, joint)
+            placement = self.model.jointPlacements[joint]
+            p = p + R @ placement.translation
+            R = R @ placement.rotation
+            angle = q[self.model.joints[joint].idx_q]
+            axis_W = R @ axis
+            if kind == "revolute":
+                K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
+                              [-axis[1], axis[0], 0.0]])
+                R = R @ (np.eye(3) + np.sin(angle) * K
+                         + (1.0 - np.cos(angle)) * (K @ K))  # Rodrigues
+                columns[joint] = ("revolute", axis_W, p)
+            else:
+                p = p + axis_W * angle
+                columns[joint] = ("prismatic", axis_W, None)
+        p_WF = p + R @ frame.placement.translation
+        R_WF = R @ frame.placement.rotation
+        J = np.zeros((6, self.n), dtype=np.result_type(R_WF, float))
+        for joint, (kind, axis_W, origin) in columns.items():
+            v = self.model.joints[joint].idx_v
+            if kind == "revolute":
+                r = p_WF - origin
+                J[:3, v] = [axis_W[1] * r[2] - axis_W[2] * r[1],
+                            axis_W[2] * r[0] - axis_W[0] * r[2],
+                            axis_W[0] * r[1] - axis_W[1] * r[0]]
+                J[3:, v] = axis_W
+            else:
+                J[:3, v] = axis_W
+        return R_WF, p_WF, J
+
     def Gravity(self, q) -> np.ndarray:
         """(n,) N·m, the generalized gravity forces g(q) (to be cancelled)."""
         return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
@@ -89,3 +139,21 @@ class ArmKinematics(PinocchioRobot):
         raise RuntimeError(
             f"inverse kinematics did not reach the tool pose p_WT={p_WT} "
             f"from q_guess={list(q_guess)}")
+
+
+_AXES = dict(X=np.array([1.0, 0.0, 0.0]), Y=np.array([0.0, 1.0, 0.0]),
+             Z=np.array([0.0, 0.0, 1.0]))
+
+
+def _JointAxis(model, joint: int) -> tuple[str, np.ndarray]:
+    """("revolute" or "prismatic", the unit axis in the joint frame) of a
+    pinocchio joint."""
+    kind = model.joints[joint].shortname().removeprefix("JointModel")
+    if kind in ("RX", "RY", "RZ", "PX", "PY", "PZ"):
+        return ("revolute" if kind[0] == "R" else "prismatic"), _AXES[kind[1]]
+    if kind in ("RevoluteUnaligned", "PrismaticUnaligned"):
+        axis = np.array(model.joints[joint].extract().axis, dtype=float)
+        return ("revolute" if kind[0] == "R" else "prismatic"), axis
+    raise InputError(f"joint {model.names[joint]!r} is a {kind}: the traced "
+                     "kinematics knows revolute and prismatic joints only")
+

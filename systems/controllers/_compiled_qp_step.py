@@ -11,22 +11,20 @@ controller traces from its own Python (`_traced.TracedFunction`).
 Built with the system's C++ compiler (`CXX`, default g++) against the headers
 and libraries the pin and proxsuite wheels ship (Eigen from casadi's), once per
 machine for the C++ part (1.5 min on 2 cores) and once per controller configuration
-for the generated C (a second), into a cache folder keyed by the sources' hash:
-`DRAKELOOP_CACHE`, default ~/.cache/drakeloop.
+for the generated C (a second), cached as `_compiled.Build` says.
 """
 
 import ctypes
-import fcntl
 import functools
-import hashlib
-import os
-import shutil
-import subprocess
-import tempfile
 from pathlib import Path
 
 import casadi
 import numpy as np
+
+from drakeloop.systems.controllers._compiled import (
+    Build,
+    GeneratedLibrary,
+)
 
 SOURCES = [Path(__file__).with_name(f"operational_space_qp_{part}.cpp")
            for part in ("terms", "step")]  # pinocchio's half first: the longer
@@ -35,67 +33,9 @@ _DEFINES = ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DBOOST_MPL_LIMIT_LIST
             "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]  # pinocchio's CMake targets'
 
 
-def CacheFolder() -> Path:
-    return Path(os.environ.get("DRAKELOOP_CACHE", Path.home() / ".cache" / "drakeloop"))
-
-
-def Compiler() -> str | None:
-    """The C++ compiler's path, or None where there is none."""
-    return shutil.which(os.environ.get("CXX", "g++"))
-
-
 def _Prefix() -> Path:
     import pinocchio
     return Path(pinocchio.__file__).parents[4]  # <prefix>/lib/python3.x/site-packages
-
-
-def _Build(name: str, sources: list[Path], compile: list[str],
-           link: list[str] = (), versions: str = "") -> Path:
-    """Compiles `sources` (in parallel, one process each) and links them into
-    CacheFolder()/<name>-<hash>.so unless it is there (under a file lock, in a
-    temporary folder, then renamed: concurrent callers build it once). The hash
-    covers the sources, the headers beside them, the commands and `versions` (of
-    the libraries linked)."""
-    compiler = Compiler()
-    if compiler is None:
-        raise RuntimeError("no C++ compiler (CXX, default g++) to build the compiled "
-                           "QP step; pass compiled=False to use the Python one")
-    headers = sorted({h for s in sources for h in s.parent.glob("*.hpp")})
-    texts = [f.read_text() for f in [*sources, *headers]]
-    digest = hashlib.sha256("\0".join([compiler, *compile, *link, versions,
-                                       *texts]).encode()
-                            ).hexdigest()[:16]
-    target = CacheFolder() / f"{name}-{digest}.so"
-    if target.exists():
-        return target
-    target.parent.mkdir(parents=True, exist_ok=True)
-    # One build at a time per target: a second process (a test worker beside the
-    # first) waits for the first's build and loads it instead of compiling again.
-    with open(target.with_suffix(".lock"), "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not target.exists():
-            _Compile(compiler, sources, compile, link, target)
-    return target
-
-
-def _Compile(compiler, sources, compile, link, target):
-    with tempfile.TemporaryDirectory(dir=target.parent) as work:
-        objects = [Path(work) / f"{i}.o" for i in range(len(sources))]
-        jobs = [subprocess.Popen([compiler, *compile, "-c", str(source), "-o",
-                                  str(obj)], stderr=subprocess.PIPE, text=True)
-                for source, obj in zip(sources, objects)]
-        errors = [(source, job.communicate()[1]) for source, job in zip(sources, jobs)
-                  if job.wait() != 0]
-        partial = Path(work) / target.name
-        if not errors:
-            run = subprocess.run([compiler, "-shared", *map(str, objects), "-o",
-                                  str(partial), *link], capture_output=True, text=True)
-            if run.returncode != 0:
-                errors = [(target.name, run.stderr)]
-        if errors:
-            raise RuntimeError(f"building {target.name} failed:\n" + "\n".join(
-                f"{source}:\n{text[-4000:]}" for source, text in errors))
-        os.replace(partial, target)
 
 
 @functools.cache
@@ -105,7 +45,7 @@ def _StepLibrary() -> ctypes.CDLL:
     prefix = _Prefix()
     lib = prefix / "lib"
     eigen = Path(casadi.__file__).parent / "include" / "eigen3"
-    path = _Build("operational_space_qp_step", SOURCES, [
+    path = Build("operational_space_qp_step", SOURCES, [
         "-O2", "-std=c++17", "-fPIC", f"-I{prefix / 'include'}", f"-I{eigen}",
         *_DEFINES], ["-Wl,-Bsymbolic", f"-L{lib}", "-lpinocchio_default",
                      "-lboost_serialization", f"-Wl,-rpath,{lib}"],
@@ -145,19 +85,11 @@ class CompiledQpStep:
     def __init__(self, model, frame: int, H, max_iterations: int, assemble,
                  effort_limit: int):
         function = assemble.function
-        with tempfile.TemporaryDirectory() as work:
-            generator = casadi.CodeGenerator(f"{function.name()}.c")
-            generator.add(function)
-            generator.generate(work + "/")
-            code = Path(work) / f"{function.name()}.c"
-            self._assembly = ctypes.CDLL(str(_Build(function.name(), [code], [
-                "-x", "c", "-O1", "-fPIC"])))
-        sizes = [ctypes.c_longlong() for _ in range(4)]  # arg, res, iw, w
-        getattr(self._assembly, f"{function.name()}_work")(*map(ctypes.byref, sizes))
-        if (sizes[0].value, sizes[1].value) != (1, 5):
+        self._assembly, sizes = GeneratedLibrary(function)
+        if sizes[:2] != [1, 5]:
             raise ValueError(f"{function.name()}: the step passes 1 argument and 5 "
                              f"results, the generated code wants "
-                             f"{sizes[0].value} and {sizes[1].value}")
+                             f"{sizes[0]} and {sizes[1]}")
         self._library = _StepLibrary()
         self._inputs = assemble.inputs
         nz = H.shape[0]
@@ -167,7 +99,7 @@ class CompiledQpStep:
         self._step = self._library.drakeloop_qp_step_create(
             model.saveToString().encode(), frame, self._H.ctypes.data, max_iterations,
             ctypes.cast(getattr(self._assembly, function.name()), ctypes.c_void_p),
-            sizes[2].value, sizes[3].value, self._inputs.ctypes.data, effort_limit,
+            sizes[2], sizes[3], self._inputs.ctypes.data, effort_limit,
             self._outputs.ctypes.data)
         if not self._step:
             raise RuntimeError("the compiled QP step could not be made: "

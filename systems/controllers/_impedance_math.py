@@ -61,6 +61,31 @@ def OrientationError(q_ref, q_act):
     return v * Select(vanishing, 1.0, np.arccos(w) / norm)
 
 
+def QuaternionFromRotation(R):
+    """The unit quaternion (4,) [w, x, y, z], w ≥ 0, of a rotation matrix (3, 3)
+    (Shepperd's method: of the four ways to read it, the one under the largest
+    square root). Through `Select`, so that it traces; pinocchio's
+    `Quaternion(R)` on floats gives the same to round-off."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    ways = [  # (4 q_k², then 4 q_k times each of w, x, y, z, with 4 q_k q_k left out)
+        (1.0 + r00 + r11 + r22, [None, r21 - r12, r02 - r20, r10 - r01]),
+        (1.0 + r00 - r11 - r22, [r21 - r12, None, r01 + r10, r02 + r20]),
+        (1.0 - r00 + r11 - r22, [r02 - r20, r01 + r10, None, r12 + r21]),
+        (1.0 - r00 - r11 + r22, [r10 - r01, r02 + r20, r12 + r21, None])]
+    quaternions = []
+    for k, (square, products) in enumerate(ways):
+        s = 2.0 * np.sqrt(Select(square > 0.25, square, square * 0.0 + 1.0))  # 4 q_k
+        quaternions.append(np.array([0.25 * s if i == k else products[i] / s
+                                     for i in range(4)]))
+    largest = ways[0][0]
+    quaternion = quaternions[0]
+    for square, candidate in zip([w[0] for w in ways[1:]], quaternions[1:]):
+        pick = square > largest
+        quaternion = Select(pick, candidate, quaternion)
+        largest = Select(pick, square, largest)
+    return quaternion * Select(quaternion[0] < 0.0, -1.0, 1.0)
+
+
 def DesiredWrench(pose, velocity, pose_ref, velocity_ref, stiffness, damping):
     """Eq. 2.10: ft_desired = K (x_ref − x) + D (ẋ_ref − ẋ), (6,) N, N·m."""
     error = np.concatenate([

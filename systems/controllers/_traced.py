@@ -30,6 +30,12 @@ class Symbol:
     def arccos(self):
         return Symbol(casadi.acos(self.sx))
 
+    def sin(self):
+        return Symbol(casadi.sin(self.sx))
+
+    def cos(self):
+        return Symbol(casadi.cos(self.sx))
+
     def __abs__(self):
         return Symbol(casadi.fabs(self.sx))
 

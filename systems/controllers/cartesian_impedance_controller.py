@@ -1,11 +1,11 @@
 """The whole impedance controller of seed section 2.3 in one callback, for speed."""
 
 import numpy as np
-import pinocchio as pin
 from pydrake.systems.framework import LeafSystem
 
 from drakeloop.errors import InputError
 from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers._compiled import CompiledFunction, Compiler
 from drakeloop.systems.controllers._impedance_math import (
     CommandedAcceleration,
     DampedPseudoInverseVelocity,
@@ -13,6 +13,7 @@ from drakeloop.systems.controllers._impedance_math import (
     InteractionWrench,
     NextContactState,
     OneEuroStep,
+    QuaternionFromRotation,
 )
 from drakeloop.systems.controllers._traced import (
     DeclareParameterVector,
@@ -43,9 +44,11 @@ class CartesianImpedanceController(LeafSystem):
     blocks (OneEuroFilter → PayloadCompensator → ForceGenerator → ForceRegulator →
     AccelerationIntegrator → CartesianToJointVelocity → ZeroOrderHold, see
     `diagrams.impedance_loop`), so both give the same trajectory to round-off; it
-    computes the tool kinematics once per tick with pinocchio instead of once per
-    block, and runs the arithmetic as one casadi Function traced from
-    `_impedance_math` at construction (`_traced.TracedFunction`). Every `period`
+    computes the tool kinematics once per tick instead of once per block, and
+    runs the kinematics and the arithmetic as one casadi Function traced from
+    `ArmKinematics.ToolPoseAndJacobianExpression` and `_impedance_math` at
+    construction (`_traced.TracedFunction`), compiled to C where a compiler is
+    found (`_compiled.CompiledFunction`). Every `period`
     s it updates, from the values before the tick: the filter, the contact state
     [α, in_contact], ẋ_cmd, and the held joint command q̇_cmd = IK(ẋ_cmd, q) (a
     one-tick computational delay, as on the robot).
@@ -57,8 +60,12 @@ class CartesianImpedanceController(LeafSystem):
     (1,) α.
 
     Args: as the blocks of the same names (units there), plus
-        kinematics: `ArmKinematics` of the arm, tool frame = tool centre point.
+        kinematics: `ArmKinematics` of the arm, tool frame = tool centre point;
+            revolute and prismatic joints.
         p_TS_T: (3,) m, sensor origin in the tool frame.
+        compiled: run the tick as compiled C (built on first use, about a
+            second; needs a C++ compiler) rather than in casadi's virtual
+            machine; None (default): compiled where a compiler is found.
     Numeric parameters: "stiffness", "damping", "force_gain", "brake_gain",
     "switching" [release_factor, contact_on_force, contact_off_force,
     use_braking], "filter" [min_cutoff, beta, derivative_cutoff, bypass],
@@ -71,7 +78,7 @@ class CartesianImpedanceController(LeafSystem):
                  derivative_cutoff, bypass, p_TS_T, payload_mass=0.0,
                  p_SC_S=(0.0, 0.0, 0.0), inertia_C_S=(0.0, 0.0, 0.0),
                  ik_damping=0.01, velocity_limits=None,
-                 gravity=(0.0, 0.0, -9.81)):
+                 gravity=(0.0, 0.0, -9.81), compiled=None):
         super().__init__()
         self._kinematics = kinematics
         n = kinematics.n
@@ -107,12 +114,17 @@ class CartesianImpedanceController(LeafSystem):
             in_contact=14, twist=slice(15, 21))
         self._state_index = self.DeclareDiscreteState(21)
         self._command_index = self.DeclareDiscreteState(n)
-        # ~4 µs a tick, where the same arithmetic on numpy arrays took ~110 µs
-        # (most of the loop's cost at 500 Hz; benchmarks/impedance_loop_cost.py)
+        # The same arithmetic on numpy arrays, with pinocchio's kinematics,
+        # took ~110 µs a tick (most of the loop's cost at 500 Hz); traced, ~20 µs
+        # with the kinematics in Python; compiled, kinematics included, ~3 µs
+        # (benchmarks/impedance_loop_cost.py).
         self._tick = TracedFunction("impedance_tick", self._TickMath, dict(
-            state=(21,), v=(n,), R_WF=(3, 3), p_WF=(3,), quaternion_xyzw=(4,),
-            J=(6, n), wrench=(6,), desired_pose=(7,), desired_velocity=(6,),
-            parameters=(sum(self._parameter_sizes),)))
+            state=(21,), x=(2 * n,), wrench=(6,), desired_pose=(7,),
+            desired_velocity=(6,), parameters=(sum(self._parameter_sizes),)))
+        if compiled is None:
+            compiled = Compiler() is not None
+        if compiled:
+            self._tick = CompiledFunction(self._tick)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         state_ticket = {self.discrete_state_ticket(self._state_index)}
         self.DeclareStateOutputPort("joint_velocity_command", self._command_index)
@@ -149,15 +161,9 @@ class CartesianImpedanceController(LeafSystem):
     def _Tick(self, context):
         """Runs the traced tick on this context's inputs: the next state, the
         next command and ft_act land in `self._tick.results`."""
-        x = self._state_port.Eval(context)
-        R_WF, p_WF, J = self._kinematics.ToolPoseAndJacobian(x[:self._n])
         a = self._tick.arguments
         a["state"][:] = self._State(context)
-        a["v"][:] = x[self._n:]
-        a["R_WF"][:] = R_WF
-        a["p_WF"][:] = p_WF
-        a["quaternion_xyzw"][:] = pin.Quaternion(R_WF).coeffs()
-        a["J"][:] = J
+        a["x"][:] = self._state_port.Eval(context)
         a["wrench"][:] = self._wrench_port.Eval(context)
         a["desired_pose"][:] = self._desired_pose_port.Eval(context)
         a["desired_velocity"][:] = self._desired_velocity_port.Eval(context)
@@ -176,14 +182,14 @@ class CartesianImpedanceController(LeafSystem):
         self._Tick(context)
         output.SetFromVector(self._tick.results[2])
 
-    def _TickMath(self, state, v, R_WF, p_WF, quaternion_xyzw, J, wrench,
-                  desired_pose, desired_velocity, parameters):
+    def _TickMath(self, state, x, wrench, desired_pose, desired_velocity,
+                  parameters):
         """One tick from the values before it: (next memory, next q̇_cmd,
         ft_act)."""
         s = self._slices
-        V_WF = J @ v
-        x, y, z, w = quaternion_xyzw
-        pose = np.array([*p_WF, w, x, y, z])  # the sign of q is immaterial here
+        R_WF, p_WF, J = self._kinematics.ToolPoseAndJacobianExpression(x[:self._n])
+        V_WF = J @ x[self._n:]
+        pose = np.concatenate([p_WF, QuaternionFromRotation(R_WF)])
         (stiffness, damping, force_gain, brake_gain, switching, filter_,
          payload, ik_damping) = np.split(
             parameters, np.cumsum(self._parameter_sizes)[:-1])

@@ -31,20 +31,14 @@ class MotionGenerator(LeafSystem):
     def __init__(self, trajectory: PiecewisePose, period: float = 0.1):
         super().__init__()
         self._trajectory = trajectory
-        self._state_index = self.DeclareDiscreteState(self._Sample(0.0))
+        pose, velocity = self._Sample(0.0)
+        # Two state groups, so that each output is a state output port, read
+        # without a Python callback.
+        self._pose_index = self.DeclareDiscreteState(pose)
+        self._velocity_index = self.DeclareDiscreteState(velocity)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
-        self.DeclareVectorOutputPort(
-            "desired_pose", 7,
-            lambda context, output: output.SetFromVector(
-                context.get_discrete_state(self._state_index).value()[:7]),
-            prerequisites_of_calc={
-                self.discrete_state_ticket(self._state_index)})
-        self.DeclareVectorOutputPort(
-            "desired_velocity", 6,
-            lambda context, output: output.SetFromVector(
-                context.get_discrete_state(self._state_index).value()[7:]),
-            prerequisites_of_calc={
-                self.discrete_state_ticket(self._state_index)})
+        self.DeclareStateOutputPort("desired_pose", self._pose_index)
+        self.DeclareStateOutputPort("desired_velocity", self._velocity_index)
 
     def _Sample(self, t):
         X = self._trajectory.GetPose(t)
@@ -53,9 +47,10 @@ class MotionGenerator(LeafSystem):
         else:
             V6 = self._trajectory.GetVelocity(t)  # [ω; v]
             V = np.concatenate([V6[3:], V6[:3]])
-        return np.concatenate([
-            PoseVector(X.rotation().matrix(), X.translation()), V])
+        return PoseVector(X.rotation().matrix(), X.translation()), V
 
     def _Update(self, context, discrete_state):
-        discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            self._Sample(context.get_time()))
+        pose, velocity = self._Sample(context.get_time())
+        discrete_state.get_mutable_vector(self._pose_index).SetFromVector(pose)
+        discrete_state.get_mutable_vector(self._velocity_index).SetFromVector(
+            velocity)

@@ -47,8 +47,8 @@ class ForceTorqueSensor(LeafSystem):
         return self._bias_index
 
     def _CalcWrench(self, context, output):
-        F = self._reaction_port.Eval(context)[self._joint_index]
-        wrench = np.concatenate([F.translational(), F.rotational()])
+        torque_force = self._reaction_port.Eval(context)[self._joint_index].get_coeffs()
+        wrench = torque_force[[3, 4, 5, 0, 1, 2]]  # [f; τ]
         wrench += context.get_numeric_parameter(self._bias_index).value()
         if self._noise_port.HasValue(context):
             wrench += self._noise_port.Eval(context)

@@ -1,5 +1,7 @@
-"""The fused impedance controller: its traced casadi tick against the same
-arithmetic run on floats, through every branch of the contact state machine."""
+"""The fused impedance controller: its traced casadi tick, in casadi's virtual
+machine and compiled, against the same arithmetic run on floats, through every
+branch of the contact state machine; the traced kinematics and quaternion
+against pinocchio's."""
 
 import numpy as np
 import pinocchio as pin
@@ -7,6 +9,8 @@ import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers._compiled import Compiler
+from drakeloop.systems.controllers._impedance_math import QuaternionFromRotation
 from drakeloop.systems.controllers.cartesian_impedance_controller import (
     CartesianImpedanceController,
 )
@@ -21,9 +25,10 @@ GAINS = dict(
     p_SC_S=[0.0, 0.0, 0.03], inertia_C_S=[1e-3, 1e-3, 2e-3])
 
 
-def _Controller(bypass=False):
+def _Controller(bypass=False, compiled=False):
     kinematics = ArmKinematics(FindAsset("arm6/arm6.urdf"), "tcp")
-    return CartesianImpedanceController(kinematics, bypass=bypass, **GAINS)
+    return CartesianImpedanceController(kinematics, bypass=bypass,
+                                        compiled=compiled, **GAINS)
 
 
 # (initialised, α, in_contact, force along z in N): the first tick; free
@@ -32,11 +37,16 @@ CASES = [(0.0, 0.0, 0.0, -1.0), (1.0, 0.0, 0.0, -1.0), (1.0, 0.0, 0.0, -40.0),
          (1.0, 0.6, 1.0, -40.0), (1.0, 0.3, 1.0, -0.5)]
 
 
+COMPILED = [False, pytest.param(True, marks=pytest.mark.skipif(
+    Compiler() is None, reason="no C compiler to build the tick"))]
+
+
+@pytest.mark.parametrize("compiled", COMPILED)
 @pytest.mark.parametrize("bypass", [False, True])
 @pytest.mark.parametrize("initialised, alpha, in_contact, force", CASES)
 def test_traced_tick_equals_the_same_math_on_floats(
-        bypass, initialised, alpha, in_contact, force):
-    dut = _Controller(bypass)
+        compiled, bypass, initialised, alpha, in_contact, force):
+    dut = _Controller(bypass, compiled)
     context = dut.CreateDefaultContext()
     rng = np.random.default_rng(7)
     q, v = Q0 + 0.05 * rng.standard_normal(6), 0.2 * rng.standard_normal(6)
@@ -57,12 +67,10 @@ def test_traced_tick_equals_the_same_math_on_floats(
     traced = [update.get_vector(0).value(), update.get_vector(1).value(),
               dut.GetOutputPort("interaction_wrench").Eval(context)]
 
-    R, p, J = dut._kinematics.ToolPoseAndJacobian(q)
     parameters = np.concatenate([
         context.get_numeric_parameter(i).value() for i in range(8)])
     on_floats = dut._TickMath(
-        memory, v, R.copy(), p.copy(), pin.Quaternion(R).coeffs(), J.copy(),
-        wrench, desired_pose, desired_velocity, parameters)
+        memory, np.r_[q, v], wrench, desired_pose, desired_velocity, parameters)
     for a, b in zip(traced, on_floats):
         np.testing.assert_allclose(a, np.asarray(b, dtype=float),
                                    rtol=1e-12, atol=1e-12)
@@ -76,3 +84,35 @@ def test_joint_velocity_command_is_the_held_state():
     context.SetDiscreteState(1, np.arange(6.0))
     np.testing.assert_array_equal(
         dut.GetOutputPort("joint_velocity_command").Eval(context), np.arange(6.0))
+
+
+@pytest.mark.parametrize("urdf, frame", [
+    ("arm6/arm6.urdf", "tcp"), ("panda/panda.urdf", "panda_link8"),
+    ("emps/emps.urdf", "cart"), ("test_stand/test_stand.urdf", "tool")])
+def test_traced_kinematics_equal_pinocchios(urdf, frame):
+    kinematics = ArmKinematics(FindAsset(urdf), frame)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-3.0, 3.0, kinematics.n)
+        expected = kinematics.ToolPoseAndJacobian(q)
+        for a, b in zip(kinematics.ToolPoseAndJacobianExpression(q), expected):
+            np.testing.assert_allclose(a, np.reshape(b, np.shape(a)), atol=1e-14)
+
+
+def test_quaternion_from_rotation_equals_pinocchios_on_every_branch():
+    rng = np.random.default_rng(5)
+    # Random rotations, and rotations by nearly π about each axis and about a
+    # random axis (w ≈ 0: the square roots of x, y and z are the largest).
+    axes = [*np.eye(3), *rng.standard_normal((3, 3))]
+    quaternions = [*rng.standard_normal((200, 4))] + [
+        np.r_[1e-4 * sign, axis] for axis in axes for sign in (-1.0, 1.0)]
+    branches = set()
+    for quaternion in quaternions:
+        w, x, y, z = quaternion / np.linalg.norm(quaternion)
+        R = pin.Quaternion(w, x, y, z).toRotationMatrix()
+        expected = pin.Quaternion(R).coeffs()[[3, 0, 1, 2]]
+        expected *= -1.0 if expected[0] < 0 else 1.0
+        np.testing.assert_allclose(QuaternionFromRotation(R), expected, atol=1e-14)
+        branches.add(int(np.argmax([np.trace(R), *np.diag(R)])))
+    assert branches == {0, 1, 2, 3}
+
