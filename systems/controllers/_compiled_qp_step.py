@@ -11,7 +11,7 @@ controller traces from its own Python (`_traced.TracedFunction`).
 Built with the system's C++ compiler (`CXX`, default g++) against the headers
 and libraries the pin and proxsuite wheels ship (Eigen from casadi's), once per
 machine for the C++ part (1.5 min on 2 cores) and once per controller configuration
-for the generated C (a second), cached as `_compiled.Build` says.
+for the generated C (a second), cached as `compiled_function.Build` says.
 """
 
 import ctypes
@@ -21,7 +21,7 @@ from pathlib import Path
 import casadi
 import numpy as np
 
-from drakeloop.systems.controllers._compiled import (
+from drakeloop.systems.compiled_function import (
     Build,
     GeneratedLibrary,
 )

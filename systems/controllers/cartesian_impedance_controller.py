@@ -5,7 +5,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drakeloop.errors import InputError
 from drakeloop.systems.arm_kinematics import ArmKinematics
-from drakeloop.systems.controllers._compiled import CompiledFunction, Compiler
+from drakeloop.systems.compiled_function import CompiledFunction, Compiler
 from drakeloop.systems.controllers._impedance_math import (
     CommandedAcceleration,
     DampedPseudoInverseVelocity,
@@ -48,7 +48,7 @@ class CartesianImpedanceController(LeafSystem):
     runs the kinematics and the arithmetic as one casadi Function traced from
     `ArmKinematics.ToolPoseAndJacobianExpression` and `_impedance_math` at
     construction (`_traced.TracedFunction`), compiled to C where a compiler is
-    found (`_compiled.CompiledFunction`). Every `period`
+    found (`compiled_function.CompiledFunction`). Every `period`
     s it updates, from the values before the tick: the filter, the contact state
     [α, in_contact], ẋ_cmd, and the held joint command q̇_cmd = IK(ẋ_cmd, q) (a
     one-tick computational delay, as on the robot).
@@ -123,8 +123,10 @@ class CartesianImpedanceController(LeafSystem):
             desired_velocity=(6,), parameters=(sum(self._parameter_sizes),)))
         if compiled is None:
             compiled = Compiler() is not None
+        self._run_tick = self._tick
         if compiled:
-            self._tick = CompiledFunction(self._tick)
+            self._run_tick = CompiledFunction(
+                self._tick.function, self._tick.inputs, self._tick.results)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         state_ticket = {self.discrete_state_ticket(self._state_index)}
         self.DeclareStateOutputPort("joint_velocity_command", self._command_index)
@@ -168,7 +170,7 @@ class CartesianImpedanceController(LeafSystem):
         a["desired_pose"][:] = self._desired_pose_port.Eval(context)
         a["desired_velocity"][:] = self._desired_velocity_port.Eval(context)
         a["parameters"][:] = self._parameters.Eval(context)
-        self._tick()
+        self._run_tick()
 
     def _Update(self, context, discrete_state):
         self._Tick(context)

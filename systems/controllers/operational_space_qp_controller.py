@@ -8,7 +8,7 @@ import pinocchio as pin
 import proxsuite
 from pydrake.systems.framework import LeafSystem
 
-from drakeloop.systems.controllers._compiled import Compiler
+from drakeloop.systems.compiled_function import Compiler
 from drakeloop.systems.controllers._compiled_qp_step import CompiledQpStep
 from drakeloop.systems.controllers._traced import (
     DeclareParameterVector,

@@ -17,6 +17,7 @@ from drakeloop.learning.actuator_net.train import (
 )
 from drakeloop.systems.actuators import actuator_net_model as model_io
 from drakeloop.systems.actuators.actuator_net import ActuatorNet
+from drakeloop.systems.compiled_function import Compiler
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
 JOINT = "stand_joint"
@@ -66,29 +67,32 @@ def test_history_in_seconds_needs_whole_samples():
         model_io.HistorySteps((0.0, 0.003), 0.0025)
 
 
-def _Block(model, n=2):
-    block = ActuatorNet(model, n, model.sample_period)
+def _Block(model, n=2, compiled=False):
+    block = ActuatorNet(model, n, model.sample_period, compiled=compiled)
     return block, block.CreateDefaultContext()
 
 
-def test_block_history_and_batching_match_the_model(sea_model):
-    block, context = _Block(sea_model)
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=pytest.mark.skipif(
+    Compiler() is None, reason="no C compiler to build the sample"))])
+def test_block_history_and_batching_match_the_model(sea_model, compiled):
+    block, context = _Block(sea_model, compiled=compiled)
     rng = np.random.default_rng(0)
     samples = rng.normal(0, 0.2, (12, 2, 2))  # step, joint, (e, v)
+    feedforward = np.array([0.3, -0.2])
     for k, sample in enumerate(samples):
-        command = np.concatenate([sample[:, 0], np.zeros(2), np.zeros(2)])
+        command = np.concatenate([sample[:, 0], np.zeros(2), feedforward])
         block.GetInputPort("command").FixValue(context, command)
         block.GetInputPort("state").FixValue(context, np.concatenate(
             [np.zeros(2), sample[:, 1]]))  # q = 0, so e = q_des
-        update = block.EvalUniquePeriodicDiscreteUpdate(context)
-        context.SetDiscreteState(update.get_vector().CopyToVector())
+        context.SetDiscreteState(block.EvalUniquePeriodicDiscreteUpdate(context))
         tau = block.GetOutputPort("effort").Eval(context)  # held after the sample
         if k >= 8:  # a full 20 ms history
             for j in range(2):  # each joint alone, through the model
                 X = np.array([[samples[k, j, 0], samples[k - 4, j, 0],
                                samples[k - 8, j, 0], samples[k, j, 1],
                                samples[k - 4, j, 1], samples[k - 8, j, 1]]])
-                assert tau[j] == pytest.approx(sea_model.Predict(X)[0], rel=1e-12)
+                assert tau[j] == pytest.approx(
+                    sea_model.Predict(X)[0] + feedforward[j], rel=1e-12)
 
 
 def test_block_refuses_another_period(sea_model):

@@ -9,7 +9,7 @@ import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.systems.arm_kinematics import ArmKinematics
-from drakeloop.systems.controllers._compiled import Compiler
+from drakeloop.systems.compiled_function import Compiler
 from drakeloop.systems.controllers._impedance_math import QuaternionFromRotation
 from drakeloop.systems.controllers.cartesian_impedance_controller import (
     CartesianImpedanceController,

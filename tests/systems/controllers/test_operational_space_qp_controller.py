@@ -9,7 +9,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drakeloop.assets import FindAsset
 from drakeloop.optimisation.qp_crosscheck import CrossCheck
-from drakeloop.systems.controllers._compiled import Compiler
+from drakeloop.systems.compiled_function import Compiler
 from drakeloop.systems.controllers.operational_space_qp_controller import (
     FALLBACK,
     SOLVED,

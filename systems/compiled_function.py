@@ -1,5 +1,5 @@
-"""Compiling C and C++ for the controllers' hot paths: one build per machine
-and source, cached, and the C casadi generates from a traced function.
+"""Compiling C and C++ for the systems' hot paths: one build per machine and
+source, cached, and the C casadi generates from a Function.
 
 Built with the system's C++ compiler (`CXX`, default g++) into a cache folder
 keyed by the sources' hash: `DRAKELOOP_CACHE`, default ~/.cache/drakeloop.
@@ -93,26 +93,31 @@ def GeneratedLibrary(function: casadi.Function) -> tuple[ctypes.CDLL, list[int]]
 
 
 class CompiledFunction:
-    """A `_traced.TracedFunction` run as compiled C instead of in casadi's
-    virtual machine: the same `arguments` and `results` arrays, the same
-    numbers to round-off, ~10× less time for a function of some hundred
-    operations. Built on first use (about a second; needs `Compiler()`)."""
+    """A casadi Function of one flat argument, run as compiled C instead of in
+    casadi's virtual machine: the same numbers to round-off, ~10× less time for
+    a function of some hundred operations. Built on first use (about a second;
+    needs `Compiler()`).
 
-    def __init__(self, traced):
-        library, (n_arg, n_res, n_iw, n_w) = GeneratedLibrary(traced.function)
-        self.arguments, self.results = traced.arguments, traced.results
-        self._keep = [traced.inputs, *self.results]  # the buffers the pointers name
-        self._arg = (ctypes.c_void_p * max(n_arg, 1))(traced.inputs.ctypes.data)
-        self._res = (ctypes.c_void_p * max(n_res, len(self.results)))(
-            *[r.ctypes.data for r in self.results])
+    Args:
+        function: the casadi Function (SX or MX), one input, k outputs.
+        inputs: the C-contiguous float array each call reads (kept, not copied).
+        results: k C-contiguous float arrays each call writes.
+    """
+
+    def __init__(self, function: casadi.Function, inputs, results):
+        library, (n_arg, n_res, n_iw, n_w) = GeneratedLibrary(function)
+        self._keep = [inputs, *results]  # the buffers the pointers name
+        self._arg = (ctypes.c_void_p * max(n_arg, 1))(inputs.ctypes.data)
+        self._res = (ctypes.c_void_p * max(n_res, len(results)))(
+            *[r.ctypes.data for r in results])
         self._iw = (ctypes.c_longlong * max(n_iw, 1))()
         self._w = (ctypes.c_double * max(n_w, 1))()
-        self._run = getattr(library, traced.function.name())
+        self._run = getattr(library, function.name())
         self._run.restype = ctypes.c_int
         self._run.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_int]
-        self._library = library
+        self._name = function.name()
 
     def __call__(self):
-        """Runs the function on `arguments`, writing `results`."""
+        """Runs the function on `inputs`, writing `results`."""
         if self._run(self._arg, self._res, self._iw, self._w, 0):
-            raise RuntimeError(f"{self._library._name}: the compiled function failed")
+            raise RuntimeError(f"{self._name}: the compiled function failed")
