@@ -81,10 +81,10 @@ class ActuatorNetSampler(LeafSystem):
     State: group 0, the history rows, newest first: [e (length × n); v
     (length × n)]; group 1, τ. The sample (the history's shift, the forward
     pass and the clip) is one casadi Function of the model's weights, run as
-    compiled C where a compiler is found (`compiled_function`; ~15× less time
-    than the same numpy, which at 400 Hz cost the arm a third more than its
-    ideal actuators) or else in casadi's virtual machine; `ActuatorNetModel
-    .Predict` is the reference it equals to round-off.
+    compiled C where a compiler is found (`compiled_function`: 43 µs for six
+    joints of the seed's net, where numpy's forward pass alone took 78 µs and
+    casadi's virtual machine 180 µs) or else in the virtual machine;
+    `ActuatorNetModel.Predict` is the reference it equals to round-off.
 
     Args:
         model, num_joints, period: as `ActuatorNet`.
