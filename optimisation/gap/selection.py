@@ -142,12 +142,12 @@ def _Preferred(scored, tie: float):
 
 def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionResult:
     """Greedy forward selection over `settings.library` (all when empty) for at
-    most `settings.max_effects` rounds; a round's best (of the candidates the
-    log can resolve, `GapProblem.Unresolved`) is kept if it cuts the
+    most `settings.max_effects` rounds; a round's best is kept if it cuts the
     cross-validated error (over all signals, or one signal's own: `_Cuts`) by
     `settings.min_improvement` (relative) and `settings.min_absolute`,
-    significantly over the folds (`Significant`; the preferred of those that do);
-    rivals it cannot be told from are recorded as `ambiguous` (`_Rivals`)."""
+    significantly over the folds (`Significant`), and the log can resolve it
+    (`GapProblem.Unresolved`): the preferred of those that do; rivals it cannot
+    be told from are recorded as `ambiguous` (`_Rivals`)."""
     library = {k: v for k, v in EFFECTS.items()
                if not settings.library or k in settings.library}
     candidates = problem.Candidates(library)
@@ -189,15 +189,9 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 scored.append((result, candidate))
                 warm[candidate.key] = {n: result.values[-1][n]
                                        for n in candidate.nonlinear_names}
-            # Only what would be named, or be a rival, is checked for resolvability.
             scored = [(r, c) for r, c in scored if _Cuts(current, r, settings)]
             if not scored:
                 stopped = "no candidate cuts the held-out error enough"
-                break
-            scored = _Resolvable(problem, scored, table[-len(remaining):])
-            if not scored:
-                stopped = "no candidate that cuts the held-out error enough can be " \
-                          "resolved from the log"
                 break
             significant = [(r, c) for r, c in scored if any(
                 Significant(current, r, where) for where in _Cuts(current, r, settings))]
@@ -206,9 +200,18 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
                            "significantly over the folds (nor does any other)")
                 break
+            # Only what would be named, or be a rival, is checked for
+            # resolvability (the check can cost more than the fit).
+            rows = table[-len(remaining):]
+            significant = _Resolvable(problem, significant, rows)
+            if not significant:
+                stopped = "no candidate that cuts the held-out error enough " \
+                          "significantly can be resolved from the log"
+                break
             best, best_effect = _Preferred(significant, settings.tie)
-            rivals = _Rivals(problem, current, best,
-                             [(r, c) for r, c in scored if r is not best])
+            rivals = _Rivals(problem, current, best, _Resolvable(problem, [
+                (r, c) for r, c in scored if r is not best
+                and _MayRival(current, best, r)], rows))
             if rivals:
                 ambiguous.append(dict(
                     round=round_index + 1, chosen=_Entry(best_effect, best),
@@ -248,20 +251,24 @@ def _Resolvable(problem, scored, rows):
 MAX_RIVALS = 3
 
 
-def _Rivals(problem, current, best, others):
-    """Fits that explain at least `RIVAL_SHARE` of what `best` explains (its cut
-    of `current`'s error), that the folds cannot tell from `best` (not
-    significantly worse) and whose predictions differ from its by more than the
-    noise floor: other explanations of the same data, not the same one (a
-    Stribeck friction whose peak fits to nothing predicts what Coulomb friction
-    does). The `MAX_RIVALS` closest to `best`."""
-    gap = getattr(problem, "PredictionGap", None)
+def _MayRival(current, best, result) -> bool:
+    """Whether `result` explains at least `RIVAL_SHARE` of what `best` explains
+    (its cut of `current`'s error) and the folds cannot tell it from `best`
+    (not significantly worse)."""
     cut = current.cv_error - best.cv_error
+    return (current.cv_error - result.cv_error >= RIVAL_SHARE * cut
+            and not Significant(result, best))
+
+
+def _Rivals(problem, current, best, others):
+    """Fits that may rival `best` (`_MayRival`) and whose predictions differ
+    from its by more than the noise floor: other explanations of the same
+    data, not the same one (a Stribeck friction whose peak fits to nothing
+    predicts what Coulomb friction does). The `MAX_RIVALS` closest to `best`."""
+    gap = getattr(problem, "PredictionGap", None)
     rivals = []
     for result, candidate in others:
-        if current.cv_error - result.cv_error < RIVAL_SHARE * cut:
-            continue
-        if Significant(result, best):
+        if not _MayRival(current, best, result):
             continue
         if gap is not None and gap(best, result) <= 1.0:
             continue
