@@ -47,7 +47,9 @@ from drakeloop.diagrams.contact_station import (
 from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.effects import MakeEffect
 from drakeloop.errors import InputError, ScenarioError
-from drakeloop.systems.actuators.joint_velocity_servo import JointVelocityServo
+from drakeloop.systems.actuators.joint_velocity_servo_diagram import (
+    JointVelocityServoDiagram,
+)
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.acceleration_integrator import (
     AccelerationIntegrator,
@@ -110,7 +112,7 @@ class ArmStation(NamedTuple):
     scene_graph: object
     arm: object              # the arm's ModelInstanceIndex
     kinematics: ArmKinematics
-    servo: JointVelocityServo | None  # None: torque-controlled
+    servo: JointVelocityServoDiagram | None  # None: torque-controlled
     sensor: ForceTorqueSensor
     geometry: ContactGeometry
     tool_mass: float         # kg, the tool and the payload the controller knows
@@ -178,8 +180,8 @@ def AddArmStation(builder: DiagramBuilder, scenario: ContactStation, *,
 
     servo = None
     if not torque_controlled:
-        servo = builder.AddNamedSystem("servo", JointVelocityServo(
-            kinematics, scenario.time_step,
+        servo = builder.AddNamedSystem("servo", JointVelocityServoDiagram(
+            arm_urdf, robot.base_link, scenario.time_step,
             windup_limit=kinematics.effort_limit / np.asarray(
                 servo_params.integral_gain),
             initial_position=geometry.q0,
