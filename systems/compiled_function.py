@@ -95,7 +95,7 @@ def GeneratedLibrary(function: casadi.Function) -> tuple[ctypes.CDLL, list[int]]
 class CompiledFunction:
     """A casadi Function of one flat argument, run as compiled C instead of in
     casadi's virtual machine: the same numbers to round-off, in less time (the
-    impedance controller's tick 4 µs instead of 13 µs, the actuator net's
+    impedance controller's tick 4 µs instead of 17 µs, the actuator net's
     sample 43 µs instead of 180 µs). Built on first use (about a second; needs
     `Compiler()`).
 
