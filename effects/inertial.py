@@ -140,12 +140,15 @@ class InertialError(Effect):
         # No completion of what the motion cannot see will do: the physical body
         # whose effort on the data is closest to the fit's, if it keeps `KEPT`
         # of the effort change the fit makes.
-        A = columns.reshape(-1, 10)
-        fitted = A @ change
+        # The fit's effort change A·change lies in A's range, so the distance of
+        # A·d from it is that of R·d from R·change (A = QR): a 10 × 10 product per
+        # evaluation instead of one over every row.
+        R = np.linalg.qr(columns.reshape(-1, 10), mode="r")
+        fitted = R @ change
         start = change
 
         def Cost(d):
-            return float(np.sum((A @ d - fitted) ** 2)
+            return float(np.sum((R @ d - fitted) ** 2)
                          + 1e-9 * np.sum(((d - change) / scale) ** 2))
 
         found = minimize(Cost, start, method="SLSQP", constraints=[dict(
@@ -153,7 +156,7 @@ class InertialError(Effect):
                 PseudoInertia(nominal + d)))) - margin)],
             options=dict(maxiter=300, ftol=1e-14))
         physical = float(np.min(np.linalg.eigvalsh(PseudoInertia(nominal + found.x))))
-        lost = np.linalg.norm(A @ found.x - fitted) / max(np.linalg.norm(fitted), 1e-300)
+        lost = np.linalg.norm(R @ found.x - fitted) / max(np.linalg.norm(fitted), 1e-300)
         if physical < floor or lost > 1.0 - KEPT:
             return None
         return {n: float(v) for n, v in zip(INERTIAL_NAMES, found.x)}
