@@ -156,4 +156,3 @@ def _JointAxis(model, joint: int) -> tuple[str, np.ndarray]:
         return ("revolute" if kind[0] == "R" else "prismatic"), axis
     raise InputError(f"joint {model.names[joint]!r} is a {kind}: the traced "
                      "kinematics knows revolute and prismatic joints only")
-

@@ -51,15 +51,15 @@ class ActuatorNet(Diagram):
         super().__init__()
         n = num_joints
         builder = DiagramBuilder()
-        self.sampler = builder.AddNamedSystem(
+        sampler = builder.AddNamedSystem(
             "sampler", ActuatorNetSampler(model, n, period, compiled))
         feedforward = builder.AddNamedSystem("feedforward", MatrixGain(
             np.hstack([np.zeros((n, 2 * n)), np.eye(n)])))
         effort = builder.AddNamedSystem("effort", Adder(2, n))
-        builder.ExportInput(self.sampler.GetInputPort("command"), "command")
+        builder.ExportInput(sampler.GetInputPort("command"), "command")
         builder.ConnectInput("command", feedforward.get_input_port())
-        builder.ExportInput(self.sampler.GetInputPort("state"), "state")
-        builder.Connect(self.sampler.GetOutputPort("torque"), effort.get_input_port(0))
+        builder.ExportInput(sampler.GetInputPort("state"), "state")
+        builder.Connect(sampler.GetOutputPort("torque"), effort.get_input_port(0))
         builder.Connect(feedforward.get_output_port(), effort.get_input_port(1))
         builder.ExportOutput(effort.get_output_port(), "effort")
         builder.BuildInto(self)

@@ -1,4 +1,6 @@
-"""The cobot's own joint-velocity servo: what a UR-class velocity interface does inside."""
+"""The cobot's own joint-velocity servo: what a UR-class velocity interface does
+inside. The Python reference of `JointVelocityServoDiagram`, which the arm station
+runs (the same numbers from Drake's primitives, tested equal)."""
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem

@@ -114,10 +114,10 @@ class CartesianImpedanceController(LeafSystem):
             in_contact=14, twist=slice(15, 21))
         self._state_index = self.DeclareDiscreteState(21)
         self._command_index = self.DeclareDiscreteState(n)
-        # The same arithmetic on numpy arrays, with pinocchio's kinematics,
-        # took ~110 µs a tick (most of the loop's cost at 500 Hz); traced, ~20 µs
-        # with the kinematics in Python; compiled, kinematics included, ~3 µs
-        # (benchmarks/impedance_loop_cost.py).
+        # The same arithmetic on numpy arrays took ~110 µs a tick (most of the
+        # loop's cost at 500 Hz); traced, 13 µs beside 10 µs of pinocchio and
+        # quaternion calls; with the kinematics traced in, 17 µs in casadi's
+        # VM and 4 µs compiled (benchmarks/impedance_loop_cost.py).
         self._tick = TracedFunction("impedance_tick", self._TickMath, dict(
             state=(21,), x=(2 * n,), wrench=(6,), desired_pose=(7,),
             desired_velocity=(6,), parameters=(sum(self._parameter_sizes),)))
