@@ -319,7 +319,7 @@ def SimulateJointLoop(loop: JointLoop, context,
 
     def Check(root_context):
         x = state_port.Eval(root_context)
-        worst = float(np.max(np.abs(x[:len(loop.joints)])))
+        worst = float(np.abs(x[:len(loop.joints)]).max())  # NaN if any is
         if not worst < DIVERGENCE_POSITION:
             failures.append(SimulationDiverged(root_context.get_time(),
                                                "measured_state", worst))

@@ -43,10 +43,7 @@ class CascadedPositionController(LeafSystem):
             "estimated_state", 2 * num_joints)
         self._u = self.DeclareDiscreteState(num_joints)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
-        self.DeclareVectorOutputPort(
-            "controller_output", num_joints,
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._u).value()))
+        self.DeclareStateOutputPort("controller_output", self._u)
         self.DeclareVectorOutputPort("effort", num_joints, self._CalcEffort)
 
     def SetGains(self, context, *, position_gain, velocity_gain, effort_gain,
@@ -56,12 +53,12 @@ class CascadedPositionController(LeafSystem):
             context.get_mutable_numeric_parameter(index).SetFromVector(values)
 
     def _Update(self, context, discrete_state):
-        p = [context.get_numeric_parameter(i).value()
-             for i in (self._kp, self._kv, self._limit)]
-        kp, kv, limit = p
+        kp = context.get_numeric_parameter(self._kp).value()
+        kv = context.get_numeric_parameter(self._kv).value()
+        limit = context.get_numeric_parameter(self._limit).value()
         x = self._state_port.Eval(context)
         error = self._reference_port.Eval(context) - x[:self._n]
-        u = np.clip(kv * (kp * error - x[self._n:]), -limit, limit)
+        u = np.minimum(np.maximum(kv * (kp * error - x[self._n:]), -limit), limit)
         discrete_state.get_mutable_vector(self._u).SetFromVector(u)
 
     def _CalcEffort(self, context, output):

@@ -2,7 +2,6 @@
 
 import math
 
-import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 
@@ -49,7 +48,6 @@ class JointFriction(LeafSystem):
     def _CalcForce(self, context, output):
         fc, fs, vs, eps = context.get_numeric_parameter(0).value()
         v = self._state_port.Eval(context)[self._nq + self._index]
-        force = np.zeros(output.size())
         magnitude = fc + (fs - fc) * math.exp(-(v / vs) ** 2)
-        force[self._index] = -magnitude * math.tanh(v / eps)
-        output.SetFromVector(force)
+        output.SetZero()
+        output.SetAtIndex(self._index, -magnitude * math.tanh(v / eps))
