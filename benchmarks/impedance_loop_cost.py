@@ -25,6 +25,7 @@ and the median round's ratio beside it; then where a tick of each goes
 import time
 
 import numpy as np
+from cost_ratio import CostRatio
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
@@ -121,7 +122,8 @@ def _PlantState(diagram, simulator):
         plant.GetMyContextFromRoot(simulator.get_context()))
 
 
-def main():
+def main() -> list[CostRatio]:
+    """Prints the measurements; returns the ratio the issue's target is on."""
     commands = _RecordedCommands(SETTLE + (ROUNDS + 1) * ROUND)
     fused_diagram = _Fused(True)
     fused = _Settled(fused_diagram)
@@ -152,18 +154,19 @@ def main():
               f"({1e3 * min(costs):6.1f} ms per simulated s; rounds "
               + ", ".join(f"{1e3 * c:.0f}" for c in costs) + ")")
     for base in ("replay", "replay_sensor", "held"):
-        base_costs = np.array(rounds[base])
         for name in ("fused", "fused_vm", "wired"):
-            costs = np.array(rounds[name])
-            print(f"{labels[name]} / {labels[base]}: "
-                  f"{costs.min() / base_costs.min():.2f}x fastest rounds, "
-                  f"{np.median(costs / base_costs):.2f}x median round"
-                  + (" (target <= 1.2x)" if (name, base) == ("fused", "replay")
-                     else ""))
+            target = 1.2 if (name, base) == ("fused", "replay") else None
+            print(CostRatio.FromRounds(f"{labels[name]} / {labels[base]}",
+                                       rounds[name], rounds[base], target).Line())
     ticks = round(ROUND / ContactStation().controller_period)
+    profiles = {}
     for name, simulator in simulators.items():
+        profiles[name] = TickProfile(lambda: _Timed(simulator, ROUND), ticks)
         print(f"where a tick goes, {labels[name]} (one round more, under cProfile):")
-        print("\n".join(TickProfile(lambda: _Timed(simulator, ROUND), ticks)))
+        print("\n".join(profiles[name]))
+    return [CostRatio.FromRounds(
+        "fused impedance loop / plant and servo, steady contact", rounds["fused"],
+        rounds["replay"], 1.2, profile=profiles["fused"])]
 
 
 if __name__ == "__main__":

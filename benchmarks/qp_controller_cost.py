@@ -6,7 +6,7 @@ second step of the QP-controlled arm's 1-D contact experiment): the median and
 reading its inputs, dynamics from pinocchio, building the QP, the warm-started
 proxsuite solve), compiled (the default) and through the Python bindings, and
 of the bare warm-started proxsuite solve of the same QPs from Python (target:
-step / bare at most 1.5×). Each runs the sequence of QPs warm-started from its
+step / bare at most 1.2×). Each runs the sequence of QPs warm-started from its
 own previous solution, the three taking turns in ten blocks of a hundred, so
 that a change in this shared machine's load falls on all three alike. Then the
 same QPs through qpsolvers (proxqp back end, cold), and the real-time factor of
@@ -19,6 +19,8 @@ import time
 
 import numpy as np
 import proxsuite
+from cost_ratio import CostRatio
+from tick_profile import TickProfile
 
 from drakeloop.diagrams.contact_experiment import RunContact1d
 from drakeloop.diagrams.contact_station import ContactStation
@@ -39,7 +41,9 @@ def _Controller(scenario, compiled):
     return diagram, controller, context
 
 
-def main():
+def main() -> list[CostRatio]:
+    """Prints the measurements; returns the step / bare ratio (per block of a
+    hundred QPs: the block medians' ratio)."""
     scenario = ContactStation(duration=4.0)
     start = time.perf_counter()
     run = RunContact1d(scenario, controller="qp")
@@ -66,6 +70,7 @@ def main():
     qp.solve()
     qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
     times = {"compiled": [], "python": [], "bare": []}
+    blocks = {"compiled": [], "bare": []}  # each block's median
     for block in np.array_split(np.arange(1, len(states)), 10):
         for key, (_, controller, context) in controllers.items():
             port = controller.GetInputPort("interaction_wrench")
@@ -80,6 +85,8 @@ def main():
             qp.update(**changed)
             qp.solve()
             times["bare"].append(time.perf_counter() - t0)
+        for key in blocks:
+            blocks[key].append(np.median(times[key][-len(block):]))
     via_qpsolvers = []
     for problem in problems[::10]:
         t0 = time.perf_counter()
@@ -92,8 +99,24 @@ def main():
     print(f"controller step, Python: median {p[0]:.0f} µs, p95 {p[1]:.0f} µs")
     print(f"bare proxsuite (warm): median {b[0]:.0f} µs, p95 {b[1]:.0f} µs")
     print(f"qpsolvers (proxqp, cold): median {v[0]:.0f} µs, p95 {v[1]:.0f} µs")
-    print(f"step / bare: median {s[0] / b[0]:.2f}, p95 {s[1] / b[1]:.2f} (target <= 1.5); "
+    print(f"step / bare: median {s[0] / b[0]:.2f}, p95 {s[1] / b[1]:.2f}; "
           f"Python step / bare: median {p[0] / b[0]:.2f}")
+    ratio = CostRatio.FromRounds("compiled QP step / bare warm-started solve, per "
+                                 "block of 100", blocks["compiled"], blocks["bare"], 1.2)
+    _, controller, context = controllers["compiled"]
+    port = controller.GetInputPort("interaction_wrench")
+
+    def Steps():
+        for k in range(1, len(states)):
+            port.FixValue(context, wrenches[k])
+            controller.Solve(context, states[k, :n], states[k, n:])
+
+    ratio.profile = TickProfile(Steps, len(states) - 1)
+    print(ratio.Line())
+    print("where a compiled step goes (the sequence once more, under cProfile, "
+          "µs per step):")
+    print("\n".join(ratio.profile))
+    return [ratio]
 
 
 if __name__ == "__main__":

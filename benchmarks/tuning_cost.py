@@ -5,7 +5,8 @@ with a noisy sensor, 15 s per run): the time of one evaluation; the wall time of
 a batch of 8 evaluations on 1 and 2 local workers and on Ray (a local cluster of
 2 CPUs), each executor warm (its workers built their diagram in their
 initializer, before the batch); the speed-up of 2 local workers over 1 and
-Ray's time over the local pool's; and the tuner's overhead per round (GP fit and
+Ray's time over the local pool's; where a tick of one evaluation goes
+(`tick_profile.TickProfile`); and the tuner's overhead per round (GP fit and
 acquisition, q = 1 and q = 2 after 20 evaluations) relative to one evaluation.
 
     .venv/bin/python benchmarks/tuning_cost.py
@@ -14,6 +15,8 @@ acquisition, q = 1 and q = 2 after 20 evaluations) relative to one evaluation.
 import time
 
 import numpy as np
+from cost_ratio import CostRatio
+from tick_profile import TickProfile
 
 from drakeloop.optimisation.bayes_tuner import ProposeBatch, TunerSettings
 from drakeloop.optimisation.contact_tuning import (
@@ -27,7 +30,9 @@ from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
 BATCH = 8
 
 
-def main():
+def main() -> list[CostRatio]:
+    """Prints the measurements; returns the two parallel ratios (one batch each:
+    fastest and median are the same number)."""
     scenario = TuningScenario()
     gains = DefaultGains(scenario, "impedance")
     Configure(scenario, "impedance")
@@ -55,8 +60,18 @@ def main():
               f"({walls[name] / BATCH:.2f} s per evaluation)")
     local = walls["1 local worker"] / walls["2 local workers"]
     ray = walls["Ray, 2 CPUs"] / walls["2 local workers"]
-    print(f"2 local workers over 1: {local:.2f}× faster (target >= 1.8×); "
-          f"Ray / local pool: {ray:.2f} (target <= 1.10)")
+    ratios = [CostRatio(f"tuning batch of {BATCH}, 2 local workers over 1", local,
+                        local, 1.8, higher_is_better=True),
+              CostRatio(f"tuning batch of {BATCH}, Ray / 2 local workers", ray, ray,
+                        1.1)]
+    for ratio in ratios:
+        print(ratio.Line())
+    ticks = round(scenario.duration / scenario.controller_period)
+    ratios[0].profile = TickProfile(
+        lambda: EvaluateContactTask(dict(gains=gains, seed=1)), ticks)
+    print("where a controller tick of one evaluation goes (in this process, under "
+          "cProfile):")
+    print("\n".join(ratios[0].profile))
     rng = np.random.default_rng(0)
     X = rng.uniform(size=(20, 7))
     costs = 1000 + 500 * np.sum((X - 0.4) ** 2, axis=1) + rng.normal(0, 30, 20)
@@ -67,6 +82,7 @@ def main():
         overhead = time.perf_counter() - start
         print(f"tuner round (GP fit + acquisition, q = {q}, 20 points): "
               f"{overhead:.2f} s = {overhead / one:.2f} evaluations")
+    return ratios
 
 
 if __name__ == "__main__":

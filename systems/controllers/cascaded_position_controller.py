@@ -26,7 +26,8 @@ class CascadedPositionController(LeafSystem):
         period: s.
 
     Parameters (Context): kp (n, 1/s), kv (n, u per unit/s), gain (n, effort per
-    u), output_limit (n, u).
+    u), output_limit (n, u). Both outputs are discrete state, set at each sample
+    (no Python runs at the plant's steps between them).
     """
 
     def __init__(self, num_joints: int, period: float):
@@ -42,9 +43,10 @@ class CascadedPositionController(LeafSystem):
         self._state_port = self.DeclareVectorInputPort(
             "estimated_state", 2 * num_joints)
         self._u = self.DeclareDiscreteState(num_joints)
+        self._effort = self.DeclareDiscreteState(num_joints)  # gain·u, held with u
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self.DeclareStateOutputPort("controller_output", self._u)
-        self.DeclareVectorOutputPort("effort", num_joints, self._CalcEffort)
+        self.DeclareStateOutputPort("effort", self._effort)
 
     def SetGains(self, context, *, position_gain, velocity_gain, effort_gain,
                  output_limit):
@@ -60,7 +62,5 @@ class CascadedPositionController(LeafSystem):
         error = self._reference_port.Eval(context) - x[:self._n]
         u = np.minimum(np.maximum(kv * (kp * error - x[self._n:]), -limit), limit)
         discrete_state.get_mutable_vector(self._u).SetFromVector(u)
-
-    def _CalcEffort(self, context, output):
         gain = context.get_numeric_parameter(self._gain).value()
-        output.SetFromVector(gain * context.get_discrete_state(self._u).value())
+        discrete_state.get_mutable_vector(self._effort).SetFromVector(gain * u)

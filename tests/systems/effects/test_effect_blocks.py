@@ -16,7 +16,8 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 
 def _Tick(system, context):
     update = system.EvalUniquePeriodicDiscreteUpdate(context)
-    context.SetDiscreteState(update.get_vector().CopyToVector())
+    for group in range(update.num_groups()):
+        context.SetDiscreteState(group, update.get_vector(group).CopyToVector())
 
 
 def test_joint_friction_is_stribeck_and_opposes_motion():
