@@ -159,6 +159,10 @@ ROBOTS = {
         urdf="arm6/arm6.urdf", tool_frame="tcp", tool_body="probe",
         sensor_joint="ft_sensor_joint", base_link="base_link",
         initial_guess=(math.pi, -1.5, 2.1, -2.2, -1.5708, -1.5708)),
+    "arm6_peg": RobotSpec(  # the insertion task's (`insertion_station`)
+        urdf="arm6/arm6_peg.urdf", tool_frame="tcp", tool_body="peg",
+        sensor_joint="ft_sensor_joint", base_link="base_link",
+        initial_guess=(math.pi, -1.5, 2.1, -2.2, -1.5708, -1.5708)),
 }
 WORLDS = {
     "wood_block_table": WorldSpec(

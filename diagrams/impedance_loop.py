@@ -121,24 +121,36 @@ class ArmStation(NamedTuple):
 
 
 def AddArmStation(builder: DiagramBuilder, scenario: ContactStation, *,
-                  torque_controlled=False) -> ArmStation:
+                  torque_controlled=False, world=None,
+                  contact_model="point") -> ArmStation:
     """Adds the arm and world ("plant", "scene_graph"), the joint velocity servo
     ("servo") and the force-torque sensor ("ft_sensor"), wired together; the
     servo's `velocity_command` input is left for the caller. `torque_controlled`:
-    no servo, the plant's actuation input (N·m) is left for the caller."""
-    robot, world = ROBOTS[scenario.robot], WORLDS[scenario.world]
+    no servo, the plant's actuation input (N·m) is left for the caller.
+
+    `world`: None for the scenario's `world` (a URDF with a surface); else a
+    function that adds the world to the plant before it is finalized,
+    `world(plant, scene_graph) -> p_WS` (3,) m, the surface point the tool
+    starts `start_height` above, pointing down (e.g. `AddHoleFixture`).
+    `contact_model`: the plant's ("point", "hydroelastic_with_fallback", ...).
+    """
+    robot = ROBOTS[scenario.robot]
     plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=scenario.time_step, contact_model="point",
+        MultibodyPlantConfig(time_step=scenario.time_step, contact_model=contact_model,
                              discrete_contact_approximation="sap"), builder)
     parser = Parser(plant)
     arm_urdf = FindAsset(robot.urdf)
     (arm,) = parser.AddModels(str(arm_urdf))
-    parser.AddModels(str(FindAsset(world.urdf)))
     plant.WeldFrames(plant.world_frame(),
                      plant.GetFrameByName(robot.base_link, arm))
-    surface_shape, X_BG = _SetSurfaceContact(
-        plant, scene_graph, world.surface_body, world.surface_geometry,
-        scenario.contact)
+    if world is None:
+        spec = WORLDS[scenario.world]
+        parser.AddModels(str(FindAsset(spec.urdf)))
+        surface_shape, X_BG = _SetSurfaceContact(
+            plant, scene_graph, spec.surface_body, spec.surface_geometry,
+            scenario.contact)
+    else:
+        p_WS = np.asarray(world(plant, scene_graph), float)
 
     payload = scenario.payload
     tool = plant.GetBodyByName(robot.tool_body, arm)
@@ -174,8 +186,9 @@ def AddArmStation(builder: DiagramBuilder, scenario: ContactStation, *,
                         plant.get_applied_generalized_force_input_port())
 
     kinematics = ArmKinematics(arm_urdf, robot.tool_frame)
-    geometry = _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
-                          scenario.start_height)
+    if world is None:
+        p_WS = _SurfaceTop(plant, spec, surface_shape, X_BG)
+    geometry = _FindStart(kinematics, robot, p_WS, scenario.start_height)
     plant.SetDefaultPositions(arm, geometry.q0)
 
     servo = None
@@ -291,10 +304,21 @@ def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
             elsewhere than the tool.
     """
     ValidateContactStation(scenario)
+    return BuildImpedanceLoop(scenario, meshcat=meshcat, trajectory=trajectory,
+                              motion=motion)
+
+
+def BuildImpedanceLoop(scenario, *, meshcat=None, trajectory=None, motion=None,
+                       world=None, contact_model="point") -> Diagram:
+    """`MakeImpedanceLoop` of a validated scenario, its world and contact model as
+    `AddArmStation` takes them (a task's kind validates its own scenario and
+    brings its world, e.g. `insertion_loop`). A `motion` with an input port
+    `estimated_state` gets the arm's [q; v], one with `wrench` the sensor's."""
     if trajectory is not None and motion is not None:
         raise InputError("give the impedance loop a trajectory or a motion, not both")
     builder = DiagramBuilder()
-    station = AddArmStation(builder, scenario)
+    station = AddArmStation(builder, scenario, world=world,
+                            contact_model=contact_model)
     plant, arm, sensor = station.plant, station.arm, station.sensor
     geometry, kinematics = station.geometry, station.kinematics
     robot = ROBOTS[scenario.robot]
@@ -305,6 +329,10 @@ def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
     else:
         _CheckMotionStart(motion, geometry.X_WT0)
     builder.AddNamedSystem("motion_generator", motion)
+    for name, port in (("estimated_state", plant.get_state_output_port(arm)),
+                       ("wrench", sensor.GetOutputPort("wrench"))):
+        if motion.HasInputPort(name):
+            builder.Connect(port, motion.GetInputPort(name))
 
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
             .inverse())  # the tool frame's body is the sensor frame S
@@ -448,16 +476,20 @@ def _AddWiredController(builder, scenario, kinematics, plant, arm, sensor,
     }
 
 
-def _FindStart(plant, kinematics, robot, world, surface_shape, X_BG,
-               start_height) -> ContactGeometry:
-    """The configuration that holds the tool, pointing down, above the surface."""
+def _SurfaceTop(plant, world, surface_shape, X_BG) -> np.ndarray:
+    """The centre of the top face of the URDF world's surface box, m in W."""
     context = plant.CreateDefaultContext()
     X_WB = plant.EvalBodyPoseInWorld(
         context, plant.GetBodyByName(world.surface_body))
     X_WG = X_WB @ X_BG
-    half_height = surface_shape.height() / 2
-    surface_height = X_WG.translation()[2] + half_height
-    p_WT0 = np.array([*X_WG.translation()[:2], surface_height + start_height])
+    return np.array([*X_WG.translation()[:2],
+                     X_WG.translation()[2] + surface_shape.height() / 2])
+
+
+def _FindStart(kinematics, robot, p_WS, start_height) -> ContactGeometry:
+    """The configuration that holds the tool, pointing down, `start_height` above
+    the surface point p_WS."""
+    p_WT0 = p_WS + [0.0, 0.0, start_height]
     R_WT0 = RotationMatrix.MakeXRotation(np.pi)  # tool z axis pointing down
     q0 = kinematics.SolveToolPose(R_WT0.matrix(), p_WT0, robot.initial_guess)
     return ContactGeometry(q0, RigidTransform(R_WT0, p_WT0))

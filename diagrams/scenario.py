@@ -5,7 +5,8 @@ A `Scenario` holds its `setup`, one of the kinds in `KINDS` (a kind-tagged union
 as manipulation's `Scenario` holds its drivers): the arm's `ContactStation`, a
 robot's `JointStation`, a `DiffDriveBase` for the gap workflow, the
 `CrawlerStation`, the `StrikeStation` of the movement primitives, the
-`SoftQuadrupedStation` of model-based RL. A new kind of robot or task adds a
+`SoftQuadrupedStation` of model-based RL, the arm's `InsertionStation` of
+peg-in-hole insertion. A new kind of robot or task adds a
 member here, never a schema.
 A file says which with Drake's YAML tag:
 
@@ -40,6 +41,10 @@ from drakeloop.diagrams.contact_station import ContactStation, ValidateContactSt
 from drakeloop.diagrams.crawler_loop import CrawlerStation, ValidateCrawlerStation
 from drakeloop.diagrams.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadOverlayOf
+from drakeloop.diagrams.insertion_station import (
+    InsertionStation,
+    ValidateInsertionStation,
+)
 from drakeloop.diagrams.joint_station import JointStation, ValidateJointStation
 from drakeloop.diagrams.randomisation import CheckRandomisation, Distribution, Nominal
 from drakeloop.diagrams.soft_quadruped_loop import (
@@ -51,14 +56,15 @@ from drakeloop.effects import CheckEffectValues
 from drakeloop.errors import InputError, OverlayError, ScenarioError
 
 Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation,
-                     StrikeStation, SoftQuadrupedStation]
+                     StrikeStation, SoftQuadrupedStation, InsertionStation]
 KINDS = typing.get_args(Setup)
 _VALIDATORS = {ContactStation: ValidateContactStation,
                JointStation: ValidateJointStation,
                DiffDriveBase: ValidateDiffDriveBase,
                CrawlerStation: ValidateCrawlerStation,
                StrikeStation: ValidateStrikeStation,
-               SoftQuadrupedStation: ValidateSoftQuadrupedStation}
+               SoftQuadrupedStation: ValidateSoftQuadrupedStation,
+               InsertionStation: ValidateInsertionStation}
 _EARLIER_KINDS = {"joint_loop": "JointStation", "diff_drive": "DiffDriveBase"}
 
 

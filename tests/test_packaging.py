@@ -32,3 +32,17 @@ def test_the_cpp_sources_are_package_data():
         package = ".".join(("drakeloop", *relative.parent.parts))
         assert any(source in source.parent.glob(pattern)
                    for pattern in data.get(package, [])), f"{relative} not in {package}'s"
+
+
+def test_the_model_files_are_package_data():
+    """Every file a model loads (URDFs, their meshes, scenarios) is installed;
+    the README's pictures and the package's own module are not model files."""
+    patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"][
+        "setuptools"]["package-data"]["drakeloop.assets"]
+    assets = ROOT / "assets"
+    for path in assets.rglob("*"):
+        relative = path.relative_to(assets)
+        if path.is_dir() or relative.parts[0] in ("readme", "__pycache__") \
+                or path.suffix == ".py":
+            continue
+        assert any(path in assets.glob(p) for p in patterns), f"{relative} not listed"

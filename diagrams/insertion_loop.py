@@ -1,0 +1,146 @@
+"""Peg-in-hole insertion on the impedance loop: arm6 with a peg on its flange
+above a hole in a compliant fixture (`InsertionStation`).
+
+    search ─► impedance controller ─► servo ─► plant (hydroelastic) ─► ft_sensor
+      ▲                ▲                         │                        │
+      └──── state ─────┴─────────────────────────┴────── wrench ◄─────────┘
+
+`MakeInsertionLoop` builds it with the nominal insertion (`SpiralSearchInsertion`)
+or a motion of the caller's; `RunInsertion` runs an episode until the peg is in
+(at `success_depth` with the interaction force under `force_limit`) or the
+duration ends.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
+from pydrake.systems.primitives import LogVectorOutput
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.contact_experiment import DivergenceMonitor
+from drakeloop.diagrams.contact_station import ROBOTS
+from drakeloop.diagrams.hole_fixture import AddHoleFixture, BelievedTop
+from drakeloop.diagrams.impedance_loop import (
+    AddArmStation,
+    ApplyEffects,
+    BuildImpedanceLoop,
+)
+from drakeloop.diagrams.insertion_station import (
+    InsertionStation,
+    ValidateInsertionStation,
+)
+from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers.spiral_search_insertion import (
+    SpiralSearchInsertion,
+)
+
+CONTACT_MODEL = "hydroelastic_with_fallback"
+
+
+def _World(scenario):
+    return lambda plant, scene_graph: AddHoleFixture(plant, scenario)
+
+
+def NominalInsertion(scenario: InsertionStation) -> SpiralSearchInsertion:
+    """The search-and-insert reference of the scenario's `search` parameters,
+    starting at the tool's start pose."""
+    station = AddArmStation(DiagramBuilder(), scenario, torque_controlled=True,
+                            world=_World(scenario), contact_model=CONTACT_MODEL)
+    s = scenario.search
+    return SpiralSearchInsertion(
+        station.kinematics, station.geometry.X_WT0, BelievedTop(scenario),
+        approach_speed=s.approach_speed, press_depth=s.press_depth,
+        pitch=s.spiral_pitch, spiral_speed=s.spiral_speed,
+        spiral_radius=s.spiral_radius, drop=s.drop, insert_speed=s.insert_speed,
+        insert_depth=scenario.success_depth, period=s.period)
+
+
+def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
+                      motion=None) -> Diagram:
+    """The impedance loop of `MakeImpedanceLoop` (its subsystems and exported
+    outputs) in the insertion world, its reference `motion` (default: the
+    nominal insertion; a system with `desired_pose` and `desired_velocity`
+    outputs starting at the tool's start pose), validated here."""
+    ValidateInsertionStation(scenario)
+    return BuildImpedanceLoop(scenario, meshcat=meshcat,
+                              motion=motion or NominalInsertion(scenario),
+                              world=_World(scenario), contact_model=CONTACT_MODEL)
+
+
+class InsertionRun(NamedTuple):
+    """One episode: `success` the peg reached `success_depth` below the
+    fixture's top with the interaction force under `force_limit`, at `time` s
+    (None if not); `peak_force` N, the largest interaction force (norm);
+    `depth` m, the tip's deepest below the top; `log` the tip position (m)
+    and the interaction force's norm (N) every `log_period` s."""
+
+    success: bool
+    time: float | None
+    peak_force: float
+    depth: float
+    log: pd.DataFrame
+
+
+def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
+                 log_period=0.01) -> InsertionRun:
+    """Runs one episode of `MakeInsertionLoop` (stopping at success).
+
+    Raises:
+        SimulationDiverged: a signal blew up (the time and the signal named).
+    """
+    builder = DiagramBuilder()
+    loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
+        scenario, meshcat=meshcat, motion=motion))
+    sinks = {name: LogVectorOutput(loop.GetOutputPort(name), builder, log_period)
+             for name in ("state", "interaction_wrench")}
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    ApplyEffects(loop, loop.GetMyContextFromRoot(context))
+    robot = ROBOTS[scenario.robot]
+    kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
+    n = kinematics.n
+    top = BelievedTop(scenario)[2]
+    state_port = loop.GetOutputPort("state")
+    force_port = loop.GetOutputPort("interaction_wrench")
+    failures, success = [], []
+    diverged = DivergenceMonitor(loop, failures, scenario.controller_period)
+
+    def Monitor(root_context):
+        status = diverged(loop.GetMyContextFromRoot(root_context))
+        if failures:
+            return status
+        loop_context = loop.GetMyContextFromRoot(root_context)
+        x = state_port.Eval(loop_context)
+        tip = kinematics.ToolState(x[:n], x[n:]).p_WF
+        if top - tip[2] >= scenario.success_depth:
+            force = np.linalg.norm(force_port.Eval(loop_context)[:3])
+            if force <= scenario.force_limit:
+                success.append((root_context.get_time(), top - tip[2]))
+                return EventStatus.ReachedTermination(None, "the peg is in")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(Monitor)
+    simulator.AdvanceTo(scenario.duration)
+    if failures:
+        raise failures[0]
+    state = sinks["state"].FindLog(context)
+    wrench = sinks["interaction_wrench"].FindLog(context)
+    x = state.data()
+    tips = np.array([kinematics.ToolState(x[:n, k], x[n:, k]).p_WF
+                     for k in range(x.shape[1])])
+    forces = np.linalg.norm(wrench.data()[:3], axis=0)
+    t = state.sample_times()
+    log = pd.DataFrame(dict(t=t, tip_x=tips[:, 0], tip_y=tips[:, 1],
+                            tip_z=tips[:, 2], force=forces))
+    # before the controller's first tick its interaction wrench is the raw
+    # reading (the peg's weight): not an interaction
+    peak = float(forces[t >= scenario.controller_period].max())
+    depth = float(top - tips[:, 2].min())
+    if success:
+        (time, depth_at_success), = success
+        return InsertionRun(True, time, peak, max(depth, depth_at_success), log)
+    return InsertionRun(False, None, peak, depth, log)

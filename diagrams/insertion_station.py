@@ -1,0 +1,119 @@
+"""The insertion station: arm6 under the impedance loop holding a peg above a hole
+in a compliant fixture (hydroelastic contact). One kind of scenario
+(`diagrams.scenario`); `ValidateInsertionStation` checks every number and name.
+
+The arm, servo, sensor and controller parameters are the contact station's
+(`ContactStation`'s field types); the world is the hole fixture
+(`hole_fixture.AddHoleFixture`), the motion a search (`SearchParams`)."""
+
+from dataclasses import dataclass, field
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.contact_station import (
+    ROBOTS,
+    FilterParams,
+    ImpedanceParams,
+    PayloadParams,
+    SensorParams,
+    ServoParams,
+)
+from drakeloop.diagrams.effects_overlay import EffectConfig
+from drakeloop.diagrams.scenario_fields import CheckFields, Field
+from drakeloop.errors import ScenarioError
+
+PEG_RADIUS = 0.010  # m, the peg of assets/arm6/arm6_peg.urdf (peg.obj)
+
+
+@dataclass(frozen=True)
+class HoleParams:
+    """A round hole, modelled as a regular polygon of wall boxes whose inscribed
+    circle has the peg's radius plus the clearance (the corners are
+    1/cos(π/sides) − 1 of the radius further out: 0.2 mm at 16 sides)."""
+
+    position: list[float] = Field([0.45, 0.13], unit="m", length=2)  # believed (x, y)
+    offset: list[float] = Field([0.0, 0.0], unit="m", length=2)  # true − believed
+    clearance: float = Field(0.5e-3, unit="m", positive=True)  # radial
+    depth: float = Field(0.03, unit="m", positive=True)
+    fixture_height: float = Field(0.04, unit="m", positive=True)
+    wall_thickness: float = Field(0.03, unit="m", positive=True)
+    sides: int = Field(16, minimum=6)
+
+
+@dataclass(frozen=True)
+class FixtureContact:
+    """The fixture's compliant hydroelastic material; the peg is rigid."""
+
+    hydroelastic_modulus: float = Field(1.0e9, unit="Pa", positive=True)
+    dissipation: float = Field(5.0, unit="s/m", minimum=0.0)  # Hunt–Crossley
+    relaxation_time: float = Field(0.01, unit="s", positive=True)  # SAP's
+    friction: float = Field(0.3, minimum=0.0)
+
+
+@dataclass(frozen=True)
+class SearchParams:
+    """The nominal insertion: move down, press, search on an Archimedean spiral
+    about the believed hole until the peg drops in, then push in."""
+
+    approach_speed: float = Field(0.01, unit="m/s", positive=True)
+    press_depth: float = Field(0.004, unit="m", minimum=0.0)  # reference below contact
+    spiral_pitch: float = Field(0.0015, unit="m", positive=True)  # radius per turn
+    spiral_speed: float = Field(0.004, unit="m/s", minimum=0.0)  # 0: no search
+    spiral_radius: float = Field(0.003, unit="m", minimum=0.0)  # largest
+    drop: float = Field(0.002, unit="m", positive=True)  # below the top: in the hole
+    insert_speed: float = Field(0.01, unit="m/s", positive=True)
+    period: float = Field(0.01, unit="s", positive=True)
+
+
+@dataclass(frozen=True)
+class InsertionStation:
+    """Peg-in-hole insertion with arm6 under the impedance loop."""
+
+    robot: str = "arm6_peg"
+    hole: HoleParams = field(default_factory=HoleParams)
+    fixture: FixtureContact = field(default_factory=FixtureContact)
+    search: SearchParams = field(default_factory=SearchParams)
+    fused_controller: bool = True
+    impedance: ImpedanceParams = field(default_factory=lambda: ImpedanceParams(
+        damping=[1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0]))
+    filter: FilterParams = field(default_factory=FilterParams)
+    servo: ServoParams = field(default_factory=ServoParams)
+    sensor: SensorParams = field(default_factory=SensorParams)
+    payload: PayloadParams = field(default_factory=PayloadParams)
+    start_height: float = Field(0.02, unit="m", positive=True)  # tip above the top
+    success_depth: float = Field(0.02, unit="m", positive=True)  # tip below the top
+    force_limit: float = Field(40.0, unit="N", positive=True)  # at success
+    duration: float = Field(12.0, unit="s", positive=True)
+    seed: int = 0
+    time_step: float = Field(0.001, unit="s", positive=True)
+    controller_period: float = Field(0.002, unit="s", positive=True)
+    effects: list[EffectConfig] = field(default_factory=list)
+
+
+def ValidateInsertionStation(scenario: InsertionStation) -> None:
+    """Raises `ScenarioError` naming the first bad field."""
+    CheckFields(scenario)
+    if scenario.robot not in ROBOTS:
+        raise ScenarioError(
+            f"robot: unknown robot '{scenario.robot}'; known: {sorted(ROBOTS)}")
+    FindAsset(ROBOTS[scenario.robot].urdf)
+    ratio = scenario.controller_period / scenario.time_step
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ScenarioError(
+            "controller_period must be a whole multiple of time_step, got "
+            f"{scenario.controller_period} and {scenario.time_step}")
+    hole = scenario.hole
+    if hole.depth >= hole.fixture_height:
+        raise ScenarioError(
+            f"hole.depth must be less than hole.fixture_height (the floor), got "
+            f"{hole.depth} and {hole.fixture_height}")
+    if scenario.success_depth > hole.depth:
+        raise ScenarioError(
+            f"success_depth must not exceed hole.depth, got {scenario.success_depth} "
+            f"and {hole.depth}")
+    if scenario.search.drop >= scenario.success_depth:
+        raise ScenarioError(
+            "search.drop must be less than success_depth, got "
+            f"{scenario.search.drop} and {scenario.success_depth}")
+    if scenario.impedance.contact_off_force > scenario.impedance.contact_on_force:
+        raise ScenarioError(
+            "impedance.contact_off_force must not exceed impedance.contact_on_force")
