@@ -22,13 +22,14 @@ from drakeloop.cli import (
     experiment,
     gap,
     gap_design,
+    insertion,
     mbrl,
     simulate,
     tune,
 )
 
 VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment,
-         dmp, mbrl)
+         dmp, mbrl, insertion)
 
 
 def Parser() -> argparse.ArgumentParser:

@@ -31,7 +31,7 @@ def _Properties(contact) -> ProximityProperties:
 
 def AddHoleFixture(plant, scenario: InsertionStation) -> np.ndarray:
     """Registers the fixture on the world body (anchored), standing on z = 0 with
-    its hole at the believed position plus `hole.offset`: `hole.sides` wall boxes
+    its hole at the believed position plus the offset: `hole.sides` wall boxes
     around the hole (the inner faces a regular polygon whose inscribed circle is
     the peg's radius plus the clearance; each box runs past its polygon corners
     into its neighbours), and a floor under the hole. Returns the believed hole
@@ -41,7 +41,7 @@ def AddHoleFixture(plant, scenario: InsertionStation) -> np.ndarray:
     world = plant.world_body()
     H, T = hole.fixture_height, hole.wall_thickness
     R = PEG_RADIUS + hole.clearance
-    centre = np.asarray(hole.position) + np.asarray(hole.offset)
+    centre = np.asarray(hole.position) + [hole.offset_x, hole.offset_y]
     half_angle = math.pi / hole.sides
     width = 2 * (R + T) * math.tan(half_angle)
     for k in range(hole.sides):

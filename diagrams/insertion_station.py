@@ -31,7 +31,8 @@ class HoleParams:
     1/cos(π/sides) − 1 of the radius further out: 0.2 mm at 16 sides)."""
 
     position: list[float] = Field([0.45, 0.13], unit="m", length=2)  # believed (x, y)
-    offset: list[float] = Field([0.0, 0.0], unit="m", length=2)  # true − believed
+    offset_x: float = Field(0.0, unit="m")  # true − believed: what `randomise` draws
+    offset_y: float = Field(0.0, unit="m")
     clearance: float = Field(0.5e-3, unit="m", positive=True)  # radial
     depth: float = Field(0.03, unit="m", positive=True)
     fixture_height: float = Field(0.04, unit="m", positive=True)

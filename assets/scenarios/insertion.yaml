@@ -7,9 +7,18 @@ setup: !InsertionStation
   robot: arm6_peg
   hole:
     position: [0.45, 0.13]
-    offset: [0.0, 0.0]
+    offset_x: 0.0
+    offset_y: 0.0
     clearance: 0.0005
   start_height: 0.02
   success_depth: 0.02
   force_limit: 40.0
   duration: 12.0
+# Drawn for each episode of `drakeloop insertion eval` (the issue's ranges): where the
+# hole really is (±2 mm about where the arm believes it), the fixture's stiffness
+# (±30 %) and its friction.
+randomise:
+  hole.offset_x: !Uniform {low: -0.002, high: 0.002}
+  hole.offset_y: !Uniform {low: -0.002, high: 0.002}
+  fixture.hydroelastic_modulus: !Uniform {low: 0.7e+9, high: 1.3e+9}
+  fixture.friction: !LogUniform {low: 0.2, high: 0.5}

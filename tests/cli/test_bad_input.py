@@ -453,6 +453,18 @@ CASES = [
     (["mbrl", "eval", "--model", "{mbrl_kind}"], "kind 'gp'"),
     (["mbrl", "eval", "--model", "{mbrl_pickle}", "--episodes", "0"],
      "argument --episodes"),
+    # insertion: options, scenarios, randomisation, outputs
+    (["insertion", "eval", "--episodes", "0"], "argument --episodes"),
+    (["insertion", "eval", "--policy", "ppo"], "argument --policy"),
+    (["insertion", "eval", "--stiffness-scale", "-1"], "argument --stiffness-scale"),
+    (["insertion", "eval", "--friction", "nan"], "--friction must be a finite"),
+    (["insertion", "eval", "--scenario", "{stand}"], "scenario of kind JointStation"),
+    (["insertion", "eval", "--set", "hole.clearance=0"], "hole.clearance must be > 0"),
+    (["insertion", "eval", "--set", "search.drop=0.05"], "search.drop must be less"),
+    (["insertion", "eval", "--set", "hole.offset_z=1"], "hole.offset_z"),
+    (["insertion", "eval", "--stiffness-scale", "1e300"],
+     "fixture.hydroelastic_modulus must be a finite number"),
+    (["insertion", "eval", "--out", "{full}"], "is not empty"),
 ]
 
 
@@ -502,5 +514,5 @@ def test_the_matrix_covers_every_verb():
             "actuator-net collect",
             "actuator-net train", "actuator-net eval", "actuator-net fidelity",
             "crawler eval", "crawler reward", "crawler export", "crawler log",
-            "crawler train", "dmp", "mbrl"} <= verbs
+            "crawler train", "dmp", "mbrl", "insertion"} <= verbs
     assert len(CASES) >= 80

@@ -29,7 +29,7 @@ from drakeloop.systems.controllers.spiral_search_insertion import (
 
 
 def test_the_hole_is_the_pegs_radius_plus_the_clearance_and_has_a_floor():
-    scenario = InsertionStation(hole=HoleParams(offset=[0.002, -0.001]))
+    scenario = InsertionStation(hole=HoleParams(offset_x=0.002, offset_y=-0.001))
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.001)
     AddHoleFixture(plant, scenario)
@@ -141,10 +141,10 @@ def test_the_nominal_insertion_succeeds_at_the_nominal_parameters():
 def test_a_two_millimetre_offset_needs_the_search():
     """2 mm is beyond the chamfer (0.5 mm) and the clearance (0.5 mm): without
     the search the peg stays on the fixture's top; the spiral finds the hole."""
-    held = RunInsertion(_Nominal(**{"hole.offset": [0.002, 0.0],
+    held = RunInsertion(_Nominal(**{"hole.offset_x": 0.002,
                                     "search.spiral_speed": 0.0, "duration": 3.5}))
     assert not held.success and held.depth < 1e-3  # pressed on the top
-    found = RunInsertion(_Nominal(**{"hole.offset": [0.002, 0.0]}))
+    found = RunInsertion(_Nominal(**{"hole.offset_x": 0.002}))
     assert found.success and found.depth >= 0.02
     assert found.peak_force < 100.0
 

@@ -1,0 +1,27 @@
+"""`drakeloop insertion eval` end to end: what it writes agrees with itself and
+with the run."""
+
+import json
+
+import pandas as pd
+
+from drakeloop.cli import main
+
+
+def test_eval_writes_the_episodes_their_summary_and_a_plot(tmp_path, capsys):
+    out = tmp_path / "eval"
+    assert main(["insertion", "eval", "--episodes", "1", "--no-randomise",
+                 "--friction", "0.25", "--out", str(out)]) == 0
+    table = pd.read_csv(out / "episodes.csv")
+    summary = json.loads((out / "summary.json").read_text())
+    (row,) = table.to_dict("records")
+    # the nominal setup: the hole where the arm believes it, a straight drop
+    assert row["success"] and row["depth"] >= 0.02
+    assert row["fixture.friction"] == 0.25
+    assert row["fixture.hydroelastic_modulus"] == 1.0e9  # scale 1
+    assert summary["successes"] == 1 and summary["success_rate"] == 1.0
+    assert summary["time_median"] == row["time"]
+    assert summary["peak_force_max"] == row["peak_force"]
+    assert json.loads((out / "status.json").read_text())["state"] == "complete"
+    assert (out / "episodes.png").stat().st_size > 10_000
+    assert "1 of 1 episodes in (100 %)" in capsys.readouterr().out
