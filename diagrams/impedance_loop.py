@@ -249,8 +249,13 @@ def ApplyEffects(loop: Diagram, root_context) -> None:
 
 
 def _CheckMotionStart(motion, X_WT0, position_tolerance=1e-3, angle_tolerance=0.01):
-    """A motion that starts away from the tool would yank the arm at t = 0."""
-    pose = motion.GetOutputPort("desired_pose").Eval(motion.CreateDefaultContext())
+    """A motion that starts away from the tool would yank the arm at t = 0 (its
+    inputs, if any, at zero)."""
+    context = motion.CreateDefaultContext()
+    for i in range(motion.num_input_ports()):
+        port = motion.get_input_port(i)
+        port.FixValue(context, np.zeros(port.size()))
+    pose = motion.GetOutputPort("desired_pose").Eval(context)
     X_WD = RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])), pose[:3])
     offset = np.linalg.norm(X_WD.translation() - X_WT0.translation())
     angle = AngleAxis(X_WT0.rotation().InvertAndCompose(X_WD.rotation()).matrix()
@@ -313,7 +318,8 @@ def BuildImpedanceLoop(scenario, *, meshcat=None, trajectory=None, motion=None,
     """`MakeImpedanceLoop` of a validated scenario, its world and contact model as
     `AddArmStation` takes them (a task's kind validates its own scenario and
     brings its world, e.g. `insertion_loop`). A `motion` with an input port
-    `estimated_state` gets the arm's [q; v], one with `wrench` the sensor's."""
+    `estimated_state` gets the arm's [q; v], one with `wrench` the sensor's;
+    its other input ports are the loop's, under their names."""
     if trajectory is not None and motion is not None:
         raise InputError("give the impedance loop a trajectory or a motion, not both")
     builder = DiagramBuilder()
@@ -333,6 +339,10 @@ def BuildImpedanceLoop(scenario, *, meshcat=None, trajectory=None, motion=None,
                        ("wrench", sensor.GetOutputPort("wrench"))):
         if motion.HasInputPort(name):
             builder.Connect(port, motion.GetInputPort(name))
+    for i in range(motion.num_input_ports()):  # the rest are the loop's inputs
+        port = motion.get_input_port(i)
+        if port.get_name() not in ("estimated_state", "wrench"):
+            builder.ExportInput(port, port.get_name())
 
     X_TS = (plant.GetFrameByName(robot.tool_frame, arm).GetFixedPoseInBodyFrame()
             .inverse())  # the tool frame's body is the sensor frame S

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_experiment import DivergenceMonitor
@@ -58,15 +58,38 @@ def NominalInsertion(scenario: InsertionStation) -> SpiralSearchInsertion:
         insert_depth=scenario.success_depth, period=s.period)
 
 
+def ResidualInsertion(scenario: InsertionStation) -> Diagram:
+    """The nominal insertion with a correction added to its reference position:
+    input `pose_correction` (3,) m in W (a residual policy's), Drake's
+    primitives (no Python per tick); outputs as the nominal's."""
+    builder = DiagramBuilder()
+    nominal = builder.AddNamedSystem("nominal", NominalInsertion(scenario))
+    to_pose = builder.AddNamedSystem("correction_to_pose", MatrixGain(
+        np.vstack([np.eye(3), np.zeros((4, 3))])))
+    pose = builder.AddNamedSystem("corrected_pose", Adder(2, 7))
+    builder.Connect(nominal.GetOutputPort("desired_pose"), pose.get_input_port(0))
+    builder.Connect(to_pose.get_output_port(), pose.get_input_port(1))
+    builder.ExportInput(nominal.GetInputPort("estimated_state"), "estimated_state")
+    builder.ExportInput(to_pose.get_input_port(), "pose_correction")
+    builder.ExportOutput(pose.get_output_port(), "desired_pose")
+    for name in ("desired_velocity", "phase"):
+        builder.ExportOutput(nominal.GetOutputPort(name), name)
+    diagram = builder.Build()
+    diagram.set_name("residual_insertion")
+    return diagram
+
+
 def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
-                      motion=None) -> Diagram:
+                      motion=None, residual=False) -> Diagram:
     """The impedance loop of `MakeImpedanceLoop` (its subsystems and exported
-    outputs) in the insertion world, its reference `motion` (default: the
-    nominal insertion; a system with `desired_pose` and `desired_velocity`
-    outputs starting at the tool's start pose), validated here."""
+    outputs) in the insertion world, validated here. Its reference: `motion` (a
+    system with `desired_pose` and `desired_velocity` outputs starting at the
+    tool's start pose), or the nominal insertion, with the input port
+    `pose_correction` (`ResidualInsertion`) if `residual`."""
     ValidateInsertionStation(scenario)
-    return BuildImpedanceLoop(scenario, meshcat=meshcat,
-                              motion=motion or NominalInsertion(scenario),
+    if motion is None:
+        motion = ResidualInsertion(scenario) if residual else NominalInsertion(scenario)
+    return BuildImpedanceLoop(scenario, meshcat=meshcat, motion=motion,
                               world=_World(scenario), contact_model=CONTACT_MODEL)
 
 

@@ -1,0 +1,142 @@
+"""Peg-in-hole insertion as a gymnasium environment: a residual policy corrects
+the nominal insertion's reference (cobot thesis, chapter 4: a policy shapes the
+reference the impedance controller tracks), on `diagrams.insertion_loop`.
+
+Every `CONTROL_PERIOD` (0.1 s, 10 Hz) the action a ∈ [−1, 1]³ moves the
+correction of the reference position (the thesis' actions are velocities:
+"the integral nature of the action") by a·`CORRECTION_SPEED`·period, the
+correction held within ±`CORRECTION_LIMIT` per axis. Observation (12,), each in
+about [−1, 1] (float32, clipped): the tip's and the reference's position about
+the believed hole's top (cm), the interaction force (per 20 N), the correction
+(per its limit).
+
+Reward, from the thesis' eq. 4.2–4.4 and Table 4.1 (its rotation-reference
+term has no counterpart: the policy does not turn the peg): −1 per step; −5 per
+step without contact (interaction force under `impedance.contact_on_force`);
++1·r_goal + 1·r_xy, r = 1 − distance / its largest (the tip to the true goal,
+the hole's axis `success_depth` below the top: against the start's distance;
+in the plane, against `XY_SCALE`), at least 0; at the end +500 on success or
+−500 on failure, less the episode's mean interaction force (N: the thesis'
+"penalty proportional to the average force"). Success as `RunInsertion`'s (at
+depth, force under `force_limit`); failure: the tip `FAIL_RADIUS` from the goal
+(terminated) or the scenario's duration (truncated, with the −500).
+
+Domain randomisation: the scenario's `randomise` (insertion.yaml: the hole
+±2 mm, the fixture's stiffness ±30 %, its friction) drawn at each reset, the
+loop rebuilt (0.3 s); `info["randomised"]` holds the values.
+"""
+
+import gymnasium as gym
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.contact_station import ROBOTS
+from drakeloop.diagrams.hole_fixture import BelievedTop
+from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
+from drakeloop.diagrams.scenario import LoadScenario
+from drakeloop.learning.randomised_episodes import RandomisedEpisodes
+from drakeloop.systems.arm_kinematics import ArmKinematics
+
+ENV_ID = "drakeloop/PegInsertion-v0"
+CONTROL_PERIOD = 0.1  # s
+CORRECTION_SPEED = 0.005  # m/s per unit action
+CORRECTION_LIMIT = 0.005  # m per axis
+XY_SCALE = 0.005  # m
+FAIL_RADIUS = 0.05  # m
+REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
+              fail=-500.0)
+
+
+class InsertionEnv(RandomisedEpisodes, gym.Env):
+    metadata = {"render_modes": []}
+
+    def __init__(self, scenario="insertion", randomise=None, curriculum=1.0):
+        loaded = LoadScenario(scenario)
+        self._InitRandomisation(loaded.setup, loaded.randomise if randomise is None
+                                else randomise, curriculum)
+        robot = ROBOTS[loaded.setup.robot]
+        self._kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
+        self._Build(loaded.setup)
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
+
+    def _Build(self, setup):
+        self.setup = setup
+        self._loop = MakeInsertionLoop(setup, residual=True)
+        self._simulator = Simulator(self._loop)
+        self._correction_port = self._loop.GetInputPort("pose_correction")
+        self._state = self._loop.GetOutputPort("state")
+        self._force = self._loop.GetOutputPort("interaction_wrench")
+        self._reference = self._loop.GetOutputPort("desired_pose")
+        hole = setup.hole
+        self._top = BelievedTop(setup)
+        self._goal = np.array([self._top[0] + hole.offset_x, self._top[1] + hole.offset_y,
+                               self._top[2] - setup.success_depth])
+
+    def _Measure(self):
+        context = self._simulator.get_context()
+        n = self._kinematics.n
+        x = self._state.Eval(context)
+        tip = self._kinematics.ToolState(x[:n], x[n:]).p_WF
+        force = self._force.Eval(context)[:3]
+        return tip, force, self._reference.Eval(context)[:3]
+
+    def _Observation(self, tip, force, reference):
+        observation = np.concatenate([100 * (tip - self._top),
+                                      100 * (reference - self._top), force / 20.0,
+                                      self._correction / CORRECTION_LIMIT])
+        return np.clip(observation, -1.0, 1.0).astype(np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        randomised = self._DrawEpisode(options or {})
+        context = self._loop.CreateDefaultContext()
+        self._correction = np.zeros(3)
+        self._correction_port.FixValue(context, self._correction)
+        self._simulator.reset_context(context)
+        self._simulator.Initialize()
+        tip, force, reference = self._Measure()
+        self._start_distance = np.linalg.norm(tip - self._goal)
+        self._force_sum, self._steps = 0.0, 0
+        return self._Observation(tip, force, reference), randomised
+
+    def step(self, action):
+        context = self._simulator.get_mutable_context()
+        step = np.clip(np.asarray(action, float), -1.0, 1.0) * (
+            CORRECTION_SPEED * CONTROL_PERIOD)
+        self._correction = np.clip(self._correction + step, -CORRECTION_LIMIT,
+                                   CORRECTION_LIMIT)
+        self._correction_port.FixValue(context, self._correction)
+        self._simulator.AdvanceTo(context.get_time() + CONTROL_PERIOD)
+        tip, force, reference = self._Measure()
+        magnitude = float(np.linalg.norm(force))
+        self._force_sum += magnitude
+        self._steps += 1
+        setup = self.setup
+        distance = np.linalg.norm(tip - self._goal)
+        reward = (REWARD["step"]
+                  + (REWARD["no_contact"] if magnitude < setup.impedance.contact_on_force
+                     else 0.0)
+                  + REWARD["goal"] * max(0.0, 1.0 - distance / self._start_distance)
+                  + REWARD["xy"] * max(0.0, 1.0 - np.linalg.norm(
+                      (tip - self._goal)[:2]) / XY_SCALE))
+        success = (self._top[2] - tip[2] >= setup.success_depth
+                   and magnitude <= setup.force_limit)
+        failed = distance > FAIL_RADIUS
+        truncated = not (success or failed) and (
+            context.get_time() >= setup.duration - 1e-9)
+        if success or failed or truncated:
+            reward += (REWARD["success"] if success else REWARD["fail"]) \
+                - self._force_sum / self._steps
+        info = dict(success=success, tip=tip, force=magnitude)
+        return (self._Observation(tip, force, reference), float(reward),
+                bool(success or failed), bool(truncated), info)
+
+
+def RegisterEnvironment() -> str:
+    """Registers `ENV_ID` with gymnasium (again is a no-op); nothing registers on
+    import."""
+    if ENV_ID not in gym.registry:
+        gym.register(id=ENV_ID, entry_point=InsertionEnv)
+    return ENV_ID

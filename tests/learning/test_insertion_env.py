@@ -1,0 +1,83 @@
+"""The insertion environment: the checkers, a seed's determinism, the reward's
+terms by hand, and the residual reaching the controller's reference."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from drakeloop.learning.insertion_env import (
+    CONTROL_PERIOD,
+    CORRECTION_LIMIT,
+    CORRECTION_SPEED,
+    REWARD,
+    InsertionEnv,
+    RegisterEnvironment,
+)
+
+
+@pytest.fixture(scope="module")
+def env():
+    return InsertionEnv(randomise={})
+
+
+def test_passes_gymnasium_and_stable_baselines3_checks(env):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+    check_env(env, skip_render_check=True)
+    sb3_check_env(env)
+
+
+def test_the_same_seed_gives_the_same_randomised_rollout():
+    RegisterEnvironment()
+
+    def Rollout(seed):
+        env = gym.make("drakeloop/PegInsertion-v0")
+        obs, info = env.reset(seed=seed)
+        rng = np.random.default_rng(0)
+        out = [obs]
+        for _ in range(25):
+            obs, reward, *_ = env.step(rng.uniform(-1, 1, 3).astype(np.float32))
+            out += [obs, [reward]]
+        return info["randomised"], np.concatenate(out)
+
+    (draw_a, a), (draw_b, b), (draw_c, _) = Rollout(4), Rollout(4), Rollout(5)
+    assert draw_a == draw_b and draw_a != draw_c
+    np.testing.assert_array_equal(a, b)
+
+
+def test_the_action_moves_the_reference_by_its_speed_and_stops_at_the_limit(env):
+    obs, _ = env.reset(seed=0)
+    reference = obs[3:6] / 100  # m about the believed top
+    for _ in range(3):
+        obs, *_ = env.step(np.array([1.0, -1.0, 0.0], np.float32))
+    step = CORRECTION_SPEED * CONTROL_PERIOD  # 0.5 mm per step
+    np.testing.assert_allclose(obs[9:], np.array([3, -3, 0]) * step / CORRECTION_LIMIT,
+                               atol=1e-6)
+    # the controller's reference moved with it (its z by the nominal approach)
+    moved = obs[3:6] / 100 - reference
+    np.testing.assert_allclose(moved[:2], [3 * step, -3 * step], atol=1e-6)
+    for _ in range(20):
+        obs, *_ = env.step(np.array([1.0, 0.0, 0.0], np.float32))
+    assert obs[9] == pytest.approx(1.0)  # held at the limit
+
+
+def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(env):
+    """No correction: the straight drop of the nominal insertion. Each step's
+    reward is −1, −5 in the air, and the goal and alignment terms; the last adds
+    +500 less the mean force."""
+    env.reset(seed=0)
+    rewards, infos = [], []
+    for _ in range(120):
+        _, reward, terminated, truncated, info = env.step(np.zeros(3, np.float32))
+        rewards.append(reward)
+        infos.append(info)
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and infos[-1]["success"]
+    # in the air (no force) the reward is −6 plus goal and alignment terms in [0, 2]
+    air = [r for r, i in zip(rewards[:-1], infos) if i["force"] < 2.0]
+    assert air and all(REWARD["step"] + REWARD["no_contact"] <= r <= -4.0 for r in air)
+    forces = [i["force"] for i in infos]
+    bonus = REWARD["success"] - np.mean(forces)
+    assert rewards[-1] - bonus == pytest.approx(
+        REWARD["step"] + REWARD["no_contact"] + 2.0, abs=0.1)  # at the goal, aligned
