@@ -1,6 +1,8 @@
 """`drakeloop insertion eval`: episodes of the peg-in-hole insertion
 (`diagrams.insertion_loop`) with the scenario's randomisation drawn for each,
-their success rate, insertion time and peak force."""
+their success rate, insertion time and peak force: episodes.csv (kept as it
+goes), summary.json, episodes.png and Meshcat recordings of the first success
+and the first failure."""
 
 from drakeloop.cli import _scenario_options
 from drakeloop.cli._common import (
@@ -35,6 +37,9 @@ def Register(verbs):
                           help="the fixture's friction, instead of the drawn one")
     evaluate.add_argument("--no-randomise", action="store_true",
                           help="every episode at the scenario's own values")
+    evaluate.add_argument("--no-recordings", action="store_true",
+                          help="skip the Meshcat recordings (success.html and "
+                               "failure.html: the first of each, run again)")
     AddOutput(evaluate)
     evaluate.set_defaults(run=Run)
 
@@ -89,6 +94,8 @@ def Run(args) -> int:
         peak_force_max=float(table.peak_force.max()))
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     _Plot(paths, args.out / "episodes.png")
+    if not args.no_recordings:
+        _Record(paths, args.out)
     MarkRun(args.out, "complete", episodes=len(table))
     time = (f", insertion time median {summary['time_median']:.2f} s"
             if summary["time_median"] is not None else "")
@@ -97,6 +104,21 @@ def Run(args) -> int:
           f"{summary['peak_force_median']:.1f} N, largest "
           f"{summary['peak_force_max']:.1f} N; {args.out.resolve()}")
     return 0
+
+
+def _Record(paths, out):
+    """success.html and failure.html: the first episode of each, run again with
+    Meshcat (self-contained recordings; a browser opens them)."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+
+    from drakeloop.diagrams.insertion_loop import RunInsertion
+    for name, wanted in (("success", True), ("failure", False)):
+        setup = next((setup for setup, run in paths if run.success == wanted), None)
+        if setup is None:
+            continue
+        meshcat = Meshcat(MeshcatParams(host="localhost"))
+        RunInsertion(setup, meshcat=meshcat)
+        (out / f"{name}.html").write_text(meshcat.StaticHtml())
 
 
 def _Plot(paths, path):

@@ -32,6 +32,7 @@ from drakeloop.diagrams.insertion_station import (
     InsertionStation,
     ValidateInsertionStation,
 )
+from drakeloop.diagrams.meshcat_view import FramePoints
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.spiral_search_insertion import (
     SpiralSearchInsertion,
@@ -109,7 +110,8 @@ class InsertionRun(NamedTuple):
 
 def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
                  log_period=0.01) -> InsertionRun:
-    """Runs one episode of `MakeInsertionLoop` (stopping at success).
+    """Runs one episode of `MakeInsertionLoop` (stopping at success); with
+    `meshcat`, drawn and recorded there (the caller saves `StaticHtml()`).
 
     Raises:
         SimulationDiverged: a signal blew up (the time and the signal named).
@@ -147,7 +149,15 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
         return EventStatus.Succeeded()
 
     simulator.set_monitor(Monitor)
+    if meshcat is not None:  # a close view of the peg above the hole
+        hole = BelievedTop(scenario)
+        FramePoints(meshcat, [hole - [0.03, 0.03, 0.03], hole + [0.03, 0.03, 0.05]],
+                    min_radius=0.08)
+        meshcat.StartRecording(set_visualizations_while_recording=False)
     simulator.AdvanceTo(scenario.duration)
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
     if failures:
         raise failures[0]
     state = sinks["state"].FindLog(context)

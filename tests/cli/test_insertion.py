@@ -24,4 +24,7 @@ def test_eval_writes_the_episodes_their_summary_and_a_plot(tmp_path, capsys):
     assert summary["peak_force_max"] == row["peak_force"]
     assert json.loads((out / "status.json").read_text())["state"] == "complete"
     assert (out / "episodes.png").stat().st_size > 10_000
+    # a recording of the success, none of a failure (there was none)
+    assert "meshcat" in (out / "success.html").read_text()[:100_000].lower()
+    assert not (out / "failure.html").exists()
     assert "1 of 1 episodes in (100 %)" in capsys.readouterr().out
