@@ -158,3 +158,21 @@ def test_the_scenario_is_checked_naming_the_field():
         _Nominal(**{"search.drop": 0.03})
     with pytest.raises(ScenarioError, match="robot: unknown robot"):
         _Nominal(robot="arm7")
+
+
+def test_the_peg_variant_is_the_same_arm_with_another_tool():
+    """arm6_peg.urdf is a copy of arm6.urdf but for the tool: the joints, their
+    placements, the links' inertias and the flange (sensor) frame agree."""
+    import pinocchio as pin
+    arm = pin.buildModelFromUrdf(str(FindAsset("arm6/arm6.urdf")))
+    peg = pin.buildModelFromUrdf(str(FindAsset("arm6/arm6_peg.urdf")))
+    assert list(arm.names) == list(peg.names)
+    for i in range(1, arm.njoints - 1):  # the last joint's body carries the tool
+        assert arm.jointPlacements[i].isApprox(peg.jointPlacements[i], 1e-15)
+        assert arm.inertias[i].isApprox(peg.inertias[i], 1e-15)
+    flange = [arm.frames[arm.getFrameId("ft_sensor_joint")],
+              peg.frames[peg.getFrameId("ft_sensor_joint")]]
+    assert flange[0].placement.isApprox(flange[1].placement, 1e-15)
+    tcp = peg.frames[peg.getFrameId("tcp")].placement
+    flange_to_tcp = flange[1].placement.inverse() * tcp
+    np.testing.assert_allclose(flange_to_tcp.translation, [0, 0, 0.08], atol=1e-15)
