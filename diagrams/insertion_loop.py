@@ -135,10 +135,10 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     diverged = DivergenceMonitor(loop, failures, scenario.controller_period)
 
     def Monitor(root_context):
-        status = diverged(loop.GetMyContextFromRoot(root_context))
+        loop_context = loop.GetMyContextFromRoot(root_context)
+        status = diverged(loop_context)
         if failures:
             return status
-        loop_context = loop.GetMyContextFromRoot(root_context)
         x = state_port.Eval(loop_context)
         tip = kinematics.ToolState(x[:n], x[n:]).p_WF
         if top - tip[2] >= scenario.success_depth:
