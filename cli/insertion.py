@@ -1,8 +1,10 @@
-"""`drakeloop insertion eval`: episodes of the peg-in-hole insertion
-(`diagrams.insertion_loop`) with the scenario's randomisation drawn for each,
-their success rate, insertion time and peak force: episodes.csv (kept as it
-goes), summary.json, episodes.png and Meshcat recordings of the first success
-and the first failure."""
+"""`drakeloop insertion train|eval`: a residual policy for the peg-in-hole
+insertion trained with PPO (`learning.insertion_training`), and episodes of the
+nominal insertion or of a trained policy on it (`learning.insertion_env`) with
+the scenario's randomisation drawn for each: their success rate, insertion
+time and peak force in episodes.csv (kept as it goes), summary.json,
+episodes.png and Meshcat recordings of the first success and the first
+failure."""
 
 from drakeloop.cli import _scenario_options
 from drakeloop.cli._common import (
@@ -19,14 +21,34 @@ def Register(verbs):
     parser = verbs.add_parser("insertion", help="peg-in-hole insertion on the "
                                                 "impedance loop (arm6, hydroelastic)")
     sub = parser.add_subparsers(dest="insertion_verb", required=True)
+    train = sub.add_parser("train", help="PPO of a residual policy on the nominal "
+                                         "insertion (resumes from --out's latest "
+                                         "checkpoint)")
+    train.add_argument("--steps", type=PositiveInt, required=True,
+                       help="environment steps (0.1 s each)")
+    train.add_argument("--no-randomise", action="store_true",
+                       help="train at the scenario's nominal values (default: its "
+                            "randomisation at each reset)")
+    train.add_argument("--curriculum", action="store_true",
+                       help="widen the randomisation as training goes on "
+                            "(k = 0.3^(0.997^i), i = steps // 256)")
+    train.add_argument("--workers", type=PositiveInt, default=1,
+                       help="subprocess environments")
+    train.add_argument("--checkpoint-every", type=PositiveInt, default=2048,
+                       help="environment steps between checkpoints")
+    train.add_argument("--seed", type=NonNegativeInt, default=0,
+                       help="seed of the policy's weights and the environments")
+    AddOutput(train, resume=True, help="output folder; a folder of an earlier run "
+              "is resumed from its latest checkpoint")
+    train.set_defaults(run=_Train)
     evaluate = sub.add_parser("eval", help="episodes with the scenario's randomisation "
                                            "drawn for each; success, time, peak force")
     evaluate.add_argument("--scenario", default="insertion",
                           help="an InsertionStation scenario (default insertion)")
     _scenario_options.Add(evaluate)
-    evaluate.add_argument("--policy", default="nominal", choices=("nominal",),
-                          help="the reference: the nominal search and insertion (the "
-                               "only one so far)")
+    evaluate.add_argument("--policy", default="nominal",
+                          help="'nominal' (the search and insertion alone) or a "
+                               "folder of 'insertion train' (its residual on top)")
     evaluate.add_argument("--episodes", type=PositiveInt, default=20,
                           help="how many (default 20; about 10 s each here)")
     evaluate.add_argument("--seed", type=NonNegativeInt, default=0,
@@ -41,16 +63,28 @@ def Register(verbs):
                           help="skip the Meshcat recordings (success.html and "
                                "failure.html: the first of each, run again)")
     AddOutput(evaluate)
-    evaluate.set_defaults(run=Run)
+    evaluate.set_defaults(run=_Evaluate)
 
 
-def Run(args) -> int:
+def _Train(args) -> int:
+    from drakeloop.learning.insertion_training import Train
+    CheckOutput(args.out, force=True)  # resumed, not refused: only writable
+    with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
+        model = Train(args.out, args.steps, randomise=not args.no_randomise,
+                      curriculum=args.curriculum, workers=args.workers,
+                      seed=args.seed, checkpoint_every=args.checkpoint_every,
+                      progress=lambda n: bar.update(n - bar.n))
+    print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "
+          "(training.csv has each rollout's reward and successes)")
+    return 0
+
+
+def _Evaluate(args) -> int:
     import json
 
     import numpy as np
     import pandas as pd
 
-    from drakeloop.diagrams.insertion_loop import RunInsertion
     from drakeloop.diagrams.insertion_station import InsertionStation
     from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
     from drakeloop.errors import InputError
@@ -61,6 +95,7 @@ def Run(args) -> int:
     if args.friction is not None and not 0.0 <= args.friction < float("inf"):
         raise InputError(f"--friction must be a finite number >= 0, got {args.friction}")
     CheckOutput(args.out, force=args.force)
+    act = _Policy(args.policy)
     setups = []  # every draw checked before the first episode runs
     for episode in range(args.episodes):
         setup, drawn = (scenario.setup, {}) if args.no_randomise else DrawSetup(
@@ -76,11 +111,9 @@ def Run(args) -> int:
     rows, paths = [], []
     with ProgressBar(total=args.episodes, desc="insertion eval", unit="episode") as bar:
         for episode, (setup, values) in enumerate(setups):
-            run = RunInsertion(setup)
-            rows.append(dict(episode=episode, success=run.success,
-                             time=run.time if run.success else np.nan,
-                             peak_force=run.peak_force, depth=run.depth, **values))
-            paths.append((setup, run))
+            row, log = _Episode(setup, act)
+            rows.append(dict(episode=episode, **row, **values))
+            paths.append((setup, row, log))
             pd.DataFrame(rows).to_csv(args.out / "episodes.csv", index=False)
             MarkRun(args.out, "partial", episodes=episode + 1)
             bar.update(1)
@@ -95,7 +128,7 @@ def Run(args) -> int:
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     _Plot(paths, args.out / "episodes.png")
     if not args.no_recordings:
-        _Record(paths, args.out)
+        _Record(paths, act, args.out)
     MarkRun(args.out, "complete", episodes=len(table))
     time = (f", insertion time median {summary['time_median']:.2f} s"
             if summary["time_median"] is not None else "")
@@ -106,18 +139,59 @@ def Run(args) -> int:
     return 0
 
 
-def _Record(paths, out):
+def _Policy(policy: str):
+    """observation → action: zeros for 'nominal', else the trained folder's."""
+    import numpy as np
+    if policy == "nominal":
+        return lambda observation: np.zeros(3, np.float32)
+    from drakeloop.learning.insertion_training import LoadPolicy
+    return LoadPolicy(policy)
+
+
+def _Episode(setup, act, meshcat=None):
+    """One episode of `setup` (its draws made) in the insertion environment under
+    `act`: (its row: success, time s, peak force N, depth m, return; the tip and
+    the force every 0.1 s), recorded in `meshcat` if given."""
+    import numpy as np
+    import pandas as pd
+
+    from drakeloop.diagrams.hole_fixture import BelievedTop
+    from drakeloop.diagrams.insertion_loop import FrameHole
+    from drakeloop.learning.insertion_env import InsertionEnv
+    env = InsertionEnv(setup=setup, randomise={}, meshcat=meshcat)
+    observation, _ = env.reset(seed=0)
+    if meshcat is not None:
+        FrameHole(meshcat, setup)
+        meshcat.StartRecording(set_visualizations_while_recording=False)
+    samples, total = [], 0.0
+    while True:
+        observation, reward, terminated, truncated, info = env.step(act(observation))
+        total += reward
+        samples.append((info["time"], *info["tip"], info["force"]))
+        if terminated or truncated:
+            break
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    log = pd.DataFrame(samples, columns=["t", "tip_x", "tip_y", "tip_z", "force"])
+    row = dict(success=bool(info["success"]),
+               time=info["time"] if info["success"] else np.nan,
+               peak_force=info["peak_force"],
+               depth=float(BelievedTop(setup)[2] - log.tip_z.min()), reward=total)
+    return row, log
+
+
+def _Record(paths, act, out):
     """success.html and failure.html: the first episode of each, run again with
     Meshcat (self-contained recordings; a browser opens them)."""
     from pydrake.geometry import Meshcat, MeshcatParams
-
-    from drakeloop.diagrams.insertion_loop import RunInsertion
     for name, wanted in (("success", True), ("failure", False)):
-        setup = next((setup for setup, run in paths if run.success == wanted), None)
+        setup = next((setup for setup, row, _ in paths if row["success"] == wanted),
+                     None)
         if setup is None:
             continue
         meshcat = Meshcat(MeshcatParams(host="localhost"))
-        RunInsertion(setup, meshcat=meshcat)
+        _Episode(setup, act, meshcat)
         (out / f"{name}.html").write_text(meshcat.StaticHtml())
 
 
@@ -129,14 +203,13 @@ def _Plot(paths, path):
 
     from drakeloop.diagrams.insertion_station import PEG_RADIUS
     figure, (top, force) = plt.subplots(1, 2, figsize=(11, 4.5))
-    for setup, run in paths:
+    for setup, row, log in paths:
         hole = setup.hole
         centre = np.asarray(hole.position) + [hole.offset_x, hole.offset_y]
-        colour = "tab:green" if run.success else "tab:red"
-        top.plot(1e3 * (run.log.tip_x - centre[0]), 1e3 * (run.log.tip_y - centre[1]),
+        colour = "tab:green" if row["success"] else "tab:red"
+        top.plot(1e3 * (log.tip_x - centre[0]), 1e3 * (log.tip_y - centre[1]),
                  color=colour, lw=0.8)
-        ticked = run.log.t >= setup.controller_period  # as RunInsertion's peak
-        force.plot(run.log.t[ticked], run.log.force[ticked], color=colour, lw=0.8)
+        force.plot(log.t, log.force, color=colour, lw=0.8)
     clearance = paths[0][0].hole.clearance
     top.add_patch(plt.Circle((0, 0), 1e3 * clearance, fill=False, ls="--",
                              label=f"the tip's centre fits: {1e3 * clearance:g} mm"))
@@ -144,7 +217,7 @@ def _Plot(paths, path):
             aspect="equal", title=f"tip paths (peg radius {1e3 * PEG_RADIUS:g} mm)")
     top.legend(loc="upper right", fontsize=8)
     force.set(xlabel="t (s)", ylabel="interaction force (N)",
-              title="force (green: in, red: not in)")
+              title="force every 0.1 s (green: in, red: not in)")
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

@@ -94,6 +94,13 @@ def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
                               world=_World(scenario), contact_model=CONTACT_MODEL)
 
 
+def FrameHole(meshcat, scenario: InsertionStation) -> None:
+    """Meshcat's camera on a close view of the peg above the hole."""
+    hole = BelievedTop(scenario)
+    FramePoints(meshcat, [hole - [0.03, 0.03, 0.03], hole + [0.03, 0.03, 0.05]],
+                min_radius=0.08)
+
+
 class InsertionRun(NamedTuple):
     """One episode: `success` the peg reached `success_depth` below the
     fixture's top with the interaction force under `force_limit`, at `time` s
@@ -149,10 +156,8 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
         return EventStatus.Succeeded()
 
     simulator.set_monitor(Monitor)
-    if meshcat is not None:  # a close view of the peg above the hole
-        hole = BelievedTop(scenario)
-        FramePoints(meshcat, [hole - [0.03, 0.03, 0.03], hole + [0.03, 0.03, 0.05]],
-                    min_radius=0.08)
+    if meshcat is not None:
+        FrameHole(meshcat, scenario)
         meshcat.StartRecording(set_visualizations_while_recording=False)
     simulator.AdvanceTo(scenario.duration)
     if meshcat is not None:

@@ -23,12 +23,15 @@ depth, force under `force_limit`); failure: the tip `FAIL_RADIUS` from the goal
 
 Domain randomisation: the scenario's `randomise` (insertion.yaml: the hole
 ±2 mm, the fixture's stiffness ±30 %, its friction) drawn at each reset, the
-loop rebuilt (0.3 s); `info["randomised"]` holds the values.
+loop rebuilt (0.3 s); `info["randomised"]` holds the values. A step's info:
+`success`, the tip's position `tip` (m), the interaction force's norm `force`
+and the episode's largest so far `peak_force` (N, at every plant step), `time`.
 """
 
 import gymnasium as gym
 import numpy as np
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_station import ROBOTS
@@ -51,20 +54,32 @@ REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
 class InsertionEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, scenario="insertion", randomise=None, curriculum=1.0):
+    def __init__(self, scenario="insertion", randomise=None, curriculum=1.0, *,
+                 setup=None, meshcat=None):
+        """`scenario`: a name or file; `setup`: instead of its setup (e.g. one
+        episode's draw, to run again); `randomise`: instead of its randomisation
+        ({}: none); `meshcat`: the scene drawn there."""
         loaded = LoadScenario(scenario)
-        self._InitRandomisation(loaded.setup, loaded.randomise if randomise is None
+        setup = loaded.setup if setup is None else setup
+        self._InitRandomisation(setup, loaded.randomise if randomise is None
                                 else randomise, curriculum)
-        robot = ROBOTS[loaded.setup.robot]
+        robot = ROBOTS[setup.robot]
         self._kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
-        self._Build(loaded.setup)
-        self.observation_space = gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
+        self._meshcat = meshcat
+        self._Build(setup)
+        self.observation_space, self.action_space = self.Spaces()
+
+    @staticmethod
+    def Spaces():
+        """(observation, action) spaces, without building an environment."""
+        return (gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32),
+                gym.spaces.Box(-1.0, 1.0, (3,), dtype=np.float32))
 
     def _Build(self, setup):
         self.setup = setup
-        self._loop = MakeInsertionLoop(setup, residual=True)
+        self._loop = MakeInsertionLoop(setup, residual=True, meshcat=self._meshcat)
         self._simulator = Simulator(self._loop)
+        self._simulator.set_monitor(self._TrackPeakForce)
         self._correction_port = self._loop.GetInputPort("pose_correction")
         self._state = self._loop.GetOutputPort("state")
         self._force = self._loop.GetOutputPort("interaction_wrench")
@@ -73,6 +88,14 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         self._top = BelievedTop(setup)
         self._goal = np.array([self._top[0] + hole.offset_x, self._top[1] + hole.offset_y,
                                self._top[2] - setup.success_depth])
+
+    def _TrackPeakForce(self, context):
+        """The episode's largest interaction force, at every plant step (from
+        the controller's first tick: before it the output is the raw reading)."""
+        if context.get_time() >= self.setup.controller_period:
+            self._peak = max(self._peak, float(np.linalg.norm(
+                self._force.Eval(context)[:3])))
+        return EventStatus.Succeeded()
 
     def _Measure(self):
         context = self._simulator.get_context()
@@ -98,7 +121,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         self._simulator.Initialize()
         tip, force, reference = self._Measure()
         self._start_distance = np.linalg.norm(tip - self._goal)
-        self._force_sum, self._steps = 0.0, 0
+        self._force_sum, self._steps, self._peak = 0.0, 0, 0.0
         return self._Observation(tip, force, reference), randomised
 
     def step(self, action):
@@ -129,7 +152,8 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         if success or failed or truncated:
             reward += (REWARD["success"] if success else REWARD["fail"]) \
                 - self._force_sum / self._steps
-        info = dict(success=success, tip=tip, force=magnitude)
+        info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak,
+                    time=context.get_time())
         return (self._Observation(tip, force, reference), float(reward),
                 bool(success or failed), bool(truncated), info)
 

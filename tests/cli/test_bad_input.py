@@ -455,7 +455,7 @@ CASES = [
      "argument --episodes"),
     # insertion: options, scenarios, randomisation, outputs
     (["insertion", "eval", "--episodes", "0"], "argument --episodes"),
-    (["insertion", "eval", "--policy", "ppo"], "argument --policy"),
+    (["insertion", "eval", "--policy", "ppo"], "ppo/policy.json does not exist"),
     (["insertion", "eval", "--stiffness-scale", "-1"], "argument --stiffness-scale"),
     (["insertion", "eval", "--friction", "nan"], "--friction must be a finite"),
     (["insertion", "eval", "--scenario", "{stand}"], "scenario of kind JointStation"),
@@ -465,6 +465,10 @@ CASES = [
     (["insertion", "eval", "--stiffness-scale", "1e300"],
      "fixture.hydroelastic_modulus must be a finite number"),
     (["insertion", "eval", "--out", "{full}"], "is not empty"),
+    (["insertion", "eval", "--policy", "{full}"], "not a policy trained by"),
+    (["insertion", "eval", "--policy", "{mbrl_kind}"], "not a policy trained by"),
+    (["insertion", "train", "--steps", "0"], "argument --steps"),
+    (["insertion", "train", "--steps", "10", "--workers", "0"], "argument --workers"),
 ]
 
 

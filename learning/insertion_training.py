@@ -1,0 +1,211 @@
+"""PPO of a residual insertion policy with Stable-Baselines3, on
+`learning.insertion_env`: training resumable from its latest checkpoint, the
+randomisation widened by the curriculum, the policy written as weights plus
+JSON and as ONNX (the crawler's files: `learning.crawler.weights`,
+`learning.crawler.checkpoints`; SB3's zips are written for SB3 users and never
+read).
+
+Settings (ours; the thesis used PPO with its own): an actor-critic MLP of
+[64, 64] tanh units, exploration std e^−1 (a third of the ±1 action), 256
+steps per worker per update, 10 epochs, γ 0.99 (an episode is 40–120 steps:
+the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4.
+"""
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.errors import InputError
+from drakeloop.learning.crawler.checkpoints import Checkpoints, LastWallTime
+from drakeloop.learning.crawler.weights import (
+    POLICY_WEIGHTS,
+    ReadWeights,
+    SaveAtomically,
+    SaveCheckpoint,
+)
+from drakeloop.learning.curriculum import Curriculum
+from drakeloop.run_status import MarkRun
+
+NET_ARCH = [64, 64]
+PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
+                    gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
+                    max_grad_norm=0.5)
+ROWS = "steps,wall_s,mean_reward,episodes,successes"
+
+
+def PolicyKwargs() -> dict:
+    import torch
+    return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-1.0)
+
+
+def _MakeEnv(randomise: bool):
+    from drakeloop.learning.insertion_env import InsertionEnv
+    return InsertionEnv(randomise=None if randomise else {})
+
+
+def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=0,
+          checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"], progress=None):
+    """Trains (or resumes from the latest checkpoint in `out`, with its settings)
+    to `steps` environment steps; writes `run.json`, `status.json` (partial until
+    the policy is written), `training.csv` (per rollout: steps, wall s, mean
+    step reward, episodes ended and how many succeeded), weights checkpoints
+    every `checkpoint_every` steps, and at the end `policy.pt`, `policy.json`,
+    `policy.onnx` and SB3's `policy.zip`. `randomise`: the scenario's
+    randomisation at each reset (else its nominal values); `curriculum`: that
+    randomisation narrowed by `learning.curriculum.Curriculum` at iteration
+    steps // `rollout_steps`, set in every environment before each rollout and
+    written to `curriculum.json` (a resumed run continues it). `rollout_steps`
+    per worker per update (default 256; minibatches of a quarter of that)."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    torch.set_num_threads(1)
+    out = Path(out)
+    run = _EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
+                                seed=int(seed), net_arch=NET_ARCH,
+                                rollout_steps=int(rollout_steps)))
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "run.json").write_text(json.dumps(run, indent=2))
+    MarkRun(out, "partial", target_steps=steps)
+    vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
+                       env_kwargs=dict(randomise=run["randomise"]),
+                       vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    settings = PPO_SETTINGS | dict(n_steps=run["rollout_steps"],
+                                   batch_size=max(run["rollout_steps"] // 4, 1))
+    model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
+                policy_kwargs=PolicyKwargs(), **settings)
+    log = out / "training.csv"
+    checkpoints = Checkpoints(out)
+    if checkpoints:
+        state = ReadWeights(checkpoints[-1])
+        model.policy.load_state_dict(state["policy"])
+        model.policy.optimizer.load_state_dict(state["optimizer"])
+        model.num_timesteps = int(state["num_timesteps"])
+        if log.exists():  # the rollouts past the checkpoint are run again
+            rows = log.read_text().strip().splitlines()
+            kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
+            log.write_text("\n".join([rows[0], *kept]) + "\n")
+
+    class Progress(BaseCallback):
+        def _on_training_start(self):
+            self._SetCurriculum()
+            if not log.exists():
+                log.write_text(ROWS + "\n")
+            self._wall0, self._start = LastWallTime(log), time.perf_counter()
+            self._rewards, self._ended, self._successes = [], 0, 0
+
+        def _on_step(self):
+            self._rewards.append(float(np.mean(self.locals["rewards"])))
+            for done, info in zip(self.locals["dones"], self.locals["infos"]):
+                if done:
+                    self._ended += 1
+                    self._successes += bool(info.get("success"))
+            if self.num_timesteps % checkpoint_every < workers:
+                SaveCheckpoint(self.model, out / "checkpoints" /
+                               f"ppo_{self.num_timesteps}_steps.pt")
+            if progress is not None:
+                progress(self.num_timesteps)
+            return True
+
+        def _on_rollout_end(self):
+            wall = self._wall0 + time.perf_counter() - self._start
+            with log.open("a") as f:
+                f.write(f"{self.num_timesteps},{wall:.1f},{np.mean(self._rewards):.4f},"
+                        f"{self._ended},{self._successes}\n")
+            self._rewards, self._ended, self._successes = [], 0, 0
+            self._SetCurriculum()
+
+        def _SetCurriculum(self):
+            if not run["curriculum"]:
+                return
+            stage = Curriculum(iteration=self.num_timesteps // run["rollout_steps"])
+            self.training_env.env_method("set_wrapper_attr", "curriculum", stage.factor)
+            (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
+
+    if steps > model.num_timesteps:
+        model.learn(steps - model.num_timesteps, reset_num_timesteps=False,
+                    callback=Progress())
+    vec.close()
+    SaveAtomically(model.policy.state_dict(), out / POLICY_WEIGHTS)
+    model.save(out / "policy.zip")  # for SB3 users; never read here
+    (out / "policy.json").write_text(json.dumps(dict(
+        task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
+        randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"]),
+        indent=2))
+    _ExportOnnx(model.policy, out / "policy.onnx")
+    MarkRun(out, "complete", steps=int(model.num_timesteps))
+    return model
+
+
+def _EarlierRun(out: Path, run: dict) -> dict:
+    """The settings of the run in `out` if there is one (a resumed run keeps
+    them), else `run`."""
+    file = out / "run.json"
+    if not file.is_file():
+        return run
+    try:
+        earlier = json.loads(file.read_text())
+        changed = {k: (earlier[k], run[k])
+                   for k in ("randomise", "curriculum", "rollout_steps")
+                   if earlier[k] != run[k]}
+    except (json.JSONDecodeError, KeyError, TypeError) as e:
+        raise InputError(f"{file}: not a training run's settings ({e})") from None
+    if changed:
+        raise InputError(f"--out {out}: resuming a run of other settings "
+                         f"(was, asked): {changed}")
+    return earlier
+
+
+def LoadPolicy(folder):
+    """The trained policy of `folder` (`policy.json` and `policy.pt`, read without
+    unpickling) as a function observation → action (the deterministic mean,
+    clipped to [−1, 1])."""
+    import torch
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    from drakeloop.learning.insertion_env import InsertionEnv
+    folder = Path(folder)
+    meta_file = folder / "policy.json"
+    try:
+        meta = json.loads(meta_file.read_text())
+        if meta.get("task") != "insertion":
+            raise KeyError("task")
+    except FileNotFoundError:
+        raise InputError(f"{meta_file} does not exist: not a policy trained by "
+                         "'drakeloop insertion train'") from None
+    except (json.JSONDecodeError, KeyError, TypeError) as e:
+        raise InputError(f"{meta_file}: not an insertion policy's metadata "
+                         f"({e})") from None
+    spaces = InsertionEnv.Spaces()
+    policy = ActorCriticPolicy(*spaces, lambda _: 0.0, **PolicyKwargs())
+    state = ReadWeights(folder / POLICY_WEIGHTS)
+    try:
+        policy.load_state_dict(state)
+    except (RuntimeError, KeyError, TypeError) as e:
+        raise InputError(f"{folder / POLICY_WEIGHTS}: not this architecture's weights: "
+                         f"{str(e).splitlines()[0]}") from None
+    policy.eval()
+
+    def Act(observation):
+        with torch.no_grad():
+            action, _, _ = policy(torch.as_tensor(observation, dtype=torch.float32)[None],
+                                  deterministic=True)
+        return np.clip(action.numpy()[0], -1.0, 1.0)
+    return Act
+
+
+def _ExportOnnx(policy, path: Path):
+    """The deterministic actor (observation (batch, 12) float32 → the action mean
+    (batch, 3), before the clip to [−1, 1]) as ONNX."""
+    import torch
+    actor = torch.nn.Sequential(policy.features_extractor, policy.mlp_extractor.policy_net,
+                                policy.action_net).eval()
+    example = torch.zeros(1, policy.observation_space.shape[0])
+    torch.onnx.export(actor, (example,), str(path), input_names=["observation"],
+                      output_names=["action"], dynamo=True, external_data=False,
+                      verbose=False)
