@@ -138,10 +138,11 @@ def test_an_internal_error_keeps_its_traceback(monkeypatch, tmp_path):
 def test_every_verb_is_a_module_with_register_and_run():
     assert {v.__name__.rsplit(".", 1)[1] for v in dut.VERBS} == {
         "simulate", "gap", "gap_design", "demo", "actuator_net", "compare", "tune",
-        "crawler", "experiment", "dmp", "mbrl"}
+        "crawler", "experiment", "dmp", "mbrl", "insertion"}
     subcommands = dut.Parser()._subparsers._group_actions[0].choices
     assert set(subcommands) == {"simulate", "gap", "gap-design", "demo", "actuator-net",
-                                "compare", "tune", "crawler", "experiment", "dmp", "mbrl"}
+                                "compare", "tune", "crawler", "experiment", "dmp", "mbrl",
+                                "insertion"}
 
 
 def test_the_mbrl_verbs_offer_the_environments():
