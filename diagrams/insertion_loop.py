@@ -104,7 +104,8 @@ def FrameHole(meshcat, scenario: InsertionStation) -> None:
 class InsertionRun(NamedTuple):
     """One episode: `success` the peg reached `success_depth` below the
     fixture's top with the interaction force under `force_limit`, at `time` s
-    (None if not); `peak_force` N, the largest interaction force (norm);
+    (None if not); `peak_force` N, the largest interaction force (norm, at
+    every plant step);
     `depth` m, the tip's deepest below the top; `log` the tip position (m)
     and the interaction force's norm (N) every `log_period` s."""
 
@@ -138,7 +139,7 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     top = BelievedTop(scenario)[2]
     state_port = loop.GetOutputPort("state")
     force_port = loop.GetOutputPort("interaction_wrench")
-    failures, success = [], []
+    failures, success, peak = [], [], [0.0]
     diverged = DivergenceMonitor(loop, failures, scenario.controller_period)
 
     def Monitor(root_context):
@@ -146,10 +147,14 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
         status = diverged(loop_context)
         if failures:
             return status
+        force = np.linalg.norm(force_port.Eval(loop_context)[:3])
+        # before the controller's first tick its interaction wrench is the raw
+        # reading (the peg's weight): not an interaction
+        if root_context.get_time() >= scenario.controller_period:
+            peak[0] = max(peak[0], float(force))
         x = state_port.Eval(loop_context)
         tip = kinematics.ToolState(x[:n], x[n:]).p_WF
         if top - tip[2] >= scenario.success_depth:
-            force = np.linalg.norm(force_port.Eval(loop_context)[:3])
             if force <= scenario.force_limit:
                 success.append((root_context.get_time(), top - tip[2]))
                 return EventStatus.ReachedTermination(None, "the peg is in")
@@ -174,11 +179,8 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     t = state.sample_times()
     log = pd.DataFrame(dict(t=t, tip_x=tips[:, 0], tip_y=tips[:, 1],
                             tip_z=tips[:, 2], force=forces))
-    # before the controller's first tick its interaction wrench is the raw
-    # reading (the peg's weight): not an interaction
-    peak = float(forces[t >= scenario.controller_period].max())
     depth = float(top - tips[:, 2].min())
     if success:
         (time, depth_at_success), = success
-        return InsertionRun(True, time, peak, max(depth, depth_at_success), log)
-    return InsertionRun(False, None, peak, depth, log)
+        return InsertionRun(True, time, peak[0], max(depth, depth_at_success), log)
+    return InsertionRun(False, None, peak[0], depth, log)

@@ -146,7 +146,10 @@ def test_a_two_millimetre_offset_needs_the_search():
     assert not held.success and held.depth < 1e-3  # pressed on the top
     found = RunInsertion(_Nominal(**{"hole.offset_x": 0.002}))
     assert found.success and found.depth >= 0.02
-    assert found.peak_force < 100.0
+    # the peg's landing on the stiff fixture is the largest force (124 N here at
+    # every plant step; 134 N the largest of 50 randomised episodes); a loop
+    # that fought the fixture would reach the kN range
+    assert found.peak_force < 200.0
 
 
 def test_the_scenario_is_checked_naming_the_field():
