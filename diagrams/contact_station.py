@@ -182,6 +182,13 @@ def ValidateContactStation(scenario: ContactStation) -> None:
             f"world: unknown world '{scenario.world}'; known: {sorted(WORLDS)}")
     FindAsset(ROBOTS[scenario.robot].urdf)
     FindAsset(WORLDS[scenario.world].urdf)
+    CheckArmLoop(scenario)
+
+
+def CheckArmLoop(scenario) -> None:
+    """What every arm task's impedance loop needs of its scenario (this kind's,
+    the insertion's): the controller's period a whole number of plant steps, the
+    contact thresholds in order. Raises `ScenarioError` naming the field."""
     ratio = scenario.controller_period / scenario.time_step
     if abs(ratio - round(ratio)) > 1e-9:
         raise ScenarioError(

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_station import (
     ROBOTS,
+    CheckArmLoop,
     FilterParams,
     ImpedanceParams,
     PayloadParams,
@@ -97,11 +98,7 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
         raise ScenarioError(
             f"robot: unknown robot '{scenario.robot}'; known: {sorted(ROBOTS)}")
     FindAsset(ROBOTS[scenario.robot].urdf)
-    ratio = scenario.controller_period / scenario.time_step
-    if abs(ratio - round(ratio)) > 1e-9:
-        raise ScenarioError(
-            "controller_period must be a whole multiple of time_step, got "
-            f"{scenario.controller_period} and {scenario.time_step}")
+    CheckArmLoop(scenario)
     hole = scenario.hole
     if hole.depth >= hole.fixture_height:
         raise ScenarioError(
@@ -115,6 +112,3 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
         raise ScenarioError(
             "search.drop must be less than success_depth, got "
             f"{scenario.search.drop} and {scenario.success_depth}")
-    if scenario.impedance.contact_off_force > scenario.impedance.contact_on_force:
-        raise ScenarioError(
-            "impedance.contact_off_force must not exceed impedance.contact_on_force")

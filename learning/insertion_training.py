@@ -18,10 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import Checkpoints, LastWallTime
+from drakeloop.learning.crawler.checkpoints import LastWallTime
+from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     ReadWeights,
+    ResumeLatest,
     SaveAtomically,
     SaveCheckpoint,
 )
@@ -80,16 +82,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
                 policy_kwargs=PolicyKwargs(), **settings)
     log = out / "training.csv"
-    checkpoints = Checkpoints(out)
-    if checkpoints:
-        state = ReadWeights(checkpoints[-1])
-        model.policy.load_state_dict(state["policy"])
-        model.policy.optimizer.load_state_dict(state["optimizer"])
-        model.num_timesteps = int(state["num_timesteps"])
-        if log.exists():  # the rollouts past the checkpoint are run again
-            rows = log.read_text().strip().splitlines()
-            kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
-            log.write_text("\n".join([rows[0], *kept]) + "\n")
+    ResumeLatest(model, out)
 
     class Progress(BaseCallback):
         def _on_training_start(self):
@@ -137,7 +130,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"]),
         indent=2))
-    _ExportOnnx(model.policy, out / "policy.onnx")
+    ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))
     return model
 
@@ -198,14 +191,3 @@ def LoadPolicy(folder):
         return np.clip(action.numpy()[0], -1.0, 1.0)
     return Act
 
-
-def _ExportOnnx(policy, path: Path):
-    """The deterministic actor (observation (batch, 12) float32 → the action mean
-    (batch, 3), before the clip to [−1, 1]) as ONNX."""
-    import torch
-    actor = torch.nn.Sequential(policy.features_extractor, policy.mlp_extractor.policy_net,
-                                policy.action_net).eval()
-    example = torch.zeros(1, policy.observation_space.shape[0])
-    torch.onnx.export(actor, (example,), str(path), input_names=["observation"],
-                      output_names=["action"], dynamo=True, external_data=False,
-                      verbose=False)

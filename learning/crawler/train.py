@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import Checkpoints, LastWallTime
+from drakeloop.learning.crawler.checkpoints import LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.residual import MakeEnv
 from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     PolicyKwargs,
-    ReadWeights,
+    ResumeLatest,
     SaveAtomically,
     SaveCheckpoint,
 )
@@ -105,17 +105,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
         settings["learning_rate"] = LinearDecay(LEARNING_RATE)
     model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
                 policy_kwargs=PolicyKwargs(), **settings)
-    checkpoints = Checkpoints(out)
-    if checkpoints:
-        state = ReadWeights(checkpoints[-1])
-        model.policy.load_state_dict(state["policy"])
-        model.policy.optimizer.load_state_dict(state["optimizer"])
-        model.num_timesteps = int(state["num_timesteps"])
-        log = out / "training.csv"
-        if log.exists():
-            rows = log.read_text().strip().splitlines()
-            kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
-            log.write_text("\n".join([rows[0], *kept]) + "\n")
+    ResumeLatest(model, out)
 
     class Progress(BaseCallback):
         """Reports the step count, and appends one row per rollout to

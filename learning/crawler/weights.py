@@ -117,3 +117,22 @@ def SaveCheckpoint(model, path: Path):
     SaveAtomically(dict(policy=model.policy.state_dict(),
                         optimizer=model.policy.optimizer.state_dict(),
                         num_timesteps=int(model.num_timesteps)), path)
+
+
+def ResumeLatest(model, out: Path) -> None:
+    """Loads the latest weights checkpoint of the training folder `out` (if any)
+    into the SB3 `model` (its policy, optimizer and step count), and drops the
+    rows of `out/training.csv` past it (those rollouts are run again)."""
+    from drakeloop.learning.crawler.checkpoints import Checkpoints
+    checkpoints = Checkpoints(Path(out))
+    if not checkpoints:
+        return
+    state = ReadWeights(checkpoints[-1])
+    model.policy.load_state_dict(state["policy"])
+    model.policy.optimizer.load_state_dict(state["optimizer"])
+    model.num_timesteps = int(state["num_timesteps"])
+    log = Path(out) / "training.csv"
+    if log.exists():
+        rows = log.read_text().strip().splitlines()
+        kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
+        log.write_text("\n".join([rows[0], *kept]) + "\n")
