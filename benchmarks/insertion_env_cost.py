@@ -20,7 +20,8 @@ from pydrake.systems.analysis import Simulator
 from tick_profile import TickProfile
 
 from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
-from drakeloop.learning.insertion_env import CONTROL_PERIOD, InsertionEnv
+from drakeloop.learning.insertion_env import InsertionEnv
+from drakeloop.systems.controllers.insertion_observation import CONTROL_PERIOD
 
 STEPS = 40
 

@@ -11,13 +11,20 @@ or a motion of the caller's; `RunInsertion` runs an episode until the peg is in
 duration ends.
 """
 
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
-from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Gain,
+    LogVectorOutput,
+    MatrixGain,
+)
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_experiment import DivergenceMonitor
@@ -34,6 +41,13 @@ from drakeloop.diagrams.insertion_station import (
 )
 from drakeloop.diagrams.meshcat_view import FramePoints
 from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers.insertion_observation import (
+    CONTROL_PERIOD,
+    CORRECTION_INCREMENT,
+    CORRECTION_LIMIT,
+    InsertionObservation,
+)
+from drakeloop.systems.controllers.onnx_policy import OnnxPolicy
 from drakeloop.systems.controllers.spiral_search_insertion import (
     SpiralSearchInsertion,
 )
@@ -81,17 +95,62 @@ def ResidualInsertion(scenario: InsertionStation) -> Diagram:
 
 
 def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
-                      motion=None, residual=False) -> Diagram:
+                      motion=None, residual=False, policy=None) -> Diagram:
     """The impedance loop of `MakeImpedanceLoop` (its subsystems and exported
     outputs) in the insertion world, validated here. Its reference: `motion` (a
     system with `desired_pose` and `desired_velocity` outputs starting at the
     tool's start pose), or the nominal insertion, with the input port
-    `pose_correction` (`ResidualInsertion`) if `residual`."""
+    `pose_correction` (`ResidualInsertion`) if `residual`, or corrected by the
+    trained policy in the folder `policy` (its `policy.onnx`; `PolicyLoop`)."""
     ValidateInsertionStation(scenario)
+    if policy is not None:
+        return PolicyLoop(scenario, policy, meshcat=meshcat)
     if motion is None:
         motion = ResidualInsertion(scenario) if residual else NominalInsertion(scenario)
     return BuildImpedanceLoop(scenario, meshcat=meshcat, motion=motion,
                               world=_World(scenario), contact_model=CONTACT_MODEL)
+
+
+def PolicyLoop(scenario: InsertionStation, policy, *, meshcat=None) -> Diagram:
+    """The residual loop with its `pose_correction` from a trained policy
+    (`drakeloop insertion train`'s `policy.onnx` in the folder `policy`) run
+    by onnxruntime every `CONTROL_PERIOD`, as `learning.insertion_env` runs it
+    step by step: `InsertionObservation` → `OnnxPolicy` (the correction in
+    units of its limit, the running sum of the actions, within ±1) →
+    ×`CORRECTION_LIMIT` → `pose_correction`. The loop's outputs, and
+    `pose_correction` (m). One difference: the controller takes each new
+    correction one controller period after the policy computes it (Drake's
+    discrete updates at one instant all read the state before it), where the
+    environment applies it at once.
+
+    Raises:
+        FileNotFoundError: the folder has no `policy.onnx`.
+    """
+    builder = DiagramBuilder()
+    loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
+        scenario, meshcat=meshcat, residual=True))
+    robot = ROBOTS[scenario.robot]
+    observation = builder.AddNamedSystem("observation", InsertionObservation(
+        ArmKinematics(FindAsset(robot.urdf), robot.tool_frame), BelievedTop(scenario)))
+    for name in ("state", "interaction_wrench", "desired_pose"):
+        builder.Connect(loop.GetOutputPort(name), observation.GetInputPort(name))
+    network = builder.AddNamedSystem("policy", OnnxPolicy(
+        Path(policy) / "policy.onnx", CONTROL_PERIOD, increment=CORRECTION_INCREMENT))
+    bounds = builder.AddNamedSystem("correction_bounds", ConstantVectorSource(
+        np.repeat([-1.0, 1.0], 3)))
+    builder.Connect(observation.get_output_port(), network.GetInputPort("observation"))
+    builder.Connect(bounds.get_output_port(), network.GetInputPort("bounds"))
+    correction = builder.AddNamedSystem("correction", Gain(CORRECTION_LIMIT, 3))
+    builder.Connect(network.GetOutputPort("action"), correction.get_input_port())
+    builder.Connect(correction.get_output_port(), loop.GetInputPort("pose_correction"))
+    for i in range(loop.num_output_ports()):
+        port = loop.get_output_port(i)
+        builder.ExportOutput(port, port.get_name())
+    builder.ExportOutput(correction.get_output_port(), "pose_correction")
+    diagram = builder.Build()
+    diagram.set_name("insertion_policy_loop")
+    diagram.effect_values = loop.effect_values
+    return diagram
 
 
 def FrameHole(meshcat, scenario: InsertionStation) -> None:
@@ -107,7 +166,8 @@ class InsertionRun(NamedTuple):
     (None if not); `peak_force` N, the largest interaction force (norm, at
     every plant step);
     `depth` m, the tip's deepest below the top; `log` the tip position (m)
-    and the interaction force's norm (N) every `log_period` s."""
+    and the interaction force's norm (N) every `log_period` s (and a
+    policy's correction of the reference, m)."""
 
     success: bool
     time: float | None
@@ -117,8 +177,9 @@ class InsertionRun(NamedTuple):
 
 
 def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
-                 log_period=0.01) -> InsertionRun:
-    """Runs one episode of `MakeInsertionLoop` (stopping at success); with
+                 policy=None, log_period=0.01) -> InsertionRun:
+    """Runs one episode of `MakeInsertionLoop` (stopping at success), of the
+    nominal insertion, a `motion` or a trained `policy` (its folder); with
     `meshcat`, drawn and recorded there (the caller saves `StaticHtml()`).
 
     Raises:
@@ -126,9 +187,11 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     """
     builder = DiagramBuilder()
     loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
-        scenario, meshcat=meshcat, motion=motion))
+        scenario, meshcat=meshcat, motion=motion, policy=policy))
+    logged = ("state", "interaction_wrench") + (
+        ("pose_correction",) if policy is not None else ())
     sinks = {name: LogVectorOutput(loop.GetOutputPort(name), builder, log_period)
-             for name in ("state", "interaction_wrench")}
+             for name in logged}
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
@@ -179,6 +242,10 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     t = state.sample_times()
     log = pd.DataFrame(dict(t=t, tip_x=tips[:, 0], tip_y=tips[:, 1],
                             tip_z=tips[:, 2], force=forces))
+    if policy is not None:
+        correction = sinks["pose_correction"].FindLog(context).data()
+        for axis, row in zip("xyz", correction):
+            log[f"correction_{axis}"] = row
     depth = float(top - tips[:, 2].min())
     if success:
         (time, depth_at_success), = success

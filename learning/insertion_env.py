@@ -6,9 +6,10 @@ Every `CONTROL_PERIOD` (0.1 s, 10 Hz) the action a ∈ [−1, 1]³ moves the
 correction of the reference position (the thesis' actions are velocities:
 "the integral nature of the action") by a·`CORRECTION_SPEED`·period, the
 correction held within ±`CORRECTION_LIMIT` per axis. Observation (12,), each in
-about [−1, 1] (float32, clipped): the tip's and the reference's position about
+[−1, 1] (float32, clipped): the tip's and the reference's position about
 the believed hole's top (cm), the interaction force (per 20 N), the correction
-(per its limit).
+(per its limit); `systems.controllers.insertion_observation`, which the policy
+in a diagram shares.
 
 Reward, from the thesis' eq. 4.2–4.4 and Table 4.1 (its rotation-reference
 term has no counterpart: the policy does not turn the peg): −1 per step; −5 per
@@ -40,11 +41,14 @@ from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.arm_kinematics import ArmKinematics
+from drakeloop.systems.controllers.insertion_observation import (
+    CONTROL_PERIOD,
+    CORRECTION_LIMIT,
+    CORRECTION_SPEED,
+    Observe,
+)
 
 ENV_ID = "drakeloop/PegInsertion-v0"
-CONTROL_PERIOD = 0.1  # s
-CORRECTION_SPEED = 0.005  # m/s per unit action
-CORRECTION_LIMIT = 0.005  # m per axis
 XY_SCALE = 0.005  # m
 FAIL_RADIUS = 0.05  # m
 REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
@@ -106,10 +110,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         return tip, force, self._reference.Eval(context)[:3]
 
     def _Observation(self, tip, force, reference):
-        observation = np.concatenate([100 * (tip - self._top),
-                                      100 * (reference - self._top), force / 20.0,
-                                      self._correction / CORRECTION_LIMIT])
-        return np.clip(observation, -1.0, 1.0).astype(np.float32)
+        return Observe(tip, reference, force, self._correction, self._top)
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)

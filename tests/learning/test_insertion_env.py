@@ -6,13 +6,11 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from drakeloop.learning.insertion_env import (
+from drakeloop.learning.insertion_env import REWARD, InsertionEnv, RegisterEnvironment
+from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
     CORRECTION_LIMIT,
     CORRECTION_SPEED,
-    REWARD,
-    InsertionEnv,
-    RegisterEnvironment,
 )
 
 

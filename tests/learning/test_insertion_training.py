@@ -1,5 +1,6 @@
-"""PPO of the residual insertion policy: the files a run writes, its resume, and
-the exported ONNX actor against the policy it came from."""
+"""PPO of the residual insertion policy: the files a run writes, its resume, the
+exported ONNX actor against the policy it came from, and that actor run inside
+the insertion diagram against the environment run with the policy."""
 
 import json
 
@@ -7,24 +8,40 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from drakeloop.diagrams.hole_fixture import BelievedTop
+from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
 from drakeloop.errors import InputError
+from drakeloop.learning.insertion_env import InsertionEnv
 from drakeloop.learning.insertion_training import LoadPolicy, Train
+from drakeloop.systems.controllers.insertion_observation import (
+    CONTROL_PERIOD,
+    CORRECTION_LIMIT,
+)
 
 
-def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(tmp_path):
-    out = tmp_path / "run"
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """A run of 48 steps, what it wrote, and its resume to 96 (refused first
+    with other settings)."""
+    out = tmp_path_factory.mktemp("insertion") / "run"
     Train(out, 48, randomise=True, curriculum=True, rollout_steps=48,
           checkpoint_every=48)
-    first = pd.read_csv(out / "training.csv")
-    assert list(first.steps) == [48]
-    assert (out / "checkpoints" / "ppo_48_steps.pt").is_file()
-    assert json.loads((out / "status.json").read_text())["state"] == "complete"
-    # the curriculum's factor at iteration 1 of the slides' rule
-    assert json.loads((out / "curriculum.json").read_text())["iteration"] == 1
+    first = dict(
+        steps=list(pd.read_csv(out / "training.csv").steps),
+        checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
+        status=json.loads((out / "status.json").read_text())["state"],
+        curriculum=json.loads((out / "curriculum.json").read_text())["iteration"])
     with pytest.raises(InputError, match="other settings"):
         Train(out, 96, randomise=False, rollout_steps=48)
     model = Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
                   checkpoint_every=48)
+    return out, first, model
+
+
+def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
+    out, first, model = run
+    assert first == dict(steps=[48], checkpoint=True, status="complete",
+                         curriculum=1)  # the slides' rule at iteration 1
     assert model.num_timesteps == 96
     assert list(pd.read_csv(out / "training.csv").steps) == [48, 96]
     assert json.loads((out / "policy.json").read_text())["steps"] == 96
@@ -38,6 +55,58 @@ def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(tmp_path):
         (action,) = session.run(None, {"observation": observation[None]})
         np.testing.assert_allclose(act(observation), np.clip(action[0], -1, 1),
                                    atol=1e-5)
+
+
+def test_the_policy_system_steps_the_correction_as_the_trained_policy(run):
+    out = run[0]
+    act = LoadPolicy(out)
+    loop = MakeInsertionLoop(_Setup(), policy=out)
+    network = loop.GetSubsystemByName("policy")
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        observation = rng.uniform(-1, 1, 12).astype(np.float32)
+        correction = observation[9:].astype(float)  # r, in units of the limit
+        # the environment's step: the correction moves by the action's
+        # 0.5 mm per unit, within ±5 mm
+        expected = np.clip(correction * CORRECTION_LIMIT + act(observation) * 5e-4,
+                           -CORRECTION_LIMIT, CORRECTION_LIMIT)
+        r = network.Act(observation[:9], correction, np.repeat([-1.0, 1.0], 3))
+        np.testing.assert_allclose(r * CORRECTION_LIMIT, expected, atol=1e-9)
+
+
+def _Setup():
+    from drakeloop.diagrams.scenario import LoadScenario
+    return LoadScenario("insertion").setup
+
+
+def test_the_policy_in_the_diagram_inserts_as_in_the_environment(run):
+    out = run[0]
+    act = LoadPolicy(out)
+    setup = _Setup()
+    env = InsertionEnv(randomise={})
+    observation, _ = env.reset(seed=0)
+    corrections, tips, done = [], [], False
+    while not done:
+        observation, _, terminated, truncated, info = env.step(act(observation))
+        corrections.append(env._correction.copy())
+        tips.append(info["tip"])
+        done = terminated or truncated
+    episode = RunInsertion(setup, policy=out)
+    assert episode.success == info["success"]
+    log = episode.log
+    ends = CONTROL_PERIOD * np.arange(1, len(tips) + 1)  # of the environment's steps
+    ends = ends[ends <= log.t.iloc[-1] + 1e-9]
+    rows = log.iloc[np.searchsorted(log.t, ends - 1e-9)]
+    # the correction the diagram's policy held over each control period, and the
+    # tip at its end, as the environment's (the diagram's controller takes a
+    # correction one controller period, 2 ms, later)
+    np.testing.assert_allclose(rows[[f"correction_{a}" for a in "xyz"]].to_numpy(),
+                               np.array(corrections)[:len(ends)], atol=2e-5)
+    np.testing.assert_allclose(rows[[f"tip_{a}" for a in "xyz"]].to_numpy(),
+                               np.array(tips)[:len(ends)], atol=5e-5)
+    assert len(ends) >= len(tips) - 1
+    assert np.ptp(np.array(corrections)) > 1e-4  # the policy moved the reference
+    assert BelievedTop(setup)[2] - np.array(tips)[:, 2].min() > setup.success_depth / 2
 
 
 def test_a_folder_that_is_not_a_policy_is_refused(tmp_path):
