@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
+from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 from pydrake.systems.primitives import (
@@ -40,6 +41,7 @@ from drakeloop.diagrams.insertion_station import (
     ValidateInsertionStation,
 )
 from drakeloop.diagrams.meshcat_view import FramePoints
+from drakeloop.effects.base import ContextSetter
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
@@ -107,8 +109,31 @@ def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
         return PolicyLoop(scenario, policy, meshcat=meshcat)
     if motion is None:
         motion = ResidualInsertion(scenario) if residual else NominalInsertion(scenario)
-    return BuildImpedanceLoop(scenario, meshcat=meshcat, motion=motion,
+    loop = BuildImpedanceLoop(scenario, meshcat=meshcat, motion=motion,
                               world=_World(scenario), contact_model=CONTACT_MODEL)
+    loop.effect_values.append(_PegInertia(loop, scenario))
+    return loop
+
+
+def _PegInertia(loop: Diagram, scenario: InsertionStation):
+    """The (handle, values) pair of `ApplyEffects` that gives the peg body its
+    true inertia (`PegParams`) in the plant's Context; the URDF's, as the
+    controller's model, stays the plant's default."""
+    plant = loop.GetSubsystemByName("plant")
+    robot = ROBOTS[scenario.robot]
+    peg = plant.GetBodyByName(robot.tool_body)
+    M_default = peg.default_spatial_inertia()
+    p_BoBcm = M_default.get_com()
+    I_Bcm = M_default.Shift(p_BoBcm).CalcRotationalInertia()
+    p = scenario.peg
+    M_true = SpatialInertia.MakeFromCentralInertia(
+        p.mass_scale * M_default.get_mass(),
+        p_BoBcm + [p.com_offset_x, p.com_offset_y, p.com_offset_z],
+        I_Bcm * p.mass_scale)
+
+    def Set(context, _):
+        peg.SetSpatialInertiaInBodyFrame(context, M_true)
+    return ContextSetter(plant, Set), {}
 
 
 def PolicyLoop(scenario: InsertionStation, policy, *, meshcat=None) -> Diagram:

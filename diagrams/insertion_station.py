@@ -52,6 +52,19 @@ class FixtureContact:
 
 
 @dataclass(frozen=True)
+class PegParams:
+    """The peg's true mass and centre of mass against its URDF's (which the
+    controller's gravity compensation keeps): the mass scaled, the centre moved
+    in the peg body's frame, the central inertia scaled with the mass; what
+    `randomise` draws (the actuator-net slides' ±15 % and ±2 cm)."""
+
+    mass_scale: float = Field(1.0, positive=True)
+    com_offset_x: float = Field(0.0, unit="m")
+    com_offset_y: float = Field(0.0, unit="m")
+    com_offset_z: float = Field(0.0, unit="m")
+
+
+@dataclass(frozen=True)
 class SearchParams:
     """The nominal insertion: move down, press, search on an Archimedean spiral
     about the believed hole until the peg drops in, then push in."""
@@ -73,6 +86,7 @@ class InsertionStation:
     robot: str = "arm6_peg"
     hole: HoleParams = field(default_factory=HoleParams)
     fixture: FixtureContact = field(default_factory=FixtureContact)
+    peg: PegParams = field(default_factory=PegParams)
     search: SearchParams = field(default_factory=SearchParams)
     fused_controller: bool = True
     impedance: ImpedanceParams = field(default_factory=lambda: ImpedanceParams(

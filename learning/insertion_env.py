@@ -23,7 +23,8 @@ depth, force under `force_limit`); failure: the tip `FAIL_RADIUS` from the goal
 (terminated) or the scenario's duration (truncated, with the −500).
 
 Domain randomisation: the scenario's `randomise` (insertion.yaml: the hole
-±2 mm, the fixture's stiffness ±30 %, its friction) drawn at each reset, the
+±2 mm, the fixture's stiffness ±30 %, its friction, the peg's mass ±15 % and
+centre of mass ±2 cm) drawn at each reset, the
 loop rebuilt (0.3 s); `info["randomised"]` holds the values. A step's info:
 `success`, the tip's position `tip` (m), the interaction force's norm `force`
 and the episode's largest so far `peak_force` (N, at every plant step), `time`.
@@ -37,6 +38,7 @@ from pydrake.systems.framework import EventStatus
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_station import ROBOTS
 from drakeloop.diagrams.hole_fixture import BelievedTop
+from drakeloop.diagrams.impedance_loop import ApplyEffects
 from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.randomised_episodes import RandomisedEpisodes
@@ -116,6 +118,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         super().reset(seed=seed)
         randomised = self._DrawEpisode(options or {})
         context = self._loop.CreateDefaultContext()
+        ApplyEffects(self._loop, context)
         self._correction = np.zeros(3)
         self._correction_port.FixValue(context, self._correction)
         self._simulator.reset_context(context)

@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.hole_fixture import AddHoleFixture
-from drakeloop.diagrams.insertion_loop import RunInsertion
+from drakeloop.diagrams.impedance_loop import ApplyEffects
+from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
 from drakeloop.diagrams.insertion_station import (
     PEG_RADIUS,
     HoleParams,
@@ -150,6 +152,27 @@ def test_a_two_millimetre_offset_needs_the_search():
     # every plant step; 134 N the largest of 50 randomised episodes); a loop
     # that fought the fixture would reach the kN range
     assert found.peak_force < 200.0
+
+
+def test_the_peg_weighs_its_true_mass_on_the_sensor_and_the_controller_keeps_the_urdfs():
+    # the URDF's peg: 0.25 kg, its centre of mass on the tool axis
+    g, mass = 9.81, 0.25
+    heavier = WithOverrides(InsertionStation(), {"peg.mass_scale": 1.15,
+                                                 "peg.com_offset_x": 0.02})
+    loop = MakeInsertionLoop(heavier)
+    simulator = Simulator(loop)
+    ApplyEffects(loop, simulator.get_mutable_context())
+    simulator.AdvanceTo(0.3)  # at rest above the hole
+    context = simulator.get_context()
+    wrench = loop.GetOutputPort("wrench").Eval(context)
+    np.testing.assert_allclose(np.linalg.norm(wrench[:3]), 1.15 * mass * g, rtol=1e-3)
+    # its moment about the sensor: the weight at 2 cm off the axis
+    np.testing.assert_allclose(np.linalg.norm(wrench[3:]), 1.15 * mass * g * 0.02,
+                               rtol=1e-3)
+    # the controller removes the URDF's weight: the extra 15 % is left over
+    interaction = loop.GetOutputPort("interaction_wrench").Eval(context)
+    np.testing.assert_allclose(np.linalg.norm(interaction[:3]), 0.15 * mass * g,
+                               rtol=0.05)
 
 
 def test_the_scenario_is_checked_naming_the_field():
