@@ -9,6 +9,7 @@ from drakeloop.cli._common import (
     PositiveInt,
     ProgressBar,
 )
+from drakeloop.errors import InputError, ScenarioError
 
 
 def Register(verbs):
@@ -35,6 +36,10 @@ def Register(verbs):
     parser.add_argument("--duration", type=PositiveFloat, help="s per run (default 15)")
     parser.add_argument("--recheck", type=PositiveInt, default=5,
                         help="fresh seeds to re-check the best point on")
+    parser.add_argument("--randomise", metavar="SCENARIO",
+                        help="tune the expected cost over draws of this scenario's "
+                             "`randomise` entries (a name, e.g. contact_1d_randomised, "
+                             "or a YAML file), one draw per repeat")
     parser.add_argument("--resume", action="store_true",
                         help="continue the run stored in --out")
     AddOutput(parser, resume=True)
@@ -49,6 +54,23 @@ def Run(args) -> int:
                              acquisition=args.acquisition, beta=args.beta,
                              seed=args.seed)
     settings.Check()
+    randomise = None
+    if args.randomise is not None:
+        from drakeloop.diagrams.scenario import (
+            LoadScenario,
+            Scenario,
+            ScenarioPath,
+            ValidateScenario,
+        )
+        from drakeloop.optimisation.contact_tuning import TuningScenario
+        randomise = LoadScenario(args.randomise).randomise
+        where = f"--randomise {ScenarioPath(args.randomise)}"
+        if not randomise:
+            raise InputError(f"{where}: the scenario has no randomise entries")
+        try:  # its entries must name the tuning scenario's fields
+            ValidateScenario(Scenario(TuningScenario(args.duration), randomise))
+        except ScenarioError as e:
+            raise ScenarioError(f"{where}: {e}") from None
     CheckOutput(args.out, force=args.resume, resumable=True)
     with ProgressBar(total=args.budget, desc="tuning", unit="eval") as bar:
         def Progress(record):
@@ -59,12 +81,13 @@ def Run(args) -> int:
             args.out, controller=args.controller, settings=settings,
             backend=args.backend, workers=args.workers, address=args.address,
             duration=args.duration, resume=args.resume, recheck=args.recheck,
-            progress=Progress)
+            randomise=randomise, progress=Progress)
     best, check, default = (summary["best"], summary["recheck"],
                             summary["default_gains"])
     print(f"best: mean cost {best['mean_cost']:.1f} (evaluations "
           f"{summary['evaluations']}, failed {summary['failed']})")
-    print(f"re-check over {check['runs']} fresh seeds: {check['mean']:.1f} ± "
+    fresh = "fresh seeds and scenario draws" if randomise else "fresh seeds"
+    print(f"re-check over {check['runs']} {fresh}: {check['mean']:.1f} ± "
           f"{check['std']:.1f}; default gains on the same seeds: "
           f"{default['mean']:.1f} ± {default['std']:.1f}")
     print(f"outputs: {args.out.resolve()}")

@@ -6,7 +6,10 @@ successful evaluations (inputs in [0, 1]ᵈ, outputs standardised; every repeat 
 its own observation at the same point, so the GP learns the noise, section 3.4.1)
 and proposes `batch` points by the acquisition: UCB with a settable β (eq. 3.5;
 qUCB for batches) or qLogNoisyExpectedImprovement. Each point is evaluated
-`repeats` times with different seeds.
+`repeats` times with different seeds; with `draws` (a randomised scenario's),
+repeat r of every point also runs at draw r, so that all points are compared
+on the same scenarios (common random numbers) and a point's mean is its
+expected cost over them.
 
 Failed evaluations (diverged, simulator error) are stored with their reason and
 kept out of the GP's regression; they steer the search away by a stated penalty
@@ -71,15 +74,20 @@ class Tuner:
             as each finishes; a result is {status, cost, metrics, reason}.
         task_fn: the picklable function the executor runs on each task.
         store: where everything goes.
+        draws: None, or one scenario draw ({field path: value}) per repeat,
+            given to repeat r's task as `draw` and stored with its trial.
     """
 
     def __init__(self, space: ReducedSpace, settings: TunerSettings, executor,
                  task_fn: Callable[[dict], dict], store: TrialStore,
-                 progress: Callable[[dict], None] | None = None):
+                 progress: Callable[[dict], None] | None = None, draws=None):
         settings.Check()
+        if draws is not None and len(draws) != settings.repeats:
+            raise InputError(f"{len(draws)} scenario draws for {settings.repeats} "
+                             "repeats: give one per repeat")
         self.space, self.settings = space, settings
         self._executor, self._task_fn, self.store = executor, task_fn, store
-        self._progress = progress
+        self._progress, self._draws = progress, draws
 
     def Run(self):
         """Proposes and evaluates until the budget is spent (or resumes)."""
@@ -116,12 +124,14 @@ class Tuner:
                                   unit=u.tolist(), theta=theta.tolist(),
                                   gains=self.space.Gains(theta),
                                   seed=EvaluationSeed(s.seed, round_, i, r)))
+                if self._draws is not None:
+                    tasks[-1]["draw"] = self._draws[r]
 
         def OnResult(index, result):
             task = tasks[index]
             record = dict(kind="trial", **{k: task[k] for k in (
-                "round", "candidate", "repeat", "unit", "theta", "gains", "seed")},
-                **result, timestamp=time.time())
+                "round", "candidate", "repeat", "unit", "theta", "gains", "seed",
+                "draw") if k in task}, **result, timestamp=time.time())
             self.store.Append(record)
             if self._progress is not None:
                 self._progress(record)

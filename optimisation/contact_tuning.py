@@ -2,12 +2,14 @@
 
 Each worker process builds the experiment's diagram once (`ContactExperiment`,
 DESIGN.md rule 2) and every trial only changes gains and the noise seed in its
-Context. The tuning scenario is the contact experiment with a noisy force sensor
+Context; a trial at a draw of a randomised scenario (`task["draw"]`) runs that
+draw's experiment, built the first time the worker meets the draw and kept. The tuning scenario is the contact experiment with a noisy force sensor
 (`SENSOR_NOISE`) read through the One Euro filter, so that repeats of a point
 differ as runs on a robot do and the GP has noise to learn.
 """
 
 import copy
+import json
 import math
 import time
 
@@ -17,7 +19,7 @@ from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import SimulationDiverged
 
 SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
-_EXPERIMENT = {}  # "current": this process's ContactExperiment (Configure)
+_EXPERIMENT = {}  # "current": this process's ContactExperiment (Configure); draws'
 
 
 def TuningScenario(duration: float | None = None) -> ContactStation:
@@ -31,18 +33,31 @@ def Configure(scenario: ContactStation, controller: str):
     """Builds the experiment that `EvaluateContactTask` runs in this process (an
     executor's initializer: each worker builds its diagram once, before its first
     trial, and keeps it)."""
+    _EXPERIMENT.clear()
     _EXPERIMENT["current"] = ContactExperiment(copy.deepcopy(scenario), controller)
+
+
+def _Experiment(draw: dict | None) -> ContactExperiment:
+    base = _EXPERIMENT["current"]
+    if not draw:
+        return base
+    key = json.dumps(sorted(draw.items()))
+    if key not in _EXPERIMENT:
+        _EXPERIMENT[key] = ContactExperiment(WithOverrides(base.scenario, draw),
+                                             base.controller)
+    return _EXPERIMENT[key]
 
 
 def EvaluateContactTask(task: dict) -> dict:
     """{status, cost, metrics, reason, duration} of one run with task["gains"]
-    and task["seed"]; a diverged or failed simulation is status "failed" with
-    its reason, never a cost."""
+    and task["seed"] (at task["draw"], {field path: value}, if given); a
+    diverged or failed simulation is status "failed" with its reason, never a
+    cost."""
     if "current" not in _EXPERIMENT:
         raise RuntimeError("Configure(scenario, controller) first")
     start = time.perf_counter()
     try:
-        run = _EXPERIMENT["current"].Run(task["gains"], seed=task["seed"])
+        run = _Experiment(task.get("draw")).Run(task["gains"], seed=task["seed"])
     except (SimulationDiverged, RuntimeError) as e:
         return dict(status="failed", cost=None, metrics=None, reason=str(e),
                     duration=time.perf_counter() - start)

@@ -9,8 +9,15 @@ happen), `run.json` (the settings; a resumed run must match them), `best.yaml`
 the same seeds), `best_so_far.png`, `best_forces.png` (the force traces of the
 successive best-so-far points, as figure 3.5 of the thesis) and `table.md`
 (iteration, cost and the five metrics of those points, as table 3.2).
+
+With `randomise` (a scenario's `randomise` entries, applied to the tuning
+scenario), the cost tuned is the expected cost over the randomised scenarios:
+`repeats` draws are made once for the run (seeded), repeat r of every point runs
+at draw r, and the re-check runs the best and the default gains at `recheck`
+fresh draws.
 """
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Callable
@@ -18,6 +25,7 @@ from typing import Callable
 import numpy as np
 import yaml
 
+from drakeloop.diagrams.scenario import DrawSetup, Scenario, ValidateScenario
 from drakeloop.errors import InputError
 from drakeloop.optimisation.bayes_tuner import (
     BestPoint,
@@ -38,6 +46,7 @@ from drakeloop.optimisation.trial_store import TrialStore
 from drakeloop.run_status import MarkRun
 
 RECHECK_STREAM = 2 ** 31 - 1  # the "round" of the re-check's seeds
+DRAW_STREAM = 2 ** 31 - 2  # of the scenario draws
 METRICS = ("peak_force", "settling_time", "contact_loss_time", "transient_quality",
            "settling_quality")
 
@@ -57,9 +66,10 @@ def _CheckRun(out: Path, run: dict, resume: bool):
 
 def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
                 backend="local", workers=1, address=None, duration=None,
-                resume=False, recheck=5,
+                resume=False, recheck=5, randomise=None,
                 progress: Callable[[dict], None] | None = None) -> dict:
-    """Runs (or resumes) the tuning and writes its outputs; returns the summary."""
+    """Runs (or resumes) the tuning and writes its outputs; returns the summary.
+    `randomise`: {field path: distribution} of the tuning scenario, or None."""
     out = Path(out)
     if controller not in SPACES:
         raise InputError(f"--controller '{controller}': use one of {sorted(SPACES)}")
@@ -69,20 +79,29 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     if backend not in BACKENDS:
         raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
     scenario = TuningScenario(duration)
+    draws = recheck_draws = None
+    if randomise:
+        if settings.repeats < 2:
+            raise InputError("--randomise needs --repeats >= 2: each point's expected "
+                             "cost is its mean over that many scenario draws")
+        draws, recheck_draws = _Draws(scenario, randomise, settings.seed,
+                                      (settings.repeats, recheck))
     space = SPACES[controller]()
     store = TrialStore(out, resume=resume)
     _CheckRun(out, dict(controller=controller, duration=scenario.duration,
-                        backend=backend, **vars(settings)), resume)
+                        backend=backend, **vars(settings),
+                        randomise=_AsJson(randomise), draws=draws), resume)
     MarkRun(out, "partial", evaluations=len(store.Trials()), budget=settings.budget)
     executor = MakeBackendExecutor(backend, workers, address=address,
                                    initializer=Configure, initargs=(scenario, controller))
     try:
-        Tuner(space, settings, executor, EvaluateContactTask, store, progress).Run()
+        Tuner(space, settings, executor, EvaluateContactTask, store, progress,
+              draws=draws).Run()
         best = BestPoint(store.Trials(), settings.repeats)
         if best is None:
             raise RuntimeError(f"{store.path}: no point had all its repeats succeed")
         summary = _Summarise(out, store, best, space, settings, scenario, controller,
-                             executor, recheck)
+                             executor, recheck, recheck_draws)
         MarkRun(out, "complete", evaluations=summary["evaluations"],
                 budget=settings.budget)
     finally:
@@ -90,15 +109,32 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     return summary
 
 
+def _Draws(scenario, randomise: dict, seed: int, counts) -> list[list[dict]]:
+    """Lists of `counts` draws ({path: value}) of the randomised scenario, seeded
+    by `seed`, each validated (an entry or a draw the setup refuses is named)."""
+    nominal = ValidateScenario(Scenario(scenario, dict(randomise)))
+    rng = np.random.default_rng([seed, DRAW_STREAM])
+    return [[DrawSetup(nominal, rng)[1] for _ in range(n)] for n in counts]
+
+
+def _AsJson(randomise) -> dict | None:
+    if not randomise:
+        return None
+    return {path: dict(distribution=type(d).__name__, **dataclasses.asdict(d))
+            for path, d in sorted(randomise.items())}
+
+
 def _Summarise(out, store, best, space, settings, scenario, controller, executor,
-               recheck):
+               recheck, recheck_draws=None):
     round_, candidate, mean, group = best
     gains = group[0]["gains"]
     (out / "best.yaml").write_text(yaml.safe_dump(
         GainsAsParams(gains, controller), sort_keys=False, default_flow_style=None))
     default = DefaultGains(scenario, controller)
-    # fresh seeds: a stream no round uses; the same for the best and the defaults
+    # fresh seeds (and draws): a stream no round uses; the same for the best and
+    # the defaults
     tasks = [dict(gains=g, seed=EvaluationSeed(settings.seed, RECHECK_STREAM, 0, r))
+             | ({} if recheck_draws is None else dict(draw=recheck_draws[r]))
              for g in (gains, default) for r in range(recheck)]
     results = executor.map(EvaluateContactTask, tasks)
 
@@ -114,11 +150,13 @@ def _Summarise(out, store, best, space, settings, scenario, controller, executor
         failed=sum(t["status"] != "ok" for t in trials),
         best=dict(round=round_, candidate=candidate, mean_cost=mean,
                   theta=dict(zip(space.names, group[0]["theta"])), gains=gains),
-        recheck=Stats(results[:recheck]), default_gains=Stats(results[recheck:]))
+        recheck=Stats(results[:recheck]), default_gains=Stats(results[recheck:]),
+        recheck_draws=recheck_draws)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     history = BestSoFar(trials, settings.repeats)
     forces = executor.map(EvaluateContactTask, [
-        dict(gains=h["gains"], seed=h["seed"], keep_force=True) for h in history])
+        dict(gains=h["gains"], seed=h["seed"], keep_force=True)
+        | ({"draw": h["draw"]} if h["draw"] else {}) for h in history])
     _PlotBestSoFar(out / "best_so_far.png", trials, history,
                    summary["default_gains"]["mean"])
     _PlotForces(out / "best_forces.png", history, forces)
@@ -142,7 +180,8 @@ def BestSoFar(trials: list[dict], repeats: int) -> list[dict]:
             metrics = {m: float(np.mean([g["metrics"][m] for g in group]))
                        for m in METRICS}
             history.append(dict(iteration=count, cost=mean, metrics=metrics,
-                                gains=group[0]["gains"], seed=group[0]["seed"]))
+                                gains=group[0]["gains"], seed=group[0]["seed"],
+                                draw=group[0].get("draw")))
     return history
 
 

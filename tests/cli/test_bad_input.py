@@ -356,6 +356,12 @@ CASES = [
      "duration must be > 0"),
     # tune
     (["tune", "contact-1d", "--beta", "nan"], "beta must be a finite number > 0"),
+    (["tune", "contact-1d", "--randomise", "contact_1d"],
+     "contact_1d.yaml: the scenario has no randomise entries"),
+    (["tune", "contact-1d", "--randomise", "insertion"],
+     "insertion.yaml: randomise.hole.offset_x: ContactStation has no field 'hole'"),
+    (["tune", "contact-1d", "--randomise", "contact_1d_randomised"],
+     "--randomise needs --repeats >= 2"),
     (["tune", "contact-1d", "--budget", "0"], "argument --budget: must be >= 1"),
     (["tune", "contact-1d", "--recheck", "0"], "argument --recheck: must be >= 1"),
     (["tune", "contact-1d", "--duration", "-1"], "argument --duration"),
