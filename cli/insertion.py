@@ -1,13 +1,14 @@
 """`drakeloop insertion train|eval`: a residual policy for the peg-in-hole
 insertion trained with PPO (`learning.insertion_training`), and episodes of the
-nominal insertion or of a trained policy on it (`learning.insertion_env`) with
-the scenario's randomisation drawn for each: their success rate, insertion
-time and peak force in episodes.csv (kept as it goes), summary.json,
-episodes.png and Meshcat recordings of the first success and the first
-failure."""
+nominal insertion or of a trained policy on it (`learning.insertion_eval`, in
+worker processes or on Ray with `--workers`, `--backend`) with the scenario's
+randomisation drawn for each: their success rate, insertion time and peak force
+in episodes.csv (kept as it goes), summary.json, episodes.png and Meshcat
+recordings of the first success and the first failure."""
 
 from drakeloop.cli import _scenario_options
 from drakeloop.cli._common import (
+    AddBackend,
     AddOutput,
     CheckOutput,
     NonNegativeInt,
@@ -59,6 +60,9 @@ def Register(verbs):
                           help="the fixture's friction, instead of the drawn one")
     evaluate.add_argument("--no-randomise", action="store_true",
                           help="every episode at the scenario's own values")
+    evaluate.add_argument("--workers", type=PositiveInt, default=1,
+                          help="episodes run at once (local processes or Ray CPUs)")
+    AddBackend(evaluate)
     evaluate.add_argument("--no-recordings", action="store_true",
                           help="skip the Meshcat recordings (success.html and "
                                "failure.html: the first of each, run again)")
@@ -88,6 +92,12 @@ def _Evaluate(args) -> int:
     from drakeloop.diagrams.insertion_station import InsertionStation
     from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
     from drakeloop.errors import InputError
+    from drakeloop.learning.insertion_eval import (
+        ConfigureWorker,
+        EvaluateEpisode,
+        PolicyFunction,
+    )
+    from drakeloop.optimisation.executor import MakeBackendExecutor
     from drakeloop.run_status import MarkRun
     scenario = _scenario_options.Load(args)
     if not isinstance(scenario.setup, InsertionStation):
@@ -95,7 +105,7 @@ def _Evaluate(args) -> int:
     if args.friction is not None and not 0.0 <= args.friction < float("inf"):
         raise InputError(f"--friction must be a finite number >= 0, got {args.friction}")
     CheckOutput(args.out, force=args.force)
-    act = _Policy(args.policy)
+    act = PolicyFunction(args.policy)  # a folder that is no policy is refused here
     setups = []  # every draw checked before the first episode runs
     for episode in range(args.episodes):
         setup, drawn = (scenario.setup, {}) if args.no_randomise else DrawSetup(
@@ -108,15 +118,24 @@ def _Evaluate(args) -> int:
         setups.append((setup, {**drawn, **overrides}))
     args.out.mkdir(parents=True, exist_ok=True)
     MarkRun(args.out, "partial", episodes=0)
-    rows, paths = [], []
+    finished = {}  # episode → (its row, its log)
+    executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
+                                   initializer=ConfigureWorker, initargs=(args.policy,))
     with ProgressBar(total=args.episodes, desc="insertion eval", unit="episode") as bar:
-        for episode, (setup, values) in enumerate(setups):
-            row, log = _Episode(setup, act)
-            rows.append(dict(episode=episode, **row, **values))
-            paths.append((setup, row, log))
-            pd.DataFrame(rows).to_csv(args.out / "episodes.csv", index=False)
-            MarkRun(args.out, "partial", episodes=episode + 1)
+        def Finished(episode, result):
+            row, log = result
+            finished[episode] = (dict(episode=episode, **row, **setups[episode][1]), log)
+            pd.DataFrame([finished[e][0] for e in sorted(finished)]).to_csv(
+                args.out / "episodes.csv", index=False)
+            MarkRun(args.out, "partial", episodes=len(finished))
             bar.update(1)
+        try:
+            executor.map(EvaluateEpisode, [setup for setup, _ in setups],
+                         on_result=Finished)
+        finally:
+            executor.close()
+    rows = [finished[e][0] for e in range(args.episodes)]
+    paths = [(setups[e][0], rows[e], finished[e][1]) for e in range(args.episodes)]
     table = pd.DataFrame(rows)
     succeeded = table[table.success]
     summary = dict(
@@ -139,59 +158,19 @@ def _Evaluate(args) -> int:
     return 0
 
 
-def _Policy(policy: str):
-    """observation → action: zeros for 'nominal', else the trained folder's."""
-    import numpy as np
-    if policy == "nominal":
-        return lambda observation: np.zeros(3, np.float32)
-    from drakeloop.learning.insertion_training import LoadPolicy
-    return LoadPolicy(policy)
-
-
-def _Episode(setup, act, meshcat=None):
-    """One episode of `setup` (its draws made) in the insertion environment under
-    `act`: (its row: success, time s, peak force N, depth m, return; the tip and
-    the force every 0.1 s), recorded in `meshcat` if given."""
-    import numpy as np
-    import pandas as pd
-
-    from drakeloop.diagrams.hole_fixture import BelievedTop
-    from drakeloop.diagrams.insertion_loop import FrameHole
-    from drakeloop.learning.insertion_env import InsertionEnv
-    env = InsertionEnv(setup=setup, randomise={}, meshcat=meshcat)
-    observation, _ = env.reset(seed=0)
-    if meshcat is not None:
-        FrameHole(meshcat, setup)
-        meshcat.StartRecording(set_visualizations_while_recording=False)
-    samples, total = [], 0.0
-    while True:
-        observation, reward, terminated, truncated, info = env.step(act(observation))
-        total += reward
-        samples.append((info["time"], *info["tip"], info["force"]))
-        if terminated or truncated:
-            break
-    if meshcat is not None:
-        meshcat.StopRecording()
-        meshcat.PublishRecording()
-    log = pd.DataFrame(samples, columns=["t", "tip_x", "tip_y", "tip_z", "force"])
-    row = dict(success=bool(info["success"]),
-               time=info["time"] if info["success"] else np.nan,
-               peak_force=info["peak_force"],
-               depth=float(BelievedTop(setup)[2] - log.tip_z.min()), reward=total)
-    return row, log
-
-
 def _Record(paths, act, out):
     """success.html and failure.html: the first episode of each, run again with
     Meshcat (self-contained recordings; a browser opens them)."""
     from pydrake.geometry import Meshcat, MeshcatParams
+
+    from drakeloop.learning.insertion_eval import RunEpisode
     for name, wanted in (("success", True), ("failure", False)):
         setup = next((setup for setup, row, _ in paths if row["success"] == wanted),
                      None)
         if setup is None:
             continue
         meshcat = Meshcat(MeshcatParams(host="localhost"))
-        _Episode(setup, act, meshcat)
+        RunEpisode(setup, act, meshcat)
         (out / f"{name}.html").write_text(meshcat.StaticHtml())
 
 

@@ -28,3 +28,21 @@ def test_eval_writes_the_episodes_their_summary_and_a_plot(tmp_path, capsys):
     assert "meshcat" in (out / "success.html").read_text()[:100_000].lower()
     assert not (out / "failure.html").exists()
     assert "1 of 1 episodes in (100 %)" in capsys.readouterr().out
+
+
+def test_episodes_on_two_workers_are_the_episodes_run_here(tmp_path):
+    import numpy as np
+
+    from drakeloop.diagrams.scenario import DrawSetup, LoadScenario
+    from drakeloop.learning.insertion_eval import PolicyFunction, RunEpisode
+    out = tmp_path / "eval"
+    assert main(["insertion", "eval", "--episodes", "2", "--workers", "2", "--seed", "5",
+                 "--no-recordings", "--out", str(out)]) == 0
+    table = pd.read_csv(out / "episodes.csv")
+    assert list(table.episode) == [0, 1]
+    # episode 1 draws with seed 5 + 1 (and a scale-1 stiffness)
+    setup, drawn = DrawSetup(LoadScenario("insertion"), np.random.default_rng(6))
+    assert table.loc[1, "hole.offset_x"] == drawn["hole.offset_x"]
+    row, _ = RunEpisode(setup, PolicyFunction("nominal"))
+    for name in ("success", "peak_force", "depth", "reward"):
+        assert table.loc[1, name] == row[name], name
