@@ -220,7 +220,7 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    ApplyEffects(loop, loop.GetMyContextFromRoot(context))
+    ApplyEffects(loop, context)
     robot = ROBOTS[scenario.robot]
     kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
     n = kinematics.n
