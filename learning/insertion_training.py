@@ -6,7 +6,10 @@ JSON and as ONNX (the crawler's files: `learning.crawler.weights`,
 read).
 
 Settings (ours; the thesis used PPO with its own): an actor-critic MLP of
-[64, 64] tanh units, exploration std e^−1 (a third of the ±1 action), 256
+[64, 64] tanh units, exploration std e^−2 (0.14 of the ±1 action: the
+correction is the running sum of the actions, and at e^−1 its random walk
+drifted the reference ≈1.3 mm in an episode's 50 steps, more than twice the
+clearance, so the early policy spoiled the nominal insertion it corrects), 256
 steps per worker per update, 10 epochs, γ 0.99 (an episode is 40–120 steps:
 the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4.
 """
@@ -39,7 +42,7 @@ ROWS = "steps,wall_s,mean_reward,episodes,successes"
 
 def PolicyKwargs() -> dict:
     import torch
-    return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-1.0)
+    return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-2.0)
 
 
 def _MakeEnv(randomise: bool):
