@@ -8,8 +8,9 @@ read).
 Settings (ours; the thesis used PPO with its own): an actor-critic MLP of
 [64, 64] tanh units, exploration std e^−2 (0.14 of the ±1 action: the
 correction is the running sum of the actions, and at e^−1 its random walk
-drifted the reference ≈1.3 mm in an episode's 50 steps, more than twice the
-clearance, so the early policy spoiled the nominal insertion it corrects), 256
+moves the reference by about 0.37 · 0.5 mm · √50 ≈ 1.3 mm in an episode's 50
+steps, more than twice the clearance: the early policy would spoil the nominal
+insertion it corrects), 256
 steps per worker per update, 10 epochs, γ 0.99 (an episode is 40–120 steps:
 the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4.
 """
