@@ -22,14 +22,15 @@ from drakeloop.cli import (
     experiment,
     gap,
     gap_design,
+    gap_twist,
     insertion,
     mbrl,
     simulate,
     tune,
 )
 
-VERBS = (simulate, gap, gap_design, demo, actuator_net, compare, tune, crawler, experiment,
-         dmp, mbrl, insertion)
+VERBS = (simulate, gap, gap_design, gap_twist, demo, actuator_net, compare, tune, crawler,
+         experiment, dmp, mbrl, insertion)
 
 
 def Parser() -> argparse.ArgumentParser:
@@ -45,8 +46,8 @@ def Parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:2] == ["gap", "design"]:  # the design step of the gap verb
-        argv = ["gap-design", *argv[2:]]
+    if argv[:2] in (["gap", "design"], ["gap", "twist"]):  # the gap verb's steps
+        argv = [f"gap-{argv[1]}", *argv[2:]]
     args = Parser().parse_args(argv)
     import matplotlib
     matplotlib.use("Agg")  # files only; chosen here, at the entry point

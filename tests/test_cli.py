@@ -137,10 +137,10 @@ def test_an_internal_error_keeps_its_traceback(monkeypatch, tmp_path):
 
 def test_every_verb_is_a_module_with_register_and_run():
     assert {v.__name__.rsplit(".", 1)[1] for v in dut.VERBS} == {
-        "simulate", "gap", "gap_design", "demo", "actuator_net", "compare", "tune",
+        "simulate", "gap", "gap_design", "gap_twist", "demo", "actuator_net", "compare", "tune",
         "crawler", "experiment", "dmp", "mbrl", "insertion"}
     subcommands = dut.Parser()._subparsers._group_actions[0].choices
-    assert set(subcommands) == {"simulate", "gap", "gap-design", "demo", "actuator-net",
+    assert set(subcommands) == {"simulate", "gap", "gap-design", "gap-twist", "demo", "actuator-net",
                                 "compare", "tune", "crawler", "experiment", "dmp", "mbrl",
                                 "insertion"}
 

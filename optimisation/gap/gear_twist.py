@@ -81,8 +81,9 @@ def ReadKr300(path) -> GearRecording:
     path = Path(path)
     try:
         mat = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
-    except (OSError, ValueError, TypeError) as e:
-        raise InputError(f"{path}: not a readable .mat file ({e})") from None
+    except Exception as e:  # scipy's reader raises what a torn file makes it
+        raise InputError(f"{path}: not a readable .mat file "
+                         f"({type(e).__name__}: {e})") from None
     for struct, fields in KR300_FIELDS.items():
         if struct not in mat:
             raise InputError(f"{path}: no '{struct}' struct (a KR300 recording has "
@@ -190,18 +191,32 @@ def _FitOnGrid(fit, held_out, axis, effects, delays, score=True):
     if "gear_backlash" in effects:
         values["gear_backlash"] = dict(width=float(2.0 * gains[k]),
                                        epsilon=float(epsilon))
-    scores = {log.name: _HeldOutError(log, axis, effects, delay, epsilon, gains)
-              for log in held_out} if score else {}
-    return AxisModel(tuple(effects), values, scores)
+    model = AxisModel(tuple(effects), values, {})
+    if score:
+        for log in held_out:
+            _, measured, predicted = ModelTwist(log, axis, model)
+            residual = measured - predicted
+            model.held_out[log.name] = float(
+                np.sqrt(np.mean((residual - residual.mean()) ** 2)) / np.std(measured))
+    return model
 
 
-def _HeldOutError(log, axis, effects, delay, epsilon, gains) -> float:
-    twist, v, transmitted = _Signals(log, axis, delay)
-    columns = _Columns(effects, v, transmitted, epsilon)
-    residual = twist - (np.column_stack(columns) @ gains if columns else 0.0)
-    residual = residual - residual.mean()  # its own offset
+def ModelTwist(log: GearRecording, axis: int, model: AxisModel | None):
+    """(t, the measured twist, the model's) of one axis of `log` (rad, EDGE
+    trimmed; the model's about the measured mean: its offset fitted); None
+    or no effects: the rigid gear."""
+    t = log.t[(log.t >= log.t[0] + EDGE) & (log.t <= log.t[-1] - EDGE)]
     measured = _Signals(log, axis, 0.0)[0]
-    return float(np.sqrt(np.mean(residual ** 2)) / np.std(measured))
+    values = {} if model is None else model.values
+    delay = values.get("link_channel_delay", {}).get("delay", 0.0)
+    twist, v, transmitted = _Signals(log, axis, delay)
+    predicted = measured - twist  # what the late channel adds
+    if "gear_elasticity" in values:
+        predicted = predicted + transmitted / values["gear_elasticity"]["stiffness"]
+    if "gear_backlash" in values:
+        backlash = values["gear_backlash"]
+        predicted = predicted + backlash["width"] / 2 * np.tanh(v / backlash["epsilon"])
+    return t, measured, predicted - predicted.mean() + measured.mean()
 
 
 def _Physical(model: AxisModel) -> bool:

@@ -311,6 +311,14 @@ CASES = [
      "scenario of kind CrawlerStation"),
     (["gap", "design", "--scenario", "{stand}", "--report", "{tmp}/run.txt",
       "--duration", "0"], "argument --duration"),
+    # gap twist
+    (["gap", "twist", "--fit", "{tmp}/none.mat", "--held-out", "{tmp}/cut.mat"],
+     "none.mat: no such recording"),
+    (["gap", "twist", "--fit", "{tmp}/cut.mat", "--held-out", "{tmp}/cut.mat"],
+     "cut.mat: not a readable .mat file"),
+    (["gap", "twist", "--fit", "{tmp}/cut.mat", "--held-out", "{tmp}/cut.mat",
+      "--out", "{full}"], "is not empty; not overwriting it"),
+    (["gap", "twist", "--fit", "{tmp}/cut.mat"], "--held-out"),
     # actuator-net
     (["actuator-net", "collect", "--rate", "0"], "argument --rate: must be a finite"),
     (["actuator-net", "collect", "--duration", "-5"], "argument --duration"),
