@@ -3,7 +3,8 @@
 Each worker process builds the experiment's diagram once (`ContactExperiment`,
 DESIGN.md rule 2) and every trial only changes gains and the noise seed in its
 Context; a trial at a draw of a randomised scenario (`task["draw"]`) runs that
-draw's experiment, built the first time the worker meets the draw and kept. The tuning scenario is the contact experiment with a noisy force sensor
+draw's experiment, built the first time the worker meets the draw and kept. The
+tuning scenario is the contact experiment with a noisy force sensor
 (`SENSOR_NOISE`) read through the One Euro filter, so that repeats of a point
 differ as runs on a robot do and the GP has noise to learn.
 """
@@ -19,7 +20,8 @@ from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import SimulationDiverged
 
 SENSOR_NOISE = [0.5, 0.5, 0.5, 0.01, 0.01, 0.01]  # N, N·m standard deviation
-_EXPERIMENT = {}  # "current": this process's ContactExperiment (Configure); draws'
+_EXPERIMENT = {}  # "current": this process's ContactExperiment (Configure); and
+# one per scenario draw met (`_Experiment`), keyed by the draw
 
 
 def TuningScenario(duration: float | None = None) -> ContactStation:
