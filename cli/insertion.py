@@ -116,11 +116,12 @@ def _Evaluate(args) -> int:
             overrides["fixture.friction"] = args.friction
         setup = WithOverrides(setup, overrides)
         setups.append((setup, {**drawn, **overrides}))
+    # before the folder is made: a backend that cannot start leaves nothing
+    executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
+                                   initializer=ConfigureWorker, initargs=(args.policy,))
     args.out.mkdir(parents=True, exist_ok=True)
     MarkRun(args.out, "partial", episodes=0)
     finished = {}  # episode → (its row, its log)
-    executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
-                                   initializer=ConfigureWorker, initargs=(args.policy,))
     with ProgressBar(total=args.episodes, desc="insertion eval", unit="episode") as bar:
         def Finished(episode, result):
             row, log = result
