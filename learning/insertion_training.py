@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import LastWallTime
+from drakeloop.learning.crawler.checkpoints import EarlierRun, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
@@ -72,9 +72,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
 
     torch.set_num_threads(1)
     out = Path(out)
-    run = _EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
-                                seed=int(seed), net_arch=NET_ARCH,
-                                rollout_steps=int(rollout_steps)))
+    run = EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
+                               seed=int(seed), net_arch=NET_ARCH,
+                               rollout_steps=int(rollout_steps)),
+                     ("randomise", "curriculum", "rollout_steps"))
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -137,25 +138,6 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))
     return model
-
-
-def _EarlierRun(out: Path, run: dict) -> dict:
-    """The settings of the run in `out` if there is one (a resumed run keeps
-    them), else `run`."""
-    file = out / "run.json"
-    if not file.is_file():
-        return run
-    try:
-        earlier = json.loads(file.read_text())
-        changed = {k: (earlier[k], run[k])
-                   for k in ("randomise", "curriculum", "rollout_steps")
-                   if earlier[k] != run[k]}
-    except (json.JSONDecodeError, KeyError, TypeError) as e:
-        raise InputError(f"{file}: not a training run's settings ({e})") from None
-    if changed:
-        raise InputError(f"--out {out}: resuming a run of other settings "
-                         f"(was, asked): {changed}")
-    return earlier
 
 
 def LoadPolicy(folder):

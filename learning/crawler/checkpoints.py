@@ -1,8 +1,38 @@
 """The files of a training folder: weights checkpoints
-`checkpoints/ppo_<steps>_steps.pt` (`weights.SaveCheckpoint`) and the rollout
-table `training.csv` (steps, wall_s, mean_reward)."""
+`checkpoints/ppo_<steps>_steps.pt` (`weights.SaveCheckpoint`), the rollout
+table `training.csv` (steps, wall_s, mean_reward) and the run's settings
+`run.json`."""
 
+import json
 from pathlib import Path
+
+from drakeloop.errors import InputError
+
+_REQUIRED = object()
+
+
+def EarlierRun(out: Path, run: dict, keys, missing=_REQUIRED) -> dict:
+    """The settings in `out/run.json` if there is one (a resumed run keeps
+    them), else `run`; the `keys` must match `run`'s (a key the file lacks
+    reads as `missing`, or is an error if none is given).
+
+    Raises:
+        InputError: the file is not a run's settings, or other settings.
+    """
+    file = out / "run.json"
+    if not file.is_file():
+        return run
+    try:
+        earlier = json.loads(file.read_text())
+        was = {k: (earlier[k] if missing is _REQUIRED else earlier.get(k, missing))
+               for k in keys}
+        changed = {k: (was[k], run[k]) for k in keys if was[k] != run[k]}
+    except (json.JSONDecodeError, KeyError, TypeError) as e:
+        raise InputError(f"{file}: not a training run's settings ({e})") from None
+    if changed:
+        raise InputError(f"--out {out}: resuming a run of other settings "
+                         f"(was, asked): {changed}")
+    return earlier
 
 
 def CheckpointSteps(path: Path) -> int:

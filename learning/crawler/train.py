@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import LastWallTime
+from drakeloop.learning.crawler.checkpoints import EarlierRun, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.residual import MakeEnv
 from drakeloop.learning.crawler.weights import (
@@ -173,21 +173,9 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
 def _EarlierRun(out: Path, run: dict) -> dict:
     """The settings of the run in `out` if there is one (a resumed run keeps
     them; it must train the same variant the same way), else `run`."""
-    file = out / "run.json"
-    if not file.is_file():
-        if list((out / "checkpoints").glob("ppo_*_steps.zip")):
-            raise InputError(f"--out {out} holds SB3 checkpoints without weights "
-                             "files (a run of an earlier version): they are read only "
-                             "with pickle; train into a new folder")
-        return run
-    try:
-        earlier = json.loads(file.read_text())
-        changed = {k: (earlier.get(k, False), run[k])
-                   for k in ("variant", "residual", "curriculum")
-                   if earlier.get(k, False) != run[k]}
-    except (json.JSONDecodeError, KeyError, TypeError) as e:
-        raise InputError(f"{file}: not a training run's settings ({e})") from None
-    if changed:
-        raise InputError(f"--out {out}: resuming a run of other settings "
-                         f"(was, asked): {changed}")
-    return earlier
+    if not (out / "run.json").is_file() and list(
+            (out / "checkpoints").glob("ppo_*_steps.zip")):
+        raise InputError(f"--out {out} holds SB3 checkpoints without weights "
+                         "files (a run of an earlier version): they are read only "
+                         "with pickle; train into a new folder")
+    return EarlierRun(out, run, ("variant", "residual", "curriculum"), missing=False)
