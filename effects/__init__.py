@@ -18,7 +18,7 @@ from drakeloop.effects.friction import (
     StribeckFriction,
     ViscousFriction,
 )
-from drakeloop.effects.inertial import InertialError, PayloadMass
+from drakeloop.effects.inertial import GravityError, InertialError, PayloadMass
 from drakeloop.effects.mobile import MOBILE_EFFECTS
 from drakeloop.effects.offsets import EffortOffset, SensorBias
 from drakeloop.effects.transmission import Backlash, JointElasticity
@@ -36,7 +36,7 @@ def RegisterEffect(cls: type[Effect]) -> type[Effect]:
 
 for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
              Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
-             SensorBias, JointElasticity, InertialError, *MOBILE_EFFECTS):
+             SensorBias, JointElasticity, GravityError, InertialError, *MOBILE_EFFECTS):
     RegisterEffect(_cls)
 
 

@@ -1,4 +1,5 @@
-"""Mass-model errors: a payload nobody entered (a point mass on a body), and a
+"""Mass-model errors: a payload nobody entered (a point mass on a body), a body
+whose mass and centre of mass the URDF has wrong as gravity sees them, and a
 body whose inertial parameters the URDF has wrong."""
 
 import numpy as np
@@ -43,10 +44,78 @@ class PayloadMass(Effect):
             context, max(values["mass"], 1e-9)))
 
 
+RIDGE = 1e-4  # relative pull of each parameter towards the URDF's value
+GRAVITY_NAMES = ("mass", "first_moment_x", "first_moment_y", "first_moment_z")
+MASS_CHANGE = (0.5, 1.0)  # the largest loss and gain of mass, of the URDF's
+
+
+class GravityError(Effect):
+    """The URDF's static mass model of a body is wrong: a change of its mass and
+    first moment m·c (in the body frame), fitted on the effort gravity needs
+    (pinocchio's regressor at zero velocity and acceleration), what the posture
+    cannot see held at the URDF's value (`RIDGE`), within bounds that keep it
+    the URDF's body (`Bounds`). It enters the diagram as the
+    body's mass and centre of mass in the Context, its rotational inertia about
+    the centre of mass kept as the URDF has it, so any positive mass is a
+    physical body (pseudo-inertia positive semidefinite).
+
+    Gravity alone, not the full `InertialError`: on the KUKA LWR4+ recordings a
+    fit of all ten parameters through the measured accelerations doubles the
+    held-out error on most joints (it fits the accelerations' noise), while the
+    gravity share carries over to a new trajectory; the dynamic share of the
+    same change moves the held-out errors by a few points (README)."""
+
+    name = "gravity_error"
+    stage = "load"
+    target_kind = "body"
+    parameters = (Parameter("mass", "kg", -np.inf, np.inf, linear=True),
+                  *(Parameter(n, "kg·m", -np.inf, np.inf, linear=True)
+                    for n in GRAVITY_NAMES[1:]))
+    signature = "position_range"
+    exposed_by = "position"
+
+    @classmethod
+    def Targets(cls, problem):
+        return problem.model.JointBodies()
+
+    def Units(self, problem):
+        return {p.name: p.unit for p in self.parameters}
+
+    def Ridge(self):
+        return dict.fromkeys(GRAVITY_NAMES, RIDGE)
+
+    def Columns(self, problem, values, motion):
+        j = problem.model.JointBodies().index(self.target)
+        static = type(motion)(motion.q, np.zeros_like(motion.v), np.zeros_like(motion.a))
+        return problem.model.Regressor(static)[:, :, 10 * j:10 * j + 4]
+
+    def Bounds(self, problem):
+        """The mass within −50 %…+100 % of the URDF's, each first moment within
+        the URDF's mass times the body's size (its radius of gyration, at least
+        5 cm): a body that is still the URDF's body, not one 30 m long."""
+        scale = _Scales(problem.model.JointInertia(self.target))
+        mass, moment = scale[0], scale[1]
+        return {"mass": (-MASS_CHANGE[0] * mass, MASS_CHANGE[1] * mass),
+                **{n: (-moment, moment) for n in GRAVITY_NAMES[1:]}}
+
+    def Insert(self, parts):
+        body = parts.plant.GetBodyByName(self.target)
+
+        def Set(context, values):  # the URDF's mass and first moment plus the change
+            nominal = body.default_spatial_inertia()
+            com = nominal.get_com()
+            central = nominal.Shift(com).CalcRotationalInertia()
+            mass = max(nominal.get_mass() + values["mass"], 1e-9)
+            h = nominal.get_mass() * com + np.array(
+                [values[n] for n in GRAVITY_NAMES[1:]])
+            body.SetSpatialInertiaInBodyFrame(context, SpatialInertia.MakeFromCentralInertia(
+                mass, h / mass, central))
+        return ContextSetter(parts.plant, Set)
+
+
 INERTIAL_NAMES = ("mass", "first_moment_x", "first_moment_y", "first_moment_z",
                   "inertia_xx", "inertia_xy", "inertia_yy", "inertia_xz",
                   "inertia_yz", "inertia_zz")
-RIDGE = 1e-4  # relative pull of each parameter towards the URDF's value
 UNSEEN = 1e-3  # singular value, of the largest, under which the motion sees nothing
 KEPT = 0.8  # of the fitted effort change a physical body must keep to be named
 

@@ -28,6 +28,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
+MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
 
 
 class _Transmission(Effect):
@@ -106,6 +107,19 @@ class JointElasticity(_Transmission):
                 points.append({"stiffness": k,
                                "damping": 2 * zeta * np.sqrt(k * inertia)})
         return points
+
+    def Unresolved(self, problem, values):
+        """A compliance damped beyond critical (ζ > `MAXIMUM_DAMPING_RATIO` with
+        the link's inertia) is not a gear's spring, whose damping is light: it
+        passes the torque as a low-pass filter would, and a lag, a filter in the
+        sensing or a mass-model error is the better guess."""
+        inertia = problem.model.LinkInertia(self.JointIndex(problem))
+        zeta = values["damping"] / (2.0 * np.sqrt(values["stiffness"] * inertia))
+        if zeta > MAXIMUM_DAMPING_RATIO:
+            return (f"damping ratio {zeta:.2g} (stiffness {values['stiffness']:.3g} "
+                    f"N·m/rad, damping {values['damping']:.3g} N·m·s/rad): "
+                    "overdamped, no gear's spring")
+        return None
 
     def Motion(self, problem, values, motion):
         j = self.JointIndex(problem)

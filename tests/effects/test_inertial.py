@@ -1,6 +1,7 @@
 """Physical consistency of inertial parameters, by hand-computed bodies."""
 
 import numpy as np
+import pytest
 
 from drakeloop.effects.inertial import PseudoInertia
 
@@ -36,3 +37,79 @@ def test_a_centre_of_mass_beyond_the_mass_distribution_is_not_physical():
         > -1e-12
     less = 0.5 * point
     assert np.min(np.linalg.eigvalsh(PseudoInertia(_Parameters(m, [x, 0, 0], less)))) < 0
+
+
+# A 2 kg arm hanging from a joint about y, its centre of mass 0.5 m below the
+# axis (z), 0.01 kg·m² about it in every direction.
+PENDULUM = """<?xml version="1.0"?>
+<robot name="pendulum">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><origin xyz="0 0 -0.5"/><mass value="2.0"/>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="swing" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="100" velocity="10"/>
+  </joint>
+</robot>
+"""
+G = 9.81
+
+
+def test_gravity_error_columns_are_the_effort_that_holds_a_first_moment(tmp_path):
+    """Gravity on a first moment h (body frame) about y at angle q is the weight
+    at p = R_y(q)·h/m: holding it takes −g·(cos q·h_x + sin q·h_z), at any
+    velocity and acceleration; a mass at the origin (on the axis) takes none."""
+    from types import SimpleNamespace
+
+    from drakeloop.effects.inertial import GravityError
+    from drakeloop.optimisation.gap.inverse import InverseDynamicsModel, Motion
+
+    urdf = tmp_path / "pendulum.urdf"
+    urdf.write_text(PENDULUM)
+    problem = SimpleNamespace(model=InverseDynamicsModel(urdf, gravity=(0, 0, -G)))
+    q = np.array([[-0.7], [0.2], [1.1]])
+    motion = Motion(q, np.array([[0.5], [-2.0], [1.0]]), np.array([[3.0], [0.0], [-4.0]]))
+    columns = GravityError("arm").Columns(problem, {}, motion)[:, 0, :]
+    expected = np.stack([np.zeros(3), -G * np.cos(q[:, 0]), np.zeros(3),
+                         -G * np.sin(q[:, 0])], axis=1)
+    np.testing.assert_allclose(columns, expected, atol=1e-12)
+
+
+def test_gravity_error_moves_mass_and_centre_of_mass_and_keeps_the_central_inertia(
+        tmp_path):
+    """+0.4 kg and +0.1 kg·m along x: 2.4 kg with its centre of mass at
+    (0.1, 0, −1.0)/2.4 m, still 0.01 kg·m² about it; gravity's torque on the
+    plant at q changes by g·cos q·0.1, the negative of what the inverse model's
+    column says holding it takes."""
+    from types import SimpleNamespace
+
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from drakeloop.effects.inertial import GravityError
+
+    urdf = tmp_path / "pendulum.urdf"
+    urdf.write_text(PENDULUM)
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModels(str(urdf))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    q = 0.6
+    plant.SetPositions(context, [q])
+    before = plant.CalcGravityGeneralizedForces(context)[0]
+    GravityError("arm").Insert(SimpleNamespace(plant=plant)).Set(
+        context, dict(mass=0.4, first_moment_x=0.1, first_moment_y=0.0,
+                      first_moment_z=0.0))
+    body = plant.GetBodyByName("arm")
+    inertia = body.CalcSpatialInertiaInBodyFrame(context)
+    assert inertia.get_mass() == pytest.approx(2.4)
+    np.testing.assert_allclose(inertia.get_com(), np.array([0.1, 0.0, -1.0]) / 2.4,
+                               atol=1e-12)
+    central = inertia.Shift(inertia.get_com()).CalcRotationalInertia()
+    np.testing.assert_allclose(central.CopyToFullMatrix3(), 0.01 * np.eye(3), atol=1e-12)
+    # Gravity's generalized force is what holding it takes, negated.
+    after = plant.CalcGravityGeneralizedForces(context)[0]
+    assert after - before == pytest.approx(G * np.cos(q) * 0.1, rel=1e-9)

@@ -98,8 +98,19 @@ def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_a_third_log():
     assert {e["target"] for e in frictional} & {
         "lwr_4_joint", "lwr_5_joint", "lwr_6_joint"}
     (held,) = report["heldout_logs"]
-    assert held["after"] < 0.9 * held["before"]
+    assert held["after"] < 0.6 * held["before"]
     assert np.isfinite(report["relative_error"]["after"])
+    # The wrist's mass model is what the URDF has wrong (FloBaRoID's identified
+    # model differs there most): a physical correction, and no compliance no
+    # gear of this arm could have (18 N·m/rad was named before gravity_error).
+    names = [e["name"] for e in report["effects"]]
+    assert "gravity_error" in names and "joint_elasticity" not in names, names
+    from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
+    model = InverseDynamicsModel(KUKA / "kuka_lwr4.urdf")
+    for effect in report["effects"]:
+        if effect["name"] == "gravity_error":
+            mass = model.JointInertia(effect["target"])[0]
+            assert effect["parameters"]["mass"]["value"] >= -0.5 * mass - 1e-9
 
 
 NEATO = DATA / "neato_diffdrive" / "data_nov12_milli.mat"

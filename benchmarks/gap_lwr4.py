@@ -1,0 +1,84 @@
+"""The gap workflow on the KUKA LWR4+ beside FloBaRoID's identified model.
+
+Fits `RunGap` on ../shared/data/kuka_lwr4/measurements_1 and _2 (the nominal
+URDF, its friction tags ignored by the scenario) and scores it on measurements_3,
+never fitted. Per joint it prints the held-out torque error (RMS of measured −
+model over RMS of measured) of the nominal URDF, of FloBaRoID's identified model
+(`kuka_lwr4_identified.urdf`: its inertial parameters, and its friction tags as
+friction·sign(q̇) + damping·q̇) and of the repaired model. All three are scored
+on the workflow's own filtered motion and effort of measurements_3, like for like.
+
+    .venv/bin/python benchmarks/gap_lwr4.py [--max-effects 14]
+"""
+
+import argparse
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from drakeloop.assets import FindAsset
+from drakeloop.diagrams.scenario import LoadSetup
+from drakeloop.logs import ReadLog
+from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
+from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings, RunGap
+
+KUKA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "kuka_lwr4"
+
+
+def TagFriction(urdf: Path, joints) -> tuple[np.ndarray, np.ndarray]:
+    """(friction, damping) per joint from the URDF's <dynamics> tags."""
+    found = {j.get("name"): j.find("dynamics") for j in ET.parse(urdf).iter("joint")}
+    friction = np.array([float(found[j].get("friction", 0.0)) for j in joints])
+    damping = np.array([float(found[j].get("damping", 0.0)) for j in joints])
+    return friction, damping
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--max-effects", type=int, default=14)
+    args = parser.parse_args()
+    sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
+    logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 2, 3)]
+    scenario = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
+    settings = GapSettings(workers=2, max_effects=args.max_effects)
+    start = time.perf_counter()
+    report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report
+    wall = time.perf_counter() - start
+
+    problem, rows, _ = BuildInverseProblem(scenario, logs[2], settings, split=False)
+    identified = KUKA / "kuka_lwr4_identified.urdf"
+    friction, damping = TagFriction(identified, problem.joints)
+    v = problem.motion.v
+    sign = np.stack([problem.Sign(v[:, j], j) for j in range(v.shape[1])], axis=1)
+    flobaroid = (InverseDynamicsModel(identified).Effort(problem.Subset(rows))
+                 + problem.Smooth(friction * sign)[rows] + damping * v[rows])
+    measured = problem.effort[rows]
+
+    print(f"RunGap on the LWR4+ (at most {args.max_effects} effects): {wall:.0f} s "
+          "on 2 workers")
+    for effect in report["effects"]:
+        values = ", ".join(f"{k} {x['value']:.4g} {x['unit']}"
+                           for k, x in effect["parameters"].items())
+        print(f"  {effect['name']} on {effect['target']}: {values}")
+    (held,) = report["heldout_logs"]
+    print("joint | held-out error % nominal | FloBaRoID | ours | ours at or below")
+    below = 0
+    for j, joint in enumerate(problem.joints):
+        err = held["per_signal"][f"{joint}/effort"]
+        theirs = np.linalg.norm(measured[:, j] - flobaroid[:, j]) / np.linalg.norm(
+            measured[:, j])
+        below += err["after"] <= theirs
+        print(f"{joint} | {100 * err['before']:.1f} | {100 * theirs:.1f} | "
+              f"{100 * err['after']:.1f} | {'yes' if err['after'] <= theirs else 'no'}")
+    scale = problem.spread[problem.compared]
+    total = np.linalg.norm((measured - flobaroid) / scale) / np.linalg.norm(
+        measured / scale)
+    print(f"all joints (each scaled by its spread), measurements_3: nominal "
+          f"{held['before']:.3f}, FloBaRoID {total:.3f}, ours {held['after']:.3f}; "
+          f"ours at or below FloBaRoID on {below} of {len(problem.joints)} joints")
+
+
+if __name__ == "__main__":
+    main()
