@@ -12,6 +12,7 @@ on the workflow's own filtered motion and effort of measurements_3, like for lik
 """
 
 import argparse
+import tempfile
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -35,6 +36,19 @@ def TagFriction(urdf: Path, joints) -> tuple[np.ndarray, np.ndarray]:
     return friction, damping
 
 
+def FlobaroidModel(urdf: Path, folder: Path) -> InverseDynamicsModel:
+    """The identified URDF's inverse dynamics, read from a copy in `folder`
+    without its <dynamics> tags (pinocchio refuses their negative frictions;
+    `TagFriction` reads them)."""
+    tree = ET.parse(urdf)
+    for joint in tree.iter("joint"):
+        for tag in joint.findall("dynamics"):
+            joint.remove(tag)
+    copy = folder / urdf.name
+    tree.write(copy)
+    return InverseDynamicsModel(copy)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-effects", type=int, default=14)
@@ -43,19 +57,20 @@ def main():
     logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 2, 3)]
     scenario = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
     settings = GapSettings(workers=2, max_effects=args.max_effects)
-    start = time.perf_counter()
-    report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report
-    wall = time.perf_counter() - start
-
     problem, rows, _ = BuildInverseProblem(scenario, logs[2], settings, split=False)
     identified = KUKA / "kuka_lwr4_identified.urdf"
     friction, damping = TagFriction(identified, problem.joints)
     v = problem.motion.v
     sign = np.stack([problem.Sign(v[:, j], j) for j in range(v.shape[1])], axis=1)
-    flobaroid = (InverseDynamicsModel(identified).Effort(problem.Subset(rows))
+    with tempfile.TemporaryDirectory() as folder:
+        model = FlobaroidModel(identified, Path(folder))
+    flobaroid = (model.Effort(problem.Subset(rows))
                  + problem.Smooth(friction * sign)[rows] + damping * v[rows])
     measured = problem.effort[rows]
 
+    start = time.perf_counter()
+    report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report
+    wall = time.perf_counter() - start
     print(f"RunGap on the LWR4+ (at most {args.max_effects} effects): {wall:.0f} s "
           "on 2 workers")
     for effect in report["effects"]:
