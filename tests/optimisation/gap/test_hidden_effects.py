@@ -104,10 +104,17 @@ def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
     return dut.RunGap(scenario, ReadLog(path))
 
 
+# Hidden through the diagram, `gravity_error` keeps the inertia about the centre
+# of mass, so the inertia about the joint moves with the centre of mass and the
+# full `inertial_error` is the exact answer; the case where gravity alone differs
+# is on the independent stands (test_independent_stands.py).
+NO_CASE = {"gravity_error"}
+
+
 def test_every_joint_library_effect_has_a_case():
     """(The diff-drive effects have theirs in test_gap_diff_drive.py.)"""
-    assert set(CASES) == {name for name, cls in EFFECTS.items()
-                          if not issubclass(cls, MobileEffect)}
+    assert set(CASES) | NO_CASE == {name for name, cls in EFFECTS.items()
+                                    if not issubclass(cls, MobileEffect)}
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

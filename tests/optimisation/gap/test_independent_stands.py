@@ -177,3 +177,21 @@ def test_wrong_mass_model_is_named_and_physical(tmp_path):
     nominal = np.array([2.0, 0.3, 0, 0, 1e-4, 0, 0.065, 0, 0, 0.065])
     corrected = nominal + np.array([change[n] for n in INERTIAL_NAMES])
     assert np.min(np.linalg.eigvalsh(PseudoInertia(corrected))) > -1e-6
+
+
+def test_wrong_first_moment_seen_by_gravity_alone_is_a_gravity_error(tmp_path):
+    """The true arm's centre of mass is at 0.17 m, not the URDF's 0.15 m, and its
+    inertia about the joint is the URDF's (0.02 + 2·0.15² = 0.065 kg·m², so 0.0072
+    kg·m² about the true centre of mass): only gravity's torque differs, by the
+    first moment 2 kg · 0.02 m = 0.04 kg·m. The four-parameter `gravity_error`
+    explains it, not the ten of `inertial_error`."""
+    truth = dict(com=0.17, inertia=0.02 + 2.0 * (0.15 ** 2 - 0.17 ** 2))
+    report = _Gap(tmp_path, "pendulum", [stands.Hidden("inertial_error", 0, truth)])
+    effect = report["effects"][0]
+    assert (effect["name"], effect["target"]) == ("gravity_error", "link1"), \
+        dut.FormatSummary(report)
+    assert len(report["effects"]) == 1, dut.FormatSummary(report)
+    assert effect["parameters"]["first_moment_x"]["value"] == pytest.approx(
+        0.04, rel=0.02)
+    e = report["relative_error"]
+    assert e["heldout_after"] * 3 <= e["heldout_before"]
