@@ -20,7 +20,7 @@ link's motion plus the rotor's inertia at the motor's.
 
 import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
-from scipy.signal import bilinear, lfilter
+from scipy.signal import bilinear, lfilter, lfiltic
 
 from drakeloop.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.errors import InputError
@@ -29,6 +29,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
+FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
 
 
 class _Transmission(Effect):
@@ -122,13 +123,54 @@ class JointElasticity(_Transmission):
         return None
 
     def Motion(self, problem, values, motion):
+        """The link behind the measured motor by the twist the gear's spring
+        and damper take under the torque it passes, log by log. The twist at a
+        log's start is not measured: a quasi-static start plus the two free
+        responses of the gear, their sizes fitted to the effort while they last
+        (`_FreeResponse`), so a log that starts in motion does not read its
+        start-up transient as damping."""
         j = self.JointIndex(problem)
         k, c = values["stiffness"], values["damping"]
         inertia = problem.model.LinkInertia(j, np.mean(motion.q, axis=0))
         b, a = bilinear([1.0], [inertia, c, k], fs=1.0 / problem.h)
         torque = problem.LinkTorque()[:, j]
-        twist = torque[0] / k + lfilter(b, a, torque - torque[0])
+        twist = np.empty_like(torque)
+        free = np.zeros((len(torque), 2))
+        for start, stop in problem.segments:
+            piece = torque[start:stop]
+            twist[start:stop] = piece[0] / k + lfilter(b, a, piece - piece[0])
+            for i, past in enumerate(([1.0, 0.0], [0.0, 1.0])):
+                free[start:stop, i] = lfilter(b, a, np.zeros(stop - start),
+                                              zi=lfiltic(b, a, past))[0]
+        window = FREE_RESPONSE_DECAYS * 2.0 * inertia / c  # s: e^-8 of the start left
+        twist = twist + free @ self._FreeResponse(problem, values, motion, twist,
+                                                  free, window)
         return self._LinkMotion(problem, values, motion, twist)
+
+    def _FreeResponse(self, problem, values, motion, twist, free, window):
+        """(2,) the sizes of the free responses `free` that best explain the
+        compared efforts on the problem's rows within `window` s of each log's
+        start (linearised about `twist`; least squares, each joint scaled by
+        its spread); zeros where fewer than 10 rows are that early."""
+        starts = np.array([problem.t[a] for a, _ in problem.segments])
+        index = np.searchsorted(starts, problem.t[problem.rows], side="right") - 1
+        rows = problem.rows[problem.t[problem.rows] - starts[index] < window]
+        if len(rows) < 10:
+            return np.zeros(2)
+        c = problem.compared
+        step = 1e-3 * max(float(np.max(np.abs(twist))), 1e-6)
+
+        def Effort(shift):
+            moved = self._LinkMotion(problem, values, motion, twist + shift)
+            sub = moved._replace(**{f: getattr(moved, f)[rows] for f in moved._fields
+                                    if getattr(moved, f) is not None})
+            return problem.model.Effort(sub)[:, c] / problem.spread[c]
+
+        base = Effort(0.0)
+        jacobian = np.stack([(Effort(step * free[:, i]) - base).ravel() / step
+                             for i in range(2)], axis=1)
+        target = (problem.effort[rows][:, c] / problem.spread[c] - base).ravel()
+        return np.linalg.lstsq(jacobian, target, rcond=None)[0]
 
     def _Coupling(self, values):
         return dict(stiffness=values["stiffness"], damping=values["damping"],

@@ -124,8 +124,8 @@ def test_elasticity_of_a_geared_joint(tmp_path):
                   [stands.Hidden("joint_elasticity", 0, truth)], noise="low")
     effect = report["effects"][0]
     assert effect["name"] == "joint_elasticity", dut.FormatSummary(report)
-    assert effect["parameters"]["stiffness"]["value"] == pytest.approx(120.0, rel=0.1)
-    assert effect["parameters"]["damping"]["value"] == pytest.approx(1.5, rel=0.3)
+    assert effect["parameters"]["stiffness"]["value"] == pytest.approx(120.0, rel=0.02)
+    assert effect["parameters"]["damping"]["value"] == pytest.approx(1.5, rel=0.03)
 
 
 def test_loose_gear_on_a_turntable(tmp_path):
