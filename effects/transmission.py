@@ -30,6 +30,7 @@ BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
 FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
+FREE_RESPONSE_ROWS = 100  # at most this many rows fit it (it has two unknowns)
 
 
 class _Transmission(Effect):
@@ -149,14 +150,15 @@ class JointElasticity(_Transmission):
 
     def _FreeResponse(self, problem, values, motion, twist, free, window):
         """(2,) the sizes of the free responses `free` that best explain the
-        compared efforts on the problem's rows within `window` s of each log's
-        start (linearised about `twist`; least squares, each joint scaled by
+        compared efforts on the problem's rows (at most `FREE_RESPONSE_ROWS`)
+        within `window` s of each log's start (linearised about `twist`; least squares, each joint scaled by
         its spread); zeros where fewer than 10 rows are that early."""
         starts = np.array([problem.t[a] for a, _ in problem.segments])
         index = np.searchsorted(starts, problem.t[problem.rows], side="right") - 1
         rows = problem.rows[problem.t[problem.rows] - starts[index] < window]
         if len(rows) < 10:
             return np.zeros(2)
+        rows = rows[::max(1, len(rows) // FREE_RESPONSE_ROWS)]
         c = problem.compared
         step = 1e-3 * max(float(np.max(np.abs(twist))), 1e-6)
 
