@@ -83,9 +83,10 @@ CASES = {
                               damping=_Uniform(r, 0.2, 0.5)),
         # The damping of this lightly damped gear (ζ ≈ 0.05) comes out 0.92 for
         # 0.36, noise-free too, where the hand-written gears of the independent
-        # stands and an exact ODE give it within 1 %: what differs is the
-        # diagram's gear on its 1 ms discrete plant, not the fit (issue 17).
-        # The test holds it to a factor of 2.7.
+        # stands and an exact ODE give it within 1 %. The diagram's gear itself
+        # decays at its damping's rate (free vibration: 0.360 for 0.358); what
+        # in the diagram's log reads otherwise is not found yet (issue 17). The
+        # test holds it to a factor of 2.7.
         dict(stiffness=0.10, damping=1.7),
         # A tone near the resonance (5.6–7.9 Hz) so that the compliance shows.
         dict(frequencies=[0.23, 0.61, 1.37, 3.9])),
