@@ -54,10 +54,10 @@ class GravityError(Effect):
     first moment m·c (in the body frame), fitted on the effort gravity needs
     (pinocchio's regressor at zero velocity and acceleration), what the posture
     cannot see held at the URDF's value (`RIDGE`), within bounds that keep it
-    the URDF's body (`Bounds`). It enters the diagram as the
-    body's mass and centre of mass in the Context, its rotational inertia about
-    the centre of mass kept as the URDF has it, so any positive mass is a
-    physical body (pseudo-inertia positive semidefinite).
+    the URDF's body (`Bounds`). It enters the diagram as the body's mass and
+    centre of mass in the Context, its rotational inertia about the centre of
+    mass kept as the URDF has it, so any positive mass is a physical body
+    (pseudo-inertia positive semidefinite).
 
     Gravity alone, not the full `InertialError`: on the KUKA LWR4+ recordings a
     fit of all ten parameters through the measured accelerations doubles the

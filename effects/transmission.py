@@ -151,8 +151,11 @@ class JointElasticity(_Transmission):
     def _FreeResponse(self, problem, values, motion, twist, free, window):
         """(2,) the sizes of the free responses `free` that best explain the
         compared efforts on the problem's rows (at most `FREE_RESPONSE_ROWS`)
-        within `window` s of each log's start (linearised about `twist`; least squares, each joint scaled by
-        its spread); zeros where fewer than 10 rows are that early."""
+        within `window` s of each log's start: least squares, linearised about
+        `twist`, each joint scaled by its spread; zeros where fewer than 10 rows
+        are that early. The start is a state of the log, not of the model, so a
+        held-out log's own start is fitted too; the efforts of the other effects
+        are not subtracted (their share over two decaying modes is small)."""
         starts = np.array([problem.t[a] for a, _ in problem.segments])
         index = np.searchsorted(starts, problem.t[problem.rows], side="right") - 1
         rows = problem.rows[problem.t[problem.rows] - starts[index] < window]
