@@ -20,7 +20,7 @@ link's motion plus the rotor's inertia at the motor's.
 
 import numpy as np
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
-from scipy.signal import bilinear, lfilter, lfiltic
+from scipy.signal import lfilter, lfiltic
 
 from drakeloop.effects.base import ContextSetter, Effect, Parameter
 from drakeloop.errors import InputError
@@ -133,7 +133,7 @@ class JointElasticity(_Transmission):
         j = self.JointIndex(problem)
         k, c = values["stiffness"], values["damping"]
         inertia = problem.model.LinkInertia(j, np.mean(motion.q, axis=0))
-        b, a = bilinear([1.0], [inertia, c, k], fs=1.0 / problem.h)
+        b, a = GearFilter(inertia, c, k, problem.h)
         torque = problem.LinkTorque()[:, j]
         twist = np.empty_like(torque)
         free = np.zeros((len(torque), 2))
@@ -163,15 +163,25 @@ class JointElasticity(_Transmission):
             return np.zeros(2)
         rows = rows[::max(1, len(rows) // FREE_RESPONSE_ROWS)]
         c = problem.compared
+        j = self.JointIndex(problem)
         step = 1e-3 * max(float(np.max(np.abs(twist))), 1e-6)
+        # The link's motion at the rows alone, by `_LinkMotion`'s central
+        # differences (q at r ± 2 gives v at r ± 1 and a at r).
+        near = rows[:, None] + np.arange(-2, 3)[None, :]
+        sub = Subset(motion, rows)
+        h = problem.h
 
         def Effort(shift):
-            moved = self._LinkMotion(problem, values, motion, twist + shift)
-            sub = moved._replace(**{f: getattr(moved, f)[rows] for f in moved._fields
-                                    if getattr(moved, f) is not None})
-            return problem.model.Effort(sub)[:, c] / problem.spread[c]
+            q_link = motion.q[near, j] - twist[near] - shift[near]
+            v = (q_link[:, 2:] - q_link[:, :-2]) / (2.0 * h)
+            moved = sub._replace(q=sub.q.copy(), v=sub.v.copy(), a=sub.a.copy(),
+                                 a_motor=sub.a if sub.a_motor is None else sub.a_motor)
+            moved.q[:, j] = q_link[:, 2]
+            moved.v[:, j] = v[:, 1]
+            moved.a[:, j] = (v[:, 2] - v[:, 0]) / (2.0 * h)
+            return problem.model.Effort(moved)[:, c] / problem.spread[c]
 
-        base = Effort(0.0)
+        base = Effort(np.zeros_like(twist))
         jacobian = np.stack([(Effort(step * free[:, i]) - base).ravel() / step
                              for i in range(2)], axis=1)
         target = (problem.effort[rows][:, c] / problem.spread[c] - base).ravel()
@@ -180,6 +190,24 @@ class JointElasticity(_Transmission):
     def _Coupling(self, values):
         return dict(stiffness=values["stiffness"], damping=values["damping"],
                     backlash=0.0)
+
+
+def Subset(motion, rows):
+    """`motion` at `rows` (None fields kept None)."""
+    return motion._replace(**{f: getattr(motion, f)[rows] for f in motion._fields
+                              if getattr(motion, f) is not None})
+
+
+def GearFilter(inertia, damping, stiffness, h):
+    """(b, a) of 1 / (I·s² + c·s + k) by the bilinear transform at step h, written
+    out (scipy's `bilinear` costs 4 ms a call, most of an elasticity's inverse
+    model): s = K·(z − 1)/(z + 1), K = 2/h."""
+    K = 2.0 / h
+    m = inertia * K * K
+    a0 = m + damping * K + stiffness
+    return (np.array([1.0, 2.0, 1.0]) / a0,
+            np.array([1.0, 2.0 * (stiffness - m) / a0,
+                      (m - damping * K + stiffness) / a0]))
 
 
 class Backlash(_Transmission):
