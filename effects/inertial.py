@@ -7,6 +7,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 
 from drakeloop.effects.base import ContextSetter, Effect, Parameter
+from drakeloop.errors import ScenarioError
 
 
 class PayloadMass(Effect):
@@ -105,7 +106,12 @@ class GravityError(Effect):
             nominal = body.default_spatial_inertia()
             com = nominal.get_com()
             central = nominal.Shift(com).CalcRotationalInertia()
-            mass = max(nominal.get_mass() + values["mass"], 1e-9)
+            mass = nominal.get_mass() + values["mass"]
+            if not mass > 0.0:
+                raise ScenarioError(
+                    f"effects: gravity_error on {self.target}: parameters.mass "
+                    f"{values['mass']:g} kg leaves the body {mass:g} kg (the URDF's "
+                    f"{nominal.get_mass():g} kg); a body's mass must stay positive")
             h = nominal.get_mass() * com + np.array(
                 [values[n] for n in GRAVITY_NAMES[1:]])
             body.SetSpatialInertiaInBodyFrame(context, SpatialInertia.MakeFromCentralInertia(

@@ -113,3 +113,24 @@ def test_gravity_error_moves_mass_and_centre_of_mass_and_keeps_the_central_inert
     # Gravity's generalized force is what holding it takes, negated.
     after = plant.CalcGravityGeneralizedForces(context)[0]
     assert after - before == pytest.approx(G * np.cos(q) * 0.1, rel=1e-9)
+
+
+def test_a_gravity_error_that_leaves_no_mass_is_refused_by_its_field(tmp_path):
+    from types import SimpleNamespace
+
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from drakeloop.effects.inertial import GravityError
+    from drakeloop.errors import ScenarioError
+
+    urdf = tmp_path / "pendulum.urdf"
+    urdf.write_text(PENDULUM)
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModels(str(urdf))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    handle = GravityError("arm").Insert(SimpleNamespace(plant=plant))
+    with pytest.raises(ScenarioError, match="parameters.mass -2.5 kg"):
+        handle.Set(plant.CreateDefaultContext(), dict(
+            mass=-2.5, first_moment_x=0.0, first_moment_y=0.0, first_moment_z=0.0))
