@@ -50,7 +50,29 @@ GRAVITY_NAMES = ("mass", "first_moment_x", "first_moment_y", "first_moment_z")
 MASS_CHANGE = (0.5, 1.0)  # the largest loss and gain of mass, of the URDF's
 
 
-class GravityError(Effect):
+class _BodyError(Effect):
+    """A change of a body's inertial parameters `names` (those of
+    `INERTIAL_NAMES` it has), linear, pulled towards the URDF's by `RIDGE`."""
+
+    stage = "load"
+    target_kind = "body"
+    names: tuple
+
+    @classmethod
+    def Targets(cls, problem):
+        return problem.model.JointBodies()
+
+    def Units(self, problem):
+        return {p.name: p.unit for p in self.parameters}
+
+    def Ridge(self):
+        return dict.fromkeys(self.names, RIDGE)
+
+    def _Joint(self, problem) -> int:
+        return problem.model.JointBodies().index(self.target)
+
+
+class GravityError(_BodyError):
     """The URDF's static mass model of a body is wrong: a change of its mass and
     first moment m·c (in the body frame), fitted on the effort gravity needs
     (pinocchio's regressor at zero velocity and acceleration), what the posture
@@ -67,26 +89,15 @@ class GravityError(Effect):
     same change moves the held-out errors by a few points (README)."""
 
     name = "gravity_error"
-    stage = "load"
-    target_kind = "body"
+    names = GRAVITY_NAMES
     parameters = (Parameter("mass", "kg", -np.inf, np.inf, linear=True),
                   *(Parameter(n, "kg·m", -np.inf, np.inf, linear=True)
                     for n in GRAVITY_NAMES[1:]))
     signature = "position_range"
     exposed_by = "position"
 
-    @classmethod
-    def Targets(cls, problem):
-        return problem.model.JointBodies()
-
-    def Units(self, problem):
-        return {p.name: p.unit for p in self.parameters}
-
-    def Ridge(self):
-        return dict.fromkeys(GRAVITY_NAMES, RIDGE)
-
     def Columns(self, problem, values, motion):
-        j = problem.model.JointBodies().index(self.target)
+        j = self._Joint(problem)
         static = type(motion)(motion.q, np.zeros_like(motion.v), np.zeros_like(motion.a))
         return problem.model.Regressor(static)[:, :, 10 * j:10 * j + 4]
 
@@ -126,7 +137,7 @@ UNSEEN = 1e-3  # singular value, of the largest, under which the motion sees not
 KEPT = 0.8  # of the fitted effort change a physical body must keep to be named
 
 
-class InertialError(Effect):
+class InertialError(_BodyError):
     """The URDF's mass model of a body is wrong: a change of its ten inertial
     parameters (mass; first moment m·c; rotational inertia about the body frame's
     origin), in the body's frame, linear in the joint torque regressor. What the
@@ -140,26 +151,12 @@ class InertialError(Effect):
     dependencies)."""
 
     name = "inertial_error"
-    stage = "load"
-    target_kind = "body"
+    names = INERTIAL_NAMES
     parameters = tuple(
         Parameter(n, "kg" if n == "mass" else "kg·m" if n.startswith("first")
                   else "kg·m²", -np.inf, np.inf, linear=True) for n in INERTIAL_NAMES)
     signature = "high_acceleration"
     exposed_by = "acceleration"
-
-    @classmethod
-    def Targets(cls, problem):
-        return problem.model.JointBodies()
-
-    def Units(self, problem):
-        return {p.name: p.unit for p in self.parameters}
-
-    def Ridge(self):
-        return dict.fromkeys(INERTIAL_NAMES, RIDGE)
-
-    def _Joint(self, problem) -> int:
-        return problem.model.JointBodies().index(self.target)
 
     def Columns(self, problem, values, motion):
         j = self._Joint(problem)

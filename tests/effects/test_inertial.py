@@ -57,6 +57,20 @@ PENDULUM = """<?xml version="1.0"?>
 G = 9.81
 
 
+def _PendulumPlant(tmp_path):
+    """PENDULUM as a finalised continuous MultibodyPlant, its base welded."""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    urdf = tmp_path / "pendulum.urdf"
+    urdf.write_text(PENDULUM)
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModels(str(urdf))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    return plant
+
+
 def test_gravity_error_columns_are_the_effort_that_holds_a_first_moment(tmp_path):
     """Gravity on a first moment h (body frame) about y at angle q is the weight
     at p = R_y(q)·h/m: holding it takes −g·(cos q·h_x + sin q·h_z), at any
@@ -85,17 +99,9 @@ def test_gravity_error_moves_mass_and_centre_of_mass_and_keeps_the_central_inert
     column says holding it takes."""
     from types import SimpleNamespace
 
-    from pydrake.multibody.parsing import Parser
-    from pydrake.multibody.plant import MultibodyPlant
-
     from drakeloop.effects.inertial import GravityError
 
-    urdf = tmp_path / "pendulum.urdf"
-    urdf.write_text(PENDULUM)
-    plant = MultibodyPlant(0.0)
-    Parser(plant).AddModels(str(urdf))
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
-    plant.Finalize()
+    plant = _PendulumPlant(tmp_path)
     context = plant.CreateDefaultContext()
     q = 0.6
     plant.SetPositions(context, [q])
@@ -118,18 +124,10 @@ def test_gravity_error_moves_mass_and_centre_of_mass_and_keeps_the_central_inert
 def test_a_gravity_error_that_leaves_no_mass_is_refused_by_its_field(tmp_path):
     from types import SimpleNamespace
 
-    from pydrake.multibody.parsing import Parser
-    from pydrake.multibody.plant import MultibodyPlant
-
     from drakeloop.effects.inertial import GravityError
     from drakeloop.errors import ScenarioError
 
-    urdf = tmp_path / "pendulum.urdf"
-    urdf.write_text(PENDULUM)
-    plant = MultibodyPlant(0.0)
-    Parser(plant).AddModels(str(urdf))
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
-    plant.Finalize()
+    plant = _PendulumPlant(tmp_path)
     handle = GravityError("arm").Insert(SimpleNamespace(plant=plant))
     with pytest.raises(ScenarioError, match="parameters.mass -2.5 kg"):
         handle.Set(plant.CreateDefaultContext(), dict(
