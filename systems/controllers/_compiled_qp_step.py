@@ -10,7 +10,7 @@ controller traces from its own Python (`_traced.TracedFunction`).
 
 Built with the system's C++ compiler (`CXX`, default g++) against the headers
 and libraries the pin and proxsuite wheels ship (Eigen from casadi's), once per
-machine for the C++ part (1.5 min on 2 cores) and once per controller configuration
+machine for the C++ part (40 s on 2 cores) and once per controller configuration
 for the generated C (a second), cached as `compiled_function.Build` says.
 """
 
@@ -48,19 +48,50 @@ def _StepLibrary() -> ctypes.CDLL:
     path = Build("operational_space_qp_step", SOURCES, [
         "-O2", "-std=c++17", "-fPIC", f"-I{prefix / 'include'}", f"-I{eigen}",
         *_DEFINES], ["-Wl,-Bsymbolic", f"-L{lib}", "-lpinocchio_default",
-                     "-lboost_serialization", f"-Wl,-rpath,{lib}"],
+                     f"-Wl,-rpath,{lib}"],
         f"pin {pinocchio.__version__}, proxsuite {proxsuite.__version__}, "
         f"casadi {casadi.__version__}")
     library = ctypes.CDLL(str(path))
     library.drakeloop_qp_step_create.restype = ctypes.c_void_p
     library.drakeloop_qp_step_create.argtypes = [
-        ctypes.c_char_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
+        ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
         ctypes.c_longlong, ctypes.c_longlong, ctypes.c_void_p, ctypes.c_longlong,
         ctypes.c_void_p]
     library.drakeloop_qp_step_run.restype = ctypes.c_int
     library.drakeloop_qp_step_run.argtypes = [ctypes.c_void_p]
     library.drakeloop_qp_step_error.restype = ctypes.c_char_p
     return library
+
+
+_JOINT_TYPES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2,
+                "JointModelRevoluteUnaligned": 3}
+
+
+def RobotDescription(model, frame: int) -> np.ndarray:
+    """What the step's C++ builds its pinocchio Model from (the layout in
+    `operational_space_qp_terms.hpp`): the joints' tree, types, placements,
+    inertias and armature, gravity and the task frame, the Model's own numbers.
+
+    Raises:
+        ValueError: a joint the step does not build (other than a revolute one).
+    """
+    numbers = [model.njoints - 1, *model.gravity.linear, *model.gravity.angular]
+    for i in range(1, model.njoints):
+        joint = model.joints[i]
+        kind = joint.shortname()
+        if kind not in _JOINT_TYPES:
+            raise ValueError(f"joint {model.names[i]!r}: the compiled QP step builds "
+                             f"revolute joints, not {kind}; pass compiled=False")
+        axis = joint.extract().axis if kind.endswith("Unaligned") else np.zeros(3)
+        placement, inertia = model.jointPlacements[i], model.inertias[i]
+        numbers += [model.parents[i], _JOINT_TYPES[kind], *axis,
+                    *placement.rotation.ravel(), *placement.translation,
+                    inertia.mass, *inertia.lever, *inertia.inertia.ravel(),
+                    model.armature[joint.idx_v]]
+    task = model.frames[frame]
+    numbers += [task.parentJoint, *task.placement.rotation.ravel(),
+                *task.placement.translation]
+    return np.array(numbers, dtype=float)
 
 
 class CompiledQpStep:
@@ -96,8 +127,9 @@ class CompiledQpStep:
         n = (nz - 6) // 2
         self._outputs = np.zeros(4 + nz + n + 6)
         self._H = np.ascontiguousarray(H, dtype=float)
+        description = RobotDescription(model, frame)
         self._step = self._library.drakeloop_qp_step_create(
-            model.saveToString().encode(), frame, self._H.ctypes.data, max_iterations,
+            description.ctypes.data, self._H.ctypes.data, max_iterations,
             ctypes.cast(getattr(self._assembly, function.name()), ctypes.c_void_p),
             sizes[2], sizes[3], self._inputs.ctypes.data, effort_limit,
             self._outputs.ctypes.data)

@@ -31,7 +31,7 @@ using Assemble = int (*)(const double**, double**, long long*, double*, int);
 
 struct Step {
   void* robot;
-  int frame, n, nz, n_eq;
+  int n, nz, n_eq;
   Assemble assemble;
   std::vector<long long> iw;
   std::vector<double> w;
@@ -44,11 +44,10 @@ struct Step {
   proxsuite::proxqp::dense::QP<double> qp;
   bool solved_once = false;
 
-  Step(const std::string& model_text, int frame_id, const double* H_rows,
-       int max_iterations, Assemble function, long long iw_size, long long w_size,
-       double* inputs_, long long effort_offset, double* outputs_)
-      : robot(drakeloop::MakeRobot(model_text)),
-        frame(frame_id),
+  Step(const double* robot_description, const double* H_rows, int max_iterations,
+       Assemble function, long long iw_size, long long w_size, double* inputs_,
+       long long effort_offset, double* outputs_)
+      : robot(drakeloop::MakeRobot(robot_description)),
         n(drakeloop::RobotDofs(robot)),
         nz(2 * n + 6),
         n_eq(n + 6),
@@ -76,7 +75,7 @@ struct Step {
     double* drift = J + 6 * n;
     const double* q = drift + 6;
     const double* v = q + n;
-    drakeloop::RobotTerms(robot, frame, q, v, crba, h, J, drift);
+    drakeloop::RobotTerms(robot, q, v, crba, h, J, drift);
 
     const double* arguments[1] = {inputs};
     double* results[5] = {g.data(), A_rows.data(), b.data(), l_box.data(),
@@ -119,12 +118,12 @@ std::string last_error;
 
 extern "C" {
 
-void* drakeloop_qp_step_create(const char* model_text, int frame, const double* H,
-                               int max_iterations, void* assemble, long long iw_size,
-                               long long w_size, double* inputs,
-                               long long effort_offset, double* outputs) {
+void* drakeloop_qp_step_create(const double* robot, const double* H, int max_iterations,
+                               void* assemble, long long iw_size, long long w_size,
+                               double* inputs, long long effort_offset,
+                               double* outputs) {
   try {
-    return new Step(model_text, frame, H, max_iterations,
+    return new Step(robot, H, max_iterations,
                     reinterpret_cast<Assemble>(assemble), iw_size, w_size, inputs,
                     effort_offset, outputs);
   } catch (const std::exception& e) {

@@ -129,12 +129,32 @@ def test_infeasible_request_gives_the_safe_command_and_a_flag(robot, compiled):
     assert np.all(np.abs(tau) <= 1.0 + 1e-12)
 
 
+def _TurnedAxes(folder):
+    """arm6 with its joints about x, y and a skew axis as well as z: every joint
+    type the compiled step builds."""
+    text = URDF.read_text()
+    for joint, axis in (("shoulder_pan_joint", "0 1 0"), ("wrist_1_joint", "0 0.6 0.8"),
+                        ("wrist_2_joint", "1 0 0")):
+        head, tail = text.split(f'<joint name="{joint}" type="revolute">', 1)
+        tail = tail.replace('<axis xyz="0 0 1"/>', f'<axis xyz="{axis}"/>', 1)
+        text = f'{head}<joint name="{joint}" type="revolute">{tail}'
+    path = folder / "arm6_turned.urdf"
+    path.write_text(text)
+    robot = PinocchioRobot(path)
+    assert {j.shortname() for j in robot.model.joints[1:]} == {
+        "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+    return robot
+
+
 @pytest.mark.skipif(Compiler() is None, reason="no C++ compiler to build the step")
-def test_the_compiled_step_is_the_python_one(robot):
+@pytest.mark.parametrize("axes", ["arm6", "turned"])
+def test_the_compiled_step_is_the_python_one(robot, axes, tmp_path):
     """The compiled step (pinocchio, the generated assembly, proxsuite in C++)
     against the Python one over a sequence of states, each warm-started from
     its own previous solution: the same commands, status and accelerations,
     the torque limit active in some steps."""
+    if axes == "turned":
+        robot = _TurnedAxes(tmp_path)
     compiled, compiled_context = _Controller(robot, effort_limit=40.0, compiled=True)
     python, python_context = _Controller(robot, effort_limit=40.0, compiled=False)
     rng = np.random.default_rng(2)
@@ -156,3 +176,13 @@ def test_the_compiled_step_is_the_python_one(robot):
         np.testing.assert_allclose(x_c, x_p, atol=1e-8)
         limited += np.any(np.abs(tau_c) >= 40.0 - 1e-9)
     assert limited >= 5  # the torque limit was active in some
+
+
+def test_the_compiled_step_refuses_a_joint_it_does_not_build(tmp_path):
+    """A prismatic joint is named, and the Python step offered instead."""
+    text = URDF.read_text().replace('<joint name="elbow_joint" type="revolute">',
+                                    '<joint name="elbow_joint" type="prismatic">')
+    (tmp_path / "arm6_prismatic.urdf").write_text(text)
+    robot = PinocchioRobot(tmp_path / "arm6_prismatic.urdf")
+    with pytest.raises(ValueError, match="'elbow_joint'.*JointModelPZ.*compiled=False"):
+        _Controller(robot, compiled=True)
