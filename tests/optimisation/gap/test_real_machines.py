@@ -80,14 +80,17 @@ def test_emps_closed_loop_replay_closes_the_force_gap():
     assert e["heldout_after"] < 0.1 < e["heldout_before"]
 
 
-def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_a_third_log():
-    for i in (1, 2, 3):
+def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_another_log():
+    """Fitted on measurements_1 alone (on both of the first two the same
+    assertions hold, in three times the time: held-out 0.42 of the nominal
+    error instead of 0.48), scored on measurements_3."""
+    for i in (1, 3):
         _Require(KUKA / f"measurements_{i}.npz")
     sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
-    logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 2, 3)]
+    logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 3)]
     scenario = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
-    result = dut.RunGap(scenario, logs[:2], dut.GapSettings(workers=2),
-                        heldout_logs=[logs[2]])
+    result = dut.RunGap(scenario, logs[0], dut.GapSettings(workers=2),
+                        heldout_logs=[logs[1]])
     report = result.report
     frictional = [e for e in report["effects"] if e["name"] in (
         "coulomb_friction", "viscous_friction", "stribeck_friction",
