@@ -68,8 +68,11 @@ def test_emps_inverse_closes_the_gap(emps_inverse):
 
 
 def test_emps_closed_loop_replay_closes_the_force_gap():
+    """Four replays refine the inverse fit's values (25 s of log at 1 kHz, 6 s a
+    replay here): the effort's error after them is 0.077, after eight 0.077
+    as well."""
     result = dut.RunGap(_Emps(), _EmpsLog("DATA_EMPS.mat"),
-                        dut.GapSettings(mode="replay"))
+                        dut.GapSettings(mode="replay", replay_budget=4))
     replay = result.report["replay"]
     assert replay["kind"] == "closed"
     assert replay["compared"] == ["cart_joint/effort"]
