@@ -43,6 +43,9 @@ from drakeloop.systems.controllers.cascaded_position_controller import (
 from drakeloop.urdf import RootLink, UnitsOf, UrdfJoints
 
 DIVERGENCE_POSITION = 1e3  # m or rad: beyond it a run is declared diverged
+# s between divergence checks: reading the state after every plant step cost a
+# third of a test stand's simulation at four plant steps a millisecond
+DIVERGENCE_CHECK_PERIOD = 0.005
 
 
 class JointLoop(NamedTuple):
@@ -309,22 +312,28 @@ def SimulateJointLoop(loop: JointLoop, context,
     column specs (`LoopTable`).
 
     Raises:
-        SimulationDiverged: a position beyond `DIVERGENCE_POSITION` or not finite.
+        SimulationDiverged: a position beyond `DIVERGENCE_POSITION` or not finite
+            (checked every `DIVERGENCE_CHECK_PERIOD` s, and when the simulator
+            fails).
     """
     for sink in loop.sinks.values():
         sink.FindMutableLog(context).Clear()
     simulator = Simulator(loop.diagram, context)
     state_port = loop.diagram.GetOutputPort("measured_state")
-    failures = []
+    failures, next_check = [], [context.get_time()]
+    succeeded = EventStatus.Succeeded()
 
     def Check(root_context):
+        if root_context.get_time() < next_check[0]:
+            return succeeded
+        next_check[0] = root_context.get_time() + DIVERGENCE_CHECK_PERIOD
         x = state_port.Eval(root_context)
         worst = float(np.abs(x[:len(loop.joints)]).max())  # NaN if any is
         if not worst < DIVERGENCE_POSITION:
             failures.append(SimulationDiverged(root_context.get_time(),
                                                "measured_state", worst))
             return EventStatus.ReachedTermination(None, str(failures[-1]))
-        return EventStatus.Succeeded()
+        return succeeded
 
     simulator.set_monitor(Check)
     try:

@@ -39,7 +39,7 @@ def sea_log():
 
 @pytest.fixture(scope="module")
 def sea_model(sea_log):
-    return Train([sea_log], TrainSettings(epochs=60, patience=20, seed=0))
+    return Train([sea_log], TrainSettings(epochs=20, seed=0))
 
 
 def test_training_beats_both_baselines_on_a_known_actuator(sea_log, sea_model):
