@@ -92,11 +92,7 @@ def _Evaluate(args) -> int:
     from drakeloop.diagrams.insertion_station import InsertionStation
     from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
     from drakeloop.errors import InputError
-    from drakeloop.learning.insertion_eval import (
-        ConfigureWorker,
-        EvaluateEpisode,
-        PolicyFunction,
-    )
+    from drakeloop.learning.insertion_eval import ConfigureWorker, EvaluateEpisode
     from drakeloop.optimisation.executor import MakeBackendExecutor
     from drakeloop.run_status import MarkRun
     scenario = _scenario_options.Load(args)
@@ -105,7 +101,9 @@ def _Evaluate(args) -> int:
     if args.friction is not None and not 0.0 <= args.friction < float("inf"):
         raise InputError(f"--friction must be a finite number >= 0, got {args.friction}")
     CheckOutput(args.out, force=args.force)
-    act = PolicyFunction(args.policy)  # a folder that is no policy is refused here
+    # a folder that is no policy is refused here; a serial executor's initializer
+    # then finds it loaded
+    act = ConfigureWorker(args.policy)
     setups = []  # every draw checked before the first episode runs
     for episode in range(args.episodes):
         setup, drawn = (scenario.setup, {}) if args.no_randomise else DrawSetup(

@@ -185,6 +185,21 @@ def FrameHole(meshcat, scenario: InsertionStation) -> None:
                 min_radius=0.08)
 
 
+def Inserted(scenario: InsertionStation, top: float, tip, force: float) -> bool:
+    """The task's success: the peg's tip (m, world) `success_depth` below the
+    fixture's top `top` (m) with the interaction force's norm `force` (N) at
+    most `force_limit`."""
+    return top - tip[2] >= scenario.success_depth and force <= scenario.force_limit
+
+
+def PeakForce(scenario: InsertionStation, time: float, force: float,
+              peak: float) -> float:
+    """The episode's largest interaction force (N) with `force` at `time` s
+    counted: from the controller's first tick, before which the interaction
+    wrench is the sensor's raw reading (the peg's weight)."""
+    return max(peak, force) if time >= scenario.controller_period else peak
+
+
 class InsertionRun(NamedTuple):
     """One episode: `success` the peg reached `success_depth` below the
     fixture's top with the interaction force under `force_limit`, at `time` s
@@ -235,17 +250,13 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
         status = diverged(loop_context)
         if failures:
             return status
-        force = np.linalg.norm(force_port.Eval(loop_context)[:3])
-        # before the controller's first tick its interaction wrench is the raw
-        # reading (the peg's weight): not an interaction
-        if root_context.get_time() >= scenario.controller_period:
-            peak[0] = max(peak[0], float(force))
+        force = float(np.linalg.norm(force_port.Eval(loop_context)[:3]))
+        peak[0] = PeakForce(scenario, root_context.get_time(), force, peak[0])
         x = state_port.Eval(loop_context)
         tip = kinematics.ToolState(x[:n], x[n:]).p_WF
-        if top - tip[2] >= scenario.success_depth:
-            if force <= scenario.force_limit:
-                success.append((root_context.get_time(), top - tip[2]))
-                return EventStatus.ReachedTermination(None, "the peg is in")
+        if Inserted(scenario, top, tip, force):
+            success.append((root_context.get_time(), top - tip[2]))
+            return EventStatus.ReachedTermination(None, "the peg is in")
         return EventStatus.Succeeded()
 
     simulator.set_monitor(Monitor)

@@ -39,7 +39,7 @@ from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_station import ROBOTS
 from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.impedance_loop import ApplyEffects
-from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
+from drakeloop.diagrams.insertion_loop import Inserted, MakeInsertionLoop, PeakForce
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.arm_kinematics import ArmKinematics
@@ -96,11 +96,9 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
                                self._top[2] - setup.success_depth])
 
     def _TrackPeakForce(self, context):
-        """The episode's largest interaction force, at every plant step (from
-        the controller's first tick: before it the output is the raw reading)."""
-        if context.get_time() >= self.setup.controller_period:
-            self._peak = max(self._peak, float(np.linalg.norm(
-                self._force.Eval(context)[:3])))
+        """The episode's largest interaction force, at every plant step."""
+        self._peak = PeakForce(self.setup, context.get_time(), float(np.linalg.norm(
+            self._force.Eval(context)[:3])), self._peak)
         return EventStatus.Succeeded()
 
     def _Measure(self):
@@ -121,11 +119,11 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         ApplyEffects(self._loop, context)
         self._correction = np.zeros(3)
         self._correction_port.FixValue(context, self._correction)
+        self._force_sum, self._steps, self._peak = 0.0, 0, 0.0
         self._simulator.reset_context(context)
         self._simulator.Initialize()
         tip, force, reference = self._Measure()
         self._start_distance = np.linalg.norm(tip - self._goal)
-        self._force_sum, self._steps, self._peak = 0.0, 0, 0.0
         return self._Observation(tip, force, reference), randomised
 
     def step(self, action):
@@ -148,8 +146,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
                   + REWARD["goal"] * max(0.0, 1.0 - distance / self._start_distance)
                   + REWARD["xy"] * max(0.0, 1.0 - np.linalg.norm(
                       (tip - self._goal)[:2]) / XY_SCALE))
-        success = (self._top[2] - tip[2] >= setup.success_depth
-                   and magnitude <= setup.force_limit)
+        success = Inserted(setup, self._top[2], tip, magnitude)
         failed = distance > FAIL_RADIUS
         truncated = not (success or failed) and (
             context.get_time() >= setup.duration - 1e-9)

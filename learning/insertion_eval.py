@@ -15,7 +15,7 @@ from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion_loop import FrameHole
 from drakeloop.learning.insertion_env import InsertionEnv
 
-_WORKER = {}  # "act": this process's policy (ConfigureWorker)
+_WORKER = {}  # "policy" and "act": this process's policy (ConfigureWorker)
 
 
 def PolicyFunction(policy: str):
@@ -55,10 +55,14 @@ def RunEpisode(setup, act, meshcat=None) -> tuple[dict, pd.DataFrame]:
 
 
 def ConfigureWorker(policy: str):
-    """Loads the policy this process's episodes run (an executor's initializer)."""
+    """Loads the policy this process's episodes run (an executor's initializer)
+    and returns it; a process that has loaded it already (the caller of a serial
+    executor) keeps the one it has."""
     import torch
     torch.set_num_threads(1)
-    _WORKER["act"] = PolicyFunction(policy)
+    if _WORKER.get("policy") != policy:
+        _WORKER.update(policy=policy, act=PolicyFunction(policy))
+    return _WORKER["act"]
 
 
 def EvaluateEpisode(setup) -> tuple[dict, pd.DataFrame]:

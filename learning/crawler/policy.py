@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.checkpoints import CheckpointSteps, Checkpoints
+from drakeloop.learning.crawler.checkpoints import Checkpoints, CheckpointSteps
 from drakeloop.learning.crawler.weights import POLICY_WEIGHTS, LoadPolicy
 from drakeloop.systems.controllers.residual_step import IvkAction, ResidualAction
 

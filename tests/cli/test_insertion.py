@@ -46,3 +46,17 @@ def test_episodes_on_two_workers_are_the_episodes_run_here(tmp_path):
     row, _ = RunEpisode(setup, PolicyFunction("nominal"))
     for name in ("success", "peak_force", "depth", "reward"):
         assert table.loc[1, name] == row[name], name
+
+
+def test_a_process_loads_its_policy_once(monkeypatch):
+    """The serial executor's initializer runs in the process that loaded the
+    policy to check it: it keeps that one."""
+    from drakeloop.learning import insertion_eval
+    loads = []
+    monkeypatch.setattr(insertion_eval, "_WORKER", {})
+    monkeypatch.setattr(insertion_eval, "PolicyFunction",
+                        lambda policy: loads.append(policy) or (lambda o: o))
+    first = insertion_eval.ConfigureWorker("folder_a")
+    assert insertion_eval.ConfigureWorker("folder_a") is first
+    insertion_eval.ConfigureWorker("folder_b")
+    assert loads == ["folder_a", "folder_b"]
