@@ -18,40 +18,20 @@ import ctypes
 import functools
 from pathlib import Path
 
-import casadi
 import numpy as np
 
-from drakeloop.systems.compiled_function import (
-    Build,
-    GeneratedLibrary,
-)
+from drakeloop.systems.compiled_function import GeneratedLibrary
+from drakeloop.systems.pinocchio_native import PinocchioLibrary, RobotDescription
 
-SOURCES = [Path(__file__).with_name(f"operational_space_qp_{part}.cpp")
-           for part in ("terms", "step")]  # pinocchio's half first: the longer
-_DEFINES = ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
-            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]  # pinocchio's CMake targets'
-
-
-def _Prefix() -> Path:
-    import pinocchio
-    return Path(pinocchio.__file__).parents[4]  # <prefix>/lib/python3.x/site-packages
+SOURCES = (Path(__file__).with_name("operational_space_qp_terms.cpp"),
+           Path(__file__).with_name("operational_space_qp_step.cpp"))
 
 
 @functools.cache
 def _StepLibrary() -> ctypes.CDLL:
-    import pinocchio
     import proxsuite
-    prefix = _Prefix()
-    lib = prefix / "lib"
-    eigen = Path(casadi.__file__).parent / "include" / "eigen3"
-    path = Build("operational_space_qp_step", SOURCES, [
-        "-O2", "-std=c++17", "-fPIC", f"-I{prefix / 'include'}", f"-I{eigen}",
-        *_DEFINES], ["-Wl,-Bsymbolic", f"-L{lib}", "-lpinocchio_default",
-                     f"-Wl,-rpath,{lib}"],
-        f"pin {pinocchio.__version__}, proxsuite {proxsuite.__version__}, "
-        f"casadi {casadi.__version__}")
-    library = ctypes.CDLL(str(path))
+    library = ctypes.CDLL(str(PinocchioLibrary(
+        "operational_space_qp_step", SOURCES, f"proxsuite {proxsuite.__version__}")))
     library.drakeloop_qp_step_create.restype = ctypes.c_void_p
     library.drakeloop_qp_step_create.argtypes = [
         ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
@@ -63,35 +43,26 @@ def _StepLibrary() -> ctypes.CDLL:
     return library
 
 
-_JOINT_TYPES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2,
-                "JointModelRevoluteUnaligned": 3}
+_REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
 
 
-def RobotDescription(model, frame: int) -> np.ndarray:
-    """What the step's C++ builds its pinocchio Model from (the layout in
-    `operational_space_qp_terms.hpp`): the joints' tree, types, placements,
-    inertias and armature, gravity and the task frame, the Model's own numbers.
+def StepDescription(model, frame: int) -> np.ndarray:
+    """What the step's C++ builds its robot from: `RobotDescription`, then the
+    task frame's joint and placement (`operational_space_qp_terms.hpp`).
 
     Raises:
-        ValueError: a joint the step does not build (other than a revolute one).
+        ValueError: a joint other than a revolute one (the step is tested on
+            revolute arms only).
     """
-    numbers = [model.njoints - 1, *model.gravity.linear, *model.gravity.angular]
     for i in range(1, model.njoints):
-        joint = model.joints[i]
-        kind = joint.shortname()
-        if kind not in _JOINT_TYPES:
+        if model.joints[i].shortname() not in _REVOLUTE:
             raise ValueError(f"joint {model.names[i]!r}: the compiled QP step builds "
-                             f"revolute joints, not {kind}; pass compiled=False")
-        axis = joint.extract().axis if kind.endswith("Unaligned") else np.zeros(3)
-        placement, inertia = model.jointPlacements[i], model.inertias[i]
-        numbers += [model.parents[i], _JOINT_TYPES[kind], *axis,
-                    *placement.rotation.ravel(), *placement.translation,
-                    inertia.mass, *inertia.lever, *inertia.inertia.ravel(),
-                    model.armature[joint.idx_v]]
+                             f"revolute joints, not {model.joints[i].shortname()}; "
+                             "pass compiled=False")
     task = model.frames[frame]
-    numbers += [task.parentJoint, *task.placement.rotation.ravel(),
-                *task.placement.translation]
-    return np.array(numbers, dtype=float)
+    return np.array([*RobotDescription(model), task.parentJoint,
+                     *task.placement.rotation.ravel(), *task.placement.translation],
+                    dtype=float)
 
 
 class CompiledQpStep:
@@ -127,7 +98,7 @@ class CompiledQpStep:
         n = (nz - 6) // 2
         self._outputs = np.zeros(4 + nz + n + 6)
         self._H = np.ascontiguousarray(H, dtype=float)
-        description = RobotDescription(model, frame)
+        description = StepDescription(model, frame)
         self._step = self._library.drakeloop_qp_step_create(
             description.ctypes.data, self._H.ctypes.data, max_iterations,
             ctypes.cast(getattr(self._assembly, function.name()), ctypes.c_void_p),

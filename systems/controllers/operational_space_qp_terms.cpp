@@ -1,11 +1,12 @@
 // pinocchio's terms for the compiled QP step (see operational_space_qp_terms.hpp).
 //
-// The model is built here from numbers, not read with pinocchio's serialisation,
-// and every algorithm is called with the argument types of pinocchio's own
-// instantiations (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION): both keep this file's
-// build to seconds instead of a minute and a half.
+// Every algorithm is called with the argument types of pinocchio's own
+// instantiations (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION): others compile the
+// algorithms again, a minute longer.
 
 #include "operational_space_qp_terms.hpp"
+
+#include "../pinocchio_model.hpp"
 
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -15,14 +16,11 @@
 #include <pinocchio/multibody.hpp>
 
 #include <memory>
-#include <stdexcept>
-#include <string>
 
 namespace drakeloop {
 namespace {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 struct Robot {
   pinocchio::Model model;
@@ -32,53 +30,18 @@ struct Robot {
   pinocchio::Data::Matrix6x J;  // column-major, as pinocchio fills it
 };
 
-// Reads a placement (R row-major, p) and moves `d` past it.
-pinocchio::SE3 ReadPlacement(const double*& d) {
-  pinocchio::SE3 placement(Eigen::Map<const RowMajor3>(d), Eigen::Map<const Eigen::Vector3d>(d + 9));
-  d += 12;
-  return placement;
-}
-
-pinocchio::JointModel RevoluteJoint(int type, const Eigen::Vector3d& axis) {
-  switch (type) {
-    case 0: return pinocchio::JointModelRX();
-    case 1: return pinocchio::JointModelRY();
-    case 2: return pinocchio::JointModelRZ();
-    case 3: return pinocchio::JointModelRevoluteUnaligned(axis);
-    default: throw std::invalid_argument("unknown joint type " + std::to_string(type));
-  }
-}
-
 }  // namespace
 
 void* MakeRobot(const double* d) {
   auto robot = std::make_unique<Robot>();
+  robot->model = ModelFromDescription(d);
   pinocchio::Model& model = robot->model;
-  const int joints = static_cast<int>(d[0]);
-  model.gravity = pinocchio::Motion(Eigen::Map<const Eigen::Vector3d>(d + 1),
-                                    Eigen::Map<const Eigen::Vector3d>(d + 4));
-  d += 7;
-  Eigen::VectorXd armature(joints);
-  for (int i = 0; i < joints; ++i) {
-    const auto parent = static_cast<pinocchio::JointIndex>(d[0]);
-    const int type = static_cast<int>(d[1]);
-    const Eigen::Vector3d axis = Eigen::Map<const Eigen::Vector3d>(d + 2);
-    d += 5;
-    const pinocchio::SE3 placement = ReadPlacement(d);
-    const auto joint = model.addJoint(parent, RevoluteJoint(type, axis), placement,
-                                      "joint_" + std::to_string(i + 1));
-    // assigned, not appended to the joint: the same numbers as the Python model's
-    model.inertias[joint] = pinocchio::Inertia(
-        d[0], Eigen::Map<const Eigen::Vector3d>(d + 1),
-        pinocchio::Symmetric3(Eigen::Matrix3d(Eigen::Map<const RowMajor3>(d + 4))));
-    armature[i] = d[13];
-    d += 14;
-  }
-  model.armature = armature;
   const auto parent = static_cast<pinocchio::JointIndex>(d[0]);
-  d += 1;
+  const pinocchio::SE3 placement(
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d + 1),
+      Eigen::Map<const Eigen::Vector3d>(d + 10));
   robot->frame = model.addFrame(
-      pinocchio::Frame("task", parent, 0, ReadPlacement(d), pinocchio::OP_FRAME));
+      pinocchio::Frame("task", parent, 0, placement, pinocchio::OP_FRAME));
   robot->data = std::make_unique<pinocchio::Data>(model);
   robot->q = robot->v = robot->zero = Eigen::VectorXd::Zero(model.nv);
   robot->J = pinocchio::Data::Matrix6x::Zero(6, model.nv);

@@ -4,13 +4,10 @@
 
 namespace drakeloop {
 
-// A robot from its flat description (RobotDescription in _compiled_qp_step.py):
-// [number of joints, gravity (linear, angular)], then per joint [parent, type
-// (0–2 revolute about x, y, z, 3 revolute about `axis`), axis (3), placement in
-// the parent (R row-major, 9; p, 3), mass, centre of mass (3), rotational
-// inertia at the centre of mass (9), armature], then the task frame [parent
-// joint, placement (12)]. Throws std::invalid_argument on an unknown joint type.
-// Never freed (see the Python side).
+// A robot from its flat description: `pinocchio_native.RobotDescription`'s
+// (pinocchio_model.hpp), then the task frame [parent joint, placement (R
+// row-major, 9; p, 3)]. Throws what ModelFromDescription throws. Never freed
+// (see the Python side).
 void* MakeRobot(const double* description);
 
 int RobotDofs(const void* robot);
