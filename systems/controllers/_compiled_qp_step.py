@@ -86,6 +86,7 @@ class CompiledQpStep:
 
     def __init__(self, model, frame: int, H, max_iterations: int, assemble,
                  effort_limit: int):
+        description = StepDescription(model, frame)  # refused before any build
         function = assemble.function
         self._assembly, sizes = GeneratedLibrary(function)
         if sizes[:2] != [1, 5]:
@@ -98,7 +99,6 @@ class CompiledQpStep:
         n = (nz - 6) // 2
         self._outputs = np.zeros(4 + nz + n + 6)
         self._H = np.ascontiguousarray(H, dtype=float)
-        description = StepDescription(model, frame)
         self._step = self._library.drakeloop_qp_step_create(
             description.ctypes.data, self._H.ctypes.data, max_iterations,
             ctypes.cast(getattr(self._assembly, function.name()), ctypes.c_void_p),
