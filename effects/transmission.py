@@ -168,7 +168,7 @@ class JointElasticity(_Transmission):
         # The link's motion at the rows alone, by `_LinkMotion`'s central
         # differences (q at r ± 2 gives v at r ± 1 and a at r).
         near = rows[:, None] + np.arange(-2, 3)[None, :]
-        sub = Subset(motion, rows)
+        sub = motion.At(rows)
         h = problem.h
 
         def Effort(shift):
@@ -190,12 +190,6 @@ class JointElasticity(_Transmission):
     def _Coupling(self, values):
         return dict(stiffness=values["stiffness"], damping=values["damping"],
                     backlash=0.0)
-
-
-def Subset(motion, rows):
-    """`motion` at `rows` (None fields kept None)."""
-    return motion._replace(**{f: getattr(motion, f)[rows] for f in motion._fields
-                              if getattr(motion, f) is not None})
 
 
 def GearFilter(inertia, damping, stiffness, h):

@@ -67,7 +67,7 @@ def _Apply(problem, effects, values, rows):
         if effect.stage == "motion":
             motion = effect.Motion(problem, v, motion)
             moved = True
-    sub = type(motion)(*(None if x is None else x[rows] for x in motion))
+    sub = motion.At(rows)
     model = problem.BaseEffort(rows) if not moved else problem.model.Effort(sub)
     measured = problem.effort
     commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]

@@ -33,6 +33,10 @@ class Motion(NamedTuple):
     a: np.ndarray
     a_motor: np.ndarray | None = None
 
+    def At(self, rows) -> "Motion":
+        """The motion at `rows` (a None field stays None)."""
+        return Motion(*(None if x is None else x[rows] for x in self))
+
 
 class InverseDynamicsModel:
     """τ = RNEA(q, v, a) + armature·a_motor for a fixed-base robot from a URDF.
@@ -312,7 +316,7 @@ class InverseProblem:
                                for a, b in self.segments])
 
     def Subset(self, rows) -> Motion:
-        return Motion(*(None if x is None else x[rows] for x in self.motion))
+        return self.motion.At(rows)
 
 
 def MotionFromPositions(t, q, cutoff, v=None, a=None) -> Motion:

@@ -2,6 +2,10 @@
 
 from types import SimpleNamespace
 
+import numpy as np
+import pytest
+from scipy.signal import bilinear
+
 from drakeloop.effects.transmission import JointElasticity
 
 
@@ -18,13 +22,10 @@ def test_a_compliance_damped_beyond_critical_is_not_a_gear():
 def test_the_gear_filter_is_the_bilinear_transform_of_the_spring_and_damper():
     """Against scipy's general bilinear transform, and at DC the static twist
     1/k: the gain of b/a at z = 1."""
-    import numpy as np
-    from scipy.signal import bilinear
-
     from drakeloop.effects.transmission import GearFilter
 
     b, a = GearFilter(0.065, 1.5, 120.0, 1e-3)
     b_ref, a_ref = bilinear([1.0], [0.065, 1.5, 120.0], fs=1e3)
     np.testing.assert_allclose(b, b_ref, rtol=1e-12)
     np.testing.assert_allclose(a, a_ref, rtol=1e-12)
-    assert np.sum(b) / np.sum(a) == __import__("pytest").approx(1 / 120.0, rel=1e-12)
+    assert np.sum(b) / np.sum(a) == pytest.approx(1 / 120.0, rel=1e-12)
