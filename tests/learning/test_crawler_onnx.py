@@ -73,6 +73,24 @@ def test_onnx_actions_equal_the_torch_policy(tmp_path, residual):
     np.testing.assert_allclose(onnx_actions, expected, atol=1e-5)
 
 
+def test_the_onnx_actor_takes_a_batch(tmp_path):
+    """The file's batch dimension is free: 200 observations at once give the
+    network's 200 outputs, row by row the same as one at a time."""
+    import onnxruntime
+    folder = _RandomPolicy(tmp_path / "policy", residual=False)
+    session = onnxruntime.InferenceSession(str(folder / "policy.onnx"))
+    observations = np.random.default_rng(2).uniform(-0.3, 0.3, (200, 4)).astype(np.float32)
+    batch = session.run(None, {"observation": observations})[0]
+    assert batch.shape == (200, 2)
+    single = [session.run(None, {"observation": o[None]})[0][0] for o in observations]
+    np.testing.assert_allclose(batch, single, atol=1e-6)
+    with torch.no_grad():
+        model = Policy(folder)._model
+        mean = model.action_net(model.mlp_extractor.policy_net(
+            model.features_extractor(torch.from_numpy(observations)))).numpy()
+    np.testing.assert_allclose(batch, mean, atol=1e-5)
+
+
 @pytest.mark.parametrize("residual", [False, True])
 def test_the_onnx_diagram_drives_the_crawler_as_the_environment_does(tmp_path,
                                                                      residual):
