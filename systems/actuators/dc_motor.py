@@ -48,4 +48,4 @@ class DcMotor(IdealActuator):
         # Pushing with the motion: the line; against it: the stall torque.
         upper = np.where(v >= 0, along, stall)
         lower = -np.where(v <= 0, along, stall)
-        output.SetFromVector(np.clip(tau, lower, upper))
+        output.SetFromVector(np.minimum(np.maximum(tau, lower), upper))

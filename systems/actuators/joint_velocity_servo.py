@@ -70,7 +70,7 @@ class JointVelocityServo(LeafSystem):
         q_ref = (context.get_discrete_state(self._reference_index).value()
                  + self._period * self._command_port.Eval(context))
         discrete_state.get_mutable_vector(self._reference_index).SetFromVector(
-            np.clip(q_ref, q - limit, q + limit))
+            np.minimum(np.maximum(q_ref, q - limit), q + limit))
 
     def _CalcDesiredState(self, context, output):
         output.SetFromVector(np.concatenate([

@@ -32,4 +32,4 @@ class PdActuator(IdealActuator):
 
     def _CalcEffort(self, context, output):
         limit = context.get_numeric_parameter(self._limit).value()
-        output.SetFromVector(np.clip(self._Pd(context), -limit, limit))
+        output.SetFromVector(np.minimum(np.maximum(self._Pd(context), -limit), limit))

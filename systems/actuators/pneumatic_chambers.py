@@ -47,7 +47,7 @@ class PneumaticChambers(LeafSystem):
 
     def _Update(self, context, discrete_state):
         p = context.get_discrete_state_vector().value()
-        duty = np.clip(self._valve.Eval(context), 0.0, 1.0)
+        duty = np.minimum(np.maximum(self._valve.Eval(context), 0.0), 1.0)
         phase = np.fmod(context.get_time() + 1e-9, self._pwm) / self._pwm
         open_ = phase < duty
         target = np.where(open_, self._supply, 0.0)

@@ -105,7 +105,7 @@ class SeriesElasticActuator(LeafSystem):
         q = self._state.Eval(context)[:n]
         q_des, v_des, tau_ff = SplitCommand(self._command.Eval(context), n)
         pd = p["kp"] * (q_des - theta) + p["kd"] * (v_des - dtheta) + tau_ff
-        pd = np.clip(pd, -p["effort_limit"], p["effort_limit"])
+        pd = np.minimum(np.maximum(pd, -p["effort_limit"]), p["effort_limit"])
         buffer = np.vstack([pd, buffer[:-1]])
         tau_cmd = buffer[int(round(p["delay"] / h))]
         tau_m = tau_m + (1.0 - math.exp(-h * p["current_bandwidth"])) * (tau_cmd - tau_m)

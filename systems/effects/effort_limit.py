@@ -33,4 +33,4 @@ class EffortLimit(LeafSystem):
 
     def _CalcOutput(self, context, output):
         limit = context.get_numeric_parameter(0).value()
-        output.SetFromVector(np.clip(self._u_port.Eval(context), -limit, limit))
+        output.SetFromVector(np.minimum(np.maximum(self._u_port.Eval(context), -limit), limit))

@@ -36,4 +36,4 @@ class PlayHysteresis(LeafSystem):
         y = context.get_discrete_state_vector().value()
         u = self._u.Eval(context)
         discrete_state.get_mutable_vector().SetFromVector(
-            np.clip(y, u - self._half, u + self._half))
+            np.minimum(np.maximum(y, u - self._half), u + self._half))

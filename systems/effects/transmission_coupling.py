@@ -1,6 +1,5 @@
 """The compliant gear between a motor rotor and its link: stiffness, damping, play."""
 
-import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 
@@ -44,14 +43,15 @@ class TransmissionCoupling(LeafSystem):
             [stiffness, damping, backlash])
 
     def _CalcForce(self, context, output):
-        k, c, b = context.get_numeric_parameter(0).value()
+        # Python floats, not NumPy scalars: called at every plant step, where
+        # np.clip on a scalar costs more than the rest of the call.
+        k, c, b = context.get_numeric_parameter(0).value().tolist()
         x = self._state_port.Eval(context)
-        twist = x[self._motor] - x[self._link]
-        rate = x[self._nq + self._motor] - x[self._nq + self._link]
+        twist = float(x[self._motor] - x[self._link])
+        rate = float(x[self._nq + self._motor] - x[self._nq + self._link])
         half = 0.5 * b
-        stretch = twist - np.clip(twist, -half, half)
+        stretch = twist - min(max(twist, -half), half)
         torque = k * stretch + (c * rate if stretch != 0.0 or b == 0.0 else 0.0)
-        force = np.zeros(output.size())
-        force[self._link] = torque
-        force[self._motor] = -torque
-        output.SetFromVector(force)
+        output.SetZero()
+        output.SetAtIndex(self._link, torque)
+        output.SetAtIndex(self._motor, -torque)
