@@ -260,22 +260,25 @@ def ReplayLink(q_motor, v_motor, link_torque, rest, inertia, width, h):
     (`link_torque`, at the motor's motion) would have them pull; the free link
     moves on its load (`rest`: what it needs besides its inertia) until the
     twist reaches either side of the gap, where it takes the motor's velocity
-    (a plastic impact). Contact runs are vectorised, the free flights a plain
-    Python loop (sequential, and short)."""
+    (a plastic impact). Contact runs are vectorised (where each ends is looked
+    up among the samples where the needed torque pulls on either side), the
+    free flights a plain Python loop (sequential, and short)."""
     half = 0.5 * width
     n = len(q_motor)
     side = 1.0 if link_torque[0] >= 0 else -1.0
+    pulls = {1.0: np.flatnonzero(link_torque < 0.0), -1.0: np.flatnonzero(link_torque > 0.0)}
     qs = np.empty(n)
     vs = np.empty(n)
     qm, vm, load = q_motor.tolist(), v_motor.tolist(), rest.tolist()
     i = 0
     while i < n:
         # In contact from sample i until the torque the link needs would pull.
-        parting = np.flatnonzero(link_torque[i:] * side < 0.0)
-        j = i + int(parting[0]) if len(parting) else n - 1
+        k = int(np.searchsorted(pulls[side], i))
+        parted = k < len(pulls[side])
+        j = int(pulls[side][k]) if parted else n - 1
         qs[i:j + 1] = q_motor[i:j + 1] - side * half
         vs[i:j + 1] = v_motor[i:j + 1]
-        if not len(parting):
+        if not parted:
             break
         q, v = float(qs[j]), float(vs[j])
         # Free from j + 1 until the twist reaches a side while closing on it.
