@@ -1,13 +1,24 @@
 """The plotting backend for the whole suite, chosen here as the CLI chooses it at
-its entry point: files only, no display; and the suite's own helpers
-(`independent_stands`) importable from every test folder."""
+its entry point: files only, no display; one thread of BLAS, OpenMP and torch per
+test process; and the suite's own helpers (`independent_stands`) importable from
+every test folder."""
 
+import os
 import sys
 from pathlib import Path
 
-import matplotlib
+# `-n 2` runs two workers on two cores: a worker's BLAS or torch spreading over
+# both cores as well only makes the two wait on each other. Set before torch is
+# imported (it reads OMP_NUM_THREADS then), inherited by the CLI subprocesses;
+# numpy's BLAS, loaded already, is limited by threadpoolctl.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import matplotlib  # noqa: E402
+from threadpoolctl import threadpool_limits  # noqa: E402
 
 matplotlib.use("Agg")
+_ONE_THREAD = threadpool_limits(limits=1)
 sys.path.insert(0, str(Path(__file__).parent))
 
 # The suite's longest modules (one to four minutes each on 2 cores, from CI's
