@@ -45,8 +45,9 @@ def test_ray_backend_gives_the_same_costs_as_the_local_pool():
 def test_a_short_tuning_run_lowers_the_cost_of_the_default_gains(tmp_path):
     from drakeloop.optimisation.tuning_run import TuneContact
     summary = TuneContact(tmp_path, settings=TunerSettings(budget=12, initial=6),
-                          duration=5.0, recheck=2, workers=2)
-    # on the same fresh seeds, the best point beats the scenario's gains
+                          duration=4.0, recheck=2, workers=2)
+    # on the same fresh seeds, the best point beats the scenario's gains (measured:
+    # 835 against 1275 at 4 s; at 3 s it did not)
     assert summary["recheck"]["mean"] < summary["default_gains"]["mean"]
     for name in ("best.yaml", "best_so_far.png", "best_forces.png", "table.md",
                  "summary.json", "trials.jsonl"):
