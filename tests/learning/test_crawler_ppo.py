@@ -188,7 +188,7 @@ def _HeldCommandReward(policy, env):
 
 
 def test_a_short_ppo_run_raises_the_reward_in_the_ideal_variant(tmp_path):
-    """12k steps (about two minutes here): the deterministic policy, which
+    """12k steps (about a minute here): the deterministic policy, which
     starts with its wheels nearly still (the zero action earns 0.04 here),
     earns at least twice that (measured: 0.20; 0.05 after 8k steps, 0.36
     after 20k)."""
