@@ -30,9 +30,9 @@ class WheelVelocityServo(Diagram):
 
     The update is one of Drake's `SymbolicVectorSystem`s (discrete, state
     φ_ref, n rad, starting at 0) behind a `Multiplexer` of the two inputs, so
-    the simulation calls no Python: a crawler step costs 3.5 ms instead of the
-    4.9 ms of the same law as a Python LeafSystem, with the same numbers bit for
-    bit.
+    the simulation calls no Python: a crawler step (ideal variant) costs 3.5 ms
+    instead of the 4.9 ms of the same law as a Python LeafSystem, with the same
+    numbers bit for bit.
 
     .. pydrake_system::
 
