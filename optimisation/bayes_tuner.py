@@ -76,11 +76,15 @@ class Tuner:
         store: where everything goes.
         draws: None, or one scenario draw ({field path: value}) per repeat,
             given to repeat r's task as `draw` and stored with its trial.
+        unstored: result keys kept out of the store (bulky traces), kept instead
+            in `self.unstored[(round, candidate, repeat)]` for the trials this
+            process evaluated.
     """
 
     def __init__(self, space: ReducedSpace, settings: TunerSettings, executor,
                  task_fn: Callable[[dict], dict], store: TrialStore,
-                 progress: Callable[[dict], None] | None = None, draws=None):
+                 progress: Callable[[dict], None] | None = None, draws=None,
+                 unstored: tuple[str, ...] = ()):
         settings.Check()
         if draws is not None and len(draws) != settings.repeats:
             raise InputError(f"{len(draws)} scenario draws for {settings.repeats} "
@@ -88,6 +92,7 @@ class Tuner:
         self.space, self.settings = space, settings
         self._executor, self._task_fn, self.store = executor, task_fn, store
         self._progress, self._draws = progress, draws
+        self._unstored, self.unstored = unstored, {}
 
     def Run(self):
         """Proposes and evaluates until the budget is spent (or resumes)."""
@@ -129,10 +134,14 @@ class Tuner:
 
         def OnResult(index, result):
             task = tasks[index]
+            kept = {k: result[k] for k in self._unstored if k in result}
             record = dict(kind="trial", **{k: task[k] for k in (
                 "round", "candidate", "repeat", "unit", "theta", "gains", "seed",
-                "draw") if k in task}, **result, timestamp=time.time())
+                "draw") if k in task}, **{k: v for k, v in result.items()
+                                          if k not in kept}, timestamp=time.time())
             self.store.Append(record)
+            if kept:
+                self.unstored[(round_, task["candidate"], task["repeat"])] = kept
             if self._progress is not None:
                 self._progress(record)
 

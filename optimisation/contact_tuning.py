@@ -73,6 +73,13 @@ def EvaluateContactTask(task: dict) -> dict:
     return result
 
 
+def EvaluateContactTrial(task: dict) -> dict:
+    """`EvaluateContactTask` with the normal force trace kept (a tuning run's
+    trials: the summary plots the best points' traces without running them
+    again)."""
+    return EvaluateContactTask(task | dict(keep_force=True))
+
+
 def DefaultGains(scenario: ContactStation, controller: str) -> dict:
     """The scenario's own gains, as `ContactExperiment.SetGains` takes them."""
     g = scenario.impedance

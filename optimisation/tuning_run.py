@@ -37,6 +37,7 @@ from drakeloop.optimisation.contact_tuning import (
     Configure,
     DefaultGains,
     EvaluateContactTask,
+    EvaluateContactTrial,
     GainsAsParams,
     TuningScenario,
 )
@@ -95,13 +96,14 @@ def TuneContact(out, *, controller="impedance", settings=TunerSettings(),
     executor = MakeBackendExecutor(backend, workers, address=address,
                                    initializer=Configure, initargs=(scenario, controller))
     try:
-        Tuner(space, settings, executor, EvaluateContactTask, store, progress,
-              draws=draws).Run()
+        tuner = Tuner(space, settings, executor, EvaluateContactTrial, store, progress,
+                      draws=draws, unstored=("force",))
+        tuner.Run()
         best = BestPoint(store.Trials(), settings.repeats)
         if best is None:
             raise RuntimeError(f"{store.path}: no point had all its repeats succeed")
         summary = _Summarise(out, store, best, space, settings, scenario, controller,
-                             executor, recheck, recheck_draws)
+                             executor, recheck, recheck_draws, tuner.unstored)
         MarkRun(out, "complete", evaluations=summary["evaluations"],
                 budget=settings.budget)
     finally:
@@ -125,7 +127,11 @@ def _AsJson(randomise) -> dict | None:
 
 
 def _Summarise(out, store, best, space, settings, scenario, controller, executor,
-               recheck, recheck_draws=None):
+               recheck, recheck_draws=None, kept=None):
+    """Writes best.yaml, summary.json, the plots and the table. `kept`: the
+    force traces of the trials this process ran ((round, candidate, repeat) →
+    {"force": ...}); the best points' others (a resumed run's earlier trials)
+    are run again."""
     round_, candidate, mean, group = best
     gains = group[0]["gains"]
     (out / "best.yaml").write_text(yaml.safe_dump(
@@ -154,9 +160,13 @@ def _Summarise(out, store, best, space, settings, scenario, controller, executor
         recheck_draws=recheck_draws)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     history = BestSoFar(trials, settings.repeats)
-    forces = executor.map(EvaluateContactTask, [
+    kept = kept or {}
+    again = [h for h in history if h["trial"] not in kept]
+    rerun = dict(zip([h["trial"] for h in again], executor.map(EvaluateContactTask, [
         dict(gains=h["gains"], seed=h["seed"], keep_force=True)
-        | ({"draw": h["draw"]} if h["draw"] else {}) for h in history])
+        | ({"draw": h["draw"]} if h["draw"] else {}) for h in again])))
+    forces = [dict(status="ok") | kept[h["trial"]] if h["trial"] in kept
+              else rerun[h["trial"]] for h in history]
     _PlotBestSoFar(out / "best_so_far.png", trials, history,
                    summary["default_gains"]["mean"])
     _PlotForces(out / "best_forces.png", history, forces)
@@ -166,7 +176,9 @@ def _Summarise(out, store, best, space, settings, scenario, controller, executor
 
 def BestSoFar(trials: list[dict], repeats: int) -> list[dict]:
     """The points that became the best (lowest mean over all their repeats), in
-    order: evaluation count when they did, mean cost and metrics, gains, seed."""
+    order: evaluation count when they did, mean cost and metrics, gains, seed
+    and draw of one of their trials, and that trial's (round, candidate,
+    repeat)."""
     groups, history, best = {}, [], None
     for count, t in enumerate(trials, start=1):
         key = (t["round"], t["candidate"])
@@ -181,7 +193,8 @@ def BestSoFar(trials: list[dict], repeats: int) -> list[dict]:
                        for m in METRICS}
             history.append(dict(iteration=count, cost=mean, metrics=metrics,
                                 gains=group[0]["gains"], seed=group[0]["seed"],
-                                draw=group[0].get("draw")))
+                                draw=group[0].get("draw"),
+                                trial=(*key, group[0]["repeat"])))
     return history
 
 

@@ -62,6 +62,11 @@ def test_tuning_killed_after_some_evaluations_resumes_without_repeats(tmp_path, 
     assert len(trials) == 6 and len(set(keys)) == 6  # none lost, none repeated
     assert trials[:len(killed)] == killed  # what was done was kept as it was
     assert json.loads((out / "summary.json").read_text())["evaluations"] == 6
+    # the best points' force traces: kept from the trials the resumed process ran,
+    # the same as when a run with nothing to do runs every one of them again
+    plotted = (out / "best_forces.png").read_bytes()
+    assert main([*argv, "--resume"]) == 0
+    assert (out / "best_forces.png").read_bytes() == plotted
 
 
 def test_crawler_training_killed_after_a_checkpoint_resumes_from_it(tmp_path):

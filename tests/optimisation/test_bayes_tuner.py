@@ -157,3 +157,23 @@ def test_bad_input_is_refused_with_its_name():
         TuneContact("/nonexistent", controller="pid")
     with pytest.raises(ValueError, match="--backend 'slurm'"):
         TuneContact("/nonexistent", backend="slurm")
+
+
+def _WithTrace(task):
+    """Branin's result with a bulky trace: the point's coordinates, ten times."""
+    return Branin(task) | dict(trace=list(task["theta"]) * 10)
+
+
+def test_unstored_results_stay_out_of_the_store_and_are_kept_by_trial(tmp_path):
+    store = TrialStore(tmp_path, resume=False)
+    tuner = Tuner(_Space((-5, 10), (0, 15)), TunerSettings(budget=6, initial=4),
+                  MakeExecutor(1), _WithTrace, store, unstored=("trace",))
+    tuner.Run()
+    trials = store.Trials()
+    assert len(trials) == 6 and not any("trace" in t for t in trials)
+    assert "trace" not in (tmp_path / "trials.jsonl").read_text()
+    assert sorted(tuner.unstored) == sorted(
+        (t["round"], t["candidate"], t["repeat"]) for t in trials)
+    for t in trials:  # each trial's own trace
+        kept = tuner.unstored[(t["round"], t["candidate"], t["repeat"])]["trace"]
+        assert kept == list(t["theta"]) * 10
