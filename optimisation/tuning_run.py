@@ -7,7 +7,8 @@ happen), `run.json` (the settings; a resumed run must match them), `best.yaml`
 `status.json` (partial until the run's last output is written, then complete),
 `summary.json` (best point, its re-check over fresh seeds, the default gains over
 the same seeds), `best_so_far.png`, `best_forces.png` (the force traces of the
-successive best-so-far points, as figure 3.5 of the thesis) and `table.md`
+successive best-so-far points, as figure 3.5 of the thesis: the traces their
+trials recorded, run again only for a resumed run's earlier trials) and `table.md`
 (iteration, cost and the five metrics of those points, as table 3.2).
 
 With `randomise` (a scenario's `randomise` entries, applied to the tuning
