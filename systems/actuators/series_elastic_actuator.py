@@ -90,28 +90,31 @@ class SeriesElasticActuator(LeafSystem):
     def _Split(self, context):
         x = context.get_discrete_state(self._x).value()
         n = self._n
-        return x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:].reshape(
-            self._buffer_length, n)
+        return x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:]  # the buffer, flat
 
     def _CalcEffort(self, context, output):
-        theta, _, _, _ = self._Split(context)
+        theta = context.get_discrete_state(self._x).value()[:self._n]
         k = context.get_numeric_parameter(0).GetAtIndex(2)
         output.SetFromVector(k * (theta - self._state.Eval(context)[:self._n]))
 
     def _Update(self, context, discrete_state):
-        p = dict(zip(PARAMETERS, context.get_numeric_parameter(0).value()))
+        # Called every step: the parameters as Python floats, the delay buffer
+        # kept flat (newest command first), no per-call dict or stacking.
+        (kp, kd, spring_stiffness, motor_inertia, current_bandwidth, gear_friction,
+         delay, effort_limit) = context.get_numeric_parameter(0).value().tolist()
         theta, dtheta, tau_m, buffer = self._Split(context)
         n, h = self._n, self._h
         q = self._state.Eval(context)[:n]
         q_des, v_des, tau_ff = SplitCommand(self._command.Eval(context), n)
-        pd = p["kp"] * (q_des - theta) + p["kd"] * (v_des - dtheta) + tau_ff
-        pd = np.minimum(np.maximum(pd, -p["effort_limit"]), p["effort_limit"])
-        buffer = np.vstack([pd, buffer[:-1]])
-        tau_cmd = buffer[int(round(p["delay"] / h))]
-        tau_m = tau_m + (1.0 - math.exp(-h * p["current_bandwidth"])) * (tau_cmd - tau_m)
-        spring = p["spring_stiffness"] * (theta - q)
-        friction = p["friction"] * np.tanh(dtheta / 1e-2)
-        dtheta = dtheta + h * (tau_m - spring - friction) / p["motor_inertia"]
+        pd = kp * (q_des - theta) + kd * (v_des - dtheta) + tau_ff
+        pd = np.minimum(np.maximum(pd, -effort_limit), effort_limit)
+        buffer = np.concatenate([pd, buffer[:-n]])
+        steps = int(round(delay / h))
+        tau_cmd = buffer[steps * n:(steps + 1) * n]
+        tau_m = tau_m + (1.0 - math.exp(-h * current_bandwidth)) * (tau_cmd - tau_m)
+        spring = spring_stiffness * (theta - q)
+        friction = gear_friction * np.tanh(dtheta / 1e-2)
+        dtheta = dtheta + h * (tau_m - spring - friction) / motor_inertia
         theta = theta + h * dtheta
         discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([theta, dtheta, tau_m, buffer.ravel()]))
+            np.concatenate([theta, dtheta, tau_m, buffer]))
