@@ -99,7 +99,8 @@ class SeriesElasticActuator(LeafSystem):
 
     def _Update(self, context, discrete_state):
         # Called every step: the parameters as Python floats, the delay buffer
-        # kept flat (newest command first), no per-call dict or stacking.
+        # kept flat (newest command first), no per-call dict or stacking. The
+        # unpacking is in PARAMETERS' order.
         (kp, kd, spring_stiffness, motor_inertia, current_bandwidth, gear_friction,
          delay, effort_limit) = context.get_numeric_parameter(0).value().tolist()
         theta, dtheta, tau_m, buffer = self._Split(context)
