@@ -53,13 +53,14 @@ class InverseDynamicsModel:
         self._point_mass_models = {}
         self._regressors = {}
         self._compiled = {}  # id of self.model or a point-mass model → CompiledRnea
+        self._compile = Compiler() is not None
 
     def _Rnea(self, model, data, motion: Motion) -> np.ndarray:
         """RNEA of every sample: compiled (`CompiledRnea`: the same numbers, 0.5
         instead of 5 µs a sample on a 7-joint arm) where there is a C++ compiler,
         else pinocchio's from Python, sample by sample."""
         compiled = self._compiled.get(id(model))
-        if compiled is None and Compiler() is not None:
+        if compiled is None and self._compile:
             compiled = self._compiled[id(model)] = CompiledRnea(model)
         if compiled is not None:
             return compiled(motion.q, motion.v, motion.a)
