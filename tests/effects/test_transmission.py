@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.signal import bilinear
 
-from drakeloop.effects.transmission import JointElasticity
+from drakeloop.effects.transmission import GearFilter, JointElasticity
 
 
 def test_a_compliance_damped_beyond_critical_is_not_a_gear():
@@ -22,8 +22,6 @@ def test_a_compliance_damped_beyond_critical_is_not_a_gear():
 def test_the_gear_filter_is_the_bilinear_transform_of_the_spring_and_damper():
     """Against scipy's general bilinear transform, and at DC the static twist
     1/k: the gain of b/a at z = 1."""
-    from drakeloop.effects.transmission import GearFilter
-
     b, a = GearFilter(0.065, 1.5, 120.0, 1e-3)
     b_ref, a_ref = bilinear([1.0], [0.065, 1.5, 120.0], fs=1e3)
     np.testing.assert_allclose(b, b_ref, rtol=1e-12)
