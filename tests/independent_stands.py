@@ -31,6 +31,11 @@ import pandas as pd
 
 RATE = 1000.0  # Hz, the drive's control and logging rate
 SUBSTEPS = 2  # RK4 steps per control period
+# Near a reversal, dry friction's slope (its peak over FRICTION_SMOOTHING) makes
+# the link's velocity a time constant of ~0.2 ms, under RK4's half-period step:
+# periods that start slower than REVERSAL_SPEED take REVERSAL_SUBSTEPS steps.
+REVERSAL_SPEED = 0.2  # rad/s or m/s
+REVERSAL_SUBSTEPS = 32
 G = 9.81  # m/s²
 FRICTION_SMOOTHING = 0.005  # rad/s or m/s: tanh width of dry friction
 CONTACT_STIFFNESS = 5.0e3  # N·m/rad, of a loose gear's teeth in contact
@@ -333,6 +338,9 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                          frequencies=frequencies, amplitude=s.amplitude,
                          velocity=False)[0]
         peak = float(np.max(np.abs(clean[f"effort{limit.joint}"])))
+    dry = [e.joint for e in hidden
+           if e.name in ("coulomb_friction", "stribeck_friction")]
+    link_velocity = [2 * n + 2 * j + 1 if j in two_inertia else n + j for j in dry]
     commands = []
     out = {"t": np.arange(steps) * h}
     log_q = np.zeros((steps, n))
@@ -368,7 +376,9 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
             if limit is not None:
                 L = limit.parameters["limit"] * peak
                 a[limit.joint] = max(-L, min(L, a[limit.joint]))
-            count = max(1, int(math.ceil(SUBSTEPS * (stop - start) / h - 1e-9)))
+            substeps = REVERSAL_SUBSTEPS if any(
+                abs(x[i]) < REVERSAL_SPEED for i in link_velocity) else SUBSTEPS
+            count = max(1, int(math.ceil(substeps * (stop - start) / h - 1e-9)))
             dt = (stop - start) / count
             for _ in range(count):
                 k1 = Derivative(x, a)
