@@ -8,6 +8,7 @@ Prints, measured in this run:
 1. planner speed, one thread: random shooting of 15,000 sequences × 25 steps
    through a 1 × 300 network (the seed's largest setting) and of the run's own
    setting, as a ratio to the 333 ms budget; CEM at equal model evaluations;
+   each with the compiled step and with the torch step it replaces;
 2. per variant (`--variants`: shooting and CEM on the MLP; `pets`, CEM on a
    probabilistic ensemble with trajectory sampling; `continuous`, CEM on duty
    cycles), per iteration: mean ± std of the episodes' returns (Σ forward mm/s
@@ -36,7 +37,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from drakeloop.learning.mbrl.dynamics import MlpDynamics
+from drakeloop.learning.mbrl.dynamics import TORCH_STEP_ROWS, MlpDynamics
 from drakeloop.learning.mbrl.env import SoftQuadrupedEnv
 from drakeloop.learning.mbrl.evaluation import Evaluate, LatestModel
 from drakeloop.learning.mbrl.mpc import MpcPolicy
@@ -53,20 +54,31 @@ VARIANTS = {
 }
 
 
+class _TorchStep:
+    """The model's torch step alone (what runs without a C++ compiler)."""
+
+    step_rows = TORCH_STEP_ROWS
+
+    def __init__(self, model):
+        self.Step = lambda o, a, generator=None: model.TorchStep(o, a)
+
+
 def PlannerSpeed(sequences, horizon):
+    """[(planner, step, seconds a plan)] for the compiled and the torch step."""
     torch.set_num_threads(1)
     model = MlpDynamics(16, 8, (300,))
     observation = np.zeros(16, np.float32)
     rows = []
-    for name, planner in (
-            ("shooting", RandomShooting(8, sequences, horizon)),
-            ("cem", Cem(8, sequences // 5, sequences // 50, 5, horizon))):
-        policy = MpcPolicy(model, planner, 0.35)
-        policy(observation)
-        start = time.perf_counter()
-        for _ in range(3):
+    for step, stepper in (("compiled", model), ("torch", _TorchStep(model))):
+        for name, planner in (
+                ("shooting", RandomShooting(8, sequences, horizon)),
+                ("cem", Cem(8, sequences // 5, sequences // 50, 5, horizon))):
+            policy = MpcPolicy(stepper, planner, 0.35)
             policy(observation)
-        rows.append((name, (time.perf_counter() - start) / 3))
+            start = time.perf_counter()
+            for _ in range(3):
+                policy(observation)
+            rows.append((name, step, (time.perf_counter() - start) / 3))
     return rows
 
 
@@ -119,9 +131,9 @@ def main():
 
     print("1. planner speed (one thread, untrained 1 × 300 network)")
     for sequences, horizon in ((15000, 25), (args.sequences, args.horizon)):
-        for name, seconds in PlannerSpeed(sequences, horizon):
-            print(f"   {name:8s} {sequences:5d} × {horizon:2d}: {1000 * seconds:6.0f} ms, "
-                  f"{seconds / BUDGET_S:.2f} × the 333 ms budget")
+        for name, step, seconds in PlannerSpeed(sequences, horizon):
+            print(f"   {name:8s} {step:8s} step {sequences:5d} × {horizon:2d}: "
+                  f"{1000 * seconds:6.0f} ms, {seconds / BUDGET_S:.2f} × the 333 ms budget")
 
     variants = args.variants.split(",")
     unknown = set(variants) - set(VARIANTS)

@@ -21,8 +21,12 @@ import numpy as np
 import torch
 
 from drakeloop.errors import InputError
+from drakeloop.learning.mbrl.compiled_mlp_step import CompiledMlpStep
+from drakeloop.systems.compiled_function import Compiler
 
 MODELS = ("mlp", "ensemble")
+TORCH_STEP_ROWS = 1024  # rows a torch step takes at once: its hidden layer stays in
+# cache (15,000 × 25 through 1 × 300: 370 ms in chunks of 1024, 523 ms at once)
 
 
 class Normaliser:
@@ -76,7 +80,8 @@ class _Model:
         self.hidden, self.seed, self.extra = tuple(hidden), seed, extra
         torch.manual_seed(seed)
         self.nets = self._Nets()
-        self._folded = None  # MlpDynamics.Step's folded layers, made at first use
+        # MlpDynamics.Step's folded layers and their compiled step, made at first use.
+        self._folded = self._compiled = None
         self.inputs = Normaliser(np.zeros(observation_size + action_size),
                                  np.ones(observation_size + action_size))
         self.targets = Normaliser(np.zeros(observation_size), np.ones(observation_size))
@@ -87,6 +92,11 @@ class _Model:
         self.inputs, self.targets = Normaliser.Of(x), Normaliser.Of(delta)
         return (torch.from_numpy(self.inputs.Apply(x).astype(np.float32)),
                 torch.from_numpy(self.targets.Apply(delta).astype(np.float32)))
+
+    @property
+    def step_rows(self) -> int:
+        """How many rows a planner should pass to `Step` at once."""
+        return TORCH_STEP_ROWS
 
     def _Input(self, o, a):
         return self.inputs.Apply(torch.cat([o, a], dim=-1))
@@ -124,17 +134,46 @@ class MlpDynamics(_Model):
 
     @torch.no_grad()
     def Step(self, o, a, generator=None):
-        """o + Δo, through the network with the normalisers folded into its
+        """o + Δo: in one compiled call (`CompiledMlpStep`) for a network of one
+        hidden layer where there is a C++ compiler, else `TorchStep`."""
+        if self._folded is None:
+            self._Refold()
+        if self._compiled is not None:
+            return self._compiled(o, a)
+        return self.TorchStep(o, a)
+
+    @property
+    def step_rows(self) -> int:
+        """All of them for the compiled step (it keeps its hidden layer in
+        registers, and every call costs torch's overheads once more)."""
+        if self._folded is None:
+            self._Refold()
+        return 1 << 30 if self._compiled is not None else TORCH_STEP_ROWS
+
+    @torch.no_grad()
+    def TorchStep(self, o, a):
+        """o + Δo through the network with the normalisers folded into its
         first and last layers (`_Fold`: the same map up to round-off, without the
         normalising arithmetic on every row, which cost as much as the layers)."""
         if self._folded is None:
-            self._folded = _Fold(self.nets[0], self.inputs, self.targets,
-                                 self.observation_size)
+            self._Refold()
         first_o, first_a, first_b, middle, last_w, last_b = self._folded
         h = torch.addmm(first_b, o, first_o).addmm_(a, first_a).relu_()
         for w, b in middle:
             h = torch.addmm(b, h, w).relu_()
         return torch.addmm(last_b, h, last_w).add_(o)
+
+    def _Refold(self):
+        self._folded = _Fold(self.nets[0], self.inputs, self.targets,
+                             self.observation_size)
+        first_o, first_a, first_b, middle, last_w, last_b = self._folded
+        self._compiled = None
+        if not middle and Compiler() is not None:
+            try:
+                self._compiled = CompiledMlpStep(first_o, first_a, first_b, last_w,
+                                                 last_b)
+            except ValueError:  # more observations or inputs than it takes
+                pass
 
 
 class EnsembleDynamics(_Model):

@@ -15,24 +15,22 @@ import numpy as np
 import torch
 
 from drakeloop.errors import InputError
+from drakeloop.learning.mbrl.dynamics import TORCH_STEP_ROWS
 
 PLANNERS = ("shooting", "cem")
 
 
-CHUNK = 1024  # rows rolled together: their hidden layer stays in cache (measured
-# 15,000 × 25 through 1 × 300: 370 ms in chunks of 1024, 523 ms at once)
-
-
 def _Returns(observation, sequences, model, reward, particles, generator):
     """(S,) mean predicted return of each (S × H × n) sequence, rolled in chunks
-    of CHUNK rows."""
+    of the model's `step_rows` (TORCH_STEP_ROWS for a model that has none)."""
     count, horizon, _ = sequences.shape
+    rows = getattr(model, "step_rows", TORCH_STEP_ROWS)
     start = torch.as_tensor(observation, dtype=torch.float32)
     actions = sequences.repeat_interleave(particles, dim=0) if particles > 1 \
         else sequences
     total = torch.zeros(count * particles)
-    for first in range(0, len(actions), CHUNK):
-        chunk = actions[first:first + CHUNK].transpose(0, 1).contiguous()  # H × rows × n
+    for first in range(0, len(actions), rows):
+        chunk = actions[first:first + rows].transpose(0, 1).contiguous()  # H × rows × n
         o = start.expand(chunk.shape[1], -1).contiguous()
         for t in range(horizon):
             following = model.Step(o, chunk[t], generator)
