@@ -25,5 +25,5 @@ class MpcPolicy:
         return action
 
 
-def _Reward(o, following, control_period):
+def _Reward(o, following, action, control_period):
     return ForwardVelocity(o, following, control_period)

@@ -3,7 +3,7 @@
 
 A planner's `Plan(observation, model, reward)` rolls candidate action sequences
 (horizon × 8) through `model.Step` from the observation, sums `reward(o_t,
-o_{t+1})` over the horizon (averaged over `particles` per sequence, for an
+o_{t+1}, a_t)` (the seed's eq. 8 signature; batches of rows) over the horizon (averaged over `particles` per sequence, for an
 ensemble's trajectory sampling) and returns (first action, predicted return).
 Actions are binary (0/1 valves) or duty cycles in [0, 1].
 
@@ -34,7 +34,7 @@ def _Returns(observation, sequences, model, reward, particles, generator):
         o = start.expand(chunk.shape[1], -1).contiguous()
         for t in range(horizon):
             following = model.Step(o, chunk[t], generator)
-            total[first:first + chunk.shape[1]] += reward(o, following)
+            total[first:first + chunk.shape[1]] += reward(o, following, chunk[t])
             o = following
     return total.view(count, particles).mean(dim=1)
 

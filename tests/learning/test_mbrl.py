@@ -107,7 +107,7 @@ class _Integrator:
 
 
 def _Toward(target):
-    return lambda o, following: -((following - torch.as_tensor(target)) ** 2).sum(-1)
+    return lambda o, following, a: -((following - torch.as_tensor(target)) ** 2).sum(-1)
 
 
 @pytest.mark.parametrize("planner, tolerance", [
@@ -128,7 +128,7 @@ def test_planners_find_the_optimum_of_a_quadratic_reward(planner, tolerance):
 def test_planners_find_the_best_binary_valves(planner):
     w = torch.tensor([1.0, -1.0, 2.0, -0.5])
     action, predicted = planner.Plan(np.zeros(4, np.float32), _Integrator(),
-                                     lambda o, following: ((following - o) * w).sum(-1))
+                                     lambda o, following, a: ((following - o) * w).sum(-1))
     np.testing.assert_array_equal(action, [1, 0, 1, 0])
     assert predicted == pytest.approx(3.0 * planner.horizon)  # the best: 3 per step
 
