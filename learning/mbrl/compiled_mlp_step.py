@@ -1,16 +1,17 @@
 """The MLP dynamics model's step, o + W₂ᵀ relu(W₁ᵀ [o, a] + b₁) + b₂, in one
 compiled call (`fused_mlp_step.cpp`), for networks of one hidden layer.
 
-Ours because torch's two matrix products through a 1 × 300 network, with their
-inner dimensions of 24 and 16, run at about a quarter of the core's speed: the
-seed's 15,000 sequences × 25 steps took 336 ms in them alone, over the 333 ms
-the 3 Hz planner has. The fused loop keeps the hidden layer in registers, each
-weight vector serves four rows, and rows of 0/1 valves start from a table of
-their pattern's first-layer terms (256 patterns of 8 valves) instead of summing
-their actions. Float32 like the torch step; the sums run
-in another order, so the two agree to round-off (about 1e-6 relative), not bit
-for bit. Built once per machine and CPU (-O3 -march=native: the CPU's
-flags are in the cache key) with `compiled_function.Build`.
+Ours because with torch's step (three thin products through a 1 × 300 network,
+the hidden layer written out and read back, per-call overheads) a shooting plan
+of the seed's 15,000 sequences × 25 steps took 432–440 ms on the development
+machine, over the 333 ms the 3 Hz planner has; with this one, 276–281 ms. The
+fused loop keeps the hidden layer in registers, each weight vector serves four
+rows, and rows of 0/1 valves start from a table of their pattern's first-layer
+terms (256 patterns of 8 valves) instead of summing their actions.
+Float32 like the torch step; the sums run in another order, so the two agree to
+round-off (about 1e-6 relative), not bit for bit. Built once per machine and CPU
+(-O3 -march=native: the CPU's flags are in the cache key) with
+`compiled_function.Build`.
 """
 
 import ctypes
