@@ -24,6 +24,8 @@ from scipy.optimize import least_squares, lsq_linear
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.effects import Effect
 
+PROFILE = 8  # points a one-parameter grid's best is refined with, between its neighbours
+
 
 @dataclass
 class StructureFit:
@@ -218,16 +220,31 @@ def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=Non
         return nonlinear, None
     if len(which) == 1 and use_grid:
         i = which[0]
-        best, best_cost = None, np.inf
-        for point in effects[i].Grid(problem):
+
+        def Cost(point):
             trial = [dict(v) for v in nonlinear]
             trial[i] = point
             _, r = ProjectedFit(problem, effects, trial,
                                 rows if grid_rows is None else grid_rows)
-            cost = float(np.sum(r ** 2))
-            if cost < best_cost:
-                best, best_cost = trial, cost
-        nonlinear = best
+            return float(np.sum(r ** 2)), trial
+
+        grid = effects[i].Grid(problem)
+        scored = [Cost(point) for point in grid]
+        best = int(np.argmin([c for c, _ in scored]))
+        if len(effects[i].nonlinear_names) == 1 and len(grid) > 2:
+            # Profile a single parameter between the best point's neighbours:
+            # its cost may have plateaus and cliffs (a backlash's contact events
+            # move by whole samples) that a local search from a coarse grid
+            # point cannot cross.
+            (name,) = effects[i].nonlinear_names
+            values = sorted(point[name] for point in grid)
+            k = values.index(grid[best][name])
+            lo, hi = values[max(k - 1, 0)], values[min(k + 1, len(values) - 1)]
+            log = next(p.log_scale for p in effects[i].parameters if p.name == name)
+            between = (np.geomspace(lo, hi, PROFILE + 2) if log and lo > 0
+                       else np.linspace(lo, hi, PROFILE + 2))[1:-1]
+            scored += [Cost({name: float(x)}) for x in between]
+        nonlinear = min(scored, key=lambda s: s[0])[1]
     lower, upper = [], []
     for i in which:
         bounds = effects[i].Bounds(problem)
