@@ -7,8 +7,9 @@ Algorithm 2 with the project's parts: `R` random episodes, then per iteration an
 `K` episodes of random shooting over it (`RandomShooting`, continuous actions;
 HalfCheetah's [−1, 1] actions are the planner's [0, 1] rescaled). The planner's
 reward is the environment's on the model's prediction: the predicted next
-observation's forward speed (observation 8, the root's x speed) less 0.1 Σu². Episodes of an iteration run on `--workers` processes,
-each loading the iteration's saved model (weights and JSON).
+observation's forward speed (observation 8, the root's x speed) less 0.1 Σu².
+Episodes of an iteration run on `--workers` processes, each loading the
+iteration's saved model (weights and JSON).
 
 Prints each iteration's mean ± std return (the environment's reward summed over
 the episode) and its wall time split into fitting and rollouts; writes
@@ -18,7 +19,7 @@ horizon 15, one hidden layer of 500, 10 random episodes, 10 episodes per
 iteration, 1000-step episodes; `--episodes` and `--epochs` can cut the cost.
 Needs the `mujoco` package (the benchmarks extra).
 
-    .venv/bin/python benchmarks/mbrl_halfcheetah.py --iterations 9 --workers 2 --out out/cheetah
+    .venv/bin/python benchmarks/mbrl_halfcheetah.py --workers 2 --out out/cheetah
 """
 
 import argparse

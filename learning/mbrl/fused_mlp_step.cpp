@@ -83,7 +83,8 @@ void Run(const Net& net, long long rows, const float* o, const float* a, float* 
     }
     for (int r = 0; r < count; ++r)
       for (int q = 0; q < n_o; ++q)
-        out[(first + r) * n_o + q] = x[r][q] + net.last_bias[q] + y[r][q / kLanes][q % kLanes];
+        out[(first + r) * n_o + q] =
+            x[r][q] + net.last_bias[q] + y[r][q / kLanes][q % kLanes];
   }
 }
 

@@ -2,9 +2,10 @@
 3) and the cross-entropy method, each returning the first action of its plan.
 
 A planner's `Plan(observation, model, reward)` rolls candidate action sequences
-(horizon × 8) through `model.Step` from the observation, sums `reward(o_t,
-o_{t+1}, a_t)` (the seed's eq. 8 signature; batches of rows) over the horizon (averaged over `particles` per sequence, for an
-ensemble's trajectory sampling) and returns (first action, predicted return).
+(horizon × 8) through `model.Step` from the observation, `model.step_rows` rows a
+call, sums `reward(o_t, o_{t+1}, a_t)` (the seed's eq. 8 signature, on batches of
+rows) over the horizon (averaged over `particles` per sequence, for an ensemble's
+trajectory sampling) and returns (first action, predicted return).
 Actions are binary (0/1 valves) or duty cycles in [0, 1].
 
 Ours: the few lines of the seed's algorithm over any `Step`. mbrl-lib, which has

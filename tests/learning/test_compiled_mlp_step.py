@@ -30,7 +30,8 @@ def _ByHand(model, o, a):
     x = (x - model.inputs.mean) / model.inputs.std
     for layer in model.nets[0]:
         if isinstance(layer, torch.nn.Linear):
-            x = x @ layer.weight.detach().double().numpy().T + layer.bias.detach().double().numpy()
+            weight, bias = (t.detach().double().numpy() for t in (layer.weight, layer.bias))
+            x = x @ weight.T + bias
         else:
             x = np.maximum(x, 0.0)
     return o + x * model.targets.std + model.targets.mean
@@ -46,8 +47,9 @@ def test_the_compiled_step_is_the_torch_step_to_round_off(observations, actions,
     model = _Fitted(observations, actions, (hidden,))
     rng = np.random.default_rng(1)
     o = torch.from_numpy(rng.normal(3.0, 2.0, (rows, observations)).astype(np.float32))
-    for a in (torch.from_numpy((rng.uniform(size=(rows, actions)) < 0.5).astype(np.float32)),
-              torch.from_numpy(rng.uniform(size=(rows, actions)).astype(np.float32))):
+    valves = (rng.uniform(size=(rows, actions)) < 0.5).astype(np.float32)
+    duty_cycles = rng.uniform(size=(rows, actions)).astype(np.float32)
+    for a in (torch.from_numpy(valves), torch.from_numpy(duty_cycles)):
         compiled = model.Step(o, a)
         assert model._compiled is not None and model.step_rows > TORCH_STEP_ROWS
         reference = model.TorchStep(o, a)
