@@ -3,9 +3,10 @@
 Prints, measured in this one run on the tuning scenario (the contact experiment
 with a noisy sensor, 15 s per run): the time of one evaluation; the wall time of
 a batch of 8 evaluations on 1 and 2 local workers and on Ray (a local cluster of
-2 CPUs), each executor warm (its workers built their diagram in their
-initializer, before the batch); the speed-up of 2 local workers over 1 and
-Ray's time over the local pool's; where a tick of one evaluation goes
+2 CPUs) in 3 rounds that take turns, each executor started afresh in each round
+and warm (its workers built their diagram in their initializer, before the
+batch); the speed-up of 2 local workers over 1 and Ray's time over the local
+pool's, fastest rounds and median; where a tick of one evaluation goes
 (`tick_profile.TickProfile`); and the tuner's overhead per round (GP fit and
 acquisition, q = 1 and q = 2 after 20 evaluations) relative to one evaluation.
 
@@ -30,9 +31,9 @@ from drakeloop.optimisation.executor import MakeExecutor, RayExecutor
 BATCH = 8
 
 
-def main() -> list[CostRatio]:
-    """Prints the measurements; returns the two parallel ratios (one batch each:
-    fastest and median are the same number)."""
+def main(rounds: int = 3) -> list[CostRatio]:
+    """Prints the measurements; returns the two parallel ratios over `rounds`
+    rounds (each round runs the batch once on each executor, in turn)."""
     scenario = TuningScenario()
     gains = DefaultGains(scenario, "impedance")
     Configure(scenario, "impedance")
@@ -43,27 +44,33 @@ def main() -> list[CostRatio]:
     print(f"one evaluation: {one:.2f} s")
     tasks = [dict(gains=gains, seed=seed) for seed in range(2, 2 + BATCH)]
     initargs = (scenario, "impedance")
-    walls = {}
-    for name, make in (
-            ("1 local worker", lambda: MakeExecutor(1, initializer=Configure,
-                                                    initargs=initargs)),
-            ("2 local workers", lambda: MakeExecutor(2, initializer=Configure,
-                                                     initargs=initargs)),
-            ("Ray, 2 CPUs", lambda: RayExecutor(None, Configure, initargs, 2))):
-        executor = make()
-        executor.map(EvaluateContactTask, tasks[:2])  # every worker started
-        start = time.perf_counter()
-        executor.map(EvaluateContactTask, tasks)
-        walls[name] = time.perf_counter() - start
-        executor.close()
-        print(f"batch of {BATCH}, {name}: {walls[name]:.1f} s "
-              f"({walls[name] / BATCH:.2f} s per evaluation)")
-    local = walls["1 local worker"] / walls["2 local workers"]
-    ray = walls["Ray, 2 CPUs"] / walls["2 local workers"]
-    ratios = [CostRatio(f"tuning batch of {BATCH}, 2 local workers over 1", local,
-                        local, 1.8, higher_is_better=True),
-              CostRatio(f"tuning batch of {BATCH}, Ray / 2 local workers", ray, ray,
-                        1.1)]
+    executors = (
+        ("1 local worker", lambda: MakeExecutor(1, initializer=Configure,
+                                                initargs=initargs)),
+        ("2 local workers", lambda: MakeExecutor(2, initializer=Configure,
+                                                 initargs=initargs)),
+        ("Ray, 2 CPUs", lambda: RayExecutor(None, Configure, initargs, 2)))
+    walls = {name: [] for name, _ in executors}
+    for round_ in range(rounds):
+        for name, make in executors:
+            # Each round starts each executor afresh (none idles beside another's
+            # batch) and warms it before the clock starts.
+            executor = make()
+            executor.map(EvaluateContactTask, tasks[:2])  # every worker started
+            start = time.perf_counter()
+            executor.map(EvaluateContactTask, tasks)
+            walls[name].append(time.perf_counter() - start)
+            executor.close()
+            print(f"round {round_ + 1}, batch of {BATCH}, {name}: "
+                  f"{walls[name][-1]:.1f} s ({walls[name][-1] / BATCH:.2f} s per "
+                  "evaluation)", flush=True)
+    ratios = [CostRatio.FromRounds(
+                  f"tuning batch of {BATCH}, 2 local workers over 1",
+                  walls["1 local worker"], walls["2 local workers"], 1.8,
+                  higher_is_better=True),
+              CostRatio.FromRounds(
+                  f"tuning batch of {BATCH}, Ray / 2 local workers",
+                  walls["Ray, 2 CPUs"], walls["2 local workers"], 1.1)]
     for ratio in ratios:
         print(ratio.Line())
     ticks = round(scenario.duration / scenario.controller_period)
