@@ -142,7 +142,8 @@ def _Evaluate(args) -> int:
         success_rate=float(table.success.mean()),
         time_median=float(succeeded.time.median()) if len(succeeded) else None,
         peak_force_median=float(table.peak_force.median()),
-        peak_force_max=float(table.peak_force.max()))
+        peak_force_max=float(table.peak_force.max()),
+        step_peak_force_median=float(table.step_peak_force.median()))
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     _Plot(paths, args.out / "episodes.png")
     if not args.no_recordings:
@@ -153,7 +154,9 @@ def _Evaluate(args) -> int:
     print(f"{args.policy}: {summary['successes']} of {len(table)} episodes in "
           f"({100 * summary['success_rate']:.0f} %){time}, peak force median "
           f"{summary['peak_force_median']:.1f} N, largest "
-          f"{summary['peak_force_max']:.1f} N; {args.out.resolve()}")
+          f"{summary['peak_force_max']:.1f} N (over {setups[0][0].force_window * 1e3:g} "
+          f"ms; at one plant step median {summary['step_peak_force_median']:.1f} N); "
+          f"{args.out.resolve()}")
     return 0
 
 

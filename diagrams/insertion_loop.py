@@ -11,6 +11,7 @@ or a motion of the caller's; `RunInsertion` runs an episode until the peg is in
 duration ends.
 """
 
+import collections
 from pathlib import Path
 from typing import NamedTuple
 
@@ -192,19 +193,43 @@ def Inserted(scenario: InsertionStation, top: float, tip, force: float) -> bool:
     return top - tip[2] >= scenario.success_depth and force <= scenario.force_limit
 
 
-def PeakForce(scenario: InsertionStation, time: float, force: float,
-              peak: float) -> float:
-    """The episode's largest interaction force (N) with `force` at `time` s
-    counted: from the controller's first tick, before which the interaction
-    wrench is the sensor's raw reading (the peg's weight)."""
-    return max(peak, force) if time >= scenario.controller_period else peak
+class PeakForce:
+    """The episode's peak interaction force, fed the force's norm `Add(time,
+    force)` at every plant step: `peak` (N), the largest mean over the last
+    `force_window` s (a force sensor's band), and `step_peak` (N), the largest at
+    one step. Counted from the controller's first tick, before which the
+    interaction wrench is the sensor's raw reading (the peg's weight).
+
+    The window, because a stiff first touch lasts about one plant step and its
+    value there grows as the step shrinks: on the nominal insertion (hole 1.5 mm
+    off) 108, 175, 267 and 369 N at 1, 0.5, 0.25 and 0.125 ms, while the largest
+    10 ms mean stays at 41–43 N (the press during the search)."""
+
+    def __init__(self, scenario: InsertionStation):
+        self._window, self._start = scenario.force_window, scenario.controller_period
+        self._samples = collections.deque()  # (time, force) within the window
+        self._sum = 0.0
+        self.peak = self.step_peak = 0.0
+
+    def Add(self, time: float, force: float) -> None:
+        if time < self._start:
+            return
+        if self._samples and time <= self._samples[-1][0]:  # the same step again
+            self._sum -= self._samples.pop()[1]
+        self._samples.append((time, force))
+        self._sum += force
+        while self._samples[0][0] <= time - self._window * (1 - 1e-9):
+            self._sum -= self._samples.popleft()[1]
+        self.peak = max(self.peak, self._sum / len(self._samples))
+        self.step_peak = max(self.step_peak, force)
 
 
 class InsertionRun(NamedTuple):
     """One episode: `success` the peg reached `success_depth` below the
     fixture's top with the interaction force under `force_limit`, at `time` s
-    (None if not); `peak_force` N, the largest interaction force (norm, at
-    every plant step);
+    (None if not); `peak_force` N, the largest mean of the interaction force's
+    norm over `force_window`, and `step_peak_force` N, its largest at one plant
+    step (`PeakForce`);
     `depth` m, the tip's deepest below the top; `log` the tip position (m)
     and the interaction force's norm (N) every `log_period` s (and a
     policy's correction of the reference, m)."""
@@ -212,6 +237,7 @@ class InsertionRun(NamedTuple):
     success: bool
     time: float | None
     peak_force: float
+    step_peak_force: float
     depth: float
     log: pd.DataFrame
 
@@ -242,7 +268,7 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     top = BelievedTop(scenario)[2]
     state_port = loop.GetOutputPort("state")
     force_port = loop.GetOutputPort("interaction_wrench")
-    failures, success, peak = [], [], [0.0]
+    failures, success, peak = [], [], PeakForce(scenario)
     diverged = DivergenceMonitor(loop, failures, scenario.controller_period)
 
     def Monitor(root_context):
@@ -251,7 +277,7 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
         if failures:
             return status
         force = float(np.linalg.norm(force_port.Eval(loop_context)[:3]))
-        peak[0] = PeakForce(scenario, root_context.get_time(), force, peak[0])
+        peak.Add(root_context.get_time(), force)
         x = state_port.Eval(loop_context)
         tip = kinematics.ToolState(x[:n], x[n:]).p_WF
         if Inserted(scenario, top, tip, force):
@@ -285,5 +311,6 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     depth = float(top - tips[:, 2].min())
     if success:
         (time, depth_at_success), = success
-        return InsertionRun(True, time, peak[0], max(depth, depth_at_success), log)
-    return InsertionRun(False, None, peak[0], depth, log)
+        return InsertionRun(True, time, peak.peak, peak.step_peak,
+                            max(depth, depth_at_success), log)
+    return InsertionRun(False, None, peak.peak, peak.step_peak, depth, log)

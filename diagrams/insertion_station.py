@@ -98,6 +98,9 @@ class InsertionStation:
     start_height: float = Field(0.02, unit="m", positive=True)  # tip above the top
     success_depth: float = Field(0.02, unit="m", positive=True)  # tip below the top
     force_limit: float = Field(40.0, unit="N", positive=True)  # at success
+    # The peak force is the largest mean of the force over this window
+    # (`insertion_loop.PeakForce`); at least one plant step.
+    force_window: float = Field(0.01, unit="s", positive=True)
     duration: float = Field(12.0, unit="s", positive=True)
     seed: int = 0
     time_step: float = Field(0.001, unit="s", positive=True)
@@ -122,6 +125,10 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
         raise ScenarioError(
             f"success_depth must not exceed hole.depth, got {scenario.success_depth} "
             f"and {hole.depth}")
+    if scenario.force_window < scenario.time_step:
+        raise ScenarioError(
+            f"force_window must be at least time_step (one plant step), got "
+            f"{scenario.force_window} and {scenario.time_step}")
     if scenario.search.drop >= scenario.success_depth:
         raise ScenarioError(
             "search.drop must be less than success_depth, got "

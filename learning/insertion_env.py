@@ -26,8 +26,10 @@ Domain randomisation: the scenario's `randomise` (insertion.yaml: the hole
 ±2 mm, the fixture's stiffness ±30 %, its friction, the peg's mass ±15 % and
 centre of mass ±2 cm) drawn at each reset, the
 loop rebuilt (0.3 s); `info["randomised"]` holds the values. A step's info:
-`success`, the tip's position `tip` (m), the interaction force's norm `force`
-and the episode's largest so far `peak_force` (N, at every plant step), `time`.
+`success`, the tip's position `tip` (m), the interaction force's norm `force`,
+the episode's peak so far `peak_force` (N, the largest mean over the scenario's
+`force_window`) and `step_peak_force` (N, the largest at one plant step;
+`insertion_loop.PeakForce`), `time`.
 """
 
 import gymnasium as gym
@@ -96,9 +98,9 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
                                self._top[2] - setup.success_depth])
 
     def _TrackPeakForce(self, context):
-        """The episode's largest interaction force, at every plant step."""
-        self._peak = PeakForce(self.setup, context.get_time(), float(np.linalg.norm(
-            self._force.Eval(context)[:3])), self._peak)
+        """The episode's peak interaction force, fed at every plant step."""
+        self._peak.Add(context.get_time(), float(np.linalg.norm(
+            self._force.Eval(context)[:3])))
         return EventStatus.Succeeded()
 
     def _Measure(self):
@@ -119,7 +121,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         ApplyEffects(self._loop, context)
         self._correction = np.zeros(3)
         self._correction_port.FixValue(context, self._correction)
-        self._force_sum, self._steps, self._peak = 0.0, 0, 0.0
+        self._force_sum, self._steps, self._peak = 0.0, 0, PeakForce(self.setup)
         self._simulator.reset_context(context)
         self._simulator.Initialize()
         tip, force, reference = self._Measure()
@@ -153,8 +155,8 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         if success or failed or truncated:
             reward += (REWARD["success"] if success else REWARD["fail"]) \
                 - self._force_sum / self._steps
-        info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak,
-                    time=context.get_time())
+        info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak.peak,
+                    step_peak_force=self._peak.step_peak, time=context.get_time())
         return (self._Observation(tip, force, reference), float(reward),
                 bool(success or failed), bool(truncated), info)
 

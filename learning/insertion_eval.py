@@ -29,7 +29,8 @@ def PolicyFunction(policy: str):
 
 def RunEpisode(setup, act, meshcat=None) -> tuple[dict, pd.DataFrame]:
     """One episode of `setup` (its draws made) under `act`: (its row: success,
-    time s (NaN if not in), peak force N, depth m, return; the tip (m) and the
+    time s (NaN if not in), peak force N over the force window and at one plant
+    step, depth m, return; the tip (m) and the
     interaction force (N) every 0.1 s), recorded in `meshcat` if given."""
     env = InsertionEnv(setup=setup, randomise={}, meshcat=meshcat)
     observation, _ = env.reset(seed=0)
@@ -49,7 +50,7 @@ def RunEpisode(setup, act, meshcat=None) -> tuple[dict, pd.DataFrame]:
     log = pd.DataFrame(samples, columns=["t", "tip_x", "tip_y", "tip_z", "force"])
     row = dict(success=bool(info["success"]),
                time=info["time"] if info["success"] else np.nan,
-               peak_force=info["peak_force"],
+               peak_force=info["peak_force"], step_peak_force=info["step_peak_force"],
                depth=float(BelievedTop(setup)[2] - log.tip_z.min()), reward=total)
     return row, log
 

@@ -13,7 +13,11 @@ from pydrake.systems.framework import DiagramBuilder
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.hole_fixture import AddHoleFixture
 from drakeloop.diagrams.impedance_loop import ApplyEffects
-from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
+from drakeloop.diagrams.insertion_loop import (
+    MakeInsertionLoop,
+    PeakForce,
+    RunInsertion,
+)
 from drakeloop.diagrams.insertion_station import (
     PEG_RADIUS,
     HoleParams,
@@ -148,10 +152,32 @@ def test_a_two_millimetre_offset_needs_the_search():
     assert not held.success and held.depth < 1e-3  # pressed on the top
     found = RunInsertion(_Nominal(**{"hole.offset_x": 0.002}))
     assert found.success and found.depth >= 0.02
-    # the peg's landing on the stiff fixture is the largest force (124 N here at
-    # every plant step; 134 N the largest of 50 randomised episodes); a loop
+    # the press during the search is the largest 10 ms mean (about 40 N: 4 mm
+    # below the top against the impedance's stiffness); the landing on the
+    # stiff fixture the largest force at one plant step (about 120 N); a loop
     # that fought the fixture would reach the kN range
-    assert found.peak_force < 200.0
+    assert 20.0 < found.peak_force < 60.0
+    assert found.peak_force < found.step_peak_force < 200.0
+
+
+def test_the_peak_force_is_the_largest_mean_over_the_force_window():
+    peak = PeakForce(InsertionStation(force_window=0.01))  # controller at 2 ms
+    peak.Add(0.001, 500.0)  # before the controller's first tick: the raw sensor
+    for k in range(2, 40):
+        peak.Add(k * 1e-3, 100.0 if k == 20 else 5.0)
+    peak.Add(0.039, 5.0)  # the same step again
+    assert peak.step_peak == 100.0
+    assert peak.peak == pytest.approx((9 * 5.0 + 100.0) / 10)
+
+
+def test_the_windowed_peak_settles_as_the_plant_step_shrinks_and_one_steps_does_not():
+    """The first touch of the stiff fixture lasts about a plant step: the force
+    at that step grows as the step shrinks, the largest 10 ms mean does not."""
+    coarse, fine = (RunInsertion(_Nominal(**{
+        "hole.offset_x": 0.0015, "duration": 2.5, "time_step": step}))
+        for step in (0.001, 0.00025))
+    assert fine.step_peak_force > 2.0 * coarse.step_peak_force  # 108 → 267 N
+    assert fine.peak_force == pytest.approx(coarse.peak_force, rel=0.1)  # 43, 41 N
 
 
 def test_the_peg_weighs_its_true_mass_on_the_sensor_and_the_controller_keeps_the_urdfs():
@@ -184,6 +210,8 @@ def test_the_scenario_is_checked_naming_the_field():
         _Nominal(**{"search.drop": 0.03})
     with pytest.raises(ScenarioError, match="robot: unknown robot"):
         _Nominal(robot="arm7")
+    with pytest.raises(ScenarioError, match="force_window must be at least time_step"):
+        _Nominal(force_window=0.0005)
 
 
 def test_the_peg_variant_is_the_same_arm_with_another_tool():
