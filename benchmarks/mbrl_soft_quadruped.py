@@ -16,10 +16,11 @@ Prints, measured in this run:
 3. the final models' MPC over `--eval-episodes` fresh episodes (mean, COV) as a
    fraction of the benchmark gait's on the same seeds;
 4. PPO (SB3 defaults, n_steps = one episode) to `--ppo-factor` times an MBRL
-   run's steps, its deterministic policy's mean return on the same seeds every
-   `--ppo-every` steps;
+   run's steps, once per seed of `--ppo-seeds`, its deterministic policy's mean
+   return on the same seeds every `--ppo-every` steps;
 5. the environment steps each method needed to reach the gait's mean return
-   (MBRL: an iteration's episodes; PPO: its evaluations) and their ratio.
+   (MBRL: an iteration's episodes; PPO: its evaluations, the median over its
+   seeds) and their ratio.
 
 The defaults fit about half an hour on two cores: 100-step episodes (35 s),
 10 random episodes, 5 iterations of 3, 2000 sequences × 10 steps (the seed: 300
@@ -30,6 +31,7 @@ steps, 5 iterations of 5, 5000 × 25 on a laptop over about 3 hours).
 
 import argparse
 import json
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -121,11 +123,18 @@ def main():
     parser.add_argument("--ppo-factor", type=int, default=5,
                         help="PPO's steps as a multiple of an MBRL run's; 0: no PPO")
     parser.add_argument("--ppo-every", type=int, default=1250)
+    parser.add_argument("--ppo-seeds", default="0",
+                        help="PPO's seeds (comma list); its steps to the gait are "
+                             "their median")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--variants", default="shooting,cem",
                         help=f"comma-separated, of {sorted(VARIANTS)}")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
+    try:
+        ppo_seeds = [int(x) for x in args.ppo_seeds.split(",")] if args.ppo_factor else []
+    except ValueError:
+        parser.error(f"--ppo-seeds: a comma list of integers, got '{args.ppo_seeds}'")
     out = args.out or Path(tempfile.mkdtemp(prefix="mbrl_bench_"))
     print(f"runs in {out}")
 
@@ -174,27 +183,34 @@ def main():
               f"{g['cov']:.2f}); MPC / gait {evaluation['mpc_over_gait']:.2f}")
     gait = results[variants[0]]["gait"]["mean"]
     seeds = range(1000, 1000 + args.eval_episodes)
-    curve = PpoCurve(args.ppo_factor * steps, args.ppo_every, args.episode_steps,
-                     seeds) if args.ppo_factor > 0 else []
-    if curve:
-        print(f"4. PPO, its deterministic policy on the same {args.eval_episodes} seeds:")
-    for done, mean, std, wall in curve:
-        print(f"   after {done:6d} steps ({wall:4.0f} s of training): return "
-              f"{mean:7.1f} ± {std:5.1f}, {mean / gait:.2f} of the gait")
-    ppo_first = FirstAt([(done, mean) for done, mean, _, _ in curve], gait)
+    total = args.ppo_factor * steps
+    ppo_firsts = []  # per PPO seed: the steps to the gait's return, inf if never
+    for ppo_seed in ppo_seeds:
+        curve = PpoCurve(total, args.ppo_every, args.episode_steps, seeds, ppo_seed)
+        print(f"4. PPO (seed {ppo_seed}), its deterministic policy on the same "
+              f"{args.eval_episodes} seeds:")
+        for done, mean, std, wall in curve:
+            print(f"   after {done:6d} steps ({wall:4.0f} s of training): return "
+                  f"{mean:7.1f} ± {std:5.1f}, {mean / gait:.2f} of the gait")
+        first = FirstAt([(done, mean) for done, mean, _, _ in curve], gait)
+        ppo_firsts.append(math.inf if first is None else first)
+    ppo_first = float(np.median(ppo_firsts)) if ppo_firsts else None
+    if ppo_firsts:
+        print(f"   PPO first reached the gait's return after {ppo_firsts} steps "
+              f"(inf: not within {total}); median {ppo_first:g}")
     for variant, (rows, _) in mbrl_rows.items():
         first = FirstAt(rows, gait)
         if first is None:
             print(f"5. {variant}: never reached the gait's mean return in training")
-        elif not curve:
-            print(f"5. {variant} reached the gait's return after {first} steps")
         elif ppo_first is None:
-            print(f"5. {variant} reached the gait's return after {first} steps; PPO not "
-                  f"within {curve[-1][0]}: ratio > {curve[-1][0] / first:.1f}")
+            print(f"5. {variant} reached the gait's return after {first} steps")
+        elif math.isinf(ppo_first):
+            print(f"5. {variant} reached the gait's return after {first} steps; PPO's "
+                  f"median not within {total}: ratio > {total / first:.1f}")
         else:
-            print(f"5. {variant} reached the gait's return after {first} steps, PPO after "
-                  f"{ppo_first}: PPO needed {ppo_first / first:.1f}× the steps "
-                  f"(to the resolution of {args.ppo_every} steps)")
+            print(f"5. {variant} reached the gait's return after {first} steps, PPO's "
+                  f"median after {ppo_first:g}: PPO needed {ppo_first / first:.1f}× the "
+                  f"steps (to the resolution of {args.ppo_every} steps)")
     (out / "benchmark.json").write_text(json.dumps(
         {k: {n: v for n, v in r.items() if not n.endswith("_valves")}
          for k, r in results.items()}, indent=1))
