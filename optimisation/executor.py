@@ -4,11 +4,12 @@
 on_result=None)` (results in the order of `items`; `progress(done)` and
 `on_result(index, result)` as each finishes) and `close()`: inline for one
 worker, a local process pool otherwise (forked, so large read-only inputs set by
-`initializer` are inherited, not pickled; one BLAS thread per worker, so two
+`initializer` are inherited, not pickled; spawned where Ray runs in this process; one BLAS thread per worker, so two
 workers on two cores do not fight), or Ray tasks on a cluster (`RayExecutor`).
 """
 
 import multiprocessing
+import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from drakeloop.errors import InputError
@@ -51,13 +52,29 @@ def _OneThread(initializer, initargs):
         initializer(*initargs)
 
 
+def _StartMethod():
+    """"fork", unless Ray runs in this process: a child forked from Ray's gRPC
+    threads can die in their destructors (SIGSEGV seen in CI), so then "spawn"."""
+    ray = sys.modules.get("ray")
+    if ray is not None and ray.is_initialized():
+        return "spawn"
+    return "fork"
+
+
 class ProcessExecutor:
+    """The pool starts at the first `map`, so its start method is chosen then."""
+
     def __init__(self, workers, initializer=None, initargs=()):
-        self._pool = ProcessPoolExecutor(
-            max_workers=workers, mp_context=multiprocessing.get_context("fork"),
-            initializer=_OneThread, initargs=(initializer, initargs))
+        self._args = (workers, initializer, initargs)
+        self._pool = None
 
     def map(self, fn, items, progress=None, on_result=None):
+        if self._pool is None:
+            workers, initializer, initargs = self._args
+            self._pool = ProcessPoolExecutor(
+                max_workers=workers,
+                mp_context=multiprocessing.get_context(_StartMethod()),
+                initializer=_OneThread, initargs=(initializer, initargs))
         futures = {self._pool.submit(fn, item): i for i, item in enumerate(items)}
         out = [_PENDING] * len(futures)
         for future in as_completed(futures):
@@ -65,7 +82,8 @@ class ProcessExecutor:
         return out
 
     def close(self):
-        self._pool.shutdown()
+        if self._pool is not None:
+            self._pool.shutdown()
 
 
 class RayExecutor:

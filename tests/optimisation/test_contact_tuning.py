@@ -26,12 +26,15 @@ def test_a_diverging_region_is_a_failed_trial_not_a_cost():
 
 def test_ray_backend_gives_the_same_costs_as_the_local_pool():
     pytest.importorskip("ray")
-    from drakeloop.optimisation.executor import RayExecutor
+    from drakeloop.optimisation.executor import RayExecutor, _StartMethod
+    assert _StartMethod() == "fork"
     scenario = TuningScenario(1.5)
     gains = DefaultGains(scenario, "impedance")
     tasks = [dict(gains=gains, seed=seed) for seed in (11, 12, 13)]
     local = MakeExecutor(2, initializer=Configure, initargs=(scenario, "impedance"))
     ray = RayExecutor(None, Configure, (scenario, "impedance"), workers=2)
+    # a pool made after Ray started must not fork Ray's threads (a SIGSEGV in CI)
+    assert _StartMethod() == "spawn"
     try:
         a = [r["cost"] for r in local.map(EvaluateContactTask, tasks)]
         b = [r["cost"] for r in ray.map(EvaluateContactTask, tasks)]
