@@ -52,11 +52,15 @@ def _OneThread(initializer, initargs):
         initializer(*initargs)
 
 
+_RAY_STARTED_HERE = []
+
+
 def _StartMethod():
-    """"fork", unless Ray runs in this process: a child forked from Ray's gRPC
-    threads can die in their destructors (SIGSEGV seen in CI), so then "spawn"."""
+    """"fork", unless Ray runs or ran in this process: a child forked from Ray's
+    gRPC threads can die in their destructors (SIGSEGV seen in CI), and
+    `ray.shutdown` is not known to leave none behind, so then "spawn"."""
     ray = sys.modules.get("ray")
-    if ray is not None and ray.is_initialized():
+    if _RAY_STARTED_HERE or (ray is not None and ray.is_initialized()):
         return "spawn"
     return "fork"
 
@@ -101,6 +105,7 @@ class RayExecutor:
             ray.init(address=address, num_cpus=None if address else workers,
                      include_dashboard=False, log_to_driver=False,
                      configure_logging=False)
+            _RAY_STARTED_HERE.append(True)
         self._ray = ray
         self._remote = ray.remote(num_cpus=1)(_RayTask)
         self._init = (initializer, initargs)

@@ -27,7 +27,6 @@ def test_a_diverging_region_is_a_failed_trial_not_a_cost():
 def test_ray_backend_gives_the_same_costs_as_the_local_pool():
     pytest.importorskip("ray")
     from drakeloop.optimisation.executor import RayExecutor, _StartMethod
-    assert _StartMethod() == "fork"
     scenario = TuningScenario(1.5)
     gains = DefaultGains(scenario, "impedance")
     tasks = [dict(gains=gains, seed=seed) for seed in (11, 12, 13)]
