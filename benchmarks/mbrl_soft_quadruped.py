@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from drakeloop.learning.crawler.weights import WithoutTempLogs
 from drakeloop.learning.mbrl.dynamics import TORCH_STEP_ROWS, MlpDynamics
 from drakeloop.learning.mbrl.env import SoftQuadrupedEnv
 from drakeloop.learning.mbrl.evaluation import Evaluate, LatestModel
@@ -91,8 +92,8 @@ def PpoCurve(total, every, episode_steps, seeds, seed=0):
     torch.set_num_threads(1)
     env = SoftQuadrupedEnv(episode_steps=episode_steps)
     judge = SoftQuadrupedEnv(episode_steps=episode_steps)  # PPO's own stays mid-rollout
-    model = PPO("MlpPolicy", env, n_steps=episode_steps, batch_size=episode_steps // 2,
-                seed=seed, verbose=0)
+    model = WithoutTempLogs(PPO("MlpPolicy", env, n_steps=episode_steps,
+                                batch_size=episode_steps // 2, seed=seed, verbose=0))
     curve, wall = [], 0.0
     while model.num_timesteps < total:
         start = time.perf_counter()

@@ -28,6 +28,7 @@ from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     ReadWeights,
     ResumeLatest,
+    WithoutTempLogs,
     SaveAtomically,
     SaveCheckpoint,
 )
@@ -84,8 +85,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     settings = PPO_SETTINGS | dict(n_steps=run["rollout_steps"],
                                    batch_size=max(run["rollout_steps"] // 4, 1))
-    model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
-                policy_kwargs=PolicyKwargs(), **settings)
+    model = WithoutTempLogs(PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
+                                policy_kwargs=PolicyKwargs(), **settings))
     log = out / "training.csv"
     ResumeLatest(model, out)
 

@@ -23,6 +23,7 @@ from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     PolicyKwargs,
     ResumeLatest,
+    WithoutTempLogs,
     SaveAtomically,
     SaveCheckpoint,
 )
@@ -103,8 +104,8 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     curriculum_steps = settings["n_steps"]
     if run["learning_rate"] == "linear":
         settings["learning_rate"] = LinearDecay(LEARNING_RATE)
-    model = PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
-                policy_kwargs=PolicyKwargs(), **settings)
+    model = WithoutTempLogs(PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
+                                policy_kwargs=PolicyKwargs(), **settings))
     ResumeLatest(model, out)
 
     class Progress(BaseCallback):

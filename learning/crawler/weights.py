@@ -119,6 +119,15 @@ def SaveCheckpoint(model, path: Path):
                         num_timesteps=int(model.num_timesteps)), path)
 
 
+def WithoutTempLogs(model):
+    """`model` with a logger that writes nothing: SB3's default makes an empty
+    `SB3-<date>` folder in the temporary directory at every `learn` call, and the
+    trainings here write their own `training.csv`."""
+    from stable_baselines3.common.logger import Logger
+    model.set_logger(Logger(None, []))
+    return model
+
+
 def ResumeLatest(model, out: Path) -> None:
     """Loads the latest weights checkpoint of the training folder `out` (if any)
     into the SB3 `model` (its policy, optimizer and step count), and drops the

@@ -2,6 +2,7 @@
 schedule, the mean reward over training, the grid evaluation."""
 
 import json
+import tempfile
 import zipfile
 
 import numpy as np
@@ -58,7 +59,10 @@ def test_residual_action_is_ivk_plus_the_scaled_sum_of_the_policys_actions():
     np.testing.assert_allclose(sent[-1], [6.6 / 8, 1.0], atol=1e-6)
 
 
-def test_training_resumes_from_its_checkpoint(tmp_path, capsys):
+def test_training_resumes_from_its_checkpoint(tmp_path, capsys, monkeypatch):
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
     out = tmp_path / "ppo"
     common = ["crawler", "train", "--env", "ideal", "--workers", "1",
               "--checkpoint-every", "256", "--out", str(out)]
@@ -67,6 +71,7 @@ def test_training_resumes_from_its_checkpoint(tmp_path, capsys):
     assert main([*common, "--steps", "1024"]) == 0  # continues, does not restart
     meta = json.loads((out / "policy.json").read_text())
     assert meta["steps"] == 1024
+    assert not list(temporary.glob("SB3-*"))  # SB3's default logger's empty folders
     assert meta["learning_rate"] == "constant"  # its own settings, not the default
     steps = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("*.zip"))
     assert steps == [256, 512, 768, 1024]
