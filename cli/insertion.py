@@ -33,6 +33,11 @@ def Register(verbs):
     train.add_argument("--curriculum", action="store_true",
                        help="widen the randomisation as training goes on "
                             "(k = 0.3^(0.997^i), i = steps // 256)")
+    train.add_argument("--lr-schedule", choices=("constant", "success"),
+                       default="constant",
+                       help="PPO's learning rate: constant 3e-4, or from 3e-4 "
+                            "falling as the last 100 episodes succeed (the cobot "
+                            "thesis' 4.4.2); a resumed run keeps its own")
     train.add_argument("--workers", type=PositiveInt, default=1,
                        help="subprocess environments")
     train.add_argument("--checkpoint-every", type=PositiveInt, default=2048,
@@ -77,6 +82,7 @@ def _Train(args) -> int:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
                       curriculum=args.curriculum, workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
+                      learning_rate=args.lr_schedule,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "
           "(training.csv has each rollout's reward and successes)")

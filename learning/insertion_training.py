@@ -12,7 +12,10 @@ moves the reference by about 0.37 · 0.5 mm · √50 ≈ 1.3 mm in an episode's 
 steps, more than twice the clearance: the early policy would spoil the nominal
 insertion it corrects), 256
 steps per worker per update, 10 epochs, γ 0.99 (an episode is 40–120 steps:
-the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4.
+the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4
+(`learning_rate="constant"`) or scheduled by the success ratio of the last 100
+episodes from 3e-4 down (`"success"`, the thesis' 4.4.2:
+`learning.success_rate_schedule`).
 """
 
 import json
@@ -28,18 +31,20 @@ from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     ReadWeights,
     ResumeLatest,
-    WithoutTempLogs,
     SaveAtomically,
     SaveCheckpoint,
+    WithoutTempLogs,
 )
 from drakeloop.learning.curriculum import Curriculum
+from drakeloop.learning.success_rate_schedule import SuccessRateSchedule
 from drakeloop.run_status import MarkRun
 
 NET_ARCH = [64, 64]
 PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
                     gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
                     max_grad_norm=0.5)
-ROWS = "steps,wall_s,mean_reward,episodes,successes"
+ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
+LEARNING_RATE_SCHEDULES = ("constant", "success")
 
 
 def PolicyKwargs() -> dict:
@@ -53,48 +58,70 @@ def _MakeEnv(randomise: bool):
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=0,
-          checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"], progress=None):
+          checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
+          learning_rate="constant", progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
-    step reward, episodes ended and how many succeeded), weights checkpoints
+    step reward, episodes ended, how many succeeded, and the learning rate the
+    update after it used), weights checkpoints
     every `checkpoint_every` steps, and at the end `policy.pt`, `policy.json`,
     `policy.onnx` and SB3's `policy.zip`. `randomise`: the scenario's
     randomisation at each reset (else its nominal values); `curriculum`: that
     randomisation narrowed by `learning.curriculum.Curriculum` at iteration
     steps // `rollout_steps`, set in every environment before each rollout and
     written to `curriculum.json` (a resumed run continues it). `rollout_steps`
-    per worker per update (default 256; minibatches of a quarter of that)."""
+    per worker per update (default 256; minibatches of a quarter of that).
+    `learning_rate`: "constant" (3e-4) or "success" (`SuccessRateSchedule`, its
+    window of outcomes kept in each checkpoint); a resumed run keeps its own."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    if learning_rate not in LEARNING_RATE_SCHEDULES:
+        raise InputError(f"learning_rate '{learning_rate}': known are "
+                         f"{LEARNING_RATE_SCHEDULES}")
     torch.set_num_threads(1)
     out = Path(out)
     run = EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
                                seed=int(seed), net_arch=NET_ARCH,
-                               rollout_steps=int(rollout_steps)),
+                               rollout_steps=int(rollout_steps),
+                               learning_rate=learning_rate),
                      ("randomise", "curriculum", "rollout_steps"))
+    run.setdefault("learning_rate", "constant")  # a run from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(randomise=run["randomise"]),
                        vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    schedule = (SuccessRateSchedule(PPO_SETTINGS["learning_rate"])
+                if run["learning_rate"] == "success" else None)
     settings = PPO_SETTINGS | dict(n_steps=run["rollout_steps"],
                                    batch_size=max(run["rollout_steps"] // 4, 1))
+    if schedule is not None:
+        settings["learning_rate"] = schedule
     model = WithoutTempLogs(PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
                                 policy_kwargs=PolicyKwargs(), **settings))
     log = out / "training.csv"
-    ResumeLatest(model, out)
+    resumed = ResumeLatest(model, out)
+    if schedule is not None and resumed is not None:
+        where = "the latest checkpoint in " + str(out / "checkpoints")
+        if "learning_rate_schedule" not in resumed:
+            raise InputError(f"{where}: has no learning_rate_schedule to resume")
+        state = SuccessRateSchedule.FromJson(resumed["learning_rate_schedule"], where)
+        schedule.outcomes = state.outcomes
 
     class Progress(BaseCallback):
         def _on_training_start(self):
             self._SetCurriculum()
             if not log.exists():
                 log.write_text(ROWS + "\n")
+            header, *rows = log.read_text().splitlines()
+            if header != ROWS:  # a run from before the learning-rate column
+                log.write_text("\n".join([ROWS, *rows]) + "\n")
             self._wall0, self._start = LastWallTime(log), time.perf_counter()
             self._rewards, self._ended, self._successes = [], 0, 0
 
@@ -104,9 +131,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
                 if done:
                     self._ended += 1
                     self._successes += bool(info.get("success"))
+                    if schedule is not None:
+                        schedule.Add(bool(info.get("success")))
             if self.num_timesteps % checkpoint_every < workers:
+                state = ({} if schedule is None
+                         else dict(learning_rate_schedule=schedule.ToJson()))
                 SaveCheckpoint(self.model, out / "checkpoints" /
-                               f"ppo_{self.num_timesteps}_steps.pt")
+                               f"ppo_{self.num_timesteps}_steps.pt", **state)
             if progress is not None:
                 progress(self.num_timesteps)
             return True
@@ -115,7 +146,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
             wall = self._wall0 + time.perf_counter() - self._start
             with log.open("a") as f:
                 f.write(f"{self.num_timesteps},{wall:.1f},{np.mean(self._rewards):.4f},"
-                        f"{self._ended},{self._successes}\n")
+                        f"{self._ended},{self._successes},"
+                        f"{self.model.lr_schedule(1.0):.4g}\n")  # the next update's
             self._rewards, self._ended, self._successes = [], 0, 0
             self._SetCurriculum()
 
@@ -134,7 +166,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     model.save(out / "policy.zip")  # for SB3 users; never read here
     (out / "policy.json").write_text(json.dumps(dict(
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
-        randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"]),
+        randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
+        learning_rate=run["learning_rate"]),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))

@@ -23,9 +23,9 @@ from drakeloop.learning.crawler.weights import (
     POLICY_WEIGHTS,
     PolicyKwargs,
     ResumeLatest,
-    WithoutTempLogs,
     SaveAtomically,
     SaveCheckpoint,
+    WithoutTempLogs,
 )
 from drakeloop.learning.curriculum import Curriculum
 from drakeloop.run_status import MarkRun

@@ -112,11 +112,12 @@ def SaveAtomically(value, path: Path):
     os.replace(partial, path)
 
 
-def SaveCheckpoint(model, path: Path):
-    """The policy's and the optimizer's state dicts and the step count."""
+def SaveCheckpoint(model, path: Path, **extra):
+    """The policy's and the optimizer's state dicts, the step count, and `extra`
+    (plain values: a schedule's state)."""
     SaveAtomically(dict(policy=model.policy.state_dict(),
                         optimizer=model.policy.optimizer.state_dict(),
-                        num_timesteps=int(model.num_timesteps)), path)
+                        num_timesteps=int(model.num_timesteps), **extra), path)
 
 
 def WithoutTempLogs(model):
@@ -128,14 +129,15 @@ def WithoutTempLogs(model):
     return model
 
 
-def ResumeLatest(model, out: Path) -> None:
+def ResumeLatest(model, out: Path) -> dict | None:
     """Loads the latest weights checkpoint of the training folder `out` (if any)
-    into the SB3 `model` (its policy, optimizer and step count), and drops the
-    rows of `out/training.csv` past it (those rollouts are run again)."""
+    into the SB3 `model` (its policy, optimizer and step count), drops the
+    rows of `out/training.csv` past it (those rollouts are run again), and
+    returns the checkpoint (None if there is none)."""
     from drakeloop.learning.crawler.checkpoints import Checkpoints
     checkpoints = Checkpoints(Path(out))
     if not checkpoints:
-        return
+        return None
     state = ReadWeights(checkpoints[-1])
     model.policy.load_state_dict(state["policy"])
     model.policy.optimizer.load_state_dict(state["optimizer"])
@@ -145,3 +147,4 @@ def ResumeLatest(model, out: Path) -> None:
         rows = log.read_text().strip().splitlines()
         kept = [r for r in rows[1:] if int(r.split(",")[0]) <= model.num_timesteps]
         log.write_text("\n".join([rows[0], *kept]) + "\n")
+    return state

@@ -11,6 +11,7 @@ import pytest
 from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
 from drakeloop.errors import InputError
+from drakeloop.learning.crawler.weights import ReadWeights
 from drakeloop.learning.insertion_env import InsertionEnv
 from drakeloop.learning.insertion_training import LoadPolicy, Train
 from drakeloop.systems.controllers.insertion_observation import (
@@ -55,6 +56,29 @@ def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
         (action,) = session.run(None, {"observation": observation[None]})
         np.testing.assert_allclose(act(observation), np.clip(action[0], -1, 1),
                                    atol=1e-5)
+
+
+def test_the_success_ratio_sets_the_learning_rate_and_survives_a_resume(tmp_path):
+    out = tmp_path / "run"
+    Train(out, 96, randomise=False, rollout_steps=48, checkpoint_every=48,
+          learning_rate="success")  # an episode ends, at about 75 steps
+    model = Train(out, 144, randomise=False, rollout_steps=48, checkpoint_every=48,
+                  learning_rate="constant")  # resumed: keeps its own schedule
+    table = pd.read_csv(out / "training.csv")
+    assert list(table.steps) == [48, 96, 144] and list(table.episodes[:2]) == [0, 1]
+    # the thesis' schedule from the successes logged: R = successes / 100 (the
+    # window is not full), lr = 3e-4 · (0.05 + 0.95 · (1 − R)) for the next update;
+    # the row at 144 holds only if the resume restored the outcomes
+    ratio = table.successes.cumsum() / 100
+    np.testing.assert_allclose(table.learning_rate, 3e-4 * (0.05 + 0.95 * (1 - ratio)),
+                               rtol=1e-3)
+    assert table.learning_rate.iloc[-1] < 3e-4
+    assert model.policy.optimizer.param_groups[0]["lr"] == pytest.approx(
+        table.learning_rate.iloc[-1], rel=1e-3)  # the last update used it
+    schedule = ReadWeights(out / "checkpoints" / "ppo_144_steps.pt")[
+        "learning_rate_schedule"]
+    assert len(schedule["outcomes"]) == table.episodes.sum()
+    assert json.loads((out / "policy.json").read_text())["learning_rate"] == "success"
 
 
 def test_the_policy_system_steps_the_correction_as_the_trained_policy(run):
