@@ -39,7 +39,8 @@ def Register(verbs):
                             "falling as the last 100 episodes succeed (the cobot "
                             "thesis' 4.4.2); a resumed run keeps its own")
     train.add_argument("--workers", type=PositiveInt, default=1,
-                       help="subprocess environments")
+                       help="environments, in subprocesses or Ray actors")
+    AddBackend(train)
     train.add_argument("--checkpoint-every", type=PositiveInt, default=2048,
                        help="environment steps between checkpoints")
     train.add_argument("--seed", type=NonNegativeInt, default=0,
@@ -82,7 +83,8 @@ def _Train(args) -> int:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
                       curriculum=args.curriculum, workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
-                      learning_rate=args.lr_schedule,
+                      learning_rate=args.lr_schedule, backend=args.backend,
+                      address=args.address,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "
           "(training.csv has each rollout's reward and successes)")

@@ -37,6 +37,7 @@ from drakeloop.learning.crawler.weights import (
 )
 from drakeloop.learning.curriculum import Curriculum
 from drakeloop.learning.success_rate_schedule import SuccessRateSchedule
+from drakeloop.optimisation.executor import BACKENDS
 from drakeloop.run_status import MarkRun
 
 NET_ARCH = [64, 64]
@@ -59,7 +60,7 @@ def _MakeEnv(randomise: bool):
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
-          learning_rate="constant", progress=None):
+          learning_rate="constant", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -73,7 +74,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     written to `curriculum.json` (a resumed run continues it). `rollout_steps`
     per worker per update (default 256; minibatches of a quarter of that).
     `learning_rate`: "constant" (3e-4) or "success" (`SuccessRateSchedule`, its
-    window of outcomes kept in each checkpoint); a resumed run keeps its own."""
+    window of outcomes kept in each checkpoint); a resumed run keeps its own.
+    `backend`: the `workers` environments in local processes (one runs here) or
+    in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
@@ -83,6 +86,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     if learning_rate not in LEARNING_RATE_SCHEDULES:
         raise InputError(f"learning_rate '{learning_rate}': known are "
                          f"{LEARNING_RATE_SCHEDULES}")
+    if backend not in BACKENDS:
+        raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
     torch.set_num_threads(1)
     out = Path(out)
     run = EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
@@ -94,9 +99,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
+    if backend == "ray":
+        from drakeloop.learning.ray_vec_env import RayVecEnv
+        vectorised = dict(vec_env_cls=RayVecEnv, vec_env_kwargs=dict(address=address))
+    else:
+        vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
-                       env_kwargs=dict(randomise=run["randomise"]),
-                       vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+                       env_kwargs=dict(randomise=run["randomise"]), **vectorised)
     schedule = (SuccessRateSchedule(PPO_SETTINGS["learning_rate"])
                 if run["learning_rate"] == "success" else None)
     settings = PPO_SETTINGS | dict(n_steps=run["rollout_steps"],

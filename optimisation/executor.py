@@ -52,15 +52,12 @@ def _OneThread(initializer, initargs):
         initializer(*initargs)
 
 
-_RAY_STARTED_HERE = []
-
-
 def _StartMethod():
-    """"fork", unless Ray runs or ran in this process: a child forked from Ray's
-    gRPC threads can die in their destructors (SIGSEGV seen in CI), and
-    `ray.shutdown` is not known to leave none behind, so then "spawn"."""
+    """"fork", unless Ray runs in this process: a child forked from Ray's gRPC
+    threads can die in their destructors (SIGSEGV seen in CI), so then "spawn"
+    (and the initializer's arguments are pickled)."""
     ray = sys.modules.get("ray")
-    if _RAY_STARTED_HERE or (ray is not None and ray.is_initialized()):
+    if ray is not None and ray.is_initialized():
         return "spawn"
     return "fork"
 
@@ -90,22 +87,32 @@ class ProcessExecutor:
             self._pool.shutdown()
 
 
+def StartRay(address=None, workers=None):
+    """Ray, connected to the cluster at `address` ("HOST:PORT"), or to a local
+    one of `workers` CPUs started here when None (once per process).
+
+    Raises:
+        InputError: Ray is not installed.
+    """
+    try:
+        import ray
+    except ImportError:
+        raise InputError("--backend ray needs Ray: pip install "
+                         "'drakeloop[ray]'") from None
+    if not ray.is_initialized():
+        ray.init(address=address, num_cpus=None if address else workers,
+                 include_dashboard=False, log_to_driver=False,
+                 configure_logging=False)
+    return ray
+
+
 class RayExecutor:
     """Ray tasks on the cluster at `address` ("HOST:PORT"), or on a local one
     started here when None. Each task runs `initializer(*initargs)` once per
     worker process before its first item, like the pool's initializer."""
 
     def __init__(self, address=None, initializer=None, initargs=(), workers=None):
-        try:
-            import ray
-        except ImportError:
-            raise InputError("--backend ray needs Ray: pip install "
-                             "'drakeloop[ray]'") from None
-        if not ray.is_initialized():
-            ray.init(address=address, num_cpus=None if address else workers,
-                     include_dashboard=False, log_to_driver=False,
-                     configure_logging=False)
-            _RAY_STARTED_HERE.append(True)
+        ray = StartRay(address, workers)
         self._ray = ray
         self._remote = ray.remote(num_cpus=1)(_RayTask)
         self._init = (initializer, initargs)
