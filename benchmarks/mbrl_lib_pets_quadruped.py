@@ -7,8 +7,10 @@ random episodes, then `--iterations` × `--episodes` planned ones.
 
 Settings are those of mbrl-lib's own PETS example notebook (a 3-layer, 200-unit
 Gaussian MLP ensemble of 5, fixed-model propagation, learned at 1e-3 with weight
-decay 5e-5 on 95 % of the data, CEM of 500 × 5 iterations, 10 % elites, α 0.1,
-20 particles), except the horizon, 10 steps as the project's benchmark plans.
+decay 5e-5 on 95 % of the data, CEM of 500 × 5 iterations, 10 % elites, α 0.1),
+except the horizon, 10 steps as the project's benchmark plans, and 5 particles
+(`--particles`; the notebook's 20 took 5.6 s a planning step on this machine, 5
+took 1.3 s, both beside another run; the project's own ensemble planner uses 5).
 The model is refitted on all the data before every planned episode (PETS'
 `freq_train_model` = the episode's length); rewards are learned (the model
 predicts eq. 8's forward speed with the next observation: mbrl-lib's reward
@@ -93,7 +95,7 @@ def main():
     parser.add_argument("--episodes", type=int, default=3, help="per iteration")
     parser.add_argument("--population", type=int, default=500)
     parser.add_argument("--horizon", type=int, default=10)
-    parser.add_argument("--particles", type=int, default=20)
+    parser.add_argument("--particles", type=int, default=5)
     parser.add_argument("--epochs", type=int, default=50)
     parser.add_argument("--eval-episodes", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)
