@@ -33,11 +33,11 @@ def Register(verbs):
     train.add_argument("--curriculum", action="store_true",
                        help="widen the randomisation as training goes on "
                             "(k = 0.3^(0.997^i), i = steps // 256)")
-    train.add_argument("--lr-schedule", choices=("constant", "success"),
-                       default="constant",
-                       help="PPO's learning rate: constant 3e-4, or from 3e-4 "
-                            "falling as the last 100 episodes succeed (the cobot "
-                            "thesis' 4.4.2); a resumed run keeps its own")
+    train.add_argument("--lr-schedule", choices=("success", "constant"),
+                       default="success",
+                       help="PPO's learning rate: from 3e-4 falling as the last "
+                            "100 episodes succeed (default; the cobot thesis' "
+                            "4.4.2), or constant 3e-4; a resumed run keeps its own")
     train.add_argument("--workers", type=PositiveInt, default=1,
                        help="environments, in subprocesses or Ray actors")
     AddBackend(train)

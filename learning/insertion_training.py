@@ -12,10 +12,11 @@ moves the reference by about 0.37 · 0.5 mm · √50 ≈ 1.3 mm in an episode's 
 steps, more than twice the clearance: the early policy would spoil the nominal
 insertion it corrects), 256
 steps per worker per update, 10 epochs, γ 0.99 (an episode is 40–120 steps:
-the end's ±500 must reach the start), GAE λ 0.95, learning rate 3e-4
-(`learning_rate="constant"`) or scheduled by the success ratio of the last 100
-episodes from 3e-4 down (`"success"`, the thesis' 4.4.2:
-`learning.success_rate_schedule`).
+the end's ±500 must reach the start), GAE λ 0.95, learning rate scheduled by
+the success ratio of the last 100 episodes from 3e-4 down (`"success"`, the
+thesis' 4.4.2: `learning.success_rate_schedule`; the default: over the full
+randomisation, 16,384 steps gave 100 of 100 evaluation episodes with it, 71
+with 3e-4 constant, README) or 3e-4 (`"constant"`).
 """
 
 import json
@@ -60,7 +61,7 @@ def _MakeEnv(randomise: bool):
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
-          learning_rate="constant", backend="local", address=None, progress=None):
+          learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -73,8 +74,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     steps // `rollout_steps`, set in every environment before each rollout and
     written to `curriculum.json` (a resumed run continues it). `rollout_steps`
     per worker per update (default 256; minibatches of a quarter of that).
-    `learning_rate`: "constant" (3e-4) or "success" (`SuccessRateSchedule`, its
-    window of outcomes kept in each checkpoint); a resumed run keeps its own.
+    `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
+    kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
     `backend`: the `workers` environments in local processes (one runs here) or
     in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
     import torch
