@@ -31,14 +31,16 @@ def test_ray_backend_gives_the_same_costs_as_the_local_pool():
     gains = DefaultGains(scenario, "impedance")
     tasks = [dict(gains=gains, seed=seed) for seed in (11, 12, 13)]
     local = MakeExecutor(2, initializer=Configure, initargs=(scenario, "impedance"))
-    ray = RayExecutor(None, Configure, (scenario, "impedance"), workers=2)
-    # a pool made after Ray started must not fork Ray's threads (a SIGSEGV in CI)
-    assert _StartMethod() == "spawn"
-    try:
+    try:  # forked before Ray starts: a pool made while it runs is spawned (slower)
         a = [r["cost"] for r in local.map(EvaluateContactTask, tasks)]
-        b = [r["cost"] for r in ray.map(EvaluateContactTask, tasks)]
     finally:
         local.close()
+    ray = RayExecutor(None, Configure, (scenario, "impedance"), workers=2)
+    try:
+        # a pool made now must not fork Ray's threads (a SIGSEGV in CI)
+        assert _StartMethod() == "spawn"
+        b = [r["cost"] for r in ray.map(EvaluateContactTask, tasks)]
+    finally:
         ray.close()
     assert a == b  # the same seeds, the same numbers, bit for bit
     assert len(set(a)) == 3  # and the seeds do matter: the sensor is noisy
