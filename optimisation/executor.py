@@ -4,8 +4,9 @@
 on_result=None)` (results in the order of `items`; `progress(done)` and
 `on_result(index, result)` as each finishes) and `close()`: inline for one
 worker, a local process pool otherwise (forked, so large read-only inputs set by
-`initializer` are inherited, not pickled; spawned where Ray runs in this process; one BLAS thread per worker, so two
-workers on two cores do not fight), or Ray tasks on a cluster (`RayExecutor`).
+`initializer` are inherited, not pickled, or spawned while Ray runs in this
+process; one BLAS thread per worker, so two workers on two cores do not fight),
+or Ray tasks on a cluster (`RayExecutor`).
 """
 
 import multiprocessing
