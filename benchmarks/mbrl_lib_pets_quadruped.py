@@ -22,16 +22,22 @@ return (the gait on seeds 1000…, as in `mbrl_soft_quadruped.py`), and the fina
 model's MPC on those seeds against the gait's.
 
 mbrl 0.2.0 pins gymnasium 0.26.3 and hydra-core 1.0.3, which this project's
-environment cannot have; it runs here with newer ones, installed beside it
-(hydra 1.1 and later instantiate nested configurations unless told not to:
-`_recursive_: false`, hydra 1.0's behaviour, which mbrl-lib expects):
+environment cannot have; it runs here with newer ones (hydra 1.1 and later
+instantiate nested configurations unless told not to: `_recursive_: false`,
+hydra 1.0's behaviour, which mbrl-lib expects). Its wheel also installs a
+top-level `tests` package, which in site-packages shadows the project's own
+`tests` (Ray's workers then fail to import the test modules), so it goes into
+a folder of its own, `MBRL_LIB` under the environment, put at the end of
+`sys.path` by this script only:
 
-    .venv/bin/pip install --no-deps mbrl==0.2.0 && .venv/bin/pip install "hydra-core>=1.1" termcolor
+    .venv/bin/pip install --no-deps --target .venv/mbrl-lib mbrl==0.2.0
+    .venv/bin/pip install "hydra-core>=1.1" termcolor
     .venv/bin/python benchmarks/mbrl_lib_pets_quadruped.py [--out DIR]
 """
 
 import argparse
 import json
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -44,6 +50,7 @@ from drakeloop.learning.mbrl.gait import GaitPolicy
 from drakeloop.learning.mbrl.train import RolloutEpisode
 
 ENV_ID = "drakeloop/SoftQuadrupedContinuous-v0"
+MBRL_LIB = Path(sys.prefix) / "mbrl-lib"  # `pip install --target` of mbrl 0.2.0
 
 
 def Config(args, steps):
@@ -101,6 +108,7 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
+    sys.path.append(str(MBRL_LIB))  # last: its `tests` must not shadow the project's
     try:
         import mbrl.models
         import mbrl.planning
@@ -132,6 +140,10 @@ def main():
         o, a, r = episode["observations"], episode["actions"], episode["rewards"]
         for k in range(len(a)):
             buffer.add(o[k], a[k], o[k + 1], r[k], False, k == len(a) - 1)
+
+    def Save(**more):  # after every iteration: a stopped run keeps what it did
+        (out / "pets.json").write_text(json.dumps(dict(
+            settings=vars(args) | dict(out=str(out)), rows=rows, **more), indent=2))
 
     seed = 0
     start = time.perf_counter()
@@ -167,8 +179,7 @@ def main():
               f"fit {fit_s:.0f} s, plan {policy.seconds:.0f} s, "
               f"{1000 * policy.seconds / (args.episodes * args.episode_steps):.0f} ms "
               "a step)")
-        (out / "pets.json").write_text(json.dumps(dict(settings=vars(args) | dict(
-            out=str(out)), rows=rows), indent=2))
+        Save()
 
     seeds = range(1000, 1000 + args.eval_episodes)
     gait, mpc = [], []
@@ -184,9 +195,7 @@ def main():
     print("steps to the gait's return: " + (f"{first}" if first is not None else
                                             f"not within {done}"))
     print(f"wall time {time.perf_counter() - start:.0f} s, one thread")
-    (out / "pets.json").write_text(json.dumps(dict(
-        settings=vars(args) | dict(out=str(out)), rows=rows, gait=gait, mpc=mpc,
-        steps_to_gait=first), indent=2))
+    Save(gait=gait, mpc=mpc, steps_to_gait=first)
 
 
 if __name__ == "__main__":
