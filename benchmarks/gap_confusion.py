@@ -9,6 +9,11 @@ asked; plus N clean logs per stand and noise level. For each case the workflow
 - the confusion matrix, true effect × named effect ("none" and "ambiguous" as
   columns), and top-1 naming over all effects;
 - the parameter errors of the correctly named cases (the share within 10 %);
+  where the report says a parameter is undetermined by the log (at the end of
+  its range) and points to `gap design`, the benchmark follows it as a user
+  would: it designs the D-optimal excitation for the named effect, records a new
+  log under it from the same generator and stand, and scores that log's fit
+  (both the first and the designed errors are kept);
 - the false-effect rate on clean logs per noise level;
 - the held-out error ratio (before / after) where an effect was hidden,
 
@@ -100,8 +105,7 @@ def _RunCase(case):
     out = dict(effect=case["effect"], stand=case["stand"], noise=case["noise"],
                named=named, named_target=effects[0]["target"] if effects else None,
                effects=[e["name"] for e in effects],
-               relative_error=report["relative_error"],
-               seconds=time.perf_counter() - started)
+               relative_error=report["relative_error"])
     if case["hidden"] is not None:
         truth = _Truth(case)
         if case["hidden"].name == "effort_saturation":
@@ -109,11 +113,43 @@ def _RunCase(case):
         out["truth"] = truth
         out["true_target"] = _TruthTarget(case, joints)
         if named == case["effect"] and out["named_target"] == out["true_target"]:
-            found = effects[0]["parameters"]
-            out["parameter_errors"] = {
-                k: abs(found[k]["value"] - v) / max(abs(v), 1e-12)
-                for k, v in truth.items()}
+            out["parameter_errors"] = _Errors(effects[0], truth)
+            if effects[0]["undetermined"]:
+                out["undetermined"] = effects[0]["undetermined"]
+                out["first_parameter_errors"] = out["parameter_errors"]
+                out["parameter_errors"] = _Designed(case, scenario, report, truth)
+    out["seconds"] = time.perf_counter() - started
     return out
+
+
+def _Errors(effect, truth):
+    found = effect["parameters"]
+    return {k: abs(found[k]["value"] - v) / max(abs(v), 1e-12) for k, v in truth.items()}
+
+
+def _Designed(case, scenario, report, truth):
+    """The parameter errors of the named effect fitted on a log recorded under
+    its D-optimal excitation (`gap design --effects <it>`)."""
+    from drakeloop.diagrams.scenario import LoadSetup
+    from drakeloop.logs import ReadLog
+    from drakeloop.optimisation.gap.design import DesignExcitation, HypothesesFromReport
+    from drakeloop.optimisation.gap.workflow import RunGap
+
+    name = report["effects"][0]["name"]
+    design = DesignExcitation(scenario, HypothesesFromReport(report, [name]),
+                              noise_floor=report["noise_floor"],
+                              duration=scenario.duration)
+    reference = design.Reference()
+    with tempfile.TemporaryDirectory() as folder:
+        scenario_path, log_path = stands.WriteStand(
+            folder, case["stand"], [case["hidden"]], noise=case["noise"],
+            seed=case["seed"], frequencies=reference["frequencies"],
+            amplitude=reference["amplitude"])
+        again = RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
+    for effect in again["effects"]:
+        if effect["name"] == name:
+            return _Errors(effect, truth)
+    return dict.fromkeys(truth, math.inf)
 
 
 def Summarise(results):
@@ -136,6 +172,8 @@ def Summarise(results):
     errors = [max(r["parameter_errors"].values()) for r in correct
               if "parameter_errors" in r]
     within = sum(e <= 0.10 for e in errors)
+    first = [max(r.get("first_parameter_errors", r["parameter_errors"]).values())
+             for r in correct if "parameter_errors" in r]
     clean = {}
     for r in results:
         if r["effect"] == NONE:
@@ -148,6 +186,9 @@ def Summarise(results):
         columns=columns, rows=rows, matrix=matrix.tolist(),
         top1=len(correct) / max(len(hidden), 1), cases=len(hidden),
         parameters_within_10_percent=within / max(len(correct), 1),
+        parameters_within_10_percent_first=sum(e <= 0.10 for e in first)
+        / max(len(correct), 1),
+        designed=sum("undetermined" in r for r in correct),
         parameter_error_quantiles=(np.quantile(errors, [0.5, 0.9, 1.0]).tolist()
                                    if errors else []),
         false_effect_rate={k: v[0] / v[1] for k, v in clean.items()},
@@ -214,7 +255,9 @@ def main():
     Plot(summary, args.out / "confusion.png")
     print(f"top-1 naming: {summary['top1']:.1%} of {summary['cases']} hidden cases")
     print(f"parameters within 10 %: {summary['parameters_within_10_percent']:.1%} "
-          f"(error quantiles 50/90/100 %: {summary['parameter_error_quantiles']})")
+          f"(error quantiles 50/90/100 %: {summary['parameter_error_quantiles']}); "
+          f"{summary['designed']} cases refitted under their designed excitation, "
+          f"{summary['parameters_within_10_percent_first']:.1%} within 10 % before")
     print(f"false-effect rate on clean logs: {summary['false_effect_rate']}")
     print(f"held-out error ratio where found: median {summary['heldout_ratio_median']:.2f},"
           f" min {summary['heldout_ratio_min']:.2f}")

@@ -49,7 +49,8 @@ def Named(effects, joint, v):
             out += p["coefficient"] * v
         else:
             out += (p["coulomb"] + p["static_excess"]
-                    * np.exp(-(v / p["stribeck_velocity"]) ** 2)) * np.sign(v)
+                    * np.exp(-(v / p["stribeck_velocity"]) ** 2)) \
+                    * np.tanh(v / (p["smoothing_ratio"] * p["stribeck_velocity"]))
     return out
 
 

@@ -1,6 +1,7 @@
 """`drakeloop gap design --scenario S --report R/gap_report.json --out D`: an
 excitation under which the hypotheses a gap report leaves open give different
-logs (`optimisation.gap.design`); `--effects a,b` names them."""
+logs (`optimisation.gap.design`); `--effects a,b` names them, and one effect the
+report named asks for the excitation that determines its parameters best."""
 
 import json
 from pathlib import Path
@@ -28,9 +29,12 @@ def Register(verbs):
     parser.add_argument("--effects",
                         help="comma-separated effect names to separate, with the "
                              "values the report fitted them to (default: the "
-                             "report's first ambiguous round)")
-    parser.add_argument("--duration", type=PositiveFloat, default=6.0,
-                        help="s simulated per hypothesis and candidate (default 6)")
+                             "report's first ambiguous round); one effect the "
+                             "report named: a D-optimal design of its parameters")
+    parser.add_argument("--duration", type=PositiveFloat,
+                        help="s simulated per hypothesis and candidate (default 6 "
+                             "to separate hypotheses, the scenario's duration for "
+                             "a D-optimal design)")
     AddOutput(parser)
     parser.set_defaults(run=Run)
 
@@ -40,6 +44,7 @@ def Run(args) -> int:
     from drakeloop.optimisation.gap.design import (
         DesignExcitation,
         HypothesesFromReport,
+        Summary,
         WriteDesign,
     )
     scenario = _scenario_options.Load(args)
@@ -59,14 +64,14 @@ def Run(args) -> int:
         def Progress(done, total):
             bar.total = total
             bar.update(done - bar.n)
+        duration = args.duration or (6.0 if len(hypotheses) > 1
+                                     else scenario.setup.duration)
         design = DesignExcitation(scenario.setup, hypotheses,
                                   noise_floor=report.get("noise_floor", {}),
-                                  duration=args.duration, progress=Progress)
+                                  duration=duration, progress=Progress)
     written = WriteDesign(design, scenario.setup, args.out)
     best = design.best
-    print(f"separates {' | '.join(h.label for h in hypotheses)} by "
-          f"{best.separation:.3g} noise floors (the best of "
-          f"{len(design.candidates)} multisines)")
+    print(f"{Summary(design)} (the best of {len(design.candidates)} multisines)")
     print(f"reference: frequencies {list(best.frequencies)} Hz, amplitude "
           f"{[round(a, 4) for a in best.amplitude]} (limited by {best.limited_by})")
     for path in written:

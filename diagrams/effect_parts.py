@@ -5,8 +5,6 @@ from pydrake.multibody.tree import JointActuatorIndex
 
 from drakeloop.errors import ScenarioError
 
-SMOOTHING_VELOCITY = 1e-3  # m/s or rad/s, of the dry-friction blocks' tanh
-
 
 class EffectParts:
     """What an effect's `ModifyPlant` and `Insert` hooks see while a diagram is
@@ -17,7 +15,6 @@ class EffectParts:
         self.plant = plant
         self.model_instance = model_instance
         self.period = period
-        self.smoothing_velocity = SMOOTHING_VELOCITY
         self.rotors: dict[str, tuple[str, str]] = {}  # joint → (body, rotor joint)
         self.forces = []
         self.offsets = []

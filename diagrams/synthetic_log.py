@@ -29,7 +29,7 @@ PLANT_SUBSTEPS = 4  # plant steps per control period of the "true" machine
 
 def SimulateLog(scenario: JointStation, hidden_effects=(), *,
                 noise: SensorNoise = SensorNoise(), seed: int = 0,
-                plant_substeps: int = PLANT_SUBSTEPS):
+                plant_substeps: int = PLANT_SUBSTEPS, velocity: bool = False):
     """Runs `scenario` with `hidden_effects` added; returns (table, columns).
 
     The true machine's plant steps `plant_substeps` times per control period
@@ -37,7 +37,8 @@ def SimulateLog(scenario: JointStation, hidden_effects=(), *,
     period answers a held command half a sample early (its semi-implicit step
     puts the period's acceleration at the period's start), which no continuous
     machine does. Velocities are dropped from the log: like most drives' logs,
-    it holds positions, references and efforts, and the workflow differentiates.
+    it holds positions, references and efforts, and the workflow differentiates
+    (`velocity` keeps them, noise-free: a drive that logs its velocity).
     """
     true = replace(WithEffects(scenario, hidden_effects),
                    time_step=scenario.controller_period / plant_substeps)
@@ -48,7 +49,7 @@ def SimulateLog(scenario: JointStation, hidden_effects=(), *,
     rng = np.random.default_rng(seed)
     for name, spec in list(columns.items()):
         kind = spec.signal.split("/")[1]
-        if kind == "velocity" or kind == "controller_output":
+        if (kind == "velocity" and not velocity) or kind == "controller_output":
             del table[name]
             del columns[name]
         elif kind == "position" and noise.position:

@@ -53,7 +53,7 @@ def MakeEffect(name: str, target: str) -> Effect:
 
 def CheckEffectValues(name: str, values: dict) -> None:
     """Refuses values of the effect `name` that it cannot take: an unknown
-    effect, a parameter missing, unknown, not finite, or negative where the
+    effect, a parameter without a default missing, unknown, not finite, or negative where the
     parameter cannot be (its lower bound is >= 0). Messages name the parameter."""
     cls = EffectClass(name)
     names = [p.name for p in cls.parameters]
@@ -62,6 +62,8 @@ def CheckEffectValues(name: str, values: dict) -> None:
             raise InputError(f"parameters: '{key}' is not a parameter of {name}"
                              f"{DidYouMean(key, names)}; its parameters: {names}")
     for p in cls.parameters:
+        if p.name not in values and p.default is not None:
+            continue
         if p.name not in values:
             raise InputError(f"parameters: {name} needs '{p.name}' ({p.unit})")
         value = values[p.name]

@@ -36,6 +36,7 @@ class Parameter:
     upper: float
     linear: bool = False
     log_scale: bool = False
+    default: float | None = None  # a value configs may leave out (None: required)
 
 
 def Unit(template: str, joint_type: str) -> str:

@@ -1,4 +1,5 @@
-"""`DesignExcitation`: an excitation under which rival hypotheses give different logs.
+"""`DesignExcitation`: an excitation under which rival hypotheses give different
+logs, or under which one hypothesis' parameters are best determined.
 
 When the gap workflow cannot tell two explanations apart (a delay and a lag under
 slow excitation: `ambiguous` in its report), or cannot see an effect at all, the
@@ -12,9 +13,19 @@ scenario's closed loop under it (`diagrams.synthetic_log.SimulateLog`), and the
 reference whose commanded efforts differ most between the closest pair of
 hypotheses, relative to the log's effort noise floor, wins.
 
+With one hypothesis the design is D-optimal for its parameters: each candidate
+is simulated once, the gap workflow's own inverse problem is built on the
+simulated log, and the Fisher information of the parameters (the Jacobian of the
+workflow's residual in the analysis band, weighted by the log's noise floor, its
+correlation inflated as the fit's own standard deviations are) ranks the
+candidates by log det per parameter, relative to the parameters' values. It
+reports each parameter's predicted relative standard deviation (the Cramér–Rao
+bound). A Stribeck peak is best seen at low speed: among these multisines the
+D-optimal one is slow, and the joint dwells near its reversals.
+
 The family searched is multisines (`TONES` log-spaced tones up to a top
-frequency); what the family cannot do it does not (a dwell at low speed for a
-Stribeck peak, a D-optimal design of one structure's parameters).
+frequency, `TOPS` of them from 0.2 to 5 Hz); what the family cannot do it does
+not (a constant-velocity sweep, a Fourier series per joint).
 """
 
 import itertools
@@ -31,6 +42,7 @@ from drakeloop.optimisation.gap.inverse import InverseDynamicsModel, Motion
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 
 TONES = 4  # per candidate multisine
+TOPS = np.geomspace(0.2, 5.0, 8)  # Hz, the candidates' top tones
 MARGIN = 0.8  # of each velocity and effort limit a design may use
 POSITION_MARGIN = 0.9  # of the room between the offset and each position limit
 
@@ -47,8 +59,12 @@ class Hypothesis:
 class Candidate:
     frequencies: tuple  # Hz
     amplitude: tuple  # per joint, rad or m
-    separation: float  # the closest pair's effort difference, in noise floors
+    # Separation (two hypotheses or more): the closest pair's effort difference,
+    # in noise floors. D-optimality (one): log det of the relative Fisher
+    # information, per parameter.
+    score: float
     limited_by: str  # what capped the amplitude
+    relative_std: dict | None = None  # "effect@target.parameter" → std / value
 
 
 @dataclass(frozen=True)
@@ -57,6 +73,10 @@ class Design:
     candidates: tuple  # Candidate, best first
     offset: tuple
     noise_floor: dict  # joint → effort noise floor (N·m or N)
+
+    @property
+    def criterion(self) -> str:
+        return "separation" if len(self.hypotheses) > 1 else "d_optimality"
 
     @property
     def best(self) -> Candidate:
@@ -72,7 +92,9 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
     """The hypotheses a gap report leaves open, each with the effects named
     before them: `names` (effect names) picks those candidates of the report's
     last round that tried them all, with the values fitted there; without names,
-    the first ambiguous round's chosen effect and its alternatives.
+    the first ambiguous round's chosen effect and its alternatives. One name the
+    report named gives one hypothesis, the report's whole named structure (a
+    design for its parameters).
 
     Raises:
         InputError: a name the report never tried, no ambiguity and no names, a
@@ -83,6 +105,14 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
             raise InputError(f"report: no '{key}' field; is it a gap_report.json "
                              "of this version?")
     named = report["effects"]
+    if len(names) == 1 and names[0] in {e["name"] for e in named}:
+        effects = []
+        for e in named:
+            values = {k: v["value"] for k, v in e["parameters"].items()}
+            CheckEffectValues(e["name"], values)
+            effects.append(EffectConfig(e["name"], e["target"], values))
+        return (Hypothesis(" + ".join(f"{e.name}@{e.target}" for e in effects),
+                           tuple(effects)),)
     if names:
         rounds = [r for r in sorted({c["round"] for c in report["candidates"]},
                                     reverse=True)
@@ -114,7 +144,7 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
                               dict(option["parameters"]))
         out.append(Hypothesis(f"{option['name']}@{option['target']}",
                               common + (effect,)))
-    if len(out) < 2:
+    if len(out) < 2 and len(names) != 1:
         raise InputError("report: fewer than two hypotheses to separate")
     return tuple(out)
 
@@ -170,18 +200,80 @@ def _Efforts(scenario, hypothesis):
     return table, names
 
 
+def _Separation(designed, hypotheses, joints, noise_floor):
+    """The closest pair of hypotheses' commanded-effort difference under
+    `designed`, RMS over the run, in noise floors (the largest over joints)."""
+    runs = [_Efforts(designed, h) for h in hypotheses]
+    separation = np.inf
+    for (ta, na), (tb, nb) in itertools.combinations(runs, 2):
+        pair = 0.0
+        for joint in joints:
+            signal = f"{joint}/effort"
+            if signal not in na:
+                continue
+            difference = ta[na[signal]].to_numpy() - tb[nb[signal]].to_numpy()
+            floor = max(float(noise_floor.get(joint, 0.0)), 1e-6)
+            pair = max(pair, float(np.sqrt(np.mean(difference ** 2))) / floor)
+        separation = min(separation, pair)
+    return float(separation), None
+
+
+def _Precision(designed, hypothesis, joints, noise_floor):
+    """(log det of the relative Fisher information per parameter, predicted
+    relative std per parameter) of `hypothesis` under `designed`, from the gap
+    workflow's inverse problem on a noise-free simulated log."""
+    import tempfile
+    from pathlib import Path
+
+    from drakeloop.effects import MakeEffect
+    from drakeloop.logs import ReadLog, WriteLog
+    from drakeloop.optimisation.gap.fit import PredictionResidual
+    from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings
+
+    table, columns = SimulateLog(designed, list(hypothesis.effects), velocity=True)
+    with tempfile.TemporaryDirectory() as folder:
+        log = ReadLog(WriteLog(table, Path(folder) / "candidate.parquet", columns))
+        problem, rows, _ = BuildInverseProblem(designed, log, GapSettings(),
+                                               split=False)
+    effects = [MakeEffect(e.name, e.target) for e in hypothesis.effects]
+    values = [dict(e.parameters) for e in hypothesis.effects]
+    floor = np.array([max(float(noise_floor.get(joints[j], 0.0)), 1e-6)
+                      for j in problem.compared]) / problem.spread[problem.compared]
+    spacing = float(np.median(np.diff(problem.t[rows])))
+    correlated = max(1.0, 1.0 / (2.0 * problem.cutoff * spacing))
+    labels, jacobian = [], []
+    for i, (effect, v) in enumerate(zip(effects, values)):
+        for name in [p.name for p in effect.parameters]:
+            scale = abs(v[name]) or 1.0
+            step = 1e-3 * scale
+            r = []
+            for sign in (1.0, -1.0):
+                trial = [dict(x) for x in values]
+                trial[i][name] = v[name] + sign * step
+                r.append(PredictionResidual(problem, effects, trial, rows)[0] / floor)
+            jacobian.append(((r[0] - r[1]) / (2 * step) * scale).ravel())
+            labels.append(f"{effect.name}@{effect.target}.{name}")
+    J = np.stack(jacobian, axis=1)
+    information = J.T @ J / correlated
+    sign, logdet = np.linalg.slogdet(information)
+    score = float(logdet) / len(labels) if sign > 0 else -np.inf
+    std = np.sqrt(np.maximum(np.diag(np.linalg.pinv(information)), 0.0))
+    return score, {k: float(x) for k, x in zip(labels, std)}
+
+
 def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
                      top_frequencies=None, duration=6.0, progress=None) -> Design:
     """Searches the multisines whose top tone is each of `top_frequencies` (Hz;
-    default six from 0.5 to 5 Hz) for the one that separates `hypotheses` most.
+    default `TOPS`) for the one that separates `hypotheses` most or, given one
+    hypothesis, that determines its parameters best (D-optimal).
 
     Args:
         noise_floor: joint → effort noise floor of the log (N·m or N); a floor
             of zero (a noise-free log) counts as 1e-6.
         duration: s simulated per hypothesis and candidate.
     """
-    if len(hypotheses) < 2:
-        raise InputError("a design needs at least two hypotheses")
+    if not hypotheses:
+        raise InputError("a design needs a hypothesis")
     urdf = RobotUrdf(scenario)
     robot = PinocchioRobot(urdf, scenario.gravity)
     model = InverseDynamicsModel(urdf, scenario.gravity)
@@ -192,9 +284,10 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     unknown = set(noise_floor) - set(robot.joints)
     if unknown:
         raise InputError(f"noise floor for unknown joint(s) {sorted(unknown)}")
-    tops = np.geomspace(0.5, 5.0, 6) if top_frequencies is None \
-        else np.asarray(top_frequencies, float)
+    tops = TOPS if top_frequencies is None else np.asarray(top_frequencies, float)
     trial = replace(scenario, duration=float(min(duration, scenario.duration)))
+    Score = _Separation if len(hypotheses) > 1 else \
+        lambda d, h, j, f: _Precision(d, h[0], j, f)
     candidates = []
     for i, top in enumerate(tops):
         frequencies = tuple(float(f) for f in np.round(
@@ -203,26 +296,26 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
         designed = replace(trial, reference=replace(
             trial.reference, amplitude=[float(a) for a in amplitude],
             frequencies=list(frequencies)))
-        runs = [_Efforts(designed, h) for h in hypotheses]
-        separation = np.inf
-        for (ta, na), (tb, nb) in itertools.combinations(runs, 2):
-            pair = 0.0
-            for joint in robot.joints:
-                signal = f"{joint}/effort"
-                if signal not in na:
-                    continue
-                difference = ta[na[signal]].to_numpy() - tb[nb[signal]].to_numpy()
-                floor = max(float(noise_floor.get(joint, 0.0)), 1e-6)
-                pair = max(pair, float(np.sqrt(np.mean(difference ** 2))) / floor)
-            separation = min(separation, pair)
+        score, std = Score(designed, hypotheses, robot.joints, noise_floor)
         candidates.append(Candidate(frequencies, tuple(float(a) for a in amplitude),
-                                    float(separation), limited))
+                                    score, limited, std))
         if progress is not None:
             progress(i + 1, len(tops))
-    candidates.sort(key=lambda c: -c.separation)
+    candidates.sort(key=lambda c: -c.score)
     return Design(tuple(hypotheses), tuple(candidates),
                   tuple(float(o) for o in scenario.reference.offset),
                   {j: float(noise_floor.get(j, 0.0)) for j in robot.joints})
+
+
+def Summary(design: Design) -> str:
+    """One line: what the best candidate achieves."""
+    best = design.best
+    if design.criterion == "separation":
+        return (f"separates {' | '.join(h.label for h in design.hypotheses)} by "
+                f"{best.score:.3g} noise floors")
+    worst = max(best.relative_std, key=best.relative_std.get)
+    return (f"determines {design.hypotheses[0].label} with a predicted relative "
+            f"std of {best.relative_std[worst]:.2g} at most ({worst})")
 
 
 def WriteDesign(design: Design, scenario: JointStation, out) -> list:
@@ -240,9 +333,8 @@ def WriteDesign(design: Design, scenario: JointStation, out) -> list:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     best = design.best
-    header = (f"# drakeloop gap design: separates {' | '.join(h.label for h in design.hypotheses)}"
-              f" by {best.separation:.3g} noise floors (amplitude limited by "
-              f"{best.limited_by})\n")
+    header = f"# drakeloop gap design: {Summary(design)} (amplitude limited by " \
+        f"{best.limited_by})\n"
     excitation = out / "excitation.yaml"
     excitation.write_text(header + yaml.safe_dump(dict(reference=design.Reference()),
                                                   sort_keys=False))
@@ -265,7 +357,10 @@ def WriteDesign(design: Design, scenario: JointStation, out) -> list:
             dict(name=e.name, target=e.target, parameters=e.parameters)
             for e in h.effects]) for h in design.hypotheses],
         noise_floor=design.noise_floor, reference=design.Reference(),
+        criterion=design.criterion,
         candidates=[dict(frequencies=list(c.frequencies), amplitude=list(c.amplitude),
-                         separation=c.separation, limited_by=c.limited_by)
+                         limited_by=c.limited_by, **{design.criterion: c.score},
+                         **({} if c.relative_std is None
+                            else dict(relative_std=c.relative_std)))
                     for c in design.candidates]), indent=1))
     return [excitation, csv, record]

@@ -211,11 +211,12 @@ def _Unpack(effects, nonlinear, which, theta):
 
 
 def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=None,
-                      max_nfev=30, use_grid=True):
+                      max_nfev=30, use_grid=True, start=None):
     """θ of the effects `which` (indices), the others fixed: grid on `grid_rows`
-    (the candidate's own grid when `which` is one effect and `use_grid`; a
-    one-parameter grid's best point refined by PROFILE more between its
-    neighbours), then bounded least squares on `rows` from the best point."""
+    (the candidate's own grid, and `start` beside it, when `which` is one effect
+    and `use_grid`; a one-parameter grid's best point refined by PROFILE more
+    between its neighbours), then bounded least squares on `rows` from the best
+    point."""
     which = [i for i in which if effects[i].nonlinear_names]
     if not which:
         return nonlinear, None
@@ -229,7 +230,7 @@ def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=Non
                                 rows if grid_rows is None else grid_rows)
             return float(np.sum(r ** 2)), trial
 
-        grid = effects[i].Grid(problem)
+        grid = ([dict(start)] if start else []) + effects[i].Grid(problem)
         scored = [Cost(point) for point in grid]
         best = int(np.argmin([c for c, _ in scored]))
         if len(effects[i].nonlinear_names) == 1 and len(grid) > 2:
@@ -364,18 +365,19 @@ def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
                  grid_rows=None, start=None) -> StructureFit:
     """Fits θ (of the effect at index `new` only, or of all when None), then β,
     scores by cross-validation, and returns the fit on all `rows`. `start`: θ of
-    the new effect to start from instead of its grid (a warm start)."""
+    the new effect to try beside its grid (a warm start)."""
     nonlinear = [({n: v[n] for n in e.nonlinear_names} if v else {})
                  for e, v in zip(effects, nonlinear)]
     which = [new] if new is not None else list(range(len(effects)))
-    if new is not None and start:
-        nonlinear[new] = dict(start)
     for i in which:
         if not nonlinear[i] and effects[i].nonlinear_names:
             nonlinear[i] = effects[i].Grid(problem)[0]
+    # A warm start (the candidate's θ of the round before) is scored beside the
+    # grid, not instead of it: with another effect named since, the best θ may
+    # lie in another basin (a friction's smoothing, once a payload is named).
     nonlinear, result = OptimiseNonlinear(
         problem, effects, nonlinear, rows, which, grid_rows=grid_rows,
-        use_grid=not (new is not None and start), max_nfev=30 if not start else 10)
+        start=start if new is not None else None, max_nfev=30 if not start else 10)
     values, _ = ProjectedFit(problem, effects, nonlinear, rows)
     std = _Std(problem, effects, values, rows, result)
     cv = CrossValidated(problem, effects, nonlinear, rows, folds)

@@ -131,12 +131,14 @@ def _FitCandidate(item):
 
 def _Preferred(scored, tie: float):
     """Of the fits within `tie` (relative) of the lowest error, the one with the
-    fewest parameters, then the one first in the library, then the lowest error."""
+    fewest parameters, then the one first in the library, then the lowest error.
+    Parameters with a default (a dry friction's smoothing: the shape of its law
+    at a reversal, not its size) are not counted."""
     order = {name: i for i, name in enumerate(EFFECTS)}
     best_error = min(result.cv_error for result, _ in scored)
     close = [(r, c) for r, c in scored if r.cv_error <= best_error * (1 + tie)]
-    close.sort(key=lambda rc: (len(rc[1].parameters), order[rc[1].name],
-                               rc[0].cv_error))
+    close.sort(key=lambda rc: (sum(p.default is None for p in rc[1].parameters),
+                               order[rc[1].name], rc[0].cv_error))
     return close[0]
 
 

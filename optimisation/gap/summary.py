@@ -4,11 +4,32 @@ problems: the effects named with their values (`EffectsReport`) and the summary
 
 import math
 
+import numpy as np
+
+
+def AtBounds(problem, effect, values) -> list[str]:
+    """The effect's nonlinear parameters whose fitted value is at an end of its
+    range (within 0.1 % of it, on the parameter's scale): the log did not
+    determine them."""
+    bounds = effect.Bounds(problem)
+    out = []
+    for p in effect.parameters:
+        if p.linear:
+            continue
+        lo, hi = bounds[p.name]
+        x = float(values[p.name])
+        if p.log_scale and lo > 0:
+            lo, hi, x = np.log(lo), np.log(hi), np.log(max(x, 1e-300))
+        if min(x - lo, hi - x) <= 1e-3 * (hi - lo):
+            out.append(p.name)
+    return out
+
 
 def EffectsReport(problem, effects, values, improvements, std=None) -> list[dict]:
     """One entry per effect: name, target, the signature that suggests it, each
     parameter's value and unit (and standard deviation where `std` gives one),
-    and the relative cut of the cross-validated error when it was added."""
+    the relative cut of the cross-validated error when it was added, and
+    `undetermined`: its nonlinear parameters left at an end of their range."""
     out = []
     for i, (effect, value, gain) in enumerate(zip(effects, values, improvements)):
         units = effect.Units(problem)
@@ -18,7 +39,8 @@ def EffectsReport(problem, effects, values, improvements, std=None) -> list[dict
             for name, entry in parameters.items():
                 entry["std"] = float(std[i].get(name, math.nan))
         out.append(dict(name=effect.name, target=effect.target, parameters=parameters,
-                        heldout_improvement=float(gain), signature=effect.signature))
+                        heldout_improvement=float(gain), signature=effect.signature,
+                        undetermined=AtBounds(problem, effect, value)))
     return out
 
 
@@ -30,6 +52,11 @@ def FormatSummary(report: dict) -> str:
         values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
                            for k, v in effect["parameters"].items())
         lines.append(f"  {effect['name']} on {effect['target']}: {values}")
+        if effect.get("undetermined"):
+            lines.append(
+                f"    {', '.join(effect['undetermined'])} at the end of its range: "
+                "this log does not determine it; `drakeloop gap design --effects "
+                f"{effect['name']}` designs an excitation that does")
     for entry in report.get("ambiguous", []):
         chosen = entry["chosen"]
         rivals = " or ".join(f"{a['name']} on {a['target']} ({_Values(a)}, "

@@ -1,10 +1,12 @@
 """`gap design` end to end on an independent stand (issue 17, item 4): a delay the
 slow default excitation leaves unnamed is named, exactly and unambiguously, from
-the log recorded under the designed excitation."""
+the log recorded under the designed excitation; a Stribeck peak the default
+excitation cannot determine is, under the D-optimal one."""
 
 import json
 
 import independent_stands as stands
+import numpy as np
 import pytest
 import yaml
 
@@ -51,6 +53,48 @@ def test_designed_excitation_names_the_delay_the_slow_one_could_not(tmp_path):
     assert designed["effects"][0]["parameters"]["delay"]["value"] == \
         pytest.approx(0.008, rel=0.1)
     assert designed["ambiguous"] == []
+
+
+STRIBECK = dict(coulomb=0.6, static_excess=1.3, stribeck_velocity=0.06)
+
+
+def test_d_optimal_design_dwells_at_low_speed_and_recovers_the_stribeck_peak(tmp_path):
+    hidden = [stands.Hidden("stribeck_friction", 0, STRIBECK)]
+    scenario, log = stands.WriteStand(tmp_path / "default", "pendulum", hidden,
+                                      noise="low", seed=3)
+    first = RunGap(LoadSetup(scenario), ReadLog(log))
+    effect, = first.report["effects"]
+    assert effect["name"] == "stribeck_friction", first.Format()
+    # The default multisine reverses in a few ms, faster than the 20 Hz band
+    # resolves: how the joint creeps at a reversal is not determined.
+    assert effect["undetermined"] == ["smoothing_ratio"], first.Format()
+    assert "drakeloop gap design --effects stribeck_friction" in first.Format()
+    WriteGapOutputs(first, tmp_path / "gap")
+    assert main(["gap", "design", "--scenario", str(scenario), "--report",
+                 str(tmp_path / "gap" / "gap_report.json"), "--effects",
+                 "stribeck_friction", "--out", str(tmp_path / "design")]) == 0
+    record = json.loads((tmp_path / "design" / "design.json").read_text())
+    assert record["criterion"] == "d_optimality"
+    scores = [c["d_optimality"] for c in record["candidates"]]
+    assert scores == sorted(scores, reverse=True)
+    assert set(record["candidates"][0]["relative_std"]) == {
+        f"stribeck_friction@joint1.{name}" for name in
+        ("coulomb", "static_excess", "stribeck_velocity", "smoothing_ratio")}
+    reference = yaml.safe_load(
+        (tmp_path / "design" / "excitation.yaml").read_text())["reference"]
+    scenario, designed_log = stands.WriteStand(
+        tmp_path / "designed", "pendulum", hidden, noise="low", seed=3,
+        frequencies=reference["frequencies"], amplitude=reference["amplitude"])
+    # The design is slow: the joint spends twice the time below 2 vs.
+    slow = [np.mean(np.abs(ReadLog(path).Signal("joint1/velocity")) <
+                    2 * STRIBECK["stribeck_velocity"]) for path in (log, designed_log)]
+    assert slow[1] > 2 * slow[0], slow
+    second = RunGap(LoadSetup(scenario), ReadLog(designed_log))
+    effect, = second.report["effects"]
+    assert effect["name"] == "stribeck_friction", second.Format()
+    assert effect["undetermined"] == []
+    for key, value in STRIBECK.items():
+        assert effect["parameters"][key]["value"] == pytest.approx(value, rel=0.1), key
 
 
 def _Report(**fields):

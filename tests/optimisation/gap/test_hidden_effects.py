@@ -49,7 +49,8 @@ CASES = {
     "stribeck_friction": (
         JOINT, lambda r: dict(coulomb=_Uniform(r, 0.3, 0.6),
                               static_excess=_Uniform(r, 0.5, 1.0),
-                              stribeck_velocity=_Uniform(r, 0.1, 0.2)),
+                              stribeck_velocity=_Uniform(r, 0.1, 0.2),
+                              smoothing_ratio=_Uniform(r, 0.02, 0.1)),
         dict(coulomb=0.15, static_excess=0.3, stribeck_velocity=0.3),
         # Slow motion, so that the joint spends time below the Stribeck velocity.
         dict(frequencies=[0.07, 0.17, 0.41])),

@@ -74,18 +74,18 @@ def test_delay_and_lag_are_told_apart_and_exact(tmp_path, name, parameters):
     assert report["ambiguous"] == []
 
 
-def test_stribeck_peak_is_recovered(tmp_path):
-    """The peak's velocity is the least determined (the generator smooths its
-    sign over 0.005 rad/s, the model over 0.1 % of the speed range): 15 %."""
+def test_stribeck_peak_is_recovered_under_slow_excitation(tmp_path):
+    """Slow tones (to 0.4 Hz), so that the joint dwells near its reversals: the
+    peak and the generator's creep (its tanh over 0.005 rad/s: 0.0625 of vs) are
+    determined. (Under the default tones they are not: test_design.py.)"""
     truth = dict(coulomb=0.7, static_excess=1.2, stribeck_velocity=0.08)
-    tolerance = dict(coulomb=0.05, static_excess=0.1, stribeck_velocity=0.15)
     report = _Gap(tmp_path, "pendulum",
-                  [stands.Hidden("stribeck_friction", 0, truth)], noise="low")
+                  [stands.Hidden("stribeck_friction", 0, truth)], noise="low",
+                  frequencies=(0.1, 0.2, 0.4))
     effect = report["effects"][0]
     assert effect["name"] == "stribeck_friction", dut.FormatSummary(report)
-    for key, value in truth.items():
-        assert effect["parameters"][key]["value"] == pytest.approx(
-            value, rel=tolerance[key]), key
+    for key, value in (truth | dict(smoothing_ratio=0.005 / 0.08)).items():
+        assert effect["parameters"][key]["value"] == pytest.approx(value, rel=0.05), key
 
 
 def test_coulomb_friction_on_a_prismatic_axis(tmp_path):

@@ -42,7 +42,8 @@ def NamedFriction(effects, joint, v):
             out += p["coefficient"] * v
         elif e["name"] == "stribeck_friction":
             out += (p["coulomb"] + p["static_excess"]
-                    * np.exp(-(v / p["stribeck_velocity"]) ** 2)) * np.sign(v)
+                    * np.exp(-(v / p["stribeck_velocity"]) ** 2)) \
+                    * np.tanh(v / (p["smoothing_ratio"] * p["stribeck_velocity"]))
     return out
 
 

@@ -173,14 +173,14 @@ class SignalProblem(ToyProblem):
 
 
 def test_an_effect_on_one_joint_is_judged_on_that_joints_signal_too():
-    """Coulomb friction on the second joint cuts its error from 0.1 to 0.06 (by
+    """Viscous friction on the second joint cuts its error from 0.1 to 0.06 (by
     40 %, 0.04 absolute), on every fold, but the error over both signals by 0.3 %
     only: named on the second joint's own cut, not without it."""
-    folds = {"coulomb_friction@j2": tuple((1.0, x) for x in
+    folds = {"viscous_friction@j2": tuple((1.0, x) for x in
                                           (0.0030, 0.0036, 0.0040, 0.0038))}
     settings = GapSettings(min_improvement=0.03, min_absolute=0.005)
     result = dut.SelectEffects(SignalProblem(folds), settings)
-    assert _Keys(result) == ["coulomb_friction@j2"]
+    assert _Keys(result) == ["viscous_friction@j2"]
     assert result.improvements[0] == pytest.approx(1 - (4.0144 / 4.04) ** 0.5,
                                                    rel=1e-6)
     blind = dut.SelectEffects(SignalProblem(folds, per_signal=False), settings)
