@@ -7,19 +7,22 @@ asked; plus N clean logs per stand and noise level. For each case the workflow
 (inverse mode, default settings) names its first effect; the benchmark prints
 
 - the confusion matrix, true effect × named effect ("none" and "ambiguous" as
-  columns), and top-1 naming over all effects;
+  columns), and top-1 naming over all effects; a log the report calls
+  ambiguous is followed up as the report says: `gap design` makes the
+  excitation that separates the hypotheses, a new log is recorded under it
+  (same generator, stand, noise and seed) and what its report names counts
+  (an ambiguity the design does not resolve stays a miss);
 - the parameter errors of the correctly named cases (the share within 10 %);
   where the report says a parameter is undetermined by the log (at the end of
-  its range) and points to `gap design`, the benchmark follows it as a user
-  would: it designs the D-optimal excitation for the named effect, records a new
-  log under it from the same generator and stand, and scores that log's fit
-  (both the first and the designed errors are kept);
+  its range) and points to `gap design`, the benchmark follows it the same
+  way, with the D-optimal excitation for the named effect's parameters (both
+  the first and the designed errors are kept);
 - the false-effect rate on clean logs per noise level;
 - the held-out error ratio (before / after) where an effect was hidden,
 
 and writes them to `--out` (confusion.json, confusion.png). Cases run on
 `--workers` processes. Wall time: about 6 s per case on one core of the
-development machine (2 cores).
+development machine (2 cores), plus 15–90 s for a case that needs a design.
 
     .venv/bin/python benchmarks/gap_confusion.py --cases 4 --out out/confusion
 """
@@ -77,9 +80,20 @@ def _Truth(case, peak=None):
     return dict(h.parameters)
 
 
+def _Named(report):
+    """(what the report names first: an effect, NONE or AMBIGUOUS; its target)."""
+    effects = report["effects"]
+    if report.get("ambiguous"):
+        return AMBIGUOUS, effects[0]["target"] if effects else None
+    if effects:
+        return effects[0]["name"], effects[0]["target"]
+    return NONE, None
+
+
 def _RunCase(case):
     from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import ReadLog
+    from drakeloop.optimisation.gap.design import HypothesesFromReport
     from drakeloop.optimisation.gap.workflow import RunGap
 
     started = time.perf_counter()
@@ -95,29 +109,33 @@ def _RunCase(case):
                                     velocity=False)[0]
             peak = float(np.max(np.abs(clean[f"effort{case['hidden'].joint}"])))
         report = RunGap(scenario, log).report
-    joints = stands.STANDS[case["stand"]].joints
-    effects = report["effects"]
-    named = NONE
-    if report.get("ambiguous"):
-        named = AMBIGUOUS
-    elif effects:
-        named = effects[0]["name"]
-    out = dict(effect=case["effect"], stand=case["stand"], noise=case["noise"],
-               named=named, named_target=effects[0]["target"] if effects else None,
-               effects=[e["name"] for e in effects],
-               relative_error=report["relative_error"])
-    if case["hidden"] is not None:
-        truth = _Truth(case)
-        if case["hidden"].name == "effort_saturation":
-            truth = dict(limit=truth["limit"] * peak)
-        out["truth"] = truth
-        out["true_target"] = _TruthTarget(case, joints)
-        if named == case["effect"] and out["named_target"] == out["true_target"]:
-            out["parameter_errors"] = _Errors(effects[0], truth)
-            if effects[0]["undetermined"]:
-                out["undetermined"] = effects[0]["undetermined"]
-                out["first_parameter_errors"] = out["parameter_errors"]
-                out["parameter_errors"] = _Designed(case, scenario, report, truth)
+        first, _ = _Named(report)
+        if first == AMBIGUOUS:
+            # The design simulates the scenario, whose URDF is in `folder`.
+            report = _Recorded(case, scenario, report, HypothesesFromReport(report))
+        named, target = _Named(report)
+        effects = report["effects"]
+        out = dict(effect=case["effect"], stand=case["stand"], noise=case["noise"],
+                   first_named=first, named=named, named_target=target,
+                   effects=[e["name"] for e in effects],
+                   relative_error=report["relative_error"])
+        if case["hidden"] is not None:
+            truth = _Truth(case)
+            if case["hidden"].name == "effort_saturation":
+                truth = dict(limit=truth["limit"] * peak)
+            out["truth"] = truth
+            out["true_target"] = _TruthTarget(case, joints=stands.STANDS[
+                case["stand"]].joints)
+            if named == case["effect"] and target == out["true_target"]:
+                out["parameter_errors"] = _Errors(effects[0], truth)
+                if effects[0]["undetermined"]:
+                    out["undetermined"] = effects[0]["undetermined"]
+                    out["first_parameter_errors"] = out["parameter_errors"]
+                    again = _Recorded(case, scenario, report,
+                                      HypothesesFromReport(report, [named]))
+                    found = [e for e in again["effects"] if e["name"] == named]
+                    out["parameter_errors"] = _Errors(found[0], truth) if found \
+                        else dict.fromkeys(truth, math.inf)
     out["seconds"] = time.perf_counter() - started
     return out
 
@@ -127,29 +145,25 @@ def _Errors(effect, truth):
     return {k: abs(found[k]["value"] - v) / max(abs(v), 1e-12) for k, v in truth.items()}
 
 
-def _Designed(case, scenario, report, truth):
-    """The parameter errors of the named effect fitted on a log recorded under
-    its D-optimal excitation (`gap design --effects <it>`)."""
+def _Recorded(case, scenario, report, hypotheses):
+    """The gap report of a log recorded under the excitation `gap design`
+    makes for `hypotheses` (two or more: one that separates them; one: D-optimal
+    for its parameters), from the same generator, stand, noise and seed."""
     from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import ReadLog
-    from drakeloop.optimisation.gap.design import DesignExcitation, HypothesesFromReport
+    from drakeloop.optimisation.gap.design import DesignExcitation
     from drakeloop.optimisation.gap.workflow import RunGap
 
-    name = report["effects"][0]["name"]
-    design = DesignExcitation(scenario, HypothesesFromReport(report, [name]),
-                              noise_floor=report["noise_floor"],
-                              duration=scenario.duration)
+    design = DesignExcitation(
+        scenario, hypotheses, noise_floor=report["noise_floor"],
+        duration=6.0 if len(hypotheses) > 1 else scenario.duration)
     reference = design.Reference()
     with tempfile.TemporaryDirectory() as folder:
         scenario_path, log_path = stands.WriteStand(
-            folder, case["stand"], [case["hidden"]], noise=case["noise"],
-            seed=case["seed"], frequencies=reference["frequencies"],
-            amplitude=reference["amplitude"])
-        again = RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
-    for effect in again["effects"]:
-        if effect["name"] == name:
-            return _Errors(effect, truth)
-    return dict.fromkeys(truth, math.inf)
+            folder, case["stand"], [case["hidden"]] if case["hidden"] else [],
+            noise=case["noise"], seed=case["seed"],
+            frequencies=reference["frequencies"], amplitude=reference["amplitude"])
+        return RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
 
 
 def Summarise(results):
@@ -169,6 +183,7 @@ def Summarise(results):
     hidden = [r for r in results if r["effect"] != NONE]
     correct = [r for r in hidden if r["named"] == r["effect"]
                and r["named_target"] == r["true_target"]]
+    ambiguous_first = [r for r in results if r["first_named"] == AMBIGUOUS]
     errors = [max(r["parameter_errors"].values()) for r in correct
               if "parameter_errors" in r]
     within = sum(e <= 0.10 for e in errors)
@@ -185,6 +200,9 @@ def Summarise(results):
     return dict(
         columns=columns, rows=rows, matrix=matrix.tolist(),
         top1=len(correct) / max(len(hidden), 1), cases=len(hidden),
+        ambiguous_first=len(ambiguous_first),
+        resolved_by_design=sum(r["named"] not in (AMBIGUOUS, NONE)
+                               for r in ambiguous_first),
         parameters_within_10_percent=within / max(len(correct), 1),
         parameters_within_10_percent_first=sum(e <= 0.10 for e in first)
         / max(len(correct), 1),
@@ -216,7 +234,9 @@ def Plot(summary, path):
     ax.set_yticks(range(len(summary["rows"])), summary["rows"], fontsize=8)
     ax.set_xlabel("named first")
     ax.set_ylabel("hidden")
-    ax.set_title(f"top-1 {summary['top1']:.0%} of {summary['cases']} cases; "
+    ax.set_title(f"top-1 {summary['top1']:.0%} of {summary['cases']} cases "
+                 f"({summary['ambiguous_first']} ambiguous at first, "
+                 f"{summary['resolved_by_design']} resolved by a designed log); "
                  f"parameters within 10 %: {summary['parameters_within_10_percent']:.0%}",
                  fontsize=9)
     fig.tight_layout()
@@ -253,7 +273,10 @@ def main():
     summary["wall_seconds"] = time.perf_counter() - started
     (args.out / "confusion.json").write_text(json.dumps(summary, indent=1))
     Plot(summary, args.out / "confusion.png")
-    print(f"top-1 naming: {summary['top1']:.1%} of {summary['cases']} hidden cases")
+    print(f"top-1 naming: {summary['top1']:.1%} of {summary['cases']} hidden cases; "
+          f"{summary['ambiguous_first']} logs ambiguous at first, "
+          f"{summary['resolved_by_design']} of them resolved under the designed "
+          "excitation")
     print(f"parameters within 10 %: {summary['parameters_within_10_percent']:.1%} "
           f"(error quantiles 50/90/100 %: {summary['parameter_error_quantiles']}); "
           f"{summary['designed']} cases refitted under their designed excitation, "

@@ -12,6 +12,7 @@ from drakeloop.systems.effects.joint_friction import JointFriction
 
 SMOOTHING_VELOCITY = 1e-3  # m/s or rad/s: Coulomb friction's ε where a config omits it
 SMOOTHING_RATIO = 0.01  # Stribeck friction's ε / vs where a config omits it
+MIN_PEAK = 0.02  # of the Coulomb level: a smaller static excess is no Stribeck peak
 
 
 def _AddFriction(parts, joint, parameters):
@@ -112,6 +113,13 @@ class StribeckFriction(Effect):
         return [dict(stribeck_velocity=float(vs), smoothing_ratio=float(r))
                 for vs in np.geomspace(*bounds["stribeck_velocity"], 12)
                 for r in np.geomspace(*bounds["smoothing_ratio"], 4)]
+
+    def Unresolved(self, problem, values):
+        if values["static_excess"] < MIN_PEAK * values["coulomb"]:
+            return (f"a static excess of {values['static_excess']:.3g} is under "
+                    f"{MIN_PEAK:.0%} of the Coulomb level ({values['coulomb']:.3g}): "
+                    "no peak, Coulomb friction")
+        return None
 
     def Columns(self, problem, values, motion):
         j = self.JointIndex(problem)

@@ -129,16 +129,25 @@ def _FitCandidate(item):
         return str(e)
 
 
-def _Preferred(scored, tie: float):
-    """Of the fits within `tie` (relative) of the lowest error, the one with the
-    fewest parameters, then the one first in the library, then the lowest error.
-    Parameters with a default (a dry friction's smoothing: the shape of its law
-    at a reversal, not its size) are not counted."""
+def _Count(effect) -> int:
+    """Parameters counted by the tie-break: not those with a default (a dry
+    friction's smoothing: the shape of its law at a reversal, not its size)."""
+    return sum(p.default is None for p in effect.parameters)
+
+
+def _Preferred(scored, settings):
+    """Of the fits within `settings.tie` (relative) of the lowest error, the one
+    with the fewest parameters, then the one first in the library, then the
+    lowest error. A fit with fewer parameters than the lowest error's also
+    counts as tied within `settings.min_absolute` of it: a richer law is not
+    preferred for a cut no effect would be named for on top of the simpler one."""
     order = {name: i for i, name in enumerate(EFFECTS)}
-    best_error = min(result.cv_error for result, _ in scored)
-    close = [(r, c) for r, c in scored if r.cv_error <= best_error * (1 + tie)]
-    close.sort(key=lambda rc: (sum(p.default is None for p in rc[1].parameters),
-                               order[rc[1].name], rc[0].cv_error))
+    best, best_effect = min(scored, key=lambda rc: rc[0].cv_error)
+    close = [(r, c) for r, c in scored
+             if r.cv_error <= best.cv_error * (1 + settings.tie)
+             or (_Count(c) < _Count(best_effect)
+                 and r.cv_error - best.cv_error < settings.min_absolute)]
+    close.sort(key=lambda rc: (_Count(rc[1]), order[rc[1].name], rc[0].cv_error))
     return close[0]
 
 
@@ -198,7 +207,7 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
             significant = [(r, c) for r, c in scored if any(
                 Significant(current, r, where) for where in _Cuts(current, r, settings))]
             if not significant:
-                best_effect = _Preferred(scored, settings.tie)[1]
+                best_effect = _Preferred(scored, settings)[1]
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
                            "significantly over the folds (nor does any other)")
                 break
@@ -210,7 +219,7 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = "no candidate that cuts the held-out error enough " \
                           "significantly can be resolved from the log"
                 break
-            best, best_effect = _Preferred(significant, settings.tie)
+            best, best_effect = _Preferred(significant, settings)
             rivals = _Rivals(problem, current, best, _Resolvable(problem, [
                 (r, c) for r, c in scored if r is not best
                 and _MayRival(current, best, r)], rows))
