@@ -152,6 +152,9 @@ def ZeroPhaseLowPass(x: np.ndarray, cutoff: float, h: float, order: int = 4):
 
 
 TIMINGS = ("held", "preceding", "sample")
+# Smoothed one-joint columns kept per problem: enough for every grid point of
+# every dry-friction candidate of a seven-joint arm (7 × (12 + 48)).
+SMOOTHED_CACHE = 1024
 
 
 def AlignedEffort(u: np.ndarray, timing: str) -> np.ndarray:
@@ -299,17 +302,17 @@ class InverseProblem:
         own motion (`moved` False) and the effect's nonlinear values."""
         key = (effect.key, tuple(sorted((n, float(values[n]))
                                         for n in effect.nonlinear_names)))
-        full = None if moved else self._smoothed.get(key)
-        if full is None:
-            j = effect.JointIndex(self)
-            columns = effect.Columns(self, values, motion)
-            full = np.zeros_like(columns)
-            full[:, j, :] = self.Smooth(columns[:, j, :])
+        j = effect.JointIndex(self)
+        column = None if moved else self._smoothed.get(key)
+        if column is None:
+            column = self.Smooth(effect.Columns(self, values, motion)[:, j, :])
             if not moved:
-                if len(self._smoothed) >= 64:
+                if len(self._smoothed) >= SMOOTHED_CACHE:
                     self._smoothed.pop(next(iter(self._smoothed)))
-                self._smoothed[key] = full
-        return full[rows]
+                self._smoothed[key] = column
+        out = np.zeros((len(rows), len(self.joints), column.shape[1]))
+        out[:, j, :] = column[rows]
+        return out
 
     def Smooth(self, x: np.ndarray) -> np.ndarray:
         """The zero-phase low-pass of the positions, applied log by log."""
