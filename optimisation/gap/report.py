@@ -211,7 +211,8 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
                     parameters=", ".join(
                         f"{k} = {v['value']:.4g} ± {v['std'] if v['std'] is not None else float('nan'):.2g} {v['unit']}"
                         for k, v in x["parameters"].items()),
-                    heldout_improvement=x["heldout_improvement"])
+                    heldout_improvement=x["heldout_improvement"],
+                    undetermined=", ".join(x.get("undetermined", [])))
                for x in report["effects"]]
     heldout = "" if not report["heldout_logs"] else "<h2>Held-out logs</h2>" + HtmlTable(
         report["heldout_logs"], ["log", "mode", "before", "after"])
@@ -226,7 +227,7 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
 <p>Relative error ‖measured − model‖/‖measured‖: fitted part
 {e['before']:.4f} → {e['after']:.4f}; held-out block {e['heldout_before']:.4f} →
 {e['heldout_after']:.4f}.</p>
-<h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement'])}
+<h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement', 'undetermined'])}
 {heldout}
 <h2>Where the nominal model disagrees</h2>
 {HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction', 'lift'])}

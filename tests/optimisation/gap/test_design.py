@@ -70,6 +70,7 @@ def test_d_optimal_design_dwells_at_low_speed_and_recovers_the_stribeck_peak(tmp
     assert effect["undetermined"] == ["smoothing_ratio"], first.Format()
     assert "drakeloop gap design --effects stribeck_friction" in first.Format()
     WriteGapOutputs(first, tmp_path / "gap")
+    assert "<td>smoothing_ratio</td>" in (tmp_path / "gap" / "report.html").read_text()
     assert main(["gap", "design", "--scenario", str(scenario), "--report",
                  str(tmp_path / "gap" / "gap_report.json"), "--effects",
                  "stribeck_friction", "--out", str(tmp_path / "design")]) == 0

@@ -36,3 +36,29 @@ def test_overlay_entries_carry_the_fitted_values():
     (entry,) = dut.Overlay(structure)
     assert entry == EffectConfig("coulomb_friction", "j", {"force": 3.5})
     assert type(entry.parameters["force"]) is float
+
+
+class _Speed:
+    """A problem's speed scale (rad/s) and joints, all `AtBounds` reads."""
+
+    joints = ["j"]
+
+    def SpeedScale(self, j):
+        return 2.0
+
+
+def test_a_nonlinear_parameter_at_the_end_of_its_range_is_undetermined():
+    from drakeloop.effects import MakeEffect
+    from drakeloop.optimisation.gap.summary import AtBounds
+
+    effect = MakeEffect("stribeck_friction", "j")
+    # vs in [0.02, 1.0] rad/s (0.01 and 0.5 of the speed), ε/vs in [0.01, 0.5].
+    values = dict(coulomb=1.0, static_excess=1.0, stribeck_velocity=0.1,
+                  smoothing_ratio=0.5)
+    assert AtBounds(_Speed(), effect, values) == ["smoothing_ratio"]
+    assert AtBounds(_Speed(), effect, values | dict(smoothing_ratio=0.49)) == []
+    assert AtBounds(_Speed(), effect, values | dict(stribeck_velocity=0.02)) == [
+        "stribeck_velocity", "smoothing_ratio"]
+    # A peak under 2 % of the Coulomb level is no peak.
+    assert effect.Unresolved(_Speed(), values | dict(static_excess=0.019))
+    assert effect.Unresolved(_Speed(), values | dict(static_excess=0.021)) is None

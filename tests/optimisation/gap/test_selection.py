@@ -185,3 +185,18 @@ def test_an_effect_on_one_joint_is_judged_on_that_joints_signal_too():
                                                    rel=1e-6)
     blind = dut.SelectEffects(SignalProblem(folds, per_signal=False), settings)
     assert _Keys(blind) == []
+
+
+def test_a_richer_law_needs_a_cut_of_min_absolute_over_a_simpler_one():
+    """From the nominal's 1, Coulomb friction leaves 0.1, Stribeck friction
+    0.0952: 4.8 % lower, beyond the 1 % tie, but only 0.0048 lower, under
+    min_absolute (0.005), and Stribeck has three counted parameters to Coulomb's
+    one (its smoothing, a parameter with a default, is not counted): Coulomb.
+    A delay and a lag have one parameter each: 0.0048 lower is enough there."""
+    settings = GapSettings(min_improvement=0.03, min_absolute=0.005, tie=0.01,
+                           max_effects=1)
+    cuts = {"coulomb_friction@j": 0.9, "stribeck_friction@j": 0.9048}
+    assert _Keys(dut.SelectEffects(ToyProblem(cuts), settings)) == [
+        "coulomb_friction@j"]
+    cuts = {"actuator_delay@j": 0.9, "actuator_lag@j": 0.9048}
+    assert _Keys(dut.SelectEffects(ToyProblem(cuts), settings)) == ["actuator_lag@j"]
