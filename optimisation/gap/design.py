@@ -64,7 +64,9 @@ class Candidate:
     # information, per parameter.
     score: float
     limited_by: str  # what capped the amplitude
-    relative_std: dict | None = None  # "effect@target.parameter" → std / value
+    # D-optimality: "effect@target.parameter" → predicted std / |value| (the
+    # std itself for a parameter whose value is 0).
+    relative_std: dict | None = None
 
 
 @dataclass(frozen=True)

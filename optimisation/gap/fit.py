@@ -211,16 +211,15 @@ def _Unpack(effects, nonlinear, which, theta):
 
 
 def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=None,
-                      max_nfev=30, use_grid=True, start=None):
+                      max_nfev=30, start=None):
     """θ of the effects `which` (indices), the others fixed: grid on `grid_rows`
-    (the candidate's own grid, and `start` beside it, when `which` is one effect
-    and `use_grid`; a one-parameter grid's best point refined by PROFILE more
-    between its neighbours), then bounded least squares on `rows` from the best
-    point."""
+    (the candidate's own grid, and `start` beside it, when `which` is one
+    effect; a one-parameter grid's best point refined by PROFILE more between
+    its neighbours), then bounded least squares on `rows` from the best point."""
     which = [i for i in which if effects[i].nonlinear_names]
     if not which:
         return nonlinear, None
-    if len(which) == 1 and use_grid:
+    if len(which) == 1:
         i = which[0]
 
         def Cost(point):
