@@ -53,8 +53,9 @@ def MakeEffect(name: str, target: str) -> Effect:
 
 def CheckEffectValues(name: str, values: dict) -> None:
     """Refuses values of the effect `name` that it cannot take: an unknown
-    effect, a parameter without a default missing, unknown, not finite, or negative where the
-    parameter cannot be (its lower bound is >= 0). Messages name the parameter."""
+    effect, a parameter missing (one without a default), unknown, not finite, or
+    negative where the parameter cannot be (its lower bound is >= 0). Messages
+    name the parameter."""
     cls = EffectClass(name)
     names = [p.name for p in cls.parameters]
     for key in values:

@@ -37,6 +37,7 @@ class Parameter:
     linear: bool = False
     log_scale: bool = False
     default: float | None = None  # a value configs may leave out (None: required)
+    grid: int = 12  # points of a nonlinear parameter in the effect's starting grid
 
 
 def Unit(template: str, joint_type: str) -> str:
@@ -96,8 +97,8 @@ class Effect:
             if p.linear:
                 continue
             lo, hi = bounds[p.name]
-            axes.append(np.geomspace(lo, hi, 12) if p.log_scale
-                        else np.linspace(lo, hi, 12))
+            axes.append(np.geomspace(lo, hi, p.grid) if p.log_scale
+                        else np.linspace(lo, hi, p.grid))
         mesh = np.meshgrid(*axes, indexing="ij")
         return [dict(zip(names, point)) for point in
                 np.stack([m.ravel() for m in mesh], axis=1)]

@@ -99,7 +99,7 @@ class StribeckFriction(Effect):
                   Parameter("static_excess", "{e}", 0.0, np.inf, linear=True),
                   Parameter("stribeck_velocity", "{p}/s", 0.0, 1.0, log_scale=True),
                   Parameter("smoothing_ratio", "1", 0.01, 0.5, log_scale=True,
-                            default=SMOOTHING_RATIO))
+                            default=SMOOTHING_RATIO, grid=4))
     signature = "near_velocity_reversal"
     exposed_by = "velocity"
 
@@ -107,12 +107,6 @@ class StribeckFriction(Effect):
         speed = problem.SpeedScale(self.JointIndex(problem))
         return super().Bounds(problem) | {"stribeck_velocity": (0.01 * speed,
                                                                 0.5 * speed)}
-
-    def Grid(self, problem):
-        bounds = self.Bounds(problem)
-        return [dict(stribeck_velocity=float(vs), smoothing_ratio=float(r))
-                for vs in np.geomspace(*bounds["stribeck_velocity"], 12)
-                for r in np.geomspace(*bounds["smoothing_ratio"], 4)]
 
     def Unresolved(self, problem, values):
         if values["static_excess"] < MIN_PEAK * values["coulomb"]:
