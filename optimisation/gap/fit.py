@@ -196,17 +196,11 @@ def PerSignalError(problem, effects, values, rows) -> dict[str, float]:
         for i, j in enumerate(problem.compared)}
 
 
-def _Theta(effects, nonlinear, which):
-    return np.array([nonlinear[i][n] for i in which for n in effects[i].nonlinear_names])
-
-
-def _Unpack(effects, nonlinear, which, theta):
+def _Unpack(nonlinear, pairs, theta):
+    """`nonlinear` with θ's entries at `pairs` ((effect index, name) each)."""
     out = [dict(v) for v in nonlinear]
-    k = 0
-    for i in which:
-        for name in effects[i].nonlinear_names:
-            out[i][name] = float(theta[k])
-            k += 1
+    for (i, name), x in zip(pairs, theta):
+        out[i][name] = float(x)
     return out
 
 
@@ -246,25 +240,28 @@ def OptimiseNonlinear(problem, effects, nonlinear, rows, which, *, grid_rows=Non
                        else np.linspace(lo, hi, PROFILE + 2))[1:-1]
             scored += [Cost({name: float(x)}) for x in between]
         nonlinear = min(scored, key=lambda s: s[0])[1]
-    lower, upper = [], []
-    for i in which:
-        bounds = effects[i].Bounds(problem)
-        for name in effects[i].nonlinear_names:
-            lower.append(bounds[name][0])
-            upper.append(bounds[name][1])
-    lower, upper = np.array(lower), np.array(upper)
-    theta0 = np.clip(_Theta(effects, nonlinear, which), lower, upper)
+    return RefitNonlinear(problem, effects, nonlinear, rows, [
+        (i, name) for i in which for name in effects[i].nonlinear_names], max_nfev)
+
+
+def RefitNonlinear(problem, effects, nonlinear, rows, pairs, max_nfev=30):
+    """Bounded least squares on `rows` over the nonlinear parameters at `pairs`
+    ((effect index, name) each), from their values in `nonlinear`, every other
+    one held and the linear ones projected; returns (θ, (result, scale, pairs))."""
+    bounds = [effects[i].Bounds(problem)[name] for i, name in pairs]
+    lower, upper = np.array(bounds, float).reshape(-1, 2).T
+    theta0 = np.clip([nonlinear[i][name] for i, name in pairs], lower, upper)
     scale = np.maximum(upper - lower, 1e-12)
 
     def F(x):
-        trial = _Unpack(effects, nonlinear, which, lower + x * scale)
+        trial = _Unpack(nonlinear, pairs, lower + x * scale)
         return ProjectedFit(problem, effects, trial, rows)[1].ravel()
 
     x0 = (theta0 - lower) / scale
     result = least_squares(F, x0, bounds=(0.0, 1.0), diff_step=1e-3,
                            max_nfev=max_nfev, x_scale=1.0)
     theta = lower + result.x * scale
-    return _Unpack(effects, nonlinear, which, theta), (result, scale, which)
+    return _Unpack(nonlinear, pairs, theta), (result, scale, pairs)
 
 
 def _Std(problem, effects, values, rows, nonlinear_result):
@@ -288,14 +285,11 @@ def _Std(problem, effects, values, rows, nonlinear_result):
                 std[i][name] = float(np.sqrt(max(cov[k, k], 0.0)))
                 k += 1
     if nonlinear_result is not None:
-        result, scale, which = nonlinear_result
+        result, scale, pairs = nonlinear_result
         J = result.jac / scale[None, :]  # dr/dθ; x = (θ − lower) / scale
         cov = sigma2 * np.linalg.pinv(J.T @ J)
-        k = 0
-        for i in which:
-            for name in effects[i].nonlinear_names:
-                std[i][name] = float(np.sqrt(max(cov[k, k], 0.0)))
-                k += 1
+        for k, (i, name) in enumerate(pairs):
+            std[i][name] = float(np.sqrt(max(cov[k, k], 0.0)))
     return std
 
 

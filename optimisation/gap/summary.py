@@ -25,13 +25,17 @@ def AtBounds(problem, effect, values) -> list[str]:
     return out
 
 
-def EffectsReport(problem, effects, values, improvements, std=None) -> list[dict]:
+def EffectsReport(problem, effects, values, improvements, std=None,
+                  undetermined=None) -> list[dict]:
     """One entry per effect: name, target, the signature that suggests it, each
     parameter's value and unit (and standard deviation where `std` gives one),
     the relative cut of the cross-validated error when it was added, and
-    `undetermined`: its nonlinear parameters left at an end of their range."""
+    `undetermined`: its nonlinear parameters left at an end of their range, and
+    those `undetermined[i]` names (`determinacy.Undetermined`)."""
     out = []
     for i, (effect, value, gain) in enumerate(zip(effects, values, improvements)):
+        loose = set(AtBounds(problem, effect, value)) | set(
+            undetermined[i] if undetermined else ())
         units = effect.Units(problem)
         parameters = {p.name: dict(value=float(value[p.name]), unit=units[p.name])
                       for p in effect.parameters}
@@ -40,7 +44,8 @@ def EffectsReport(problem, effects, values, improvements, std=None) -> list[dict
                 entry["std"] = float(std[i].get(name, math.nan))
         out.append(dict(name=effect.name, target=effect.target, parameters=parameters,
                         heldout_improvement=float(gain), signature=effect.signature,
-                        undetermined=AtBounds(problem, effect, value)))
+                        undetermined=[p.name for p in effect.parameters
+                                      if p.name in loose]))
     return out
 
 
@@ -48,14 +53,18 @@ def FormatSummary(report: dict) -> str:
     """The effects named with their values and units, and the relative error
     before → after on the fitted and the held-out data."""
     lines = [f"result: {report['result']}"]
+    step = report.get("settings", {}).get("determinacy_step")
+    loose = "at the end of its range" + (
+        f", or moved {step:.0%} without a significant change in the held-out error"
+        if step else "")
     for effect in report["effects"]:
         values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
                            for k, v in effect["parameters"].items())
         lines.append(f"  {effect['name']} on {effect['target']}: {values}")
         if effect.get("undetermined"):
             lines.append(
-                f"    {', '.join(effect['undetermined'])} at the end of its range: "
-                "this log does not determine it; `drakeloop gap design --effects "
+                f"    {', '.join(effect['undetermined'])}: this log does not "
+                f"determine it ({loose}); `drakeloop gap design --effects "
                 f"{effect['name']}` designs an excitation that does")
     for entry in report.get("ambiguous", []):
         chosen = entry["chosen"]

@@ -27,6 +27,7 @@ from drakeloop.logs import (
     Log,
 )
 from drakeloop.optimisation.gap import fit as gapfit
+from drakeloop.optimisation.gap.determinacy import Undetermined
 from drakeloop.optimisation.gap.inverse import (
     InverseDynamicsModel,
     InverseProblem,
@@ -68,6 +69,9 @@ class GapSettings:
             held-out fold (the filters' reach).
         library: effect names to try (empty: the whole library).
         replay_budget: replays allowed to refine the chosen structure (replay).
+        determinacy_step: a named effect's nonlinear parameter moved this much
+            (relative) either way must worsen the held-out error significantly,
+            or the report calls it undetermined (`determinacy`).
     """
 
     mode: str = "inverse"
@@ -84,6 +88,7 @@ class GapSettings:
     fold_guard: float = 0.1
     library: tuple = ()
     replay_budget: int = 16
+    determinacy_step: float = 0.1
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -93,6 +98,9 @@ class GapSettings:
                              f"{self.heldout_fraction}")
         if self.folds < 2:
             raise InputError(f"folds must be >= 2, got {self.folds}")
+        if not 0.0 < self.determinacy_step < 1.0:
+            raise InputError("determinacy_step must be in (0, 1), got "
+                             f"{self.determinacy_step}")
         if self.workers < 1:
             raise InputError(f"workers must be >= 1, got {self.workers}")
         if self.filter_cutoff is not None and not (
@@ -404,11 +412,14 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
     logs = [logs] if isinstance(logs, Log) else list(logs)
     log = logs[-1]
     problem, fit_rows, heldout_rows = BuildInverseProblem(scenario, logs, settings)
-    selection = SelectEffects(JointSelection(problem, fit_rows, settings), settings,
-                              progress=progress)
+    joint_selection = JointSelection(problem, fit_rows, settings)
+    selection = SelectEffects(joint_selection, settings, progress=progress)
     structure, table, nominal_cv = selection.structure, selection.table, \
         selection.nominal_cv
     structure.improvements = selection.improvements
+    undetermined = [Undetermined(problem, structure, i, fit_rows, joint_selection.folds,
+                                 settings.determinacy_step)
+                    for i in range(len(structure.effects))]
     # What the data cannot see, completed so that every effect is physical (an
     # inertial correction a body can have); the predictions are unchanged.
     structure.values = [effect.Physical(problem, values, fit_rows) or values
@@ -449,7 +460,7 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         result=NO_EFFECT if not E else ", ".join(e.key for e in E),
         where=[w.AsDict() for w in where],
         effects=EffectsReport(problem, structure.effects, structure.values,
-                              structure.improvements, structure.std),
+                              structure.improvements, structure.std, undetermined),
         ambiguous=selection.ambiguous,
         stopped=selection.stopped,
         noise_floor={problem.joints[j]: float(problem.noise_floor[j]
