@@ -23,8 +23,8 @@ from drakeloop.optimisation.gap.selection import Significant
 
 def Undetermined(problem, structure, index, rows, folds, step) -> list[str]:
     """The nonlinear parameters (without a default) of `structure.effects[index]`
-    that `step` (relative) either way does not significantly worsen; an end of
-    the range bounds the move (a parameter at both ends is not moved)."""
+    that a move of `step` (relative) either way does not significantly worsen;
+    a move past an end of the parameter's range stops at that end."""
     effects = structure.effects
     effect = effects[index]
     nonlinear = [{n: v[n] for n in e.nonlinear_names}
