@@ -7,7 +7,7 @@ makes the held-out error significantly worse over the folds
 of the cross-validated error. The fit's standard deviations cannot tell: they
 take the residual as white noise, and where the residual is the model's own
 error (a noise-free log, a joint that passes its Stribeck regime in a few
-samples) they gave a Stribeck velocity ±2 % that was 26 % off, and its static
+samples) they gave a Stribeck velocity ±2.5 % that was 26 % off, and its static
 excess ±0.3 % that was 53 % off.
 
 Parameters with a default (a friction's smoothing) are not profiled: their
