@@ -31,11 +31,12 @@ def EffectsReport(problem, effects, values, improvements, std=None,
     parameter's value and unit (and standard deviation where `std` gives one),
     the relative cut of the cross-validated error when it was added, and
     `undetermined`: its nonlinear parameters left at an end of their range, and
-    those `undetermined[i]` names (`determinacy.Undetermined`)."""
+    those `undetermined[i]` names (`determinacy.Undetermined`), with
+    `undetermined_why` saying which ("range_end" or "flat_profile") for each."""
     out = []
     for i, (effect, value, gain) in enumerate(zip(effects, values, improvements)):
-        loose = set(AtBounds(problem, effect, value)) | set(
-            undetermined[i] if undetermined else ())
+        why = dict.fromkeys(undetermined[i] if undetermined else (), "flat_profile")
+        why |= dict.fromkeys(AtBounds(problem, effect, value), "range_end")
         units = effect.Units(problem)
         parameters = {p.name: dict(value=float(value[p.name]), unit=units[p.name])
                       for p in effect.parameters}
@@ -45,7 +46,9 @@ def EffectsReport(problem, effects, values, improvements, std=None,
         out.append(dict(name=effect.name, target=effect.target, parameters=parameters,
                         heldout_improvement=float(gain), signature=effect.signature,
                         undetermined=[p.name for p in effect.parameters
-                                      if p.name in loose]))
+                                      if p.name in why],
+                        undetermined_why={p.name: why[p.name] for p in effect.parameters
+                                          if p.name in why}))
     return out
 
 
@@ -53,19 +56,21 @@ def FormatSummary(report: dict) -> str:
     """The effects named with their values and units, and the relative error
     before → after on the fitted and the held-out data."""
     lines = [f"result: {report['result']}"]
-    step = report.get("settings", {}).get("determinacy_step")
-    loose = "at the end of its range" + (
-        f", or moved {step:.0%} without a significant change in the held-out error"
-        if step else "")
+    step = report.get("settings", {}).get("determinacy_step", 0.1)
+    reasons = dict(range_end="at the end of its range", flat_profile=(
+        f"moved {step:.0%} either way without a significant change in the held-out "
+        "error"))
     for effect in report["effects"]:
         values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
                            for k, v in effect["parameters"].items())
         lines.append(f"  {effect['name']} on {effect['target']}: {values}")
         if effect.get("undetermined"):
+            why = effect.get("undetermined_why", {})
+            loose = ", ".join(f"{name} ({reasons[why.get(name, 'range_end')]})"
+                              for name in effect["undetermined"])
             lines.append(
-                f"    {', '.join(effect['undetermined'])}: this log does not "
-                f"determine it ({loose}); `drakeloop gap design --effects "
-                f"{effect['name']}` designs an excitation that does")
+                f"    not determined by this log: {loose}; `drakeloop gap design "
+                f"--effects {effect['name']}` designs an excitation that does")
     for entry in report.get("ambiguous", []):
         chosen = entry["chosen"]
         rivals = " or ".join(f"{a['name']} on {a['target']} ({_Values(a)}, "

@@ -26,7 +26,9 @@ def test_a_stribeck_velocity_off_by_a_third_is_reported_undetermined(tmp_path):
     assert abs(found["value"] / STRIBECK["stribeck_velocity"] - 1) > 0.2
     assert found["std"] < 0.05 * found["value"]
     assert effect["undetermined"] == ["stribeck_velocity"], result.Format()
-    assert "moved 10% without a significant change" in result.Format()
+    assert effect["undetermined_why"] == {"stribeck_velocity": "flat_profile"}
+    assert "stribeck_velocity (moved 10% either way without a significant change" \
+        in result.Format()
     # The Coulomb level, which the log does determine, is right.
     assert effect["parameters"]["coulomb"]["value"] == pytest.approx(0.8, rel=0.01)
 
