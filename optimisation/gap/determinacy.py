@@ -27,8 +27,7 @@ def Undetermined(problem, structure, index, rows, folds, step) -> list[str]:
     a move past an end of the parameter's range stops at that end."""
     effects = structure.effects
     effect = effects[index]
-    nonlinear = [{n: v[n] for n in e.nonlinear_names}
-                 for e, v in zip(effects, structure.values)]
+    nonlinear = gapfit.NonlinearValues(effects, structure.values)
     bounds = effect.Bounds(problem)
     out = []
     for p in effect.parameters:

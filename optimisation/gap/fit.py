@@ -149,7 +149,7 @@ def _Residual(target, phi, beta):
     return target - (phi @ beta if phi.shape[2] else 0.0)
 
 
-def _Split(effects, values):
+def NonlinearValues(effects, values):
     """Per-effect dicts of nonlinear values only."""
     return [{n: v[n] for n in e.nonlinear_names} for e, v in zip(effects, values)]
 
@@ -175,7 +175,8 @@ def ProjectedFit(problem, effects, nonlinear, rows):
 
 def PredictionResidual(problem, effects, values, rows):
     """Scaled residual and scaled measured effort with every value given (no fit)."""
-    target, phi, measured = _Apply(problem, effects, _Split(effects, values), rows)
+    target, phi, measured = _Apply(problem, effects,
+                                   NonlinearValues(effects, values), rows)
     beta = np.array([v[n] for e, v in zip(effects, values) for n in e.linear_names])
     return _Residual(target, phi, beta), measured
 
@@ -268,7 +269,8 @@ def _Std(problem, effects, values, rows, nonlinear_result):
     """Standard deviations: linear from (ΦᵀΦ)⁻¹σ², nonlinear from the Jacobian,
     σ² inflated by the residual's correlation: it is low-passed at the cutoff, so
     rows closer than 1/(2·cutoff) are not independent."""
-    target, phi, _ = _Apply(problem, effects, _Split(effects, values), rows)
+    target, phi, _ = _Apply(problem, effects, NonlinearValues(effects, values),
+                            rows)
     beta = np.array([v[n] for e, v in zip(effects, values) for n in e.linear_names])
     r = _Residual(target, phi, beta).ravel()
     dof = max(len(r) - len(beta), 1)
