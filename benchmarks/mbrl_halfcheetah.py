@@ -2,21 +2,28 @@
 issue): the seed tested its algorithm there with Kahn et al.'s default settings
 and reports a reward of about 300 after 9 iterations, as Nagabandi et al. 2018 do.
 
-Algorithm 2 with the project's parts: `R` random episodes, then per iteration an
-`MlpDynamics` fitted afresh on all the data so far (normalised Δo, eq. 12) and
-`K` episodes of random shooting over it (`RandomShooting`, continuous actions;
-HalfCheetah's [−1, 1] actions are the planner's [0, 1] rescaled). The planner's
-reward is the environment's on the model's prediction: the predicted next
-observation's forward speed (observation 8, the root's x speed) less 0.1 Σu².
+Kahn et al.'s defaults are those of their code (CS294-112's model-based RL
+assignment, which the seed's "default value" column lists): its own HalfCheetah,
+which steps MuJoCo once a step (dt 0.01 s, HalfCheetah-v5's `frame_skip=1`; v5
+steps 5 times, 0.05 s) over 500-step episodes, with the same reward (forward
+speed less 0.1 Σu²); 10 random episodes, then per iteration 60 epochs of Adam
+(batch 512, 1e-3) on all the data, the network trained on from its weights with
+the random data's normalisers, and 10 episodes of random shooting (4096
+sequences × 15 steps, one hidden layer of 500) on a cost that rewards forward
+speed and adds 10 for each front joint (thigh ≥ 0.2 rad, shin ≥ 0, foot ≥ 0)
+bent into a forward tilt.
+
+Algorithm 2 with the project's parts: `MlpDynamics` (normalised Δo, eq. 12;
+`keep_normalisers` for the warm start) and `RandomShooting` on continuous
+actions (HalfCheetah's [−1, 1] actions are the planner's [0, 1] rescaled).
 Episodes of an iteration run on `--workers` processes, each loading the
-iteration's saved model (weights and JSON).
+iteration's saved model (weights and JSON). `--frame-skip 5 --episode-steps 1000
+--refit --planner-reward v5` is the setting measured before (v5's defaults, a
+fresh model each iteration, the planner rewarded with v5's reward).
 
 Prints each iteration's mean ± std return (the environment's reward summed over
 the episode) and its wall time split into fitting and rollouts; writes
 `--out/halfcheetah.json` after every iteration (a stopped run keeps what it did).
-Kahn et al.'s defaults (the seed's "default value" column): S = 4096 sequences,
-horizon 15, one hidden layer of 500, 10 random episodes, 10 episodes per
-iteration, 1000-step episodes; `--episodes` and `--epochs` can cut the cost.
 Needs the `mujoco` package (the benchmarks extra).
 
     .venv/bin/python benchmarks/mbrl_halfcheetah.py --workers 2 --out out/cheetah
@@ -34,18 +41,29 @@ import numpy as np
 VELOCITY = 8  # the root's x speed in HalfCheetah-v5's observation
 
 
-def _Env(episode_steps):
+def _Env(episode_steps, frame_skip):
     import gymnasium as gym
     from gymnasium.wrappers import RescaleAction
 
-    return RescaleAction(gym.make("HalfCheetah-v5", max_episode_steps=episode_steps),
-                         0.0, 1.0)
+    return RescaleAction(gym.make("HalfCheetah-v5", max_episode_steps=episode_steps,
+                                  frame_skip=frame_skip), 0.0, 1.0)
 
 
-def _Reward(o, following, a):
+def _V5Reward(o, following, a):
     """HalfCheetah-v5's reward on the model's prediction: the forward speed less
     0.1 Σ u² of the environment's action u = 2a − 1."""
     return following[..., VELOCITY] - 0.1 * ((2.0 * a - 1.0) ** 2).sum(-1)
+
+
+def _KahnReward(o, following, a):
+    """Kahn et al.'s planning cost, negated: the predicted forward speed less 10
+    for each front joint (observations 5–7: thigh, shin, foot, rad) bent past
+    its limit (0.2, 0, 0) in the current observation."""
+    tilt = (o[..., 5] >= 0.2) * 10.0 + (o[..., 6] >= 0.0) * 10.0 + (o[..., 7] >= 0.0) * 10.0
+    return following[..., VELOCITY] - tilt
+
+
+PLANNER_REWARDS = dict(kahn=_KahnReward, v5=_V5Reward)
 
 
 def _Episode(job):
@@ -58,7 +76,7 @@ def _Episode(job):
 
     torch.set_num_threads(1)
     model_dir, seed, settings = job
-    env = _Env(settings["episode_steps"])
+    env = _Env(settings["episode_steps"], settings["frame_skip"])
     rng = np.random.default_rng(seed)
     if model_dir is None:
         def Act(observation):
@@ -69,7 +87,8 @@ def _Episode(job):
                                  binary=False, seed=seed)
 
         def Act(observation):
-            return planner.Plan(observation, model, _Reward)[0]
+            return planner.Plan(observation, model,
+                                PLANNER_REWARDS[settings["planner_reward"]])[0]
     return RolloutEpisode(env, Act, seed)
 
 
@@ -78,7 +97,13 @@ def main():
     parser.add_argument("--iterations", type=int, default=9)
     parser.add_argument("--random-episodes", type=int, default=10)
     parser.add_argument("--episodes", type=int, default=10, help="per iteration")
-    parser.add_argument("--episode-steps", type=int, default=1000)
+    parser.add_argument("--episode-steps", type=int, default=500)
+    parser.add_argument("--frame-skip", type=int, default=1,
+                        help="MuJoCo steps a step: 1 is Kahn et al.'s 0.01 s, 5 v5's")
+    parser.add_argument("--refit", action="store_true",
+                        help="a fresh model each iteration, not trained on")
+    parser.add_argument("--planner-reward", choices=sorted(PLANNER_REWARDS),
+                        default="kahn")
     parser.add_argument("--sequences", type=int, default=4096)
     parser.add_argument("--horizon", type=int, default=15)
     parser.add_argument("--hidden", type=int, default=500)
@@ -94,8 +119,9 @@ def main():
     torch.set_num_threads(1)
     out = args.out or Path(tempfile.mkdtemp(prefix="cheetah_"))
     out.mkdir(parents=True, exist_ok=True)
-    settings = dict(episode_steps=args.episode_steps, sequences=args.sequences,
-                    horizon=args.horizon)
+    settings = dict(episode_steps=args.episode_steps, frame_skip=args.frame_skip,
+                    sequences=args.sequences, horizon=args.horizon,
+                    planner_reward=args.planner_reward)
     record = dict(settings=vars(args) | dict(out=str(out)), iterations=[])
     print(f"HalfCheetah-v5, MBRL with aggregation: {vars(args)}; writing to {out}")
     started = time.perf_counter()
@@ -112,8 +138,10 @@ def main():
             o = np.concatenate([e["observations"][:-1] for e in data])
             a = np.concatenate([e["actions"] for e in data])
             following = np.concatenate([e["observations"][1:] for e in data])
-            model = MlpDynamics(17, 6, (args.hidden,), seed=args.seed + iteration)
-            loss = model.Fit(o, a, following, epochs=args.epochs)
+            warm = iteration > 0 and not args.refit
+            if not warm:
+                model = MlpDynamics(17, 6, (args.hidden,), seed=args.seed + iteration)
+            loss = model.Fit(o, a, following, epochs=args.epochs, keep_normalisers=warm)
             model_dir = out / f"model_{iteration:02d}"
             model.Save(model_dir)
             t1 = time.perf_counter()

@@ -86,10 +86,14 @@ class _Model:
                                  np.ones(observation_size + action_size))
         self.targets = Normaliser(np.zeros(observation_size), np.ones(observation_size))
 
-    def _Fitted(self, observations, actions, next_observations):
+    def _Fitted(self, observations, actions, next_observations, keep_normalisers):
+        """The normalised inputs and targets; the normalisers are taken of this
+        data unless `keep_normalisers` (training on from the weights so far, as
+        Kahn et al.'s code does with the statistics of its random data)."""
         x = np.concatenate([observations, actions], axis=1)
         delta = next_observations - observations
-        self.inputs, self.targets = Normaliser.Of(x), Normaliser.Of(delta)
+        if not keep_normalisers:
+            self.inputs, self.targets = Normaliser.Of(x), Normaliser.Of(delta)
         return (torch.from_numpy(self.inputs.Apply(x).astype(np.float32)),
                 torch.from_numpy(self.targets.Apply(delta).astype(np.float32)))
 
@@ -124,9 +128,12 @@ class MlpDynamics(_Model):
                      self.observation_size)]
 
     def Fit(self, observations, actions, next_observations, epochs=60,
-            batch_size=512, learning_rate=1e-3) -> list[float]:
-        """Adam on minibatches; returns each epoch's mean loss (eq. 12)."""
-        x, y = self._Fitted(observations, actions, next_observations)
+            batch_size=512, learning_rate=1e-3, keep_normalisers=False) -> list[float]:
+        """Adam on minibatches from the current weights (a fresh model, or one
+        trained before: data aggregation warm-started); returns each epoch's
+        mean loss (eq. 12)."""
+        x, y = self._Fitted(observations, actions, next_observations,
+                            keep_normalisers)
         (net,) = self.nets
         self._folded = None
         return _Train(net, lambda out, target: 0.5 * ((out - target) ** 2).sum(-1).mean(),
@@ -195,8 +202,9 @@ class EnsembleDynamics(_Model):
                      2 * self.observation_size) for _ in range(self.extra["members"])]
 
     def Fit(self, observations, actions, next_observations, epochs=60,
-            batch_size=512, learning_rate=1e-3) -> list[float]:
-        x, y = self._Fitted(observations, actions, next_observations)
+            batch_size=512, learning_rate=1e-3, keep_normalisers=False) -> list[float]:
+        x, y = self._Fitted(observations, actions, next_observations,
+                            keep_normalisers)
         rng = np.random.default_rng(self.seed)
         losses = []
         for k, net in enumerate(self.nets):

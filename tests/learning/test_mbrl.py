@@ -65,6 +65,23 @@ def test_the_mlp_learns_a_known_linear_system_to_five_percent():
     assert np.all(error < 0.05 * spread), error / spread
 
 
+def test_a_warm_started_fit_keeps_its_normalisers_and_trains_on_from_its_weights():
+    """Data aggregation as Kahn et al.'s code does it: the second fit starts where
+    the first ended (its first epoch's loss below a fresh model's first epoch on
+    more data of the same system) with the statistics of the first data."""
+    model = MlpDynamics(3, 2, hidden=(32,), seed=0)
+    model.Fit(*_LinearData(2000, 0), epochs=20)
+    mean, std = model.inputs.mean.copy(), model.inputs.std.copy()
+    more = _LinearData(2000, 1)
+    warm = model.Fit(*more, epochs=1, keep_normalisers=True)
+    np.testing.assert_array_equal(model.inputs.mean, mean)
+    np.testing.assert_array_equal(model.inputs.std, std)
+    fresh = MlpDynamics(3, 2, hidden=(32,), seed=0)
+    cold = fresh.Fit(*more, epochs=1)
+    assert not np.array_equal(fresh.inputs.mean, mean)  # this data's own statistics
+    assert warm[0] < 0.5 * cold[0], (warm, cold)
+
+
 def test_the_folded_step_is_the_normalised_network_to_round_off():
     model = MlpDynamics(3, 2, hidden=(16, 8), seed=1)
     model.Fit(*_LinearData(500, 0), epochs=3)
