@@ -32,7 +32,10 @@ def Register(verbs):
                             "randomisation at each reset)")
     train.add_argument("--curriculum", action="store_true",
                        help="widen the randomisation as training goes on "
-                            "(k = 0.3^(0.997^i), i = steps // 256)")
+                            "(k = 0.3^(r^i), i = steps // 256)")
+    train.add_argument("--curriculum-rate", type=PositiveFloat,
+                       help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.96 "
+                            "reaches k = 0.9 at i = 60); a resumed run keeps its own")
     train.add_argument("--lr-schedule", choices=("success", "constant"),
                        default="success",
                        help="PPO's learning rate: from 3e-4 falling as the last "
@@ -81,7 +84,8 @@ def _Train(args) -> int:
     CheckOutput(args.out, force=True)  # resumed, not refused: only writable
     with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
-                      curriculum=args.curriculum, workers=args.workers,
+                      curriculum=args.curriculum,
+                      curriculum_rate=args.curriculum_rate, workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, backend=args.backend,
                       address=args.address,

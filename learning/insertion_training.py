@@ -59,8 +59,8 @@ def _MakeEnv(randomise: bool):
     return InsertionEnv(randomise=None if randomise else {})
 
 
-def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=0,
-          checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
+def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
+          workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
@@ -72,7 +72,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     randomisation at each reset (else its nominal values); `curriculum`: that
     randomisation narrowed by `learning.curriculum.Curriculum` at iteration
     steps // `rollout_steps`, set in every environment before each rollout and
-    written to `curriculum.json` (a resumed run continues it). `rollout_steps`
+    written to `curriculum.json` (a resumed run continues it), its rate
+    `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
+    run keeps its own). `rollout_steps`
     per worker per update (default 256; minibatches of a quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
@@ -89,14 +91,24 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
                          f"{LEARNING_RATE_SCHEDULES}")
     if backend not in BACKENDS:
         raise InputError(f"--backend '{backend}': use one of {BACKENDS}")
+    if curriculum_rate is not None:
+        if not curriculum:
+            raise InputError("--curriculum-rate: only with --curriculum")
+        try:
+            Curriculum(rate=curriculum_rate)
+        except InputError as e:
+            raise InputError(f"--curriculum-rate: {e}") from None
     torch.set_num_threads(1)
     out = Path(out)
-    run = EarlierRun(out, dict(randomise=bool(randomise), curriculum=bool(curriculum),
-                               seed=int(seed), net_arch=NET_ARCH,
-                               rollout_steps=int(rollout_steps),
-                               learning_rate=learning_rate),
-                     ("randomise", "curriculum", "rollout_steps"))
+    asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
+                 seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
+                 learning_rate=learning_rate)
+    if curriculum:
+        asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
+    run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
+    if run["curriculum"]:
+        run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -164,7 +176,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
         def _SetCurriculum(self):
             if not run["curriculum"]:
                 return
-            stage = Curriculum(iteration=self.num_timesteps // run["rollout_steps"])
+            stage = Curriculum(rate=run["curriculum_rate"],
+                               iteration=self.num_timesteps // run["rollout_steps"])
             self.training_env.env_method("set_wrapper_attr", "curriculum", stage.factor)
             (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
 
@@ -177,7 +190,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, workers=1, seed=
     (out / "policy.json").write_text(json.dumps(dict(
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
-        learning_rate=run["learning_rate"]),
+        learning_rate=run["learning_rate"])
+        | ({"curriculum_rate": run["curriculum_rate"]} if run["curriculum"] else {}),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))

@@ -483,6 +483,10 @@ CASES = [
     (["insertion", "eval", "--policy", "{mbrl_kind}"], "not a policy trained by"),
     (["insertion", "train", "--steps", "0"], "argument --steps"),
     (["insertion", "train", "--steps", "10", "--workers", "0"], "argument --workers"),
+    (["insertion", "train", "--steps", "10", "--curriculum-rate", "0.9"],
+     "--curriculum-rate: only with --curriculum"),
+    (["insertion", "train", "--steps", "10", "--curriculum", "--curriculum-rate", "1.5"],
+     "--curriculum-rate: curriculum rate must be in (0, 1]"),
 ]
 
 

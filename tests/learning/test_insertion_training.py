@@ -22,11 +22,11 @@ from drakeloop.systems.controllers.insertion_observation import (
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A run of 48 steps, what it wrote, and its resume to 96 (refused first
-    with other settings)."""
+    """A run of 48 steps with the curriculum at rate 0.5, what it wrote, and its
+    resume to 96 (refused first with other settings) that keeps the rate."""
     out = tmp_path_factory.mktemp("insertion") / "run"
-    Train(out, 48, randomise=True, curriculum=True, rollout_steps=48,
-          checkpoint_every=48)
+    Train(out, 48, randomise=True, curriculum=True, curriculum_rate=0.5,
+          rollout_steps=48, checkpoint_every=48)
     first = dict(
         steps=list(pd.read_csv(out / "training.csv").steps),
         checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
@@ -42,7 +42,11 @@ def run(tmp_path_factory):
 def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
     out, first, model = run
     assert first == dict(steps=[48], checkpoint=True, status="complete",
-                         curriculum=1)  # the slides' rule at iteration 1
+                         curriculum=1)
+    stage = json.loads((out / "curriculum.json").read_text())
+    # k = 0.3^(0.5^i) at i = 2 after the resume: 0.3^0.25
+    assert (stage["iteration"], stage["rate"]) == (2, 0.5)
+    assert stage["factor"] == pytest.approx(0.3 ** 0.25, rel=1e-12)
     assert model.num_timesteps == 96
     assert list(pd.read_csv(out / "training.csv").steps) == [48, 96]
     assert json.loads((out / "policy.json").read_text())["steps"] == 96
