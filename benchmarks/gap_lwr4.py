@@ -7,7 +7,7 @@ model over RMS of measured) of the nominal URDF, of FloBaRoID's identified model
 (`kuka_lwr4_identified.urdf`: its inertial parameters, and its friction tags as
 friction·sign(q̇) + damping·q̇) and of the repaired model. All three are scored
 on the workflow's own filtered motion and effort of measurements_3, like for like.
-Beside them, `JointLeastSquares`: every link's `gravity_error` with each joint's
+Beside them, `JointLeastSquares` (joint_least_squares.py): every link's `gravity_error` with each joint's
 viscous and Coulomb friction and offset, all fitted at once by least squares on
 measurements 1–2: what these effect families can do together, against which the
 greedy selection is judged.
@@ -22,10 +22,10 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
+from joint_least_squares import JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
-from drakeloop.effects.inertial import GRAVITY_NAMES, RIDGE
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
 from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings, RunGap
@@ -54,42 +54,6 @@ def FlobaroidModel(urdf: Path, folder: Path) -> InverseDynamicsModel:
     return InverseDynamicsModel(copy)
 
 
-def _JointColumns(problem, rows) -> np.ndarray:
-    """(R, n, 4n + 3n): each joint body's gravity columns (mass and first moment,
-    pinocchio's regressor at rest), then per joint q̇, sign(q̇) (low-passed like
-    the effort) and 1."""
-    motion = problem.Subset(rows)
-    at_rest = type(motion)(motion.q, np.zeros_like(motion.v), np.zeros_like(motion.a))
-    regressor = problem.model.Regressor(at_rest)
-    n, k = regressor.shape[1], len(GRAVITY_NAMES)
-    gravity = np.concatenate([regressor[:, :, 10 * b:10 * b + k] for b in range(n)], 2)
-    v = problem.motion.v
-    sign = problem.Smooth(np.stack([problem.Sign(v[:, j], j) for j in range(n)], 1))
-    friction = np.zeros((len(rows), n, 3 * n))
-    for j in range(n):
-        friction[:, j, 3 * j:3 * j + 3] = np.stack(
-            [v[rows, j], sign[rows, j], np.ones(len(rows))], 1)
-    return np.concatenate([gravity, friction], 2)
-
-
-def JointLeastSquares(fitted) -> np.ndarray:
-    """The parameters of `_JointColumns` fitted at once on `fitted` ((problem,
-    rows) pairs) to the effort the nominal model misses, each joint scaled by
-    its RMS effort, the gravity parameters pulled towards the URDF's by the
-    library's `RIDGE` (relative to their columns' norms)."""
-    columns = [_JointColumns(p, r) for p, r in fitted]
-    scale = np.sqrt(np.mean(np.concatenate([p.effort[r] for p, r in fitted]) ** 2, 0))
-    A = np.concatenate([(c / scale[None, :, None]).reshape(-1, c.shape[2])
-                        for c in columns])
-    y = np.concatenate([((p.effort[r] - p.model.Effort(p.Subset(r))) / scale).ravel()
-                        for p, r in fitted])
-    gram = A.T @ A
-    pull = np.zeros(len(gram))
-    pull[:len(GRAVITY_NAMES) * len(scale)] = RIDGE
-    return np.linalg.solve(gram + np.diag(pull * np.diag(gram) + 1e-12 * np.trace(gram)),
-                           A.T @ y)
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-effects", type=int, default=14)
@@ -110,8 +74,7 @@ def main():
     measured = problem.effort[rows]
     fitted = [BuildInverseProblem(scenario, log, settings, split=False)[:2]
               for log in logs[:2]]
-    joint = problem.model.Effort(problem.Subset(rows)) + np.einsum(
-        "njk,k->nj", _JointColumns(problem, rows), JointLeastSquares(fitted))
+    joint = JointRepaired(problem, rows, JointLeastSquares(fitted))
 
     start = time.perf_counter()
     report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report

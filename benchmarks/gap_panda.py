@@ -8,14 +8,18 @@ supplementary Table I) and of ours; and each joint's Coulomb-equivalent friction
 (c of the least-squares fit τ_f ≈ c·sign(q̇) + o along the logged velocities) of
 the published sigmoid and of what the workflow named. Both models are scored on
 the workflow's own filtered motion and effort, so the comparison is like for like.
+Beside them, every link's gravity with each joint's friction and offset fitted
+at once on the same rows (joint_least_squares.py), with its Coulomb-equivalent.
 
-    .venv/bin/python benchmarks/gap_panda.py
+    .venv/bin/python benchmarks/gap_panda.py [--max-effects 8]
 """
 
+import argparse
 import time
 from pathlib import Path
 
 import numpy as np
+from joint_least_squares import JointFriction, JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
@@ -60,10 +64,13 @@ def CoulombEquivalent(friction, v):
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--max-effects", type=int, default=GapSettings.max_effects)
+    args = parser.parse_args()
     log = ReadLog(PANDA, FindAsset("sidecars/panda.yaml"))
     start = time.perf_counter()
     result = RunGap(LoadSetup(FindAsset("scenarios/panda.yaml")), log,
-                    GapSettings(workers=2))
+                    GapSettings(workers=2, max_effects=args.max_effects))
     wall = time.perf_counter() - start
     problem, report = result.problem, result.report
     rows, fit = result.heldout_rows, result.fit_rows
@@ -75,20 +82,26 @@ def main():
         measured / scale)
     per = report["per_signal"]["heldout"]
     v = problem.motion.v[fit]
-    print(f"RunGap on the Panda: {wall:.0f} s on 2 workers; named: {report['result']}")
-    print("joint | held-out error % nominal | published | ours | "
-          "Coulomb-equivalent N·m published | ours")
-    for j, joint in enumerate(problem.joints):
-        err = per[f"{joint}/effort"]
+    together = JointLeastSquares([(problem, fit)])
+    joint = JointRepaired(problem, rows, together)
+    print(f"RunGap on the Panda (at most {args.max_effects} effects): {wall:.0f} s on 2 "
+          f"workers; named: {report['result']}; stopped: {report['stopped']}")
+    print("joint | held-out error % nominal | published | ours | all at once | "
+          "Coulomb-equivalent N·m published | ours | all at once")
+    for j, name in enumerate(problem.joints):
+        err = per[f"{name}/effort"]
         own = np.sqrt(np.mean((measured[:, j] - published[:, j]) ** 2)) / np.sqrt(
             np.mean(measured[:, j] ** 2))
-        ours = Named(report["effects"], joint, v[:, j])
-        named = any(x["target"] == joint and x["name"] in FRICTION
+        ours = Named(report["effects"], name, v[:, j])
+        named = any(x["target"] == name and x["name"] in FRICTION
                     for x in report["effects"])
-        print(f"{joint} | {100 * err['before']:.1f} | {100 * own:.1f} | "
-              f"{100 * err['after']:.1f} | "
+        at_once = np.linalg.norm(measured[:, j] - joint[:, j]) / np.linalg.norm(
+            measured[:, j])
+        print(f"{name} | {100 * err['before']:.1f} | {100 * own:.1f} | "
+              f"{100 * err['after']:.1f} | {100 * at_once:.1f} | "
               f"{CoulombEquivalent(Published(v)[:, j], v[:, j]):.3f} | "
-              + (f"{CoulombEquivalent(ours, v[:, j]):.3f}" if named else "none named"))
+              + (f"{CoulombEquivalent(ours, v[:, j]):.3f}" if named else "none named")
+              + f" | {CoulombEquivalent(JointFriction(together, 7, j, v[:, j]), v[:, j]):.3f}")
     e = report["relative_error"]
     print(f"all joints (each scaled by its spread), held out: nominal "
           f"{e['heldout_before']:.3f}, published {total:.3f}, ours "

@@ -64,6 +64,9 @@ def Register(verbs):
                        help="hidden layer widths, comma-separated (default 300)")
     train.add_argument("--epochs", type=PositiveInt, default=60,
                        help="passes over the data per fit (default 60)")
+    train.add_argument("--warm-start", action="store_true",
+                       help="train each iteration's model on from the last one's "
+                            "weights and normalisers (Kahn et al.'s code), not afresh")
     train.add_argument("--seed", type=NonNegativeInt, default=0,
                        help="of the episodes and the model fits (default 0)")
     train.add_argument("--workers", type=PositiveInt, default=1,
@@ -116,7 +119,8 @@ def _Train(args) -> int:
         episodes_per_iteration=args.episodes, episode_steps=args.episode_steps,
         planner=args.planner, model=args.model, sequences=args.sequences,
         horizon=args.horizon, hidden=tuple(args.hidden), epochs=args.epochs,
-        seed=args.seed, workers=args.workers, backend=args.backend,
+        warm_start=args.warm_start, seed=args.seed, workers=args.workers,
+        backend=args.backend,
         address=args.address).Check()
     CheckOutput(args.out, force=args.resume, resumable=True)
     CheckRun(args.out, settings, scenario.setup, args.resume)

@@ -60,6 +60,9 @@ class MbrlSettings:
     hidden: tuple = (300,)
     epochs: int = 60
     particles: int = 5  # per sequence, for the ensemble's trajectory sampling
+    # Train each iteration's model on from the last one's weights and normalisers
+    # (Kahn et al.'s code) instead of a fresh model.
+    warm_start: bool = False
     seed: int = 0
     workers: int = field(default=1, compare=False)
     backend: str = field(default="local", compare=False)
@@ -92,6 +95,8 @@ class MbrlSettings:
         record = dataclasses.asdict(self)
         for name in ("workers", "backend", "address", "iterations"):
             record.pop(name)  # how it runs and how far: a resume may change them
+        if not self.warm_start:
+            record.pop("warm_start")  # recorded when on: runs from before it resume
         return record
 
 
@@ -276,9 +281,13 @@ def _Iteration(out, settings, record, iteration, executor, say):
             start = time.perf_counter()
             o, a, n = Transitions([_Folder(out, i) / "episodes.npz"
                                    for i in range(-1, iteration)])
-            model = MakeModel(settings.model, o.shape[1], a.shape[1], settings.hidden,
-                              seed=EpisodeSeed(settings.seed, iteration, -1) % 2**31)
-            losses = model.Fit(o, a, n, epochs=settings.epochs)
+            warm = settings.warm_start and iteration > 0
+            if warm:
+                model = LoadModel(_Folder(out, iteration - 1) / "model")
+            else:
+                model = MakeModel(settings.model, o.shape[1], a.shape[1], settings.hidden,
+                                  seed=EpisodeSeed(settings.seed, iteration, -1) % 2**31)
+            losses = model.Fit(o, a, n, epochs=settings.epochs, keep_normalisers=warm)
             partial = folder / "model.tmp"
             for stale in (partial, model_folder):  # of a run killed here before
                 shutil.rmtree(stale, ignore_errors=True)

@@ -235,6 +235,21 @@ def test_two_iterations_walk_forward_where_the_random_policy_does_not(small_run)
     assert min(iterations[-1]["returns"]) > max(random_["returns"]) - 80.0
 
 
+def test_a_warm_started_run_keeps_the_first_fits_normalisers(tmp_path):
+    """--warm-start: iteration 1's model carries iteration 0's normalisers (a
+    fresh fit would take them of all the data so far, as the default run does)."""
+    tiny = dict(iterations=2, random_episodes=2, episodes_per_iteration=1,
+                episode_steps=10, sequences=50, horizon=3, epochs=2)
+    def Inputs(out, iteration):
+        return json.loads((out / f"iteration_{iteration:02d}" / "model" /
+                           "model.json").read_text())["inputs"]
+    for warm in (True, False):
+        out = tmp_path / str(warm)
+        TrainMbrl(out, MbrlSettings(**tiny, warm_start=warm))
+        assert (Inputs(out, 1) == Inputs(out, 0)) is warm
+    assert json.loads((tmp_path / "True" / "run.json").read_text())["warm_start"] is True
+
+
 def test_a_run_killed_after_its_first_fit_resumes_to_the_same_result(small_run,
                                                                      tmp_path):
     _, uninterrupted = small_run
