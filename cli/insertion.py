@@ -34,8 +34,8 @@ def Register(verbs):
                        help="widen the randomisation as training goes on "
                             "(k = 0.3^(r^i), i = steps // 256)")
     train.add_argument("--curriculum-rate", type=PositiveFloat,
-                       help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.96 "
-                            "reaches k = 0.9 at i = 60); a resumed run keeps its own")
+                       help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.95 "
+                            "reaches k = 0.9 at i = 48); a resumed run keeps its own")
     train.add_argument("--lr-schedule", choices=("success", "constant"),
                        default="success",
                        help="PPO's learning rate: from 3e-4 falling as the last "
