@@ -7,10 +7,11 @@ model over RMS of measured) of the nominal URDF, of FloBaRoID's identified model
 (`kuka_lwr4_identified.urdf`: its inertial parameters, and its friction tags as
 friction·sign(q̇) + damping·q̇) and of the repaired model. All three are scored
 on the workflow's own filtered motion and effort of measurements_3, like for like.
-Beside them, `JointLeastSquares` (joint_least_squares.py): every link's `gravity_error` with each joint's
-viscous and Coulomb friction and offset, all fitted at once by least squares on
-measurements 1–2: what these effect families can do together, against which the
-greedy selection is judged.
+Beside them, `JointLeastSquares` (joint_least_squares.py): every link's
+`gravity_error` with each joint's viscous and Coulomb friction and offset, all
+fitted at once by least squares on measurements 1–2 (and, in-sample, on 1–3):
+what these effect families can do together, against which the greedy selection
+is judged.
 
     .venv/bin/python benchmarks/gap_lwr4.py [--max-effects 14]
 """
@@ -75,6 +76,8 @@ def main():
     fitted = [BuildInverseProblem(scenario, log, settings, split=False)[:2]
               for log in logs[:2]]
     joint = JointRepaired(problem, rows, JointLeastSquares(fitted))
+    # the same fitted on measurements_3 too: what the families reach in-sample
+    inside = JointRepaired(problem, rows, JointLeastSquares(fitted + [(problem, rows)]))
 
     start = time.perf_counter()
     report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report
@@ -87,18 +90,18 @@ def main():
         print(f"  {effect['name']} on {effect['target']}: {values}")
     (held,) = report["heldout_logs"]
     print("joint | held-out error % nominal | FloBaRoID | ours | ours at or below | "
-          "all gravity, friction and offsets at once")
+          "all gravity, friction and offsets at once | the same fitted on 1–3")
     below = 0
     for j, joint in enumerate(problem.joints):
         err = held["per_signal"][f"{joint}/effort"]
         theirs = np.linalg.norm(measured[:, j] - flobaroid[:, j]) / np.linalg.norm(
             measured[:, j])
-        together = np.linalg.norm(measured[:, j] - joint[:, j]) / np.linalg.norm(
-            measured[:, j])
+        together, in_sample = (np.linalg.norm(measured[:, j] - x[:, j]) / np.linalg.norm(
+            measured[:, j]) for x in (joint, inside))
         below += err["after"] <= theirs
         print(f"{joint} | {100 * err['before']:.1f} | {100 * theirs:.1f} | "
               f"{100 * err['after']:.1f} | {'yes' if err['after'] <= theirs else 'no'} | "
-              f"{100 * together:.1f}")
+              f"{100 * together:.1f} | {100 * in_sample:.1f}")
     scale = problem.spread[problem.compared]
     total = np.linalg.norm((measured - flobaroid) / scale) / np.linalg.norm(
         measured / scale)
