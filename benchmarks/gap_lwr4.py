@@ -75,7 +75,7 @@ def main():
     measured = problem.effort[rows]
     fitted = [BuildInverseProblem(scenario, log, settings, split=False)[:2]
               for log in logs[:2]]
-    joint = JointRepaired(problem, rows, JointLeastSquares(fitted))
+    at_once = JointRepaired(problem, rows, JointLeastSquares(fitted))
     # the same fitted on measurements_3 too: what the families reach in-sample
     inside = JointRepaired(problem, rows, JointLeastSquares(fitted + [(problem, rows)]))
 
@@ -97,7 +97,7 @@ def main():
         theirs = np.linalg.norm(measured[:, j] - flobaroid[:, j]) / np.linalg.norm(
             measured[:, j])
         together, in_sample = (np.linalg.norm(measured[:, j] - x[:, j]) / np.linalg.norm(
-            measured[:, j]) for x in (joint, inside))
+            measured[:, j]) for x in (at_once, inside))
         below += err["after"] <= theirs
         print(f"{joint} | {100 * err['before']:.1f} | {100 * theirs:.1f} | "
               f"{100 * err['after']:.1f} | {'yes' if err['after'] <= theirs else 'no'} | "
@@ -105,7 +105,7 @@ def main():
     scale = problem.spread[problem.compared]
     total = np.linalg.norm((measured - flobaroid) / scale) / np.linalg.norm(
         measured / scale)
-    together = np.linalg.norm((measured - joint) / scale) / np.linalg.norm(
+    together = np.linalg.norm((measured - at_once) / scale) / np.linalg.norm(
         measured / scale)
     print(f"all joints (each scaled by its spread), measurements_3: nominal "
           f"{held['before']:.3f}, FloBaRoID {total:.3f}, ours {held['after']:.3f}, "
