@@ -97,11 +97,12 @@ def main():
                     for x in report["effects"])
         at_once = np.linalg.norm(measured[:, j] - joint[:, j]) / np.linalg.norm(
             measured[:, j])
+        jointly = JointFriction(together, len(problem.joints), j, v[:, j])
         print(f"{name} | {100 * err['before']:.1f} | {100 * own:.1f} | "
               f"{100 * err['after']:.1f} | {100 * at_once:.1f} | "
               f"{CoulombEquivalent(Published(v)[:, j], v[:, j]):.3f} | "
               + (f"{CoulombEquivalent(ours, v[:, j]):.3f}" if named else "none named")
-              + f" | {CoulombEquivalent(JointFriction(together, len(problem.joints), j, v[:, j]), v[:, j]):.3f}")
+              + f" | {CoulombEquivalent(jointly, v[:, j]):.3f}")
     e = report["relative_error"]
     print(f"all joints (each scaled by its spread), held out: nominal "
           f"{e['heldout_before']:.3f}, published {total:.3f}, ours "
