@@ -36,6 +36,11 @@ def Register(verbs):
     train.add_argument("--curriculum-rate", type=PositiveFloat,
                        help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.95 "
                             "reaches k = 0.9 at i = 48); a resumed run keeps its own")
+    train.add_argument("--success-credit", choices=("factor", "full"),
+                       help="with --curriculum and the success schedule: a "
+                            "success counts the curriculum's factor k towards the "
+                            "success ratio (default 'factor'), or one ('full'); "
+                            "a resumed run keeps its own")
     train.add_argument("--lr-schedule", choices=("success", "constant"),
                        default="success",
                        help="PPO's learning rate: from 3e-4 falling as the last "
@@ -85,7 +90,8 @@ def _Train(args) -> int:
     with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
                       curriculum=args.curriculum,
-                      curriculum_rate=args.curriculum_rate, workers=args.workers,
+                      curriculum_rate=args.curriculum_rate,
+                      success_credit=args.success_credit, workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, backend=args.backend,
                       address=args.address,

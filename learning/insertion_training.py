@@ -47,6 +47,7 @@ PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
                     max_grad_norm=0.5)
 ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
 LEARNING_RATE_SCHEDULES = ("constant", "success")
+SUCCESS_CREDITS = ("factor", "full")  # under the curriculum: see SuccessRateSchedule
 
 
 def PolicyKwargs() -> dict:
@@ -60,7 +61,7 @@ def _MakeEnv(randomise: bool):
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
-          workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
+          success_credit=None, workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
@@ -74,7 +75,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     steps // `rollout_steps`, set in every environment before each rollout and
     written to `curriculum.json` (a resumed run continues it), its rate
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
-    run keeps its own). `rollout_steps`
+    run keeps its own); `success_credit` under the curriculum and the success
+    schedule: "factor" (default: a success counts the factor it ran at) or
+    "full" (every success counts one; runs from before the choice). `rollout_steps`
     per worker per update (default 256; minibatches of a quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
@@ -98,6 +101,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             Curriculum(rate=curriculum_rate)
         except InputError as e:
             raise InputError(f"--curriculum-rate: {e}") from None
+    if success_credit is not None:
+        if not curriculum or learning_rate != "success":
+            raise InputError("--success-credit: only with --curriculum and the "
+                             "success schedule")
+        if success_credit not in SUCCESS_CREDITS:
+            raise InputError(f"--success-credit '{success_credit}': use one of "
+                             f"{SUCCESS_CREDITS}")
     torch.set_num_threads(1)
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
@@ -105,10 +115,12 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  learning_rate=learning_rate)
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
+        asked["success_credit"] = success_credit or "factor"
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
+        run.setdefault("success_credit", "full")  # from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -154,7 +166,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                     self._ended += 1
                     self._successes += bool(info.get("success"))
                     if schedule is not None:
-                        schedule.Add(bool(info.get("success")))
+                        schedule.Add(bool(info.get("success")), self._credit)
             if self.num_timesteps % checkpoint_every < workers:
                 state = ({} if schedule is None
                          else dict(learning_rate_schedule=schedule.ToJson()))
@@ -174,10 +186,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             self._SetCurriculum()
 
         def _SetCurriculum(self):
+            self._credit = 1.0
             if not run["curriculum"]:
                 return
             stage = Curriculum(rate=run["curriculum_rate"],
                                iteration=self.num_timesteps // run["rollout_steps"])
+            if run["success_credit"] == "factor":
+                self._credit = stage.factor
             self.training_env.env_method("set_wrapper_attr", "curriculum", stage.factor)
             (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
 
@@ -191,7 +206,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"])
-        | ({"curriculum_rate": run["curriculum_rate"]} if run["curriculum"] else {}),
+        | ({k: run[k] for k in ("curriculum_rate", "success_credit")}
+           if run["curriculum"] else {}),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))
