@@ -487,6 +487,11 @@ CASES = [
      "--curriculum-rate: only with --curriculum"),
     (["insertion", "train", "--steps", "10", "--curriculum", "--curriculum-rate", "1.5"],
      "--curriculum-rate: curriculum rate must be in (0, 1]"),
+    (["insertion", "train", "--steps", "10", "--success-credit", "full"],
+     "--success-credit: only with --curriculum and the success schedule"),
+    (["insertion", "train", "--steps", "10", "--curriculum", "--lr-schedule",
+      "constant", "--success-credit", "factor"],
+     "--success-credit: only with --curriculum and the success schedule"),
 ]
 
 
