@@ -20,6 +20,8 @@ import numpy as np
 from drakeloop.optimisation.gap import fit as gapfit
 from drakeloop.optimisation.gap.selection import Significant
 
+STEP = 0.1  # the default move, relative (`GapSettings.determinacy_step`)
+
 
 def Undetermined(problem, structure, index, rows, folds, step) -> list[str]:
     """The nonlinear parameters (without a default) of `structure.effects[index]`

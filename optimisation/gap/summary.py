@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from drakeloop.optimisation.gap import determinacy
+
 
 def AtBounds(problem, effect, values) -> list[str]:
     """The effect's nonlinear parameters whose fitted value is at an end of its
@@ -56,7 +58,7 @@ def FormatSummary(report: dict) -> str:
     """The effects named with their values and units, and the relative error
     before → after on the fitted and the held-out data."""
     lines = [f"result: {report['result']}"]
-    step = report.get("settings", {}).get("determinacy_step", 0.1)
+    step = report.get("settings", {}).get("determinacy_step", determinacy.STEP)
     reasons = dict(range_end="at the end of its range", flat_profile=(
         f"moved {step:.0%} either way without a significant change in the held-out "
         "error"))

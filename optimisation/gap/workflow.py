@@ -26,6 +26,7 @@ from drakeloop.logs import (
     CheckSignals,
     Log,
 )
+from drakeloop.optimisation.gap import determinacy
 from drakeloop.optimisation.gap import fit as gapfit
 from drakeloop.optimisation.gap.determinacy import Undetermined
 from drakeloop.optimisation.gap.inverse import (
@@ -88,7 +89,7 @@ class GapSettings:
     fold_guard: float = 0.1
     library: tuple = ()
     replay_budget: int = 16
-    determinacy_step: float = 0.1
+    determinacy_step: float = determinacy.STEP
 
     def __post_init__(self):
         if self.mode not in MODES:
