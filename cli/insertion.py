@@ -36,6 +36,11 @@ def Register(verbs):
     train.add_argument("--curriculum-rate", type=PositiveFloat,
                        help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.95 "
                             "reaches k = 0.9 at i = 48); a resumed run keeps its own")
+    train.add_argument("--curriculum-exempt", type=lambda s: [p for p in s.split(",") if p],
+                       default=[], metavar="PATH[,PATH]",
+                       help="with --curriculum: randomise paths it leaves at their "
+                            "full range (e.g. hole.offset_x,hole.offset_y: the "
+                            "task's own uncertainty); a resumed run keeps its own")
     train.add_argument("--success-credit", choices=("factor", "full"),
                        help="with --curriculum and the success schedule: a "
                             "success counts the curriculum's factor k towards the "
@@ -91,6 +96,7 @@ def _Train(args) -> int:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
                       curriculum=args.curriculum,
                       curriculum_rate=args.curriculum_rate,
+                      curriculum_exempt=args.curriculum_exempt,
                       success_credit=args.success_credit, workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, backend=args.backend,

@@ -95,10 +95,11 @@ def ValidateScenario(scenario: Scenario) -> Scenario:
     return scenario
 
 
-def DrawSetup(scenario: Scenario, rng, factor: float = 1.0):
+def DrawSetup(scenario: Scenario, rng, factor: float = 1.0, exempt=()):
     """(the setup with every `randomise` entry drawn, {path: value drawn}); a
     curriculum `factor` in [0, 1] narrows each draw about the setup's own value
-    (nominal + factor·(draw − nominal)). Entries are drawn in sorted order, so a
+    (nominal + factor·(draw − nominal)), except the paths in `exempt` (drawn over
+    their full range: `CheckExempt`). Entries are drawn in sorted order, so a
     seed gives the same values whatever the file's order.
 
     Raises:
@@ -107,11 +108,12 @@ def DrawSetup(scenario: Scenario, rng, factor: float = 1.0):
     """
     if not 0.0 <= factor <= 1.0:
         raise ScenarioError(f"curriculum factor must be in [0, 1], got {factor}")
+    CheckExempt(scenario, exempt)
     setup, draws = scenario.setup, {}
     for path in sorted(scenario.randomise):
         nominal = Nominal(setup, path)
         sample = scenario.randomise[path].Sample(rng)
-        draws[path] = nominal + factor * (sample - nominal)
+        draws[path] = sample if path in exempt else nominal + factor * (sample - nominal)
     if not draws:
         return setup, draws
     try:
@@ -119,6 +121,17 @@ def DrawSetup(scenario: Scenario, rng, factor: float = 1.0):
     except ScenarioError as e:
         raise ScenarioError(f"randomise drew {draws}, which the setup refuses: {e}") \
             from None
+
+
+def CheckExempt(scenario: Scenario, exempt) -> None:
+    """Raises `ScenarioError` naming a path of `exempt` (those a curriculum does
+    not narrow: the task's own uncertainty, not the domain's) that is not one
+    of the scenario's `randomise` entries."""
+    for path in exempt:
+        if path not in scenario.randomise:
+            raise ScenarioError(
+                f"curriculum exempt '{path}': not a randomise entry of the scenario "
+                f"(it has {sorted(scenario.randomise)})")
 
 
 # Drake's loader sets the fields of the object it fills one by one, which a

@@ -63,14 +63,15 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, scenario="insertion", randomise=None, curriculum=1.0, *,
-                 setup=None, meshcat=None):
+                 curriculum_exempt=(), setup=None, meshcat=None):
         """`scenario`: a name or file; `setup`: instead of its setup (e.g. one
         episode's draw, to run again); `randomise`: instead of its randomisation
-        ({}: none); `meshcat`: the scene drawn there."""
+        ({}: none); `curriculum_exempt`: randomise paths the curriculum leaves at
+        their full range; `meshcat`: the scene drawn there."""
         loaded = LoadScenario(scenario)
         setup = loaded.setup if setup is None else setup
         self._InitRandomisation(setup, loaded.randomise if randomise is None
-                                else randomise, curriculum)
+                                else randomise, curriculum, curriculum_exempt)
         robot = ROBOTS[setup.robot]
         self._kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
         self._meshcat = meshcat

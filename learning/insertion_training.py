@@ -55,13 +55,26 @@ def PolicyKwargs() -> dict:
     return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-2.0)
 
 
-def _MakeEnv(randomise: bool):
+def _MakeEnv(randomise: bool, curriculum_exempt=()):
     from drakeloop.learning.insertion_env import InsertionEnv
-    return InsertionEnv(randomise=None if randomise else {})
+    return InsertionEnv(randomise=None if randomise else {},
+                        curriculum_exempt=curriculum_exempt if randomise else ())
+
+
+def _CheckExempt(paths) -> list:
+    """`paths` as a sorted list, each one of the insertion scenario's randomise
+    entries (else an InputError naming it)."""
+    from drakeloop.diagrams.scenario import CheckExempt, LoadScenario
+    from drakeloop.errors import ScenarioError
+    try:
+        CheckExempt(LoadScenario("insertion"), paths)
+    except ScenarioError as e:
+        raise InputError(f"--curriculum-exempt: {e}") from None
+    return sorted(set(paths))
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
-          success_credit=None, workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
+          curriculum_exempt=(), success_credit=None, workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
@@ -75,7 +88,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     steps // `rollout_steps`, set in every environment before each rollout and
     written to `curriculum.json` (a resumed run continues it), its rate
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
-    run keeps its own); `success_credit` under the curriculum and the success
+    run keeps its own), leaving the randomise paths `curriculum_exempt` at their
+    full range (the task's own uncertainty; a resumed run keeps its own);
+    `success_credit` under the curriculum and the success
     schedule: "factor" (default: a success counts the factor it ran at) or
     "full" (every success counts one; runs from before the choice). `rollout_steps`
     per worker per update (default 256; minibatches of a quarter of that).
@@ -101,6 +116,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             Curriculum(rate=curriculum_rate)
         except InputError as e:
             raise InputError(f"--curriculum-rate: {e}") from None
+    if curriculum_exempt and not curriculum:
+        raise InputError("--curriculum-exempt: only with --curriculum")
+    exempt = _CheckExempt(curriculum_exempt)
     if success_credit is not None:
         if not curriculum or learning_rate != "success":
             raise InputError("--success-credit: only with --curriculum and the "
@@ -116,11 +134,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["success_credit"] = success_credit or "factor"
+        asked["curriculum_exempt"] = exempt
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
         run.setdefault("success_credit", "full")  # from before the choice
+        run.setdefault("curriculum_exempt", [])  # from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -130,7 +150,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     else:
         vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
-                       env_kwargs=dict(randomise=run["randomise"]), **vectorised)
+                       env_kwargs=dict(randomise=run["randomise"],
+                                       curriculum_exempt=run.get("curriculum_exempt", [])),
+                       **vectorised)
     schedule = (SuccessRateSchedule(PPO_SETTINGS["learning_rate"])
                 if run["learning_rate"] == "success" else None)
     settings = PPO_SETTINGS | dict(n_steps=run["rollout_steps"],
@@ -206,7 +228,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"])
-        | ({k: run[k] for k in ("curriculum_rate", "success_credit")}
+        | ({k: run[k] for k in ("curriculum_rate", "success_credit", "curriculum_exempt")}
            if run["curriculum"] else {}),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")

@@ -1,6 +1,6 @@
 """Domain randomisation in the scenario schema: each distribution draws what it
 states, a seed repeats the draws, the curriculum factor narrows them about the
-nominal value, and every bad entry is named."""
+nominal value (except the paths exempt from it), and every bad entry is named."""
 
 import numpy as np
 import pytest
@@ -65,6 +65,20 @@ def test_the_curriculum_factor_narrows_each_draw_about_the_nominal(tmp_path):
         "adhesion": 135.0}
     with pytest.raises(ScenarioError, match=r"factor must be in \[0, 1\]"):
         DrawSetup(scenario, np.random.default_rng(3), factor=1.5)
+
+
+def test_an_exempt_path_keeps_its_full_range_under_the_curriculum(tmp_path):
+    scenario = _Scenario(tmp_path, "  friction: !Uniform {low: 0.4, high: 1.2}\n"
+                                   "  adhesion: !Uniform {low: 115.0, high: 175.0}\n")
+    full = DrawSetup(scenario, np.random.default_rng(4))[1]
+    none = DrawSetup(scenario, np.random.default_rng(4), factor=0.0,
+                     exempt=("adhesion",))[1]
+    # the exempt entry draws the same value as at k = 1, the other its nominal
+    assert none == {"adhesion": full["adhesion"], "friction": 0.8}
+    assert full["adhesion"] != 135.0
+    with pytest.raises(ScenarioError, match="curriculum exempt 'grip': not a "
+                                            "randomise entry"):
+        DrawSetup(scenario, np.random.default_rng(4), factor=0.5, exempt=("grip",))
 
 
 @pytest.mark.parametrize("entry, message", [

@@ -43,6 +43,16 @@ def test_the_same_seed_gives_the_same_randomised_rollout():
     np.testing.assert_array_equal(a, b)
 
 
+def test_the_curriculum_leaves_an_exempt_path_at_its_full_range():
+    full = InsertionEnv().reset(seed=6)[1]["randomised"]
+    narrow = InsertionEnv(curriculum=0.0, curriculum_exempt=("hole.offset_x",)).reset(
+        seed=6)[1]["randomised"]
+    nominal = InsertionEnv(randomise={}).setup
+    assert narrow["hole.offset_x"] == full["hole.offset_x"] != 0.0
+    assert narrow["hole.offset_y"] == nominal.hole.offset_y != full["hole.offset_y"]
+    assert narrow["fixture.friction"] == nominal.fixture.friction
+
+
 def test_the_action_moves_the_reference_by_its_speed_and_stops_at_the_limit(env):
     obs, _ = env.reset(seed=0)
     reference = obs[3:6] / 100  # m about the believed top

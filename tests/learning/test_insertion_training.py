@@ -22,11 +22,12 @@ from drakeloop.systems.controllers.insertion_observation import (
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A run of 48 steps with the curriculum at rate 0.5, what it wrote, and its
-    resume to 96 (refused first with other settings) that keeps the rate."""
+    """A run of 48 steps with the curriculum at rate 0.5 (the hole's y exempt
+    from it), what it wrote, and its resume to 96 (refused first with other
+    settings) that keeps the rate and the exemption."""
     out = tmp_path_factory.mktemp("insertion") / "run"
     Train(out, 48, randomise=True, curriculum=True, curriculum_rate=0.5,
-          rollout_steps=48, checkpoint_every=48)
+          curriculum_exempt=["hole.offset_y"], rollout_steps=48, checkpoint_every=48)
     first = dict(
         steps=list(pd.read_csv(out / "training.csv").steps),
         checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
@@ -50,6 +51,8 @@ def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
     assert model.num_timesteps == 96
     assert list(pd.read_csv(out / "training.csv").steps) == [48, 96]
     assert json.loads((out / "policy.json").read_text())["steps"] == 96
+    assert json.loads((out / "policy.json").read_text())["curriculum_exempt"] == [
+        "hole.offset_y"]
     # the ONNX actor is the loaded policy's, before its clip
     import onnxruntime
     act = LoadPolicy(out)
