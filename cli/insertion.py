@@ -36,16 +36,11 @@ def Register(verbs):
     train.add_argument("--curriculum-rate", type=PositiveFloat,
                        help="r in (0, 1] (default 0.997, the ANYmal slides'; 0.95 "
                             "reaches k = 0.9 at i = 48); a resumed run keeps its own")
-    train.add_argument("--curriculum-exempt", type=lambda s: [p for p in s.split(",") if p],
-                       default=[], metavar="PATH[,PATH]",
+    train.add_argument("--curriculum-exempt", type=_Paths, default=[],
+                       metavar="PATH[,PATH]",
                        help="with --curriculum: randomise paths it leaves at their "
                             "full range (e.g. hole.offset_x,hole.offset_y: the "
                             "task's own uncertainty); a resumed run keeps its own")
-    train.add_argument("--success-credit", choices=("factor", "full"),
-                       help="with --curriculum and the success schedule: a "
-                            "success counts the curriculum's factor k towards the "
-                            "success ratio (default 'factor'), or one ('full'); "
-                            "a resumed run keeps its own")
     train.add_argument("--lr-schedule", choices=("success", "constant"),
                        default="success",
                        help="PPO's learning rate: from 3e-4 falling as the last "
@@ -89,6 +84,11 @@ def Register(verbs):
     evaluate.set_defaults(run=_Evaluate)
 
 
+def _Paths(text: str) -> list[str]:
+    """A comma-separated list of scenario paths."""
+    return [p for p in text.split(",") if p]
+
+
 def _Train(args) -> int:
     from drakeloop.learning.insertion_training import Train
     CheckOutput(args.out, force=True)  # resumed, not refused: only writable
@@ -97,7 +97,7 @@ def _Train(args) -> int:
                       curriculum=args.curriculum,
                       curriculum_rate=args.curriculum_rate,
                       curriculum_exempt=args.curriculum_exempt,
-                      success_credit=args.success_credit, workers=args.workers,
+                      workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, backend=args.backend,
                       address=args.address,

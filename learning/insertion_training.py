@@ -25,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drakeloop.errors import InputError
+from drakeloop.diagrams.scenario import CheckExempt, LoadScenario
+from drakeloop.errors import InputError, ScenarioError
 from drakeloop.learning.crawler.checkpoints import EarlierRun, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.weights import (
@@ -47,7 +48,6 @@ PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
                     max_grad_norm=0.5)
 ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
 LEARNING_RATE_SCHEDULES = ("constant", "success")
-SUCCESS_CREDITS = ("factor", "full")  # under the curriculum: see SuccessRateSchedule
 
 
 def PolicyKwargs() -> dict:
@@ -64,8 +64,6 @@ def _MakeEnv(randomise: bool, curriculum_exempt=()):
 def _CheckExempt(paths) -> list:
     """`paths` as a sorted list, each one of the insertion scenario's randomise
     entries (else an InputError naming it)."""
-    from drakeloop.diagrams.scenario import CheckExempt, LoadScenario
-    from drakeloop.errors import ScenarioError
     try:
         CheckExempt(LoadScenario("insertion"), paths)
     except ScenarioError as e:
@@ -74,8 +72,8 @@ def _CheckExempt(paths) -> list:
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
-          curriculum_exempt=(), success_credit=None, workers=1, seed=0, checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
-          learning_rate="success", backend="local", address=None, progress=None):
+          curriculum_exempt=(), workers=1, seed=0, checkpoint_every=2048,
+          rollout_steps=PPO_SETTINGS["n_steps"], learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -89,11 +87,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     written to `curriculum.json` (a resumed run continues it), its rate
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
     run keeps its own), leaving the randomise paths `curriculum_exempt` at their
-    full range (the task's own uncertainty; a resumed run keeps its own);
-    `success_credit` under the curriculum and the success
-    schedule: "factor" (default: a success counts the factor it ran at) or
-    "full" (every success counts one; runs from before the choice). `rollout_steps`
-    per worker per update (default 256; minibatches of a quarter of that).
+    full range (the task's own uncertainty; a resumed run keeps its own).
+    `rollout_steps` per worker per update (default 256; minibatches of a quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
     `backend`: the `workers` environments in local processes (one runs here) or
@@ -119,13 +114,6 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     if curriculum_exempt and not curriculum:
         raise InputError("--curriculum-exempt: only with --curriculum")
     exempt = _CheckExempt(curriculum_exempt)
-    if success_credit is not None:
-        if not curriculum or learning_rate != "success":
-            raise InputError("--success-credit: only with --curriculum and the "
-                             "success schedule")
-        if success_credit not in SUCCESS_CREDITS:
-            raise InputError(f"--success-credit '{success_credit}': use one of "
-                             f"{SUCCESS_CREDITS}")
     torch.set_num_threads(1)
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
@@ -133,13 +121,11 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  learning_rate=learning_rate)
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
-        asked["success_credit"] = success_credit or "factor"
         asked["curriculum_exempt"] = exempt
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
-        run.setdefault("success_credit", "full")  # from before the choice
         run.setdefault("curriculum_exempt", [])  # from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
@@ -188,7 +174,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                     self._ended += 1
                     self._successes += bool(info.get("success"))
                     if schedule is not None:
-                        schedule.Add(bool(info.get("success")), self._credit)
+                        schedule.Add(bool(info.get("success")))
             if self.num_timesteps % checkpoint_every < workers:
                 state = ({} if schedule is None
                          else dict(learning_rate_schedule=schedule.ToJson()))
@@ -208,13 +194,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             self._SetCurriculum()
 
         def _SetCurriculum(self):
-            self._credit = 1.0
             if not run["curriculum"]:
                 return
             stage = Curriculum(rate=run["curriculum_rate"],
                                iteration=self.num_timesteps // run["rollout_steps"])
-            if run["success_credit"] == "factor":
-                self._credit = stage.factor
             self.training_env.env_method("set_wrapper_attr", "curriculum", stage.factor)
             (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
 
@@ -228,7 +211,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"])
-        | ({k: run[k] for k in ("curriculum_rate", "success_credit", "curriculum_exempt")}
+        | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt")}
            if run["curriculum"] else {}),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")

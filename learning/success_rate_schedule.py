@@ -8,14 +8,6 @@ and the learning rate is start · (floor + (1 − floor)·(1 − R)). The thesis
 its curve (figure 4.5) without a formula; this linear one, and its floor, are
 ours. The outcomes are the schedule's state: `ToJson` and `FromJson` carry them
 through a checkpoint, so a resumed run goes on with the same learning rate.
-
-Under a curriculum (`learning.curriculum`), an episode's outcome can be a credit
-in [0, 1] instead: its success times the factor k it ran at, so R counts a
-success on a third of the ranges as a third of one. Without that, every episode
-on the curriculum's first, easy ranges succeeds, R reaches 1 and the rate falls
-to its floor before the ranges are wide enough to show what the policy has not
-learnt (measured: README, the insertion's curriculum row). The credit is ours;
-neither the thesis nor the slides combine the two.
 """
 
 from dataclasses import dataclass, field
@@ -28,8 +20,7 @@ class SuccessRateSchedule:
     start: float = 3e-4  # the learning rate at R = 0
     window: int = 100  # episodes (eq. 4.5's N)
     floor: float = 0.05  # of `start`, at R = 1
-    outcomes: list = field(default_factory=list)  # the last `window`, oldest first:
-    # true, false or a success's credit in [0, 1]
+    outcomes: list = field(default_factory=list)  # the last `window`, oldest first
 
     def __post_init__(self):
         if not self.start > 0.0:
@@ -40,19 +31,13 @@ class SuccessRateSchedule:
                              f"{self.window!r}")
         if not 0.0 <= self.floor <= 1.0:
             raise InputError(f"learning rate floor must be in [0, 1], got {self.floor}")
-        if not all(isinstance(x, bool) or (isinstance(x, (int, float))
-                                           and 0.0 <= x <= 1.0) for x in self.outcomes):
-            raise InputError("success outcomes must be true, false or a credit in "
-                             "[0, 1]")
+        if not all(isinstance(x, bool) for x in self.outcomes):
+            raise InputError("success outcomes must be true or false")
         self.outcomes = list(self.outcomes)[-self.window:]
 
-    def Add(self, success: bool, credit: float = 1.0):
-        """One ended episode's outcome; a success counts `credit` in [0, 1] of
-        one (the curriculum's factor it ran at; 1: a plain success)."""
-        if not 0.0 <= credit <= 1.0:
-            raise InputError(f"success credit must be in [0, 1], got {credit}")
-        outcome = bool(success) if credit == 1.0 else float(bool(success) * credit)
-        self.outcomes = [*self.outcomes, outcome][-self.window:]
+    def Add(self, success: bool):
+        """One ended episode's outcome."""
+        self.outcomes = [*self.outcomes, bool(success)][-self.window:]
 
     @property
     def ratio(self) -> float:

@@ -492,11 +492,6 @@ CASES = [
     (["insertion", "train", "--steps", "10", "--curriculum", "--curriculum-exempt",
       "hole.offset_q"],
      "--curriculum-exempt: curriculum exempt 'hole.offset_q': not a randomise entry"),
-    (["insertion", "train", "--steps", "10", "--success-credit", "full"],
-     "--success-credit: only with --curriculum and the success schedule"),
-    (["insertion", "train", "--steps", "10", "--curriculum", "--lr-schedule",
-      "constant", "--success-credit", "factor"],
-     "--success-credit: only with --curriculum and the success schedule"),
 ]
 
 

@@ -88,30 +88,6 @@ def test_the_success_ratio_sets_the_learning_rate_and_survives_a_resume(tmp_path
     assert json.loads((out / "policy.json").read_text())["learning_rate"] == "success"
 
 
-def test_under_the_curriculum_a_success_counts_its_factor(tmp_path):
-    out = tmp_path / "run"
-    Train(out, 96, randomise=False, curriculum=True, curriculum_rate=0.5,
-          rollout_steps=48, checkpoint_every=96)
-    table = pd.read_csv(out / "training.csv")
-    # the one episode, a success, ended in the second rollout (iteration 1, at
-    # k = 0.3^0.5): R = k / 100, and the next update's lr = 3e-4 · (0.05 + 0.95 · (1 − R))
-    assert list(table.successes) == [0, 1]
-    assert table.learning_rate.iloc[-1] == pytest.approx(
-        3e-4 * (0.05 + 0.95 * (1 - 0.3 ** 0.5 / 100)), rel=2e-4)
-    schedule = ReadWeights(out / "checkpoints" / "ppo_96_steps.pt")[
-        "learning_rate_schedule"]
-    assert schedule["outcomes"] == [pytest.approx(0.3 ** 0.5)]
-    assert json.loads((out / "run.json").read_text())["success_credit"] == "factor"
-    Train(out, 144, randomise=False, curriculum=True, success_credit="full",
-          rollout_steps=48, checkpoint_every=96)  # resumed: keeps its own
-    assert json.loads((out / "policy.json").read_text())["success_credit"] == "factor"
-    table = pd.read_csv(out / "training.csv")
-    k = 0.3 ** 0.5 ** np.arange(3)  # each rollout's factor
-    np.testing.assert_allclose(
-        table.learning_rate,
-        3e-4 * (0.05 + 0.95 * (1 - (table.successes * k).cumsum() / 100)), rtol=2e-4)
-
-
 def test_the_policy_system_steps_the_correction_as_the_trained_policy(run):
     out = run[0]
     act = LoadPolicy(out)

@@ -32,22 +32,7 @@ def test_its_state_goes_through_json_and_bad_state_is_named():
     with pytest.raises(InputError, match="checkpoint x: expected the keys"):
         SuccessRateSchedule.FromJson({"start": 1e-3}, "checkpoint x")
     with pytest.raises(InputError, match="checkpoint x: success outcomes"):
-        SuccessRateSchedule.FromJson(dict(schedule.ToJson(), outcomes=[1.5, 0]),
+        SuccessRateSchedule.FromJson(dict(schedule.ToJson(), outcomes=[1, 0]),
                                      "checkpoint x")
     with pytest.raises(InputError, match="floor must be in"):
         SuccessRateSchedule(floor=1.5)
-
-
-def test_a_success_under_the_curriculum_counts_its_factor():
-    schedule = SuccessRateSchedule(start=1e-3, window=4, floor=0.0)
-    schedule.Add(True, credit=0.3)  # on 0.3 of the ranges
-    schedule.Add(True, credit=0.5)
-    schedule.Add(False, credit=0.5)  # a failure counts 0 at any factor
-    schedule.Add(True)
-    # R = (0.3 + 0.5 + 0 + 1) / 4 = 0.45, lr = 1e-3 · (1 − 0.45)
-    assert schedule.ratio == pytest.approx(0.45)
-    assert schedule(1.0) == pytest.approx(5.5e-4)
-    again = SuccessRateSchedule.FromJson(schedule.ToJson())
-    assert again.outcomes == [0.3, 0.5, 0.0, True] and again(1.0) == schedule(1.0)
-    with pytest.raises(InputError, match="credit must be in"):
-        schedule.Add(True, credit=1.2)
