@@ -11,7 +11,9 @@ Beside them, `JointLeastSquares` (joint_least_squares.py): every link's
 `gravity_error` with each joint's viscous and Coulomb friction and offset, all
 fitted at once by least squares on measurements 1–2 (and, in-sample, on 1–3):
 what these effect families can do together, against which the greedy selection
-is judged.
+is judged. And FloBaRoID's model split in two (`FlobaroidSplit`): its gravity
+with the nominal URDF's dynamics, and the nominal gravity with its dynamics,
+each with its friction: which share of its joint errors each half owns.
 
     .venv/bin/python benchmarks/gap_lwr4.py [--max-effects 14]
 """
@@ -55,6 +57,20 @@ def FlobaroidModel(urdf: Path, folder: Path) -> InverseDynamicsModel:
     return InverseDynamicsModel(copy)
 
 
+def FlobaroidSplit(problem, rows, model, friction) -> dict:
+    """(R, n) efforts on `rows`: FloBaRoID's gravity (its model at rest) plus the
+    nominal URDF's dynamic share (its model less its gravity), and the nominal
+    gravity plus FloBaRoID's dynamic share; each plus `friction` (R, n)."""
+    motion = problem.Subset(rows)
+    rest = type(motion)(motion.q, np.zeros_like(motion.v), np.zeros_like(motion.a))
+    their_gravity, theirs = model.Effort(rest), model.Effort(motion)
+    our_gravity, ours = problem.model.Effort(rest), problem.model.Effort(motion)
+    return {"its gravity, the nominal dynamics":
+            their_gravity + ours - our_gravity + friction,
+            "the nominal gravity, its dynamics":
+            our_gravity + theirs - their_gravity + friction}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-effects", type=int, default=14)
@@ -70,9 +86,14 @@ def main():
     sign = np.stack([problem.Sign(v[:, j], j) for j in range(v.shape[1])], axis=1)
     with tempfile.TemporaryDirectory() as folder:
         model = FlobaroidModel(identified, Path(folder))
-    flobaroid = (model.Effort(problem.Subset(rows))
-                 + problem.Smooth(friction * sign)[rows] + damping * v[rows])
+    tags = problem.Smooth(friction * sign)[rows] + damping * v[rows]
+    flobaroid = model.Effort(problem.Subset(rows)) + tags
     measured = problem.effort[rows]
+    print("FloBaRoID's model split, held-out error % per joint on measurements_3:")
+    for name, effort in FlobaroidSplit(problem, rows, model, tags).items():
+        errors = np.linalg.norm(measured - effort, axis=0) / np.linalg.norm(measured,
+                                                                           axis=0)
+        print(f"  {name}: " + ", ".join(f"{100 * e:.1f}" for e in errors))
     fitted = [BuildInverseProblem(scenario, log, settings, split=False)[:2]
               for log in logs[:2]]
     at_once = JointRepaired(problem, rows, JointLeastSquares(fitted))
