@@ -73,7 +73,8 @@ def _CheckExempt(paths) -> list:
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
           curriculum_exempt=(), workers=1, seed=0, checkpoint_every=2048,
-          rollout_steps=PPO_SETTINGS["n_steps"], learning_rate="success", backend="local", address=None, progress=None):
+          rollout_steps=PPO_SETTINGS["n_steps"], learning_rate="success",
+          backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -88,7 +89,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
     run keeps its own), leaving the randomise paths `curriculum_exempt` at their
     full range (the task's own uncertainty; a resumed run keeps its own).
-    `rollout_steps` per worker per update (default 256; minibatches of a quarter of that).
+    `rollout_steps` per worker per update (default 256; minibatches of a
+    quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
     `backend`: the `workers` environments in local processes (one runs here) or
