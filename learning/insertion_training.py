@@ -58,7 +58,7 @@ def PolicyKwargs() -> dict:
 def _MakeEnv(randomise: bool, curriculum_exempt=()):
     from drakeloop.learning.insertion_env import InsertionEnv
     return InsertionEnv(randomise=None if randomise else {},
-                        curriculum_exempt=curriculum_exempt if randomise else ())
+                        curriculum_exempt=curriculum_exempt)
 
 
 def _CheckExempt(paths) -> list:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
+from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.insertion_env import REWARD, InsertionEnv, RegisterEnvironment
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
@@ -47,7 +48,7 @@ def test_the_curriculum_leaves_an_exempt_path_at_its_full_range():
     full = InsertionEnv().reset(seed=6)[1]["randomised"]
     narrow = InsertionEnv(curriculum=0.0, curriculum_exempt=("hole.offset_x",)).reset(
         seed=6)[1]["randomised"]
-    nominal = InsertionEnv(randomise={}).setup
+    nominal = LoadScenario("insertion").setup
     assert narrow["hole.offset_x"] == full["hole.offset_x"] != 0.0
     assert narrow["hole.offset_y"] == nominal.hole.offset_y != full["hole.offset_y"]
     assert narrow["fixture.friction"] == nominal.fixture.friction
