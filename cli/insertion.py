@@ -41,6 +41,10 @@ def Register(verbs):
                        help="with --curriculum: randomise paths it leaves at their "
                             "full range (e.g. hole.offset_x,hole.offset_y: the "
                             "task's own uncertainty); a resumed run keeps its own")
+    train.add_argument("--variable-impedance", action="store_true",
+                       help="the policy also sets the translational stiffness "
+                            "(×1/2 to ×2 per axis, the damping ratio kept); a "
+                            "resumed run must ask for what it had")
     train.add_argument("--lr-schedule", choices=("success", "constant"),
                        default="success",
                        help="PPO's learning rate: from 3e-4 falling as the last "
@@ -97,6 +101,7 @@ def _Train(args) -> int:
                       curriculum=args.curriculum,
                       curriculum_rate=args.curriculum_rate,
                       curriculum_exempt=args.curriculum_exempt,
+                      variable_impedance=args.variable_impedance,
                       workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, backend=args.backend,
@@ -127,7 +132,7 @@ def _Evaluate(args) -> int:
     CheckOutput(args.out, force=args.force)
     # a folder that is no policy is refused here; a serial executor's initializer
     # then finds it loaded
-    act = ConfigureWorker(args.policy)
+    loaded = ConfigureWorker(args.policy)
     setups = []  # every draw checked before the first episode runs
     for episode in range(args.episodes):
         setup, drawn = (scenario.setup, {}) if args.no_randomise else DrawSetup(
@@ -167,11 +172,12 @@ def _Evaluate(args) -> int:
         time_median=float(succeeded.time.median()) if len(succeeded) else None,
         peak_force_median=float(table.peak_force.median()),
         peak_force_max=float(table.peak_force.max()),
-        step_peak_force_median=float(table.step_peak_force.median()))
+        step_peak_force_median=float(table.step_peak_force.median()),
+        variable_impedance=loaded.variable_impedance)
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     _Plot(paths, args.out / "episodes.png")
     if not args.no_recordings:
-        _Record(paths, act, args.out)
+        _Record(paths, loaded, args.out)
     MarkRun(args.out, "complete", episodes=len(table))
     time = (f", insertion time median {summary['time_median']:.2f} s"
             if summary["time_median"] is not None else "")
@@ -184,7 +190,7 @@ def _Evaluate(args) -> int:
     return 0
 
 
-def _Record(paths, act, out):
+def _Record(paths, policy, out):
     """success.html and failure.html: the first episode of each, run again with
     Meshcat (self-contained recordings; a browser opens them)."""
     from pydrake.geometry import Meshcat, MeshcatParams
@@ -196,7 +202,7 @@ def _Record(paths, act, out):
         if setup is None:
             continue
         meshcat = Meshcat(MeshcatParams(host="localhost"))
-        RunEpisode(setup, act, meshcat)
+        RunEpisode(setup, policy, meshcat)
         (out / f"{name}.html").write_text(meshcat.StaticHtml())
 
 

@@ -314,14 +314,20 @@ def MakeImpedanceLoop(scenario: ContactStation, *, meshcat=None,
 
 
 def BuildImpedanceLoop(scenario, *, meshcat=None, trajectory=None, motion=None,
-                       world=None, contact_model="point") -> Diagram:
+                       world=None, contact_model="point",
+                       variable_stiffness=False) -> Diagram:
     """`MakeImpedanceLoop` of a validated scenario, its world and contact model as
     `AddArmStation` takes them (a task's kind validates its own scenario and
     brings its world, e.g. `insertion_loop`). A `motion` with an input port
     `estimated_state` gets the arm's [q; v], one with `wrench` the sensor's;
-    its other input ports are the loop's, under their names."""
+    its other input ports are the loop's, under their names. With
+    `variable_stiffness` (the fused controller only) the controller's input
+    `stiffness_scale` (6,) is the loop's too (`CartesianImpedanceController`)."""
     if trajectory is not None and motion is not None:
         raise InputError("give the impedance loop a trajectory or a motion, not both")
+    if variable_stiffness and not scenario.fused_controller:
+        raise InputError("variable stiffness needs the fused controller: set "
+                         "fused_controller: true in the scenario")
     builder = DiagramBuilder()
     station = AddArmStation(builder, scenario, world=world,
                             contact_model=contact_model)
@@ -351,7 +357,8 @@ def BuildImpedanceLoop(scenario, *, meshcat=None, trajectory=None, motion=None,
         p_SC_S=station.p_SC_S, inertia_C_S=np.zeros(3))
     if scenario.fused_controller:
         exported = _AddFusedController(
-            builder, scenario, kinematics, plant, arm, sensor, motion, args)
+            builder, scenario, kinematics, plant, arm, sensor, motion, args,
+            variable_stiffness)
     else:
         exported = _AddWiredController(
             builder, scenario, kinematics, plant, arm, sensor, motion, args)
@@ -393,9 +400,13 @@ def _ControllerKwargs(scenario):
 
 
 def _AddFusedController(builder, scenario, kinematics, plant, arm, sensor,
-                        motion, payload_args):
+                        motion, payload_args, variable_stiffness=False):
     controller = builder.AddNamedSystem("controller", CartesianImpedanceController(
-        kinematics, **_ControllerKwargs(scenario), **payload_args))
+        kinematics, **_ControllerKwargs(scenario), **payload_args,
+        variable_stiffness=variable_stiffness))
+    if variable_stiffness:
+        builder.ExportInput(controller.GetInputPort("stiffness_scale"),
+                            "stiffness_scale")
     builder.Connect(plant.get_state_output_port(arm),
                     controller.GetInputPort("estimated_state"))
     builder.Connect(sensor.GetOutputPort("wrench"),

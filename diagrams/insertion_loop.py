@@ -17,15 +17,18 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
+from pydrake import symbolic
 from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 from pydrake.systems.primitives import (
     Adder,
     ConstantVectorSource,
+    Demultiplexer,
     Gain,
     LogVectorOutput,
     MatrixGain,
+    SymbolicVectorSystem,
 )
 
 from drakeloop.assets import FindAsset
@@ -43,14 +46,17 @@ from drakeloop.diagrams.insertion_station import (
 )
 from drakeloop.diagrams.meshcat_view import FramePoints
 from drakeloop.effects.base import ContextSetter
+from drakeloop.errors import InputError
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
     CORRECTION_INCREMENT,
     CORRECTION_LIMIT,
+    STIFFNESS_INCREMENT,
     InsertionObservation,
+    StiffnessScale,
 )
-from drakeloop.systems.controllers.onnx_policy import OnnxPolicy
+from drakeloop.systems.controllers.onnx_policy import OnnxPolicy, OnnxSizes
 from drakeloop.systems.controllers.spiral_search_insertion import (
     SpiralSearchInsertion,
 )
@@ -98,20 +104,24 @@ def ResidualInsertion(scenario: InsertionStation) -> Diagram:
 
 
 def MakeInsertionLoop(scenario: InsertionStation, *, meshcat=None,
-                      motion=None, residual=False, policy=None) -> Diagram:
+                      motion=None, residual=False, policy=None,
+                      variable_impedance=False) -> Diagram:
     """The impedance loop of `MakeImpedanceLoop` (its subsystems and exported
     outputs) in the insertion world, validated here. Its reference: `motion` (a
     system with `desired_pose` and `desired_velocity` outputs starting at the
     tool's start pose), or the nominal insertion, with the input port
     `pose_correction` (`ResidualInsertion`) if `residual`, or corrected by the
-    trained policy in the folder `policy` (its `policy.onnx`; `PolicyLoop`)."""
+    trained policy in the folder `policy` (its `policy.onnx`; `PolicyLoop`).
+    `variable_impedance`: the controller's input `stiffness_scale` (6,) is the
+    loop's too (a residual policy's stiffness action)."""
     ValidateInsertionStation(scenario)
     if policy is not None:
         return PolicyLoop(scenario, policy, meshcat=meshcat)
     if motion is None:
         motion = ResidualInsertion(scenario) if residual else NominalInsertion(scenario)
     loop = BuildImpedanceLoop(scenario, meshcat=meshcat, motion=motion,
-                              world=_World(scenario), contact_model=CONTACT_MODEL)
+                              world=_World(scenario), contact_model=CONTACT_MODEL,
+                              variable_stiffness=variable_impedance)
     loop.effect_values.append(_PegInertia(loop, scenario))
     return loop
 
@@ -141,38 +151,58 @@ def PolicyLoop(scenario: InsertionStation, policy, *, meshcat=None) -> Diagram:
     """The residual loop with its `pose_correction` from a trained policy
     (`drakeloop insertion train`'s `policy.onnx` in the folder `policy`) run
     by onnxruntime every `CONTROL_PERIOD`, as `learning.insertion_env` runs it
-    step by step: `InsertionObservation` → `OnnxPolicy` (the correction in
-    units of its limit, the running sum of the actions, within ±1) →
-    ×`CORRECTION_LIMIT` → `pose_correction`. The loop's outputs, and
-    `pose_correction` (m). One difference: the controller takes each new
-    correction one controller period after the policy computes it (Drake's
-    discrete updates at one instant all read the state before it), where the
-    environment applies it at once.
+    step by step: `InsertionObservation` → `OnnxPolicy` (its state r, the
+    running sum of the actions within ±1) → the correction ×`CORRECTION_LIMIT`
+    → `pose_correction`. A variable-impedance policy (6 outputs) also moves the
+    stiffness: r's last three are the exponent e → `StiffnessScale` (a
+    `SymbolicVectorSystem`) → `stiffness_scale`. The loop's outputs, and
+    `pose_correction` (m) (and `stiffness_scale`). One difference: the
+    controller takes each new correction one controller period after the
+    policy computes it (Drake's discrete updates at one instant all read the
+    state before it), where the environment applies it at once.
 
     Raises:
         FileNotFoundError: the folder has no `policy.onnx`.
+        InputError: the network has neither 3 nor 6 outputs.
     """
     builder = DiagramBuilder()
-    loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
-        scenario, meshcat=meshcat, residual=True))
     robot = ROBOTS[scenario.robot]
+    file = Path(policy) / "policy.onnx"
+    n_action = OnnxSizes(file)[1]
+    if n_action not in (3, 6):
+        raise InputError(f"{file}: an insertion policy has 3 outputs (the "
+                         f"correction) or 6 (and the stiffness), not {n_action}")
+    variable = n_action == 6
+    network = OnnxPolicy(file, CONTROL_PERIOD, increment=np.repeat(
+        [CORRECTION_INCREMENT, STIFFNESS_INCREMENT], 3)[:n_action])
+    loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
+        scenario, meshcat=meshcat, residual=True, variable_impedance=variable))
     observation = builder.AddNamedSystem("observation", InsertionObservation(
         ArmKinematics(FindAsset(robot.urdf), robot.tool_frame), BelievedTop(scenario)))
     for name in ("state", "interaction_wrench", "desired_pose"):
         builder.Connect(loop.GetOutputPort(name), observation.GetInputPort(name))
-    network = builder.AddNamedSystem("policy", OnnxPolicy(
-        Path(policy) / "policy.onnx", CONTROL_PERIOD, increment=CORRECTION_INCREMENT))
-    bounds = builder.AddNamedSystem("correction_bounds", ConstantVectorSource(
-        np.repeat([-1.0, 1.0], 3)))
+    builder.AddNamedSystem("policy", network)
+    bounds = builder.AddNamedSystem("action_bounds", ConstantVectorSource(
+        np.repeat([-1.0, 1.0], n_action)))
     builder.Connect(observation.get_output_port(), network.GetInputPort("observation"))
     builder.Connect(bounds.get_output_port(), network.GetInputPort("bounds"))
+    split = builder.AddNamedSystem("action_split", Demultiplexer([3, n_action - 3])
+                                   if variable else Demultiplexer([3]))
+    builder.Connect(network.GetOutputPort("action"), split.get_input_port())
     correction = builder.AddNamedSystem("correction", Gain(CORRECTION_LIMIT, 3))
-    builder.Connect(network.GetOutputPort("action"), correction.get_input_port())
+    builder.Connect(split.get_output_port(0), correction.get_input_port())
     builder.Connect(correction.get_output_port(), loop.GetInputPort("pose_correction"))
     for i in range(loop.num_output_ports()):
         port = loop.get_output_port(i)
         builder.ExportOutput(port, port.get_name())
     builder.ExportOutput(correction.get_output_port(), "pose_correction")
+    if variable:
+        exponent = symbolic.MakeVectorVariable(3, "e")
+        stiffness = builder.AddNamedSystem("stiffness_scale", SymbolicVectorSystem(
+            input=exponent, output=StiffnessScale(exponent, exp=symbolic.exp)))
+        builder.Connect(split.get_output_port(1), stiffness.get_input_port())
+        builder.Connect(stiffness.get_output_port(), loop.GetInputPort("stiffness_scale"))
+        builder.ExportOutput(stiffness.get_output_port(), "stiffness_scale")
     diagram = builder.Build()
     diagram.set_name("insertion_policy_loop")
     diagram.effect_values = loop.effect_values
@@ -232,7 +262,8 @@ class InsertionRun(NamedTuple):
     step (`PeakForce`);
     `depth` m, the tip's deepest below the top; `log` the tip position (m)
     and the interaction force's norm (N) every `log_period` s (and a
-    policy's correction of the reference, m)."""
+    policy's correction of the reference, m, and with variable impedance the
+    factor on the x, y, z stiffness)."""
 
     success: bool
     time: float | None
@@ -254,8 +285,8 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     builder = DiagramBuilder()
     loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
         scenario, meshcat=meshcat, motion=motion, policy=policy))
-    logged = ("state", "interaction_wrench") + (
-        ("pose_correction",) if policy is not None else ())
+    logged = [name for name in ("state", "interaction_wrench", "pose_correction",
+                                "stiffness_scale") if loop.HasOutputPort(name)]
     sinks = {name: LogVectorOutput(loop.GetOutputPort(name), builder, log_period)
              for name in logged}
     diagram = builder.Build()
@@ -304,10 +335,11 @@ def RunInsertion(scenario: InsertionStation, *, meshcat=None, motion=None,
     t = state.sample_times()
     log = pd.DataFrame(dict(t=t, tip_x=tips[:, 0], tip_y=tips[:, 1],
                             tip_z=tips[:, 2], force=forces))
-    if policy is not None:
-        correction = sinks["pose_correction"].FindLog(context).data()
-        for axis, row in zip("xyz", correction):
-            log[f"correction_{axis}"] = row
+    for name, column in (("pose_correction", "correction"),
+                         ("stiffness_scale", "stiffness_scale")):
+        if name in sinks:
+            for axis, row in zip("xyz", sinks[name].FindLog(context).data()):
+                log[f"{column}_{axis}"] = row
     depth = float(top - tips[:, 2].min())
     if success:
         (time, depth_at_success), = success

@@ -9,7 +9,10 @@ correction held within ±`CORRECTION_LIMIT` per axis. Observation (12,), each in
 [−1, 1] (float32, clipped): the tip's and the reference's position about
 the believed hole's top (cm), the interaction force (per 20 N), the correction
 (per its limit); `systems.controllers.insertion_observation`, which the policy
-in a diagram shares.
+in a diagram shares. With `variable_impedance` (variable-impedance actions,
+as robosuite's OSC has them) a ∈ [−1, 1]⁶: its last three move the exponent
+of the translational stiffness' factor (×½ to ×2, the damping ratio kept),
+which the observation (15,) ends with.
 
 Reward, from the thesis' eq. 4.2–4.4 and Table 4.1 (its rotation-reference
 term has no counterpart: the policy does not turn the peg): −1 per step; −5 per
@@ -29,7 +32,8 @@ loop rebuilt (0.3 s); `info["randomised"]` holds the values. A step's info:
 `success`, the tip's position `tip` (m), the interaction force's norm `force`,
 the episode's peak so far `peak_force` (N, the largest mean over the scenario's
 `force_window`) and `step_peak_force` (N, the largest at one plant step;
-`insertion_loop.PeakForce`), `time`.
+`insertion_loop.PeakForce`), `time`, and with variable impedance
+`stiffness_scale` (3,), the factor on x, y, z.
 """
 
 import gymnasium as gym
@@ -49,7 +53,9 @@ from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
     CORRECTION_LIMIT,
     CORRECTION_SPEED,
+    STIFFNESS_INCREMENT,
     Observe,
+    StiffnessScale,
 )
 
 ENV_ID = "drakeloop/PegInsertion-v0"
@@ -63,11 +69,13 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, scenario="insertion", randomise=None, curriculum=1.0, *,
-                 curriculum_exempt=(), setup=None, meshcat=None):
+                 curriculum_exempt=(), variable_impedance=False, setup=None,
+                 meshcat=None):
         """`scenario`: a name or file; `setup`: instead of its setup (e.g. one
         episode's draw, to run again); `randomise`: instead of its randomisation
         ({}: none); `curriculum_exempt`: randomise paths the curriculum leaves at
-        their full range; `meshcat`: the scene drawn there."""
+        their full range; `variable_impedance`: the action moves the
+        stiffness too; `meshcat`: the scene drawn there."""
         loaded = LoadScenario(scenario)
         setup = loaded.setup if setup is None else setup
         self._InitRandomisation(setup, loaded.randomise if randomise is None
@@ -75,21 +83,26 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         robot = ROBOTS[setup.robot]
         self._kinematics = ArmKinematics(FindAsset(robot.urdf), robot.tool_frame)
         self._meshcat = meshcat
+        self.variable_impedance = bool(variable_impedance)
         self._Build(setup)
-        self.observation_space, self.action_space = self.Spaces()
+        self.observation_space, self.action_space = self.Spaces(variable_impedance)
 
     @staticmethod
-    def Spaces():
+    def Spaces(variable_impedance=False):
         """(observation, action) spaces, without building an environment."""
-        return (gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32),
-                gym.spaces.Box(-1.0, 1.0, (3,), dtype=np.float32))
+        extra = 3 if variable_impedance else 0
+        return (gym.spaces.Box(-1.0, 1.0, (12 + extra,), dtype=np.float32),
+                gym.spaces.Box(-1.0, 1.0, (3 + extra,), dtype=np.float32))
 
     def _Build(self, setup):
         self.setup = setup
-        self._loop = MakeInsertionLoop(setup, residual=True, meshcat=self._meshcat)
+        self._loop = MakeInsertionLoop(setup, residual=True, meshcat=self._meshcat,
+                                       variable_impedance=self.variable_impedance)
         self._simulator = Simulator(self._loop)
         self._simulator.set_monitor(self._TrackPeakForce)
         self._correction_port = self._loop.GetInputPort("pose_correction")
+        self._stiffness_port = (self._loop.GetInputPort("stiffness_scale")
+                                if self.variable_impedance else None)
         self._state = self._loop.GetOutputPort("state")
         self._force = self._loop.GetOutputPort("interaction_wrench")
         self._reference = self._loop.GetOutputPort("desired_pose")
@@ -113,15 +126,22 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         return tip, force, self._reference.Eval(context)[:3]
 
     def _Observation(self, tip, force, reference):
-        return Observe(tip, reference, force, self._correction, self._top)
+        return Observe(tip, reference, force, self._correction, self._top,
+                       self._exponent if self.variable_impedance else None)
+
+    def _SetCommand(self, context):
+        """The correction (and the stiffness' factor) into the loop's inputs."""
+        self._correction_port.FixValue(context, self._correction)
+        if self.variable_impedance:
+            self._stiffness_port.FixValue(context, StiffnessScale(self._exponent))
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         randomised = self._DrawEpisode(options or {})
         context = self._loop.CreateDefaultContext()
         ApplyEffects(self._loop, context)
-        self._correction = np.zeros(3)
-        self._correction_port.FixValue(context, self._correction)
+        self._correction, self._exponent = np.zeros(3), np.zeros(3)
+        self._SetCommand(context)
         self._force_sum, self._steps, self._peak = 0.0, 0, PeakForce(self.setup)
         self._simulator.reset_context(context)
         self._simulator.Initialize()
@@ -131,11 +151,14 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
 
     def step(self, action):
         context = self._simulator.get_mutable_context()
-        step = np.clip(np.asarray(action, float), -1.0, 1.0) * (
-            CORRECTION_SPEED * CONTROL_PERIOD)
-        self._correction = np.clip(self._correction + step, -CORRECTION_LIMIT,
-                                   CORRECTION_LIMIT)
-        self._correction_port.FixValue(context, self._correction)
+        action = np.clip(np.asarray(action, float), -1.0, 1.0)
+        self._correction = np.clip(
+            self._correction + action[:3] * (CORRECTION_SPEED * CONTROL_PERIOD),
+            -CORRECTION_LIMIT, CORRECTION_LIMIT)
+        if self.variable_impedance:
+            self._exponent = np.clip(
+                self._exponent + STIFFNESS_INCREMENT * action[3:], -1.0, 1.0)
+        self._SetCommand(context)
         self._simulator.AdvanceTo(context.get_time() + CONTROL_PERIOD)
         tip, force, reference = self._Measure()
         magnitude = float(np.linalg.norm(force))
@@ -158,6 +181,8 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
                 - self._force_sum / self._steps
         info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak.peak,
                     step_peak_force=self._peak.step_peak, time=context.get_time())
+        if self.variable_impedance:
+            info["stiffness_scale"] = StiffnessScale(self._exponent)[:3]
         return (self._Observation(tip, force, reference), float(reward),
                 bool(success or failed), bool(truncated), info)
 

@@ -55,10 +55,11 @@ def PolicyKwargs() -> dict:
     return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-2.0)
 
 
-def _MakeEnv(randomise: bool, curriculum_exempt=()):
+def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False):
     from drakeloop.learning.insertion_env import InsertionEnv
     return InsertionEnv(randomise=None if randomise else {},
-                        curriculum_exempt=curriculum_exempt)
+                        curriculum_exempt=curriculum_exempt,
+                        variable_impedance=variable_impedance)
 
 
 def _CheckExempt(paths) -> list:
@@ -72,7 +73,8 @@ def _CheckExempt(paths) -> list:
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
-          curriculum_exempt=(), workers=1, seed=0, checkpoint_every=2048,
+          curriculum_exempt=(), variable_impedance=False, workers=1, seed=0,
+          checkpoint_every=2048,
           rollout_steps=PPO_SETTINGS["n_steps"], learning_rate="success",
           backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
@@ -89,6 +91,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
     run keeps its own), leaving the randomise paths `curriculum_exempt` at their
     full range (the task's own uncertainty; a resumed run keeps its own).
+    `variable_impedance`: the policy moves the translational stiffness too
+    (`learning.insertion_env`); a resumed run must ask for what it had.
     `rollout_steps` per worker per update (default 256; minibatches of a
     quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
@@ -120,12 +124,18 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
                  seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
-                 learning_rate=learning_rate)
+                 learning_rate=learning_rate,
+                 variable_impedance=bool(variable_impedance))
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["curriculum_exempt"] = exempt
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
+    run.setdefault("variable_impedance", False)  # from before the choice
+    if run["variable_impedance"] != asked["variable_impedance"]:
+        raise InputError(f"--out {out}: resuming a run of other settings (was, "
+                         f"asked): {{'variable_impedance': "
+                         f"{(run['variable_impedance'], asked['variable_impedance'])}}}")
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
         run.setdefault("curriculum_exempt", [])  # from before the choice
@@ -139,7 +149,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(randomise=run["randomise"],
-                                       curriculum_exempt=run.get("curriculum_exempt", [])),
+                                       curriculum_exempt=run.get("curriculum_exempt", []),
+                                       variable_impedance=run["variable_impedance"]),
                        **vectorised)
     schedule = (SuccessRateSchedule(PPO_SETTINGS["learning_rate"])
                 if run["learning_rate"] == "success" else None)
@@ -212,7 +223,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     (out / "policy.json").write_text(json.dumps(dict(
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
-        learning_rate=run["learning_rate"])
+        learning_rate=run["learning_rate"],
+        variable_impedance=run["variable_impedance"])
         | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt")}
            if run["curriculum"] else {}),
         indent=2))
@@ -223,8 +235,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
 
 def LoadPolicy(folder):
     """The trained policy of `folder` (`policy.json` and `policy.pt`, read without
-    unpickling) as a function observation → action (the deterministic mean,
-    clipped to [−1, 1])."""
+    unpickling): (a function observation → action, the deterministic mean
+    clipped to [−1, 1]; `policy.json`'s settings, `variable_impedance` False in
+    a policy from before the choice)."""
     import torch
     from stable_baselines3.common.policies import ActorCriticPolicy
 
@@ -241,7 +254,8 @@ def LoadPolicy(folder):
     except (json.JSONDecodeError, KeyError, TypeError) as e:
         raise InputError(f"{meta_file}: not an insertion policy's metadata "
                          f"({e})") from None
-    spaces = InsertionEnv.Spaces()
+    meta.setdefault("variable_impedance", False)
+    spaces = InsertionEnv.Spaces(meta["variable_impedance"])
     policy = ActorCriticPolicy(*spaces, lambda _: 0.0, **PolicyKwargs())
     state = ReadWeights(folder / POLICY_WEIGHTS)
     try:
@@ -256,5 +270,5 @@ def LoadPolicy(folder):
             action, _, _ = policy(torch.as_tensor(observation, dtype=torch.float32)[None],
                                   deterministic=True)
         return np.clip(action.numpy()[0], -1.0, 1.0)
-    return Act
+    return Act, meta
 

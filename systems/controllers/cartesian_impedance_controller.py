@@ -34,6 +34,7 @@ class CartesianImpedanceController(LeafSystem):
         - wrench
         - desired_pose
         - desired_velocity
+        - stiffness_scale (with variable_stiffness only)
         output_ports:
         - joint_velocity_command
         - cartesian_velocity_command
@@ -55,6 +56,9 @@ class CartesianImpedanceController(LeafSystem):
 
     Ports: `estimated_state` (2n,) [q; v]; `wrench` (6,) the raw sensor reading in
     the sensor frame; `desired_pose` (7,), `desired_velocity` (6,) in W;
+    `stiffness_scale` (6,) the factor on each axis' stiffness, its damping
+    scaled by the factor's square root (the damping ratio kept: variable
+    impedance, a policy's action; declared with `variable_stiffness` only);
     `joint_velocity_command` (n,) rad/s; `cartesian_velocity_command` (6,) ẋ_cmd;
     `interaction_wrench` (6,) ft_act at the tool centre point in W; `brake_factor`
     (1,) α.
@@ -66,6 +70,7 @@ class CartesianImpedanceController(LeafSystem):
         compiled: run the tick as compiled C (built on first use, about a
             second; needs a C++ compiler) rather than in casadi's virtual
             machine; None (default): compiled where a compiler is found.
+        variable_stiffness: declare the input `stiffness_scale`.
     Numeric parameters: "stiffness", "damping", "force_gain", "brake_gain",
     "switching" [release_factor, contact_on_force, contact_off_force,
     use_braking], "filter" [min_cutoff, beta, derivative_cutoff, bypass],
@@ -78,7 +83,8 @@ class CartesianImpedanceController(LeafSystem):
                  derivative_cutoff, bypass, p_TS_T, payload_mass=0.0,
                  p_SC_S=(0.0, 0.0, 0.0), inertia_C_S=(0.0, 0.0, 0.0),
                  ik_damping=0.01, velocity_limits=None,
-                 gravity=(0.0, 0.0, -9.81), compiled=None):
+                 gravity=(0.0, 0.0, -9.81), compiled=None,
+                 variable_stiffness=False):
         super().__init__()
         self._kinematics = kinematics
         n = kinematics.n
@@ -106,6 +112,8 @@ class CartesianImpedanceController(LeafSystem):
         self._desired_pose_port = self.DeclareVectorInputPort("desired_pose", 7)
         self._desired_velocity_port = self.DeclareVectorInputPort(
             "desired_velocity", 6)
+        self._stiffness_scale_port = (self.DeclareVectorInputPort(
+            "stiffness_scale", 6) if variable_stiffness else None)
         # State: the memory x̂ (6), ẋ̂ (6), initialised (1), α (1), in_contact
         # (1), ẋ_cmd (6); and the held command q̇_cmd (n) in a group of its own,
         # so that its output port needs no Python callback.
@@ -120,7 +128,9 @@ class CartesianImpedanceController(LeafSystem):
         # VM and 4 µs compiled (benchmarks/impedance_loop_cost.py).
         self._tick = TracedFunction("impedance_tick", self._TickMath, dict(
             state=(21,), x=(2 * n,), wrench=(6,), desired_pose=(7,),
-            desired_velocity=(6,), parameters=(sum(self._parameter_sizes),)))
+            desired_velocity=(6,), stiffness_scale=(6,),
+            parameters=(sum(self._parameter_sizes),)))
+        self._tick.arguments["stiffness_scale"][:] = 1.0
         if compiled is None:
             compiled = Compiler() is not None
         self._run_tick = self._tick
@@ -169,6 +179,8 @@ class CartesianImpedanceController(LeafSystem):
         a["wrench"][:] = self._wrench_port.Eval(context)
         a["desired_pose"][:] = self._desired_pose_port.Eval(context)
         a["desired_velocity"][:] = self._desired_velocity_port.Eval(context)
+        if self._stiffness_scale_port is not None:
+            a["stiffness_scale"][:] = self._stiffness_scale_port.Eval(context)
         a["parameters"][:] = self._parameters.Eval(context)
         self._run_tick()
 
@@ -185,7 +197,7 @@ class CartesianImpedanceController(LeafSystem):
         output.SetFromVector(self._tick.results[2])
 
     def _TickMath(self, state, x, wrench, desired_pose, desired_velocity,
-                  parameters):
+                  stiffness_scale, parameters):
         """One tick from the values before it: (next memory, next q̇_cmd,
         ft_act)."""
         s = self._slices
@@ -203,7 +215,8 @@ class CartesianImpedanceController(LeafSystem):
             filtered, R_WF, p_WF, V_WF, np.zeros(6), self._p_TS_T, payload,
             self._gravity)
         wrench_desired = DesiredWrench(
-            pose, V_WF, desired_pose, desired_velocity, stiffness, damping)
+            pose, V_WF, desired_pose, desired_velocity, stiffness * stiffness_scale,
+            damping * np.sqrt(stiffness_scale))
         alpha = state[s["alpha"]]
         acceleration = CommandedAcceleration(
             alpha, brake_gain, force_gain, wrench_desired, wrench_actual, V_WF)

@@ -10,7 +10,15 @@ r = c / `CORRECTION_LIMIT` follows r ← clip(r + `CORRECTION_INCREMENT`·a, −
 The observation (12,), each entry clipped to [−1, 1]: the tip's and the
 reference's position about the believed hole's top (cm), the interaction
 force (per 20 N), and r.
+
+With variable impedance (optional) the action has three more entries, which
+move the exponent e ∈ [−1, 1]³ of the translational stiffness' factor:
+e ← clip(e + `STIFFNESS_INCREMENT`·a, −1, 1), factor `STIFFNESS_RANGE`^e per
+axis (`StiffnessScale`, the controller's `stiffness_scale`); e is appended to
+the observation (15,).
 """
+
+import math
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
@@ -23,17 +31,30 @@ CORRECTION_LIMIT = 0.005  # m per axis
 CORRECTION_INCREMENT = CORRECTION_SPEED * CONTROL_PERIOD / CORRECTION_LIMIT
 FORCE_SCALE = 20.0  # N per unit observation
 POSITION_SCALE = 100.0  # per m: cm
+STIFFNESS_RANGE = 2.0  # the stiffness' factor lies in [1/range, range]
+STIFFNESS_INCREMENT = 0.2  # e's largest change per period: its range in 1 s
 
 
-def Observe(tip, reference, force, correction, top) -> np.ndarray:
+def Observe(tip, reference, force, correction, top, stiffness=None) -> np.ndarray:
     """The policy's observation (12,) float32 from the tip's and the
     reference's position (m, W), the interaction force (N) and the correction
-    (m), about the believed hole's top `top` (m, W)."""
+    (m), about the believed hole's top `top` (m, W); with variable impedance
+    (15,), the stiffness' exponent e (3,) appended."""
     observation = np.concatenate([
         POSITION_SCALE * (np.asarray(tip) - top),
         POSITION_SCALE * (np.asarray(reference) - top),
-        np.asarray(force) / FORCE_SCALE, np.asarray(correction) / CORRECTION_LIMIT])
+        np.asarray(force) / FORCE_SCALE, np.asarray(correction) / CORRECTION_LIMIT,
+        [] if stiffness is None else stiffness])
     return np.clip(observation, -1.0, 1.0).astype(np.float32)
+
+
+def StiffnessScale(exponent, exp=np.exp) -> np.ndarray:
+    """The controller's `stiffness_scale` (6,): `STIFFNESS_RANGE`^e on x, y
+    and z from the exponent e (3,), 1 on the rotations. With
+    `exp=pydrake.symbolic.exp`, of symbolic variables (a
+    `SymbolicVectorSystem`'s output)."""
+    log_range = math.log(STIFFNESS_RANGE)  # a float: times a Variable, symbolic
+    return np.array([exp(log_range * e) for e in exponent] + [1.0] * 3)
 
 
 class InsertionObservation(LeafSystem):

@@ -8,6 +8,35 @@ from pydrake.systems.framework import LeafSystem
 from drakeloop.errors import InputError
 
 
+def _LoadSession(path):
+    """(onnxruntime session on one thread, input name, n_obs, n_action)."""
+    import onnxruntime
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"ONNX policy '{path}' does not exist")
+    options = onnxruntime.SessionOptions()
+    options.intra_op_num_threads = options.inter_op_num_threads = 1
+    session = onnxruntime.InferenceSession(
+        str(path), options, providers=["CPUExecutionProvider"])
+    (model_input,), (model_output,) = session.get_inputs(), session.get_outputs()
+    n_obs, n_action = model_input.shape[-1], model_output.shape[-1]
+    if not (isinstance(n_obs, int) and isinstance(n_action, int)):
+        raise InputError(f"ONNX policy '{path}': its input and output need a "
+                         f"fixed last dimension, not {model_input.shape} → "
+                         f"{model_output.shape}")
+    return session, model_input.name, n_obs, n_action
+
+
+def OnnxSizes(path) -> tuple[int, int]:
+    """(inputs, outputs) of the network in the .onnx file `path`.
+
+    Raises:
+        FileNotFoundError: no such file.
+        InputError: a dimension that is not fixed.
+    """
+    return _LoadSession(path)[2:]
+
+
 class OnnxPolicy(LeafSystem):
     """Every `period` (s): action ← clip(network(observation), low, high), held
     until the next update (a zero-order hold, as a policy acting at its control
@@ -34,35 +63,20 @@ class OnnxPolicy(LeafSystem):
             (batch, n_action).
         period: the control period, s.
         low, high: the action bounds (scalars or (n_action,)).
-        increment: None, or the incremental policy's step scale.
+        increment: None, or the incremental policy's step scale (a scalar or
+            (n_action,)).
     """
 
     def __init__(self, path, period, low=-1.0, high=1.0, increment=None):
         super().__init__()
-        import onnxruntime
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"ONNX policy '{path}' does not exist")
-        options = onnxruntime.SessionOptions()
-        options.intra_op_num_threads = options.inter_op_num_threads = 1
-        self._session = onnxruntime.InferenceSession(
-            str(path), options, providers=["CPUExecutionProvider"])
-        (model_input,), (model_output,) = (self._session.get_inputs(),
-                                           self._session.get_outputs())
-        self._input_name = model_input.name
-        n_obs, n_action = model_input.shape[-1], model_output.shape[-1]
-        if not (isinstance(n_obs, int) and isinstance(n_action, int)):
-            raise InputError(f"ONNX policy '{path}': its input and output need a "
-                             f"fixed last dimension, not {model_input.shape} → "
-                             f"{model_output.shape}")
+        self._session, self._input_name, n_obs, n_action = _LoadSession(path)
         self._increment = increment
         if increment is not None:
+            if n_obs <= n_action:
+                raise InputError(f"ONNX policy '{Path(path)}': an incremental "
+                                 f"policy's input is [observation, action], wider "
+                                 f"than its {n_action} outputs; it takes {n_obs}")
             n_obs -= n_action
-            if n_obs < 1:
-                raise InputError(f"ONNX policy '{path}': an incremental policy's "
-                                 f"input is [observation, action], wider than its "
-                                 f"{n_action} outputs; it takes "
-                                 f"{model_input.shape[-1]}")
         self._low = np.broadcast_to(np.asarray(low, float), (n_action,))
         self._high = np.broadcast_to(np.asarray(high, float), (n_action,))
         self._observation = self.DeclareVectorInputPort("observation", n_obs)

@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from drakeloop.diagrams.scenario import LoadScenario
+from drakeloop.diagrams.scenario import LoadScenario, WithOverrides
 from drakeloop.learning.insertion_env import REWARD, InsertionEnv, RegisterEnvironment
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
     CORRECTION_LIMIT,
     CORRECTION_SPEED,
+    STIFFNESS_INCREMENT,
+    STIFFNESS_RANGE,
 )
 
 
@@ -24,6 +26,11 @@ def test_passes_gymnasium_and_stable_baselines3_checks(env):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
     check_env(env, skip_render_check=True)
     sb3_check_env(env)
+    variable = InsertionEnv(randomise={}, variable_impedance=True)
+    assert variable.observation_space.shape == (15,)
+    assert variable.action_space.shape == (6,)
+    check_env(variable, skip_render_check=True)
+    sb3_check_env(variable)
 
 
 def test_the_same_seed_gives_the_same_randomised_rollout():
@@ -90,3 +97,25 @@ def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(env)
     bonus = REWARD["success"] - np.mean(forces)
     assert rewards[-1] - bonus == pytest.approx(
         REWARD["step"] + REWARD["no_contact"] + 2.0, abs=0.1)  # at the goal, aligned
+
+
+@pytest.mark.parametrize("action", [1.0, -1.0])
+def test_the_stiffness_action_scales_the_press_as_hookes_law(action):
+    """The hole out of reach and no spiral: the peg rests on the top with the
+    reference `press_depth` below it, so the controller presses with
+    K_z · press_depth (5000 N/m · 4 mm = 20 N), times the factor the action has
+    set: ×2 after five steps of +1 (e = 1), ×½ after five of −1."""
+    setup = WithOverrides(LoadScenario("insertion").setup,
+                          {"hole.offset_x": 0.0029, "search.spiral_speed": 0.0})
+    env = InsertionEnv(setup=setup, randomise={}, variable_impedance=True)
+    obs, _ = env.reset(seed=0)
+    forces = []
+    for _ in range(50):  # 5 s: the approach touches at about 2 s
+        obs, _, _, _, info = env.step(np.r_[0, 0, 0, 0, 0, action].astype(np.float32))
+        forces.append(-env._Measure()[1][2])
+    assert 5 * STIFFNESS_INCREMENT == pytest.approx(1.0)  # e at its bound
+    factor = STIFFNESS_RANGE ** action
+    np.testing.assert_allclose(info["stiffness_scale"], [1.0, 1.0, factor])
+    assert obs[-1] == pytest.approx(action)  # e, observed
+    press = setup.impedance.stiffness[2] * setup.search.press_depth
+    assert np.mean(forces[-10:]) == pytest.approx(factor * press, rel=0.08)

@@ -55,7 +55,7 @@ def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
         "hole.offset_y"]
     # the ONNX actor is the loaded policy's, before its clip
     import onnxruntime
-    act = LoadPolicy(out)
+    act, _ = LoadPolicy(out)
     session = onnxruntime.InferenceSession(str(out / "policy.onnx"),
                                            providers=["CPUExecutionProvider"])
     observations = np.random.default_rng(0).uniform(-1, 1, (20, 12)).astype(np.float32)
@@ -90,7 +90,7 @@ def test_the_success_ratio_sets_the_learning_rate_and_survives_a_resume(tmp_path
 
 def test_the_policy_system_steps_the_correction_as_the_trained_policy(run):
     out = run[0]
-    act = LoadPolicy(out)
+    act, _ = LoadPolicy(out)
     loop = MakeInsertionLoop(_Setup(), policy=out)
     network = loop.GetSubsystemByName("policy")
     rng = np.random.default_rng(1)
@@ -110,16 +110,48 @@ def _Setup():
     return LoadScenario("insertion").setup
 
 
-def test_the_policy_in_the_diagram_inserts_as_in_the_environment(run):
-    out = run[0]
-    act = LoadPolicy(out)
+@pytest.fixture(scope="module")
+def variable_run(tmp_path_factory):
+    """A run of 48 steps whose policy sets the stiffness too; its resume
+    without variable impedance is refused."""
+    out = tmp_path_factory.mktemp("insertion") / "variable"
+    Train(out, 48, randomise=False, variable_impedance=True, rollout_steps=48,
+          checkpoint_every=48)
+    with pytest.raises(InputError, match="variable_impedance"):
+        Train(out, 96, randomise=False, rollout_steps=48)
+    return out
+
+
+def test_a_variable_impedance_policy_exports_six_actions(variable_run):
+    import onnxruntime
+    act, meta = LoadPolicy(variable_run)
+    assert meta["variable_impedance"] is True
+    assert json.loads((variable_run / "policy.json").read_text())[
+        "variable_impedance"] is True
+    session = onnxruntime.InferenceSession(str(variable_run / "policy.onnx"),
+                                           providers=["CPUExecutionProvider"])
+    observations = np.random.default_rng(2).uniform(-1, 1, (10, 15)).astype(np.float32)
+    for observation in observations:
+        (action,) = session.run(None, {"observation": observation[None]})
+        assert action.shape == (1, 6)
+        np.testing.assert_allclose(act(observation), np.clip(action[0], -1, 1),
+                                   atol=1e-5)
+
+
+@pytest.mark.parametrize("which", ["run", "variable_run"])
+def test_the_policy_in_the_diagram_inserts_as_in_the_environment(which, request):
+    out = request.getfixturevalue(which)
+    out = out[0] if which == "run" else out
+    act, meta = LoadPolicy(out)
+    variable = meta["variable_impedance"]
     setup = _Setup()
-    env = InsertionEnv(randomise={})
+    env = InsertionEnv(randomise={}, variable_impedance=variable)
     observation, _ = env.reset(seed=0)
-    corrections, tips, done = [], [], False
+    corrections, stiffness, tips, done = [], [], [], False
     while not done:
         observation, _, terminated, truncated, info = env.step(act(observation))
         corrections.append(env._correction.copy())
+        stiffness.append(info.get("stiffness_scale", np.ones(3)))
         tips.append(info["tip"])
         done = terminated or truncated
     episode = RunInsertion(setup, policy=out)
@@ -138,6 +170,12 @@ def test_the_policy_in_the_diagram_inserts_as_in_the_environment(run):
     assert len(ends) >= len(tips) - 1
     assert np.ptp(np.array(corrections)) > 1e-4  # the policy moved the reference
     assert BelievedTop(setup)[2] - np.array(tips)[:, 2].min() > setup.success_depth / 2
+    if variable:  # and the stiffness, as the environment's
+        factors = rows[[f"stiffness_scale_{a}" for a in "xyz"]].to_numpy()
+        np.testing.assert_allclose(factors, np.array(stiffness)[:len(ends)], rtol=1e-3)
+        assert np.ptp(factors) > 1e-3
+    else:
+        assert "stiffness_scale_x" not in log
 
 
 def test_a_folder_that_is_not_a_policy_is_refused(tmp_path):

@@ -25,10 +25,20 @@ GAINS = dict(
     p_SC_S=[0.0, 0.0, 0.03], inertia_C_S=[1e-3, 1e-3, 2e-3])
 
 
-def _Controller(bypass=False, compiled=False):
+def _Controller(bypass=False, compiled=False, **changed):
     kinematics = ArmKinematics(FindAsset("arm6/arm6.urdf"), "tcp")
     return CartesianImpedanceController(kinematics, bypass=bypass,
-                                        compiled=compiled, **GAINS)
+                                        compiled=compiled, **(GAINS | changed))
+
+
+def _TickOutputs(dut, context_setup):
+    """(next memory, next q̇_cmd, ft_act) of one tick from the inputs set by
+    `context_setup(dut, context)`."""
+    context = dut.CreateDefaultContext()
+    context_setup(dut, context)
+    update = dut.EvalUniquePeriodicDiscreteUpdate(context)
+    return (update.get_vector(0).value().copy(), update.get_vector(1).value().copy(),
+            dut.GetOutputPort("interaction_wrench").Eval(context))
 
 
 # (initialised, α, in_contact, force along z in N): the first tick; free
@@ -70,7 +80,8 @@ def test_traced_tick_equals_the_same_math_on_floats(
     parameters = np.concatenate([
         context.get_numeric_parameter(i).value() for i in range(8)])
     on_floats = dut._TickMath(
-        memory, np.r_[q, v], wrench, desired_pose, desired_velocity, parameters)
+        memory, np.r_[q, v], wrench, desired_pose, desired_velocity, np.ones(6),
+        parameters)
     for a, b in zip(traced, on_floats):
         np.testing.assert_allclose(a, np.asarray(b, dtype=float),
                                    rtol=1e-12, atol=1e-12)
@@ -116,3 +127,32 @@ def test_quaternion_from_rotation_equals_pinocchios_on_every_branch():
         branches.add(int(np.argmax([np.trace(R), *np.diag(R)])))
     assert branches == {0, 1, 2, 3}
 
+
+
+def test_the_stiffness_scale_multiplies_the_stiffness_and_keeps_the_damping_ratio():
+    """A factor s on an axis' stiffness at the input port ticks as a controller
+    built with stiffness K·s and damping D·√s there (ζ = D / (2√(K m)) kept)."""
+    scale = np.array([2.0, 0.5, 1.5, 1.0, 1.0, 1.0])
+    rng = np.random.default_rng(3)
+    q, v = Q0 + 0.05 * rng.standard_normal(6), 0.2 * rng.standard_normal(6)
+    memory = np.r_[np.zeros(6), np.zeros(6), 1.0, 0.0, 0.0, np.zeros(6)]
+
+    def Inputs(dut, context):
+        dut.GetInputPort("estimated_state").FixValue(context, np.r_[q, v])
+        dut.GetInputPort("wrench").FixValue(context, np.zeros(6))
+        dut.GetInputPort("desired_pose").FixValue(context, np.r_[
+            0.5, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0])
+        dut.GetInputPort("desired_velocity").FixValue(context, np.zeros(6))
+        if dut.HasInputPort("stiffness_scale"):
+            dut.GetInputPort("stiffness_scale").FixValue(context, scale)
+        context.SetDiscreteState(0, memory)
+
+    ported = _TickOutputs(_Controller(variable_stiffness=True), Inputs)
+    built = _TickOutputs(_Controller(
+        stiffness=np.multiply(GAINS["stiffness"], scale),
+        damping=np.multiply(GAINS["damping"], np.sqrt(scale))), Inputs)
+    plain = _TickOutputs(_Controller(), Inputs)
+    for a, b in zip(ported, built):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    assert not np.allclose(ported[0], plain[0])  # the scale changed the command
+    assert not _Controller().HasInputPort("stiffness_scale")
