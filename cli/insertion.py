@@ -174,6 +174,9 @@ def _Evaluate(args) -> int:
         peak_force_max=float(table.peak_force.max()),
         step_peak_force_median=float(table.step_peak_force.median()),
         variable_impedance=loaded.variable_impedance)
+    if loaded.variable_impedance:  # each episode's mean factor, the median over them
+        summary["stiffness_scale_median"] = [
+            float(table[f"stiffness_scale_{axis}"].median()) for axis in "xyz"]
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     _Plot(paths, args.out / "episodes.png")
     if not args.no_recordings:

@@ -60,3 +60,18 @@ def test_a_process_loads_its_policy_once(monkeypatch):
     assert insertion_eval.ConfigureWorker("folder_a") is first
     insertion_eval.ConfigureWorker("folder_b")
     assert loads == ["folder_a", "folder_b"]
+
+
+def test_eval_of_a_variable_impedance_policy_reports_its_stiffness(tmp_path):
+    from drakeloop.learning.insertion_training import Train
+    policy, out = tmp_path / "policy", tmp_path / "eval"
+    Train(policy, 48, randomise=False, variable_impedance=True, rollout_steps=48)
+    assert main(["insertion", "eval", "--policy", str(policy), "--episodes", "1",
+                 "--no-randomise", "--no-recordings", "--out", str(out)]) == 0
+    (row,) = pd.read_csv(out / "episodes.csv").to_dict("records")
+    summary = json.loads((out / "summary.json").read_text())
+    factors = [row[f"stiffness_scale_{axis}"] for axis in "xyz"]
+    assert summary["variable_impedance"] is True
+    assert summary["stiffness_scale_median"] == factors
+    # each a mean of 2^e with e in [−1, 1], moved from 1 by the policy
+    assert all(0.5 <= f <= 2.0 for f in factors) and factors != [1.0] * 3
