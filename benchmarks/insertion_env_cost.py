@@ -6,9 +6,11 @@ with a zero action (setting the correction, advancing, measuring the tip and
 the force, the reward), and a Simulator on the same diagram
 (`MakeInsertionLoop(..., residual=True)`) advanced by the same 0.1 s steps with
 nothing else (target: env / bare at most 1.2×). Prints the ratios of the fastest
-rounds and the median round, and where an env step goes (cProfile).
+rounds and the median round, and where an env step goes (cProfile). With
+`--variable-impedance`, both with the stiffness input (the environment's
+stiffness actions at zero, the bare diagram's factor fixed at 1).
 
-    .venv/bin/python benchmarks/insertion_env_cost.py [--rounds 5]
+    .venv/bin/python benchmarks/insertion_env_cost.py [--rounds 5] [--variable-impedance]
 """
 
 import argparse
@@ -28,15 +30,18 @@ STEPS = 40
 
 def _Env(env):
     env.reset(seed=0)
+    action = np.zeros(env.action_space.shape, np.float32)
     start = time.perf_counter()
     for _ in range(STEPS):
-        env.step(np.zeros(3, np.float32))
+        env.step(action)
     return time.perf_counter() - start
 
 
 def _Bare(diagram):
     context = diagram.CreateDefaultContext()
     diagram.GetInputPort("pose_correction").FixValue(context, np.zeros(3))
+    if diagram.HasInputPort("stiffness_scale"):
+        diagram.GetInputPort("stiffness_scale").FixValue(context, np.ones(6))
     simulator = Simulator(diagram, context)
     simulator.Initialize()
     start = time.perf_counter()
@@ -48,9 +53,12 @@ def _Bare(diagram):
 def main(argv=None) -> list[CostRatio]:
     parser = argparse.ArgumentParser()
     parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds")
+    parser.add_argument("--variable-impedance", action="store_true",
+                        help="with the stiffness actions (and input)")
     args = parser.parse_args(argv)
-    env = InsertionEnv(randomise={})
-    diagram = MakeInsertionLoop(env.setup, residual=True)
+    env = InsertionEnv(randomise={}, variable_impedance=args.variable_impedance)
+    diagram = MakeInsertionLoop(env.setup, residual=True,
+                                variable_impedance=args.variable_impedance)
     costs = {"env": [], "bare": []}
     for _ in range(args.rounds):
         costs["env"].append(_Env(env))
