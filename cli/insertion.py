@@ -211,12 +211,16 @@ def _Record(paths, policy, out):
 
 def _Plot(paths, path):
     """The tip's path about the true hole centre (mm) and the interaction force
-    over time, one line per episode, green if it succeeded."""
+    over time, one line per episode, green if it succeeded; for a
+    variable-impedance policy, the stiffness' factor on each axis over time."""
     import matplotlib.pyplot as plt
     import numpy as np
 
     from drakeloop.diagrams.insertion_station import PEG_RADIUS
-    figure, (top, force) = plt.subplots(1, 2, figsize=(11, 4.5))
+    variable = "stiffness_scale_z" in paths[0][2]
+    figure, axes = plt.subplots(1, 3 if variable else 2,
+                                figsize=(16 if variable else 11, 4.5))
+    top, force = axes[:2]
     for setup, row, log in paths:
         hole = setup.hole
         centre = np.asarray(hole.position) + [hole.offset_x, hole.offset_y]
@@ -224,6 +228,10 @@ def _Plot(paths, path):
         top.plot(1e3 * (log.tip_x - centre[0]), 1e3 * (log.tip_y - centre[1]),
                  color=colour, lw=0.8)
         force.plot(log.t, log.force, color=colour, lw=0.8)
+        if variable:
+            for axis, style in zip("xyz", ("-", "--", ":")):
+                axes[2].plot(log.t, log[f"stiffness_scale_{axis}"], color=colour,
+                             ls=style, lw=0.8)
     clearance = paths[0][0].hole.clearance
     top.add_patch(plt.Circle((0, 0), 1e3 * clearance, fill=False, ls="--",
                              label=f"the tip's centre fits: {1e3 * clearance:g} mm"))
@@ -232,6 +240,9 @@ def _Plot(paths, path):
     top.legend(loc="upper right", fontsize=8)
     force.set(xlabel="t (s)", ylabel="interaction force (N)",
               title="force every 0.1 s (green: in, red: not in)")
+    if variable:
+        axes[2].set(xlabel="t (s)", ylabel="factor on the stiffness",
+                    title="stiffness: x solid, y dashed, z dotted")
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

@@ -75,3 +75,4 @@ def test_eval_of_a_variable_impedance_policy_reports_its_stiffness(tmp_path):
     assert summary["stiffness_scale_median"] == factors
     # each a mean of 2^e with e in [−1, 1], moved from 1 by the policy
     assert all(0.5 <= f <= 2.0 for f in factors) and factors != [1.0] * 3
+    assert (out / "episodes.png").stat().st_size > 10_000  # with the stiffness panel
