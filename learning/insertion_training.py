@@ -131,11 +131,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         asked["curriculum_exempt"] = exempt
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
-    run.setdefault("variable_impedance", False)  # from before the choice
-    if run["variable_impedance"] != asked["variable_impedance"]:
-        raise InputError(f"--out {out}: resuming a run of other settings (was, "
-                         f"asked): {{'variable_impedance': "
-                         f"{(run['variable_impedance'], asked['variable_impedance'])}}}")
+    EarlierRun(out, asked, ("variable_impedance",), missing=False)  # False before it
+    run.setdefault("variable_impedance", False)
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
         run.setdefault("curriculum_exempt", [])  # from before the choice

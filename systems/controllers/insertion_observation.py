@@ -35,7 +35,8 @@ STIFFNESS_RANGE = 2.0  # the stiffness' factor lies in [1/range, range]
 STIFFNESS_INCREMENT = 0.2  # e's largest change per period: its range in 1 s
 
 
-def Observe(tip, reference, force, correction, top, stiffness=None) -> np.ndarray:
+def Observe(tip, reference, force, correction, top,
+            stiffness_exponent=None) -> np.ndarray:
     """The policy's observation (12,) float32 from the tip's and the
     reference's position (m, W), the interaction force (N) and the correction
     (m), about the believed hole's top `top` (m, W); with variable impedance
@@ -44,7 +45,7 @@ def Observe(tip, reference, force, correction, top, stiffness=None) -> np.ndarra
         POSITION_SCALE * (np.asarray(tip) - top),
         POSITION_SCALE * (np.asarray(reference) - top),
         np.asarray(force) / FORCE_SCALE, np.asarray(correction) / CORRECTION_LIMIT,
-        [] if stiffness is None else stiffness])
+        [] if stiffness_exponent is None else stiffness_exponent])
     return np.clip(observation, -1.0, 1.0).astype(np.float32)
 
 
