@@ -74,9 +74,8 @@ def _CheckExempt(paths) -> list:
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
           curriculum_exempt=(), variable_impedance=False, workers=1, seed=0,
-          checkpoint_every=2048,
-          rollout_steps=PPO_SETTINGS["n_steps"], learning_rate="success",
-          backend="local", address=None, progress=None):
+          checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
+          learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -131,7 +130,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         asked["curriculum_exempt"] = exempt
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
-    EarlierRun(out, asked, ("variable_impedance",), missing=False)  # False before it
+    # a run from before the choice had none
+    EarlierRun(out, asked, ("variable_impedance",), missing=False)
     run.setdefault("variable_impedance", False)
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
