@@ -1,10 +1,14 @@
-"""`drakeloop insertion train|eval`: a residual policy for the peg-in-hole
-insertion trained with PPO (`learning.insertion_training`), and episodes of the
-nominal insertion or of a trained policy on it (`learning.insertion_eval`, in
-worker processes or on Ray with `--workers`, `--backend`) with the scenario's
-randomisation drawn for each: their success rate, insertion time and peak force
-in episodes.csv (kept as it goes), summary.json, episodes.png and Meshcat
-recordings of the first success and the first failure."""
+"""`drakeloop insertion train|eval|compare`: a residual policy for the
+peg-in-hole insertion trained with PPO (`learning.insertion_training`), and
+episodes of the nominal insertion or of a trained policy on it
+(`learning.insertion_eval`, in worker processes or on Ray with `--workers`,
+`--backend`) with the scenario's randomisation drawn for each: their success
+rate, insertion time and peak force in episodes.csv (kept as it goes),
+summary.json, episodes.png and Meshcat recordings of the first success and the
+first failure. Two such runs over the same draws are compared episode by
+episode with `compare` (`learning.insertion_comparison`)."""
+
+from pathlib import Path
 
 from drakeloop.cli import _scenario_options
 from drakeloop.cli._common import (
@@ -86,6 +90,16 @@ def Register(verbs):
                                "failure.html: the first of each, run again)")
     AddOutput(evaluate)
     evaluate.set_defaults(run=_Evaluate)
+    compare = sub.add_parser("compare", help="two eval runs over the same draws, "
+                                             "episode by episode: success and peak "
+                                             "force, with paired tests")
+    compare.add_argument("--baseline", type=Path, required=True,
+                         help="a folder of 'insertion eval' (e.g. the nominal's)")
+    compare.add_argument("--candidate", type=Path, required=True,
+                         help="a folder of 'insertion eval' over the same draws "
+                              "(e.g. a policy's)")
+    AddOutput(compare)
+    compare.set_defaults(run=_Compare)
 
 
 def _Paths(text: str) -> list[str]:
@@ -190,6 +204,48 @@ def _Evaluate(args) -> int:
           f"{summary['peak_force_max']:.1f} N (over {setups[0][0].force_window * 1e3:g} "
           f"ms; at one plant step median {summary['step_peak_force_median']:.1f} N); "
           f"{args.out.resolve()}")
+    return 0
+
+
+def _Compare(args) -> int:
+    import json
+
+    from drakeloop.learning.insertion_comparison import (
+        ComparePeakForces,
+        PairEpisodes,
+        PlotComparison,
+        ReadEpisodes,
+    )
+    tables = ReadEpisodes(args.baseline), ReadEpisodes(args.candidate)
+    baseline, candidate = PairEpisodes(*tables, names=(str(args.baseline),
+                                                       str(args.candidate)))
+    CheckOutput(args.out, force=args.force)
+    result = dict(baseline=str(args.baseline), candidate=str(args.candidate),
+                  unpaired_episodes=[len(t) - len(baseline) for t in tables],
+                  **ComparePeakForces(baseline, candidate))
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "comparison.json").write_text(json.dumps(result, indent=2) + "\n")
+    PlotComparison(baseline, candidate, args.out / "comparison.png")
+    success, peak = result["success"], result["peak_force"]
+    d = peak["difference"]
+    print(f"{result['episodes']} episodes over the same draws; in: baseline "
+          f"{success['baseline']}, candidate {success['candidate']} (only the "
+          f"baseline {success['only_baseline']}, only the candidate "
+          f"{success['only_candidate']}; McNemar p = {success['mcnemar_p']:.3g})")
+    for name in ("baseline", "candidate"):
+        spread = peak[name]
+        print(f"peak force, {name}: median {spread['median']:.1f} N, 99th percentile "
+              f"{spread['p99']:.1f} N, largest {spread['largest']:.1f} N")
+    print(f"candidate − baseline per episode: median {d['median']:+.2f} N, mean "
+          f"{d['mean']:+.2f} N (95 % interval {d['mean_interval'][0]:+.2f} to "
+          f"{d['mean_interval'][1]:+.2f}), lower in {d['lower']} of "
+          f"{result['episodes']}; signed-rank p = {d['wilcoxon_p']:.3g}, sign test "
+          f"p = {d['sign_p']:.3g}")
+    if any(result["unpaired_episodes"]):
+        print(f"left out, in one run only: {result['unpaired_episodes'][0]} of the "
+              f"baseline's, {result['unpaired_episodes'][1]} of the candidate's")
+    print(f"outputs: {(args.out / 'comparison.json').resolve()}, "
+          f"{(args.out / 'comparison.png').resolve()}")
     return 0
 
 

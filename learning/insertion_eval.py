@@ -17,6 +17,10 @@ from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion_loop import FrameHole
 from drakeloop.learning.insertion_env import InsertionEnv
 
+OUTCOMES = ("success", "time", "peak_force", "step_peak_force", "depth", "reward",
+            "stiffness_scale_x", "stiffness_scale_y", "stiffness_scale_z")
+"""The columns of `RunEpisode`'s row; an episode's other columns are its draws."""
+
 _WORKER = {}  # "policy" (its name) and "loaded" (its Policy): ConfigureWorker
 
 

@@ -192,6 +192,7 @@ def inputs(tmp_path_factory):
     (tmp / "no_policy").mkdir()
     _Primitives(tmp)
     _MbrlInputs(tmp, files)
+    _EvalFolders(tmp, files)
     (tmp / "untrained").mkdir()
     (tmp / "untrained" / "policy.json").write_text(json.dumps(dict(residual=False)))
     return files
@@ -212,6 +213,23 @@ def _MbrlInputs(tmp, files):
     (tmp / "mbrl_other" / "run.json").write_text(json.dumps(dict(seed=5)))
     for name in ("mbrl_pickle", "mbrl_kind", "mbrl_other"):
         files[name] = tmp / name
+
+
+def _EvalFolders(tmp, files):
+    """Tables of `insertion eval`: eval_a, eval_other (another friction drawn in
+    episode 1), eval_nan (a NaN peak force) and eval_no_peak (no peak_force)."""
+    rows = dict(episode=[0, 1], success=[True, True], time=[5.0, 6.0],
+                peak_force=[45.0, 50.0], **{"fixture.friction": [0.2, 0.3]})
+    changes = {"eval_a": {}, "eval_other": {"fixture.friction": [0.2, 0.4]},
+               "eval_nan": {"peak_force": [45.0, float("nan")]}}
+    for name, change in changes.items():
+        (tmp / name).mkdir()
+        pd.DataFrame(rows | change).to_csv(tmp / name / "episodes.csv", index=False)
+        files[name] = tmp / name
+    (tmp / "eval_no_peak").mkdir()
+    pd.DataFrame({k: v for k, v in rows.items() if k != "peak_force"}).to_csv(
+        tmp / "eval_no_peak" / "episodes.csv", index=False)
+    files["eval_no_peak"] = tmp / "eval_no_peak"
 
 
 class _Payload:
@@ -481,6 +499,17 @@ CASES = [
     (["insertion", "eval", "--out", "{full}"], "is not empty"),
     (["insertion", "eval", "--policy", "{full}"], "not a policy trained by"),
     (["insertion", "eval", "--policy", "{mbrl_kind}"], "not a policy trained by"),
+    (["insertion", "compare", "--baseline", "{eval_a}"], "--candidate"),
+    (["insertion", "compare", "--baseline", "{eval_a}", "--candidate", "{full}"],
+     "full/episodes.csv does not exist"),
+    (["insertion", "compare", "--baseline", "{eval_a}", "--candidate", "{eval_other}"],
+     "column 'fixture.friction', episode 1: 0.3 in"),
+    (["insertion", "compare", "--baseline", "{eval_nan}", "--candidate", "{eval_a}"],
+     "column 'peak_force', episode 1: not a finite number"),
+    (["insertion", "compare", "--baseline", "{eval_a}", "--candidate",
+      "{eval_no_peak}"], "eval_no_peak/episodes.csv: no column 'peak_force'"),
+    (["insertion", "compare", "--baseline", "{eval_a}", "--candidate", "{eval_a}",
+      "--out", "{full}"], "is not empty"),
     (["insertion", "train", "--steps", "0"], "argument --steps"),
     (["insertion", "train", "--steps", "10", "--workers", "0"], "argument --workers"),
     (["insertion", "train", "--steps", "10", "--curriculum-rate", "0.9"],
