@@ -162,7 +162,7 @@ def PlotComparison(baseline, candidate, path) -> None:
                       label=f"median {np.median(d):+.2f} N")
     histogram.axvline(0.0, color="k", ls=":", lw=0.8)
     histogram.set(xlabel="candidate − baseline (N)", ylabel="episodes",
-                  title=f"{int(np.sum(d < 0))} of {len(d)} lower")
+                  title=f"the candidate lower in {int(np.sum(d < 0))} of {len(d)}")
     histogram.legend(fontsize=8)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
