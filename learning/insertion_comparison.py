@@ -76,14 +76,19 @@ def PairEpisodes(baseline: pd.DataFrame, candidate: pd.DataFrame,
                              "the other run: not the same draws")
     b, c = baseline.loc[common], candidate.loc[common]
     for column in drawn:
-        x, y = b[column].to_numpy(float), c[column].to_numpy(float)
-        same = np.isclose(x, y, rtol=RELATIVE_TOLERANCE, atol=0.0) | (
-            np.isnan(x) & np.isnan(y))
+        x, y = b[column].to_numpy(), c[column].to_numpy()
+        try:
+            x, y = x.astype(float), y.astype(float)
+            same = np.isclose(x, y, rtol=RELATIVE_TOLERANCE, atol=0.0) | (
+                np.isnan(x) & np.isnan(y))
+        except (TypeError, ValueError):  # a column of text: equal as written
+            same = x == y
         if not same.all():
             i = int(np.flatnonzero(~same)[0])
+            shown = [f"{v:.9g}" if isinstance(v, float) else repr(v) for v in (x[i], y[i])]
             raise InputError(
-                f"column '{column}', episode {common[i]}: {x[i]:.9g} in {names[0]}, "
-                f"{y[i]:.9g} in {names[1]}: not the same draws (run both with the "
+                f"column '{column}', episode {common[i]}: {shown[0]} in {names[0]}, "
+                f"{shown[1]} in {names[1]}: not the same draws (run both with the "
                 "same --scenario, --seed, --friction and --stiffness-scale)")
     return b, c
 

@@ -92,3 +92,12 @@ def test_the_cli_writes_the_comparison_and_its_plot(tmp_path, capsys):
     assert (out / "comparison.png").stat().st_size > 10_000
     printed = capsys.readouterr().out
     assert "lower in 10 of 10" in printed and "median -5.50 N" in printed
+
+
+def test_a_text_column_must_agree_as_written(tmp_path):
+    baseline, candidate = _Tables(tmp_path)
+    for folder, text in ((baseline, "peg_a"), (candidate, "peg_b")):
+        table = pd.read_csv(folder / "episodes.csv").assign(part=text)
+        table.to_csv(folder / "episodes.csv", index=False)
+    with pytest.raises(InputError, match="column 'part', episode 0: 'peg_a' in"):
+        PairEpisodes(ReadEpisodes(baseline), ReadEpisodes(candidate))
