@@ -185,6 +185,7 @@ def _Evaluate(args) -> int:
         success_rate=float(table.success.mean()),
         time_median=float(succeeded.time.median()) if len(succeeded) else None,
         peak_force_median=float(table.peak_force.median()),
+        peak_force_p99=float(table.peak_force.quantile(0.99)),
         peak_force_max=float(table.peak_force.max()),
         step_peak_force_median=float(table.step_peak_force.median()),
         variable_impedance=loaded.variable_impedance)
@@ -200,7 +201,8 @@ def _Evaluate(args) -> int:
             if summary["time_median"] is not None else "")
     print(f"{args.policy}: {summary['successes']} of {len(table)} episodes in "
           f"({100 * summary['success_rate']:.0f} %){time}, peak force median "
-          f"{summary['peak_force_median']:.1f} N, largest "
+          f"{summary['peak_force_median']:.1f} N, 99th percentile "
+          f"{summary['peak_force_p99']:.1f} N, largest "
           f"{summary['peak_force_max']:.1f} N (over {setups[0][0].force_window * 1e3:g} "
           f"ms; at one plant step median {summary['step_peak_force_median']:.1f} N); "
           f"{args.out.resolve()}")

@@ -21,7 +21,7 @@ def test_eval_writes_the_episodes_their_summary_and_a_plot(tmp_path, capsys):
     assert row["fixture.hydroelastic_modulus"] == 1.0e9  # scale 1
     assert summary["successes"] == 1 and summary["success_rate"] == 1.0
     assert summary["time_median"] == row["time"]
-    assert summary["peak_force_max"] == row["peak_force"]
+    assert summary["peak_force_max"] == summary["peak_force_p99"] == row["peak_force"]
     assert json.loads((out / "status.json").read_text())["state"] == "complete"
     assert (out / "episodes.png").stat().st_size > 10_000
     # a recording of the success, none of a failure (there was none)
