@@ -243,6 +243,11 @@ def _Compare(args) -> int:
           f"{d['mean_interval'][1]:+.2f}), lower in {d['lower']} of "
           f"{result['episodes']}; signed-rank p = {d['wilcoxon_p']:.3g}, sign test "
           f"p = {d['sign_p']:.3g}")
+    time = result["time"]
+    if time["both_succeeded"]:
+        print(f"insertion time where both are in ({time['both_succeeded']}): median "
+              f"{time['baseline_median']:.2f} s and {time['candidate_median']:.2f} s, "
+              f"the difference's median {time['difference_median']:+.2f} s")
     if any(result["unpaired_episodes"]):
         print(f"left out, in one run only: {result['unpaired_episodes'][0]} of the "
               f"baseline's, {result['unpaired_episodes'][1]} of the candidate's")

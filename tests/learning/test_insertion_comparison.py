@@ -92,6 +92,7 @@ def test_the_cli_writes_the_comparison_and_its_plot(tmp_path, capsys):
     assert (out / "comparison.png").stat().st_size > 10_000
     printed = capsys.readouterr().out
     assert "lower in 10 of 10" in printed and "median -5.50 N" in printed
+    assert "where both are in (8)" in printed and "median +0.50 s" in printed
 
 
 def test_a_text_column_must_agree_as_written(tmp_path):
