@@ -115,6 +115,8 @@ def ComparePeakForces(baseline: pd.DataFrame, candidate: pd.DataFrame) -> dict:
             if n > 1 else float("inf"))
     both = b_ok & c_ok
     time_b, time_c = (t.time.to_numpy(float)[both] for t in (baseline, candidate))
+    medians = ([float(np.median(x)) for x in (time_b, time_c, time_c - time_b)]
+               if both.any() else [None] * 3)
 
     def Spread(table):
         peak = table.peak_force.to_numpy(float)
@@ -138,12 +140,8 @@ def ComparePeakForces(baseline: pd.DataFrame, candidate: pd.DataFrame) -> dict:
                 if lower + higher else 1.0,
                 sign_p=float(stats.binomtest(lower, lower + higher).pvalue)
                 if lower + higher else 1.0)),
-        time=dict(
-            both_succeeded=int(both.sum()),
-            baseline_median=float(np.median(time_b)) if both.any() else None,
-            candidate_median=float(np.median(time_c)) if both.any() else None,
-            difference_median=float(np.median(time_c - time_b)) if both.any()
-            else None))
+        time=dict(both_succeeded=int(both.sum()), **dict(zip(
+            ("baseline_median", "candidate_median", "difference_median"), medians))))
 
 
 def PlotComparison(baseline, candidate, path) -> None:
