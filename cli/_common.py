@@ -35,6 +35,14 @@ def PositiveFloat(text: str) -> float:
     return value
 
 
+def NonNegativeFloat(text: str) -> float:
+    """An argparse type: a finite number >= 0."""
+    value = float(text)
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return value
+
+
 def AddOutput(parser, *, file=False, help=None, resume=False):
     """`--out` (a folder, or a `file`) and `--force` (unless the verb resumes
     instead: then a non-empty folder needs `--resume`)."""

@@ -15,6 +15,7 @@ from drakeloop.cli._common import (
     AddBackend,
     AddOutput,
     CheckOutput,
+    NonNegativeFloat,
     NonNegativeInt,
     PositiveFloat,
     PositiveInt,
@@ -45,6 +46,15 @@ def Register(verbs):
                        help="with --curriculum: randomise paths it leaves at their "
                             "full range (e.g. hole.offset_x,hole.offset_y: the "
                             "task's own uncertainty); a resumed run keeps its own")
+    train.add_argument("--curriculum-penalties", choices=("scaled", "fixed"),
+                       help="with --curriculum: the end's force penalty times k too "
+                            "(default, as the ANYmal slides' constraints), or at its "
+                            "full weight throughout; a resumed run keeps its own")
+    train.add_argument("--force-penalty", type=NonNegativeFloat, default=1.0,
+                       metavar="W",
+                       help="the end's penalty per N of the episode's mean force "
+                            "(default 1, the cobot thesis' eq. 4.4); a resumed run "
+                            "keeps its own")
     train.add_argument("--variable-impedance", action="store_true",
                        help="the policy also sets the translational stiffness "
                             "(×1/2 to ×2 per axis, the damping ratio kept); a "
@@ -115,6 +125,8 @@ def _Train(args) -> int:
                       curriculum=args.curriculum,
                       curriculum_rate=args.curriculum_rate,
                       curriculum_exempt=args.curriculum_exempt,
+                      curriculum_penalties=args.curriculum_penalties,
+                      force_penalty=args.force_penalty,
                       variable_impedance=args.variable_impedance,
                       workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,

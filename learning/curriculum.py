@@ -1,6 +1,6 @@
 """A training curriculum: a factor k in (0, 1] that widens the domain
 randomisation (`diagrams.scenario.DrawSetup`) and scales penalties as training
-goes on.
+goes on (the insertion's force penalty, `learning.insertion_env`).
 
 The default is the rule of Hwangbo et al.'s ANYmal slides: k starts at 0.3 and
 each iteration k ← k^0.997, so k_i = 0.3^(0.997^i), rising towards 1 (0.5 after

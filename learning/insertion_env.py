@@ -20,8 +20,13 @@ step without contact (interaction force under `impedance.contact_on_force`);
 +1·r_goal + 1·r_xy, r = 1 − distance / its largest (the tip to the true goal,
 the hole's axis `success_depth` below the top: against the start's distance;
 in the plane, against `XY_SCALE`), at least 0; at the end +500 on success or
-−500 on failure, less the episode's mean interaction force (N: the thesis'
-"penalty proportional to the average force"). Success as `RunInsertion`'s (at
+−500 on failure, less the episode's mean interaction force (N) times
+`force_penalty` (the thesis' "penalty proportional to the average force", weight
+1 in its eq. 4.4); with `scale_penalties` that weight is also multiplied by the
+curriculum factor k of the episode's reset, as the ANYmal slides' curriculum
+keeps the constraints small early on ("constraints on torque and joint speed
+are initially small, increasing in the second half"): the force is the task's
+constraint, the other terms are the task. Success as `RunInsertion`'s (at
 depth, force under `force_limit`); failure: the tip `FAIL_RADIUS` from the goal
 (terminated) or the scenario's duration (truncated, with the −500).
 
@@ -47,6 +52,7 @@ from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.impedance_loop import ApplyEffects
 from drakeloop.diagrams.insertion_loop import Inserted, MakeInsertionLoop, PeakForce
 from drakeloop.diagrams.scenario import LoadScenario
+from drakeloop.errors import InputError
 from drakeloop.learning.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.arm_kinematics import ArmKinematics
 from drakeloop.systems.controllers.insertion_observation import (
@@ -62,20 +68,28 @@ ENV_ID = "drakeloop/PegInsertion-v0"
 XY_SCALE = 0.005  # m
 FAIL_RADIUS = 0.05  # m
 REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
-              fail=-500.0)
+              fail=-500.0, force=1.0)  # force: per N of the episode's mean force
 
 
 class InsertionEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, scenario="insertion", randomise=None, curriculum=1.0, *,
-                 curriculum_exempt=(), variable_impedance=False, setup=None,
+                 curriculum_exempt=(), variable_impedance=False,
+                 force_penalty=REWARD["force"], scale_penalties=False, setup=None,
                  meshcat=None):
         """`scenario`: a name or file; `setup`: instead of its setup (e.g. one
         episode's draw, to run again); `randomise`: instead of its randomisation
         ({}: none); `curriculum_exempt`: randomise paths the curriculum leaves at
         their full range; `variable_impedance`: the action moves the
-        stiffness too; `meshcat`: the scene drawn there."""
+        stiffness too; `force_penalty`: the end's weight on the mean force (per
+        N); `scale_penalties`: that weight times the curriculum factor;
+        `meshcat`: the scene drawn there."""
+        if not (np.isfinite(force_penalty) and force_penalty >= 0.0):
+            raise InputError(f"force_penalty must be a finite number >= 0, got "
+                             f"{force_penalty!r}")
+        self.force_penalty = float(force_penalty)
+        self.scale_penalties = bool(scale_penalties)
         loaded = LoadScenario(scenario)
         setup = loaded.setup if setup is None else setup
         self._InitRandomisation(setup, loaded.randomise if randomise is None
@@ -138,6 +152,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         randomised = self._DrawEpisode(options or {})
+        self._penalty_scale = self.curriculum if self.scale_penalties else 1.0
         context = self._loop.CreateDefaultContext()
         ApplyEffects(self._loop, context)
         self._correction, self._exponent = np.zeros(3), np.zeros(3)
@@ -178,7 +193,7 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
             context.get_time() >= setup.duration - 1e-9)
         if success or failed or truncated:
             reward += (REWARD["success"] if success else REWARD["fail"]) \
-                - self._force_sum / self._steps
+                - self.force_penalty * self._penalty_scale * self._force_sum / self._steps
         info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak.peak,
                     step_peak_force=self._peak.step_peak, time=context.get_time())
         if self.variable_impedance:

@@ -48,6 +48,7 @@ PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
                     max_grad_norm=0.5)
 ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
 LEARNING_RATE_SCHEDULES = ("constant", "success")
+CURRICULUM_PENALTIES = ("scaled", "fixed")
 
 
 def PolicyKwargs() -> dict:
@@ -55,11 +56,13 @@ def PolicyKwargs() -> dict:
     return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-2.0)
 
 
-def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False):
+def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False,
+             force_penalty=1.0, scale_penalties=False):
     from drakeloop.learning.insertion_env import InsertionEnv
     return InsertionEnv(randomise=None if randomise else {},
                         curriculum_exempt=curriculum_exempt,
-                        variable_impedance=variable_impedance)
+                        variable_impedance=variable_impedance,
+                        force_penalty=force_penalty, scale_penalties=scale_penalties)
 
 
 def _CheckExempt(paths) -> list:
@@ -73,7 +76,8 @@ def _CheckExempt(paths) -> list:
 
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
-          curriculum_exempt=(), variable_impedance=False, workers=1, seed=0,
+          curriculum_exempt=(), curriculum_penalties=None, force_penalty=1.0,
+          variable_impedance=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
@@ -89,7 +93,11 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     written to `curriculum.json` (a resumed run continues it), its rate
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
     run keeps its own), leaving the randomise paths `curriculum_exempt` at their
-    full range (the task's own uncertainty; a resumed run keeps its own).
+    full range (the task's own uncertainty; a resumed run keeps its own), and
+    with `curriculum_penalties` "scaled" (the default) the end's force penalty
+    times the factor too ("fixed": not; a resumed run keeps its own, a run from
+    before the choice "fixed"). `force_penalty`: the end's weight per N of the
+    episode's mean force (default 1, the thesis'; a resumed run keeps its own).
     `variable_impedance`: the policy moves the translational stiffness too
     (`learning.insertion_env`); a resumed run must ask for what it had.
     `rollout_steps` per worker per update (default 256; minibatches of a
@@ -118,24 +126,37 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             raise InputError(f"--curriculum-rate: {e}") from None
     if curriculum_exempt and not curriculum:
         raise InputError("--curriculum-exempt: only with --curriculum")
+    if curriculum_penalties is not None and not curriculum:
+        raise InputError("--curriculum-penalties: only with --curriculum")
+    curriculum_penalties = curriculum_penalties or CURRICULUM_PENALTIES[0]
+    if curriculum_penalties not in CURRICULUM_PENALTIES:
+        raise InputError(f"--curriculum-penalties '{curriculum_penalties}': use one "
+                         f"of {CURRICULUM_PENALTIES}")
+    if not (np.isfinite(force_penalty) and force_penalty >= 0.0):
+        raise InputError(f"--force-penalty must be a finite number >= 0, got "
+                         f"{force_penalty!r}")
     exempt = _CheckExempt(curriculum_exempt)
     torch.set_num_threads(1)
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
                  seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
                  learning_rate=learning_rate,
-                 variable_impedance=bool(variable_impedance))
+                 variable_impedance=bool(variable_impedance),
+                 force_penalty=float(force_penalty))
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["curriculum_exempt"] = exempt
+        asked["curriculum_penalties"] = curriculum_penalties
     run = EarlierRun(out, asked, ("randomise", "curriculum", "rollout_steps"))
     run.setdefault("learning_rate", "constant")  # a run from before the choice
     # a run from before the choice had none
     EarlierRun(out, asked, ("variable_impedance",), missing=False)
     run.setdefault("variable_impedance", False)
+    run.setdefault("force_penalty", 1.0)  # from before the choice
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
         run.setdefault("curriculum_exempt", [])  # from before the choice
+        run.setdefault("curriculum_penalties", "fixed")  # from before the choice
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -147,7 +168,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(randomise=run["randomise"],
                                        curriculum_exempt=run.get("curriculum_exempt", []),
-                                       variable_impedance=run["variable_impedance"]),
+                                       variable_impedance=run["variable_impedance"],
+                                       force_penalty=run["force_penalty"],
+                                       scale_penalties=run["curriculum"] and
+                                       run["curriculum_penalties"] == "scaled"),
                        **vectorised)
     schedule = (SuccessRateSchedule(PPO_SETTINGS["learning_rate"])
                 if run["learning_rate"] == "success" else None)
@@ -221,8 +245,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"],
-        variable_impedance=run["variable_impedance"])
-        | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt")}
+        variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"])
+        | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt",
+                                "curriculum_penalties")}
            if run["curriculum"] else {}),
         indent=2))
     ExportOnnx(model, out / "policy.onnx")

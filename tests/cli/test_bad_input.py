@@ -521,6 +521,12 @@ CASES = [
     (["insertion", "train", "--steps", "10", "--curriculum", "--curriculum-exempt",
       "hole.offset_q"],
      "--curriculum-exempt: curriculum exempt 'hole.offset_q': not a randomise entry"),
+    (["insertion", "train", "--steps", "10", "--curriculum-penalties", "fixed"],
+     "--curriculum-penalties: only with --curriculum"),
+    (["insertion", "train", "--steps", "10", "--curriculum", "--curriculum-penalties",
+      "halved"], "argument --curriculum-penalties"),
+    (["insertion", "train", "--steps", "10", "--force-penalty", "-1"],
+     "argument --force-penalty"),
 ]
 
 

@@ -7,6 +7,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from drakeloop.diagrams.scenario import LoadScenario, WithOverrides
+from drakeloop.errors import InputError
 from drakeloop.learning.insertion_env import REWARD, InsertionEnv, RegisterEnvironment
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
@@ -77,11 +78,9 @@ def test_the_action_moves_the_reference_by_its_speed_and_stops_at_the_limit(env)
     assert obs[9] == pytest.approx(1.0)  # held at the limit
 
 
-def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(env):
-    """No correction: the straight drop of the nominal insertion. Each step's
-    reward is −1, −5 in the air, and the goal and alignment terms; the last adds
-    +500 less the mean force."""
-    env.reset(seed=0)
+def _NominalEpisode(env, options=None):
+    """(rewards, infos, terminated, truncated) of an episode without correction."""
+    env.reset(seed=0, options=options)
     rewards, infos = [], []
     for _ in range(120):
         _, reward, terminated, truncated, info = env.step(np.zeros(3, np.float32))
@@ -89,6 +88,20 @@ def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(env)
         infos.append(info)
         if terminated or truncated:
             break
+    return rewards, infos, terminated, truncated
+
+
+@pytest.fixture(scope="module")
+def nominal_episode(env):
+    return _NominalEpisode(env)
+
+
+def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(
+        nominal_episode):
+    """No correction: the straight drop of the nominal insertion. Each step's
+    reward is −1, −5 in the air, and the goal and alignment terms; the last adds
+    +500 less the mean force."""
+    rewards, infos, terminated, truncated = nominal_episode
     assert terminated and not truncated and infos[-1]["success"]
     # in the air (no force) the reward is −6 plus goal and alignment terms in [0, 2]
     air = [r for r, i in zip(rewards[:-1], infos) if i["force"] < 2.0]
@@ -97,6 +110,24 @@ def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(env)
     bonus = REWARD["success"] - np.mean(forces)
     assert rewards[-1] - bonus == pytest.approx(
         REWARD["step"] + REWARD["no_contact"] + 2.0, abs=0.1)  # at the goal, aligned
+
+
+def test_the_force_penalty_is_weighted_and_scaled_by_the_curriculum(nominal_episode):
+    """The same episode with the end's force weight 3 and the curriculum's factor
+    0.5 on it: every step's reward as before, the last one 3 · 0.5 − 1 = 0.5
+    times the mean force lower; without the scaling the factor leaves it alone."""
+    rewards, infos, *_ = nominal_episode
+    mean_force = np.mean([i["force"] for i in infos])
+    scaled = InsertionEnv(randomise={}, force_penalty=3.0, scale_penalties=True)
+    weighted, _, terminated, _ = _NominalEpisode(scaled, options={"curriculum": 0.5})
+    assert terminated and len(weighted) == len(rewards)
+    np.testing.assert_array_equal(weighted[:-1], rewards[:-1])
+    assert weighted[-1] - rewards[-1] == pytest.approx(-0.5 * mean_force, rel=1e-9)
+    fixed = InsertionEnv(randomise={}, force_penalty=3.0)
+    unscaled, *_ = _NominalEpisode(fixed, options={"curriculum": 0.5})
+    assert unscaled[-1] - rewards[-1] == pytest.approx(-2.0 * mean_force, rel=1e-9)
+    with pytest.raises(InputError, match="force_penalty must be a finite number"):
+        InsertionEnv(randomise={}, force_penalty=-1.0)
 
 
 @pytest.mark.parametrize("action", [1.0, -1.0])

@@ -24,7 +24,8 @@ from drakeloop.systems.controllers.insertion_observation import (
 def run(tmp_path_factory):
     """A run of 48 steps with the curriculum at rate 0.5 (the hole's y exempt
     from it), what it wrote, and its resume to 96 (refused first with other
-    settings) that keeps the rate and the exemption."""
+    settings) that keeps the rate and the exemption; its run.json is made one
+    from before the penalties' choice, which resumes with them fixed."""
     out = tmp_path_factory.mktemp("insertion") / "run"
     Train(out, 48, randomise=True, curriculum=True, curriculum_rate=0.5,
           curriculum_exempt=["hole.offset_y"], rollout_steps=48, checkpoint_every=48)
@@ -32,7 +33,11 @@ def run(tmp_path_factory):
         steps=list(pd.read_csv(out / "training.csv").steps),
         checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
         status=json.loads((out / "status.json").read_text())["state"],
-        curriculum=json.loads((out / "curriculum.json").read_text())["iteration"])
+        curriculum=json.loads((out / "curriculum.json").read_text())["iteration"],
+        policy=json.loads((out / "policy.json").read_text()))
+    settings = json.loads((out / "run.json").read_text())
+    del settings["curriculum_penalties"], settings["force_penalty"]
+    (out / "run.json").write_text(json.dumps(settings))
     with pytest.raises(InputError, match="other settings"):
         Train(out, 96, randomise=False, rollout_steps=48)
     model = Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
@@ -42,8 +47,12 @@ def run(tmp_path_factory):
 
 def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
     out, first, model = run
+    policy = first.pop("policy")
     assert first == dict(steps=[48], checkpoint=True, status="complete",
                          curriculum=1)
+    assert (policy["curriculum_penalties"], policy["force_penalty"]) == ("scaled", 1.0)
+    resumed = json.loads((out / "policy.json").read_text())
+    assert (resumed["curriculum_penalties"], resumed["force_penalty"]) == ("fixed", 1.0)
     stage = json.loads((out / "curriculum.json").read_text())
     # k = 0.3^(0.5^i) at i = 2 after the resume: 0.3^0.25
     assert (stage["iteration"], stage["rate"]) == (2, 0.5)
