@@ -55,6 +55,11 @@ def Register(verbs):
                        help="the end's penalty per N of the episode's mean force "
                             "(default 1, the cobot thesis' eq. 4.4); a resumed run "
                             "keeps its own")
+    train.add_argument("--peak-force-penalty", type=NonNegativeFloat, default=0.0,
+                       metavar="W",
+                       help="the end's penalty per N of the episode's peak force "
+                            "(its largest 10 ms mean, as eval reports it; default 0); "
+                            "a resumed run keeps its own")
     train.add_argument("--variable-impedance", action="store_true",
                        help="the policy also sets the translational stiffness "
                             "(×1/2 to ×2 per axis, the damping ratio kept); a "
@@ -127,6 +132,7 @@ def _Train(args) -> int:
                       curriculum_exempt=args.curriculum_exempt,
                       curriculum_penalties=args.curriculum_penalties,
                       force_penalty=args.force_penalty,
+                      peak_force_penalty=args.peak_force_penalty,
                       variable_impedance=args.variable_impedance,
                       workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,

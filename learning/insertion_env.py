@@ -22,8 +22,11 @@ the hole's axis `success_depth` below the top: against the start's distance;
 in the plane, against `XY_SCALE`), at least 0; at the end +500 on success or
 −500 on failure, less the episode's mean interaction force (N) times
 `force_penalty` (the thesis' "penalty proportional to the average force", weight
-1 in its eq. 4.4); with `scale_penalties` that weight is also multiplied by the
-curriculum factor k of the episode's reset, as the ANYmal slides' curriculum
+1 in its eq. 4.4) and its peak (N, the largest mean over the scenario's
+`force_window`, as `insertion eval` reports it) times `peak_force_penalty`
+(ours, 0 by default: the mean barely sees the landing's short peak); with
+`scale_penalties` both weights are also multiplied by the curriculum factor k
+of the episode's reset, as the ANYmal slides' curriculum
 keeps the constraints small early on ("constraints on torque and joint speed
 are initially small, increasing in the second half"): the force is the task's
 constraint, the other terms are the task. Success as `RunInsertion`'s (at
@@ -68,7 +71,7 @@ ENV_ID = "drakeloop/PegInsertion-v0"
 XY_SCALE = 0.005  # m
 FAIL_RADIUS = 0.05  # m
 REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
-              fail=-500.0, force=1.0)  # force: per N of the episode's mean force
+              fail=-500.0, force=1.0, peak_force=0.0)  # per N of the mean, the peak
 
 
 class InsertionEnv(RandomisedEpisodes, gym.Env):
@@ -76,19 +79,22 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
 
     def __init__(self, scenario="insertion", randomise=None, curriculum=1.0, *,
                  curriculum_exempt=(), variable_impedance=False,
-                 force_penalty=REWARD["force"], scale_penalties=False, setup=None,
-                 meshcat=None):
+                 force_penalty=REWARD["force"], peak_force_penalty=REWARD["peak_force"],
+                 scale_penalties=False, setup=None, meshcat=None):
         """`scenario`: a name or file; `setup`: instead of its setup (e.g. one
         episode's draw, to run again); `randomise`: instead of its randomisation
         ({}: none); `curriculum_exempt`: randomise paths the curriculum leaves at
         their full range; `variable_impedance`: the action moves the
-        stiffness too; `force_penalty`: the end's weight on the mean force (per
-        N); `scale_penalties`: that weight times the curriculum factor;
+        stiffness too; `force_penalty`, `peak_force_penalty`: the end's weights
+        on the mean and the peak force (per N); `scale_penalties`: those weights
+        times the curriculum factor;
         `meshcat`: the scene drawn there."""
-        if not (np.isfinite(force_penalty) and force_penalty >= 0.0):
-            raise InputError(f"force_penalty must be a finite number >= 0, got "
-                             f"{force_penalty!r}")
+        for name, weight in (("force_penalty", force_penalty),
+                             ("peak_force_penalty", peak_force_penalty)):
+            if not (np.isfinite(weight) and weight >= 0.0):
+                raise InputError(f"{name} must be a finite number >= 0, got {weight!r}")
         self.force_penalty = float(force_penalty)
+        self.peak_force_penalty = float(peak_force_penalty)
         self.scale_penalties = bool(scale_penalties)
         loaded = LoadScenario(scenario)
         setup = loaded.setup if setup is None else setup
@@ -193,7 +199,8 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
             context.get_time() >= setup.duration - 1e-9)
         if success or failed or truncated:
             reward += (REWARD["success"] if success else REWARD["fail"]) \
-                - self.force_penalty * self._penalty_scale * self._force_sum / self._steps
+                - self._penalty_scale * (self.force_penalty * self._force_sum / self._steps
+                                         + self.peak_force_penalty * self._peak.peak)
         info = dict(success=success, tip=tip, force=magnitude, peak_force=self._peak.peak,
                     step_peak_force=self._peak.step_peak, time=context.get_time())
         if self.variable_impedance:

@@ -57,12 +57,14 @@ def PolicyKwargs() -> dict:
 
 
 def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False,
-             force_penalty=1.0, scale_penalties=False):
+             force_penalty=1.0, peak_force_penalty=0.0, scale_penalties=False):
     from drakeloop.learning.insertion_env import InsertionEnv
     return InsertionEnv(randomise=None if randomise else {},
                         curriculum_exempt=curriculum_exempt,
                         variable_impedance=variable_impedance,
-                        force_penalty=force_penalty, scale_penalties=scale_penalties)
+                        force_penalty=force_penalty,
+                        peak_force_penalty=peak_force_penalty,
+                        scale_penalties=scale_penalties)
 
 
 def _CheckExempt(paths) -> list:
@@ -77,7 +79,7 @@ def _CheckExempt(paths) -> list:
 
 def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=None,
           curriculum_exempt=(), curriculum_penalties=None, force_penalty=1.0,
-          variable_impedance=False, workers=1, seed=0,
+          peak_force_penalty=0.0, variable_impedance=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
@@ -97,7 +99,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     with `curriculum_penalties` "scaled" (the default) the end's force penalty
     times the factor too ("fixed": not; a resumed run keeps its own, a run from
     before the choice "fixed"). `force_penalty`: the end's weight per N of the
-    episode's mean force (default 1, the thesis'; a resumed run keeps its own).
+    episode's mean force (default 1, the thesis'), `peak_force_penalty` per N
+    of its peak (default 0); a resumed run keeps its own.
     `variable_impedance`: the policy moves the translational stiffness too
     (`learning.insertion_env`); a resumed run must ask for what it had.
     `rollout_steps` per worker per update (default 256; minibatches of a
@@ -132,9 +135,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     if curriculum_penalties not in CURRICULUM_PENALTIES:
         raise InputError(f"--curriculum-penalties '{curriculum_penalties}': use one "
                          f"of {CURRICULUM_PENALTIES}")
-    if not (np.isfinite(force_penalty) and force_penalty >= 0.0):
-        raise InputError(f"--force-penalty must be a finite number >= 0, got "
-                         f"{force_penalty!r}")
+    for option, weight in (("--force-penalty", force_penalty),
+                           ("--peak-force-penalty", peak_force_penalty)):
+        if not (np.isfinite(weight) and weight >= 0.0):
+            raise InputError(f"{option} must be a finite number >= 0, got {weight!r}")
     exempt = _CheckExempt(curriculum_exempt)
     torch.set_num_threads(1)
     out = Path(out)
@@ -142,7 +146,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
                  learning_rate=learning_rate,
                  variable_impedance=bool(variable_impedance),
-                 force_penalty=float(force_penalty))
+                 force_penalty=float(force_penalty),
+                 peak_force_penalty=float(peak_force_penalty))
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["curriculum_exempt"] = exempt
@@ -153,6 +158,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     EarlierRun(out, asked, ("variable_impedance",), missing=False)
     run.setdefault("variable_impedance", False)
     run.setdefault("force_penalty", 1.0)  # from before the choice
+    run.setdefault("peak_force_penalty", 0.0)  # from before the choice
     if run["curriculum"]:
         run.setdefault("curriculum_rate", Curriculum.rate)  # from before the choice
         run.setdefault("curriculum_exempt", [])  # from before the choice
@@ -170,6 +176,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                                        curriculum_exempt=run.get("curriculum_exempt", []),
                                        variable_impedance=run["variable_impedance"],
                                        force_penalty=run["force_penalty"],
+                                       peak_force_penalty=run["peak_force_penalty"],
                                        scale_penalties=run["curriculum"] and
                                        run["curriculum_penalties"] == "scaled"),
                        **vectorised)
@@ -245,7 +252,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         task="insertion", steps=int(model.num_timesteps), net_arch=NET_ARCH,
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"],
-        variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"])
+        variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"],
+        peak_force_penalty=run["peak_force_penalty"])
         | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt",
                                 "curriculum_penalties")}
            if run["curriculum"] else {}),

@@ -527,6 +527,8 @@ CASES = [
       "halved"], "argument --curriculum-penalties"),
     (["insertion", "train", "--steps", "10", "--force-penalty", "-1"],
      "argument --force-penalty"),
+    (["insertion", "train", "--steps", "10", "--peak-force-penalty", "nan"],
+     "argument --peak-force-penalty"),
 ]
 
 

@@ -112,22 +112,37 @@ def test_the_nominal_reference_earns_the_tables_terms_and_the_success_bonus(
         REWARD["step"] + REWARD["no_contact"] + 2.0, abs=0.1)  # at the goal, aligned
 
 
-def test_the_force_penalty_is_weighted_and_scaled_by_the_curriculum(nominal_episode):
-    """The same episode with the end's force weight 3 and the curriculum's factor
-    0.5 on it: every step's reward as before, the last one 3 · 0.5 − 1 = 0.5
-    times the mean force lower; without the scaling the factor leaves it alone."""
-    rewards, infos, *_ = nominal_episode
+def test_the_force_penalties_are_weighted_and_scaled_by_the_curriculum():
+    """The peg pressed on the top (the hole out of reach, no spiral) until the
+    episode runs out at 3 s, with the end's weights 3 on the mean force and 2
+    on the peak and the curriculum's factor 0.5 on both: every step's reward as
+    with the thesis' weights (1, 0), the last one 0.5 · (3 · mean + 2 · peak) −
+    mean = 0.5 · mean + peak lower; without the scaling the factor leaves the
+    weights alone (3 · mean − mean)."""
+    setup = WithOverrides(LoadScenario("insertion").setup, {
+        "hole.offset_x": 0.0029, "search.spiral_speed": 0.0, "duration": 3.0})
+
+    def Episode(**weights):
+        rewards, infos, terminated, truncated = _NominalEpisode(
+            InsertionEnv(setup=setup, randomise={}, **weights),
+            options={"curriculum": 0.5})
+        assert truncated and not terminated and not infos[-1]["success"]
+        return rewards, infos
+
+    rewards, infos = Episode()
     mean_force = np.mean([i["force"] for i in infos])
-    scaled = InsertionEnv(randomise={}, force_penalty=3.0, scale_penalties=True)
-    weighted, _, terminated, _ = _NominalEpisode(scaled, options={"curriculum": 0.5})
-    assert terminated and len(weighted) == len(rewards)
+    peak = infos[-1]["peak_force"]
+    assert peak > mean_force > 5.0  # pressed from about 2 s
+    weighted, _ = Episode(force_penalty=3.0, peak_force_penalty=2.0,
+                          scale_penalties=True)
+    assert len(weighted) == len(rewards) == 30
     np.testing.assert_array_equal(weighted[:-1], rewards[:-1])
-    assert weighted[-1] - rewards[-1] == pytest.approx(-0.5 * mean_force, rel=1e-9)
-    fixed = InsertionEnv(randomise={}, force_penalty=3.0)
-    unscaled, *_ = _NominalEpisode(fixed, options={"curriculum": 0.5})
+    assert weighted[-1] - rewards[-1] == pytest.approx(-(0.5 * mean_force + peak),
+                                                       rel=1e-9)
+    unscaled, _ = Episode(force_penalty=3.0)
     assert unscaled[-1] - rewards[-1] == pytest.approx(-2.0 * mean_force, rel=1e-9)
-    with pytest.raises(InputError, match="force_penalty must be a finite number"):
-        InsertionEnv(randomise={}, force_penalty=-1.0)
+    with pytest.raises(InputError, match="peak_force_penalty must be a finite number"):
+        InsertionEnv(randomise={}, peak_force_penalty=-1.0)
 
 
 @pytest.mark.parametrize("action", [1.0, -1.0])

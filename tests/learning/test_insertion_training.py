@@ -36,7 +36,8 @@ def run(tmp_path_factory):
         curriculum=json.loads((out / "curriculum.json").read_text())["iteration"],
         policy=json.loads((out / "policy.json").read_text()))
     settings = json.loads((out / "run.json").read_text())
-    del settings["curriculum_penalties"], settings["force_penalty"]
+    for key in ("curriculum_penalties", "force_penalty", "peak_force_penalty"):
+        del settings[key]
     (out / "run.json").write_text(json.dumps(settings))
     with pytest.raises(InputError, match="other settings"):
         Train(out, 96, randomise=False, rollout_steps=48)
@@ -50,9 +51,10 @@ def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
     policy = first.pop("policy")
     assert first == dict(steps=[48], checkpoint=True, status="complete",
                          curriculum=1)
-    assert (policy["curriculum_penalties"], policy["force_penalty"]) == ("scaled", 1.0)
+    penalties = ("curriculum_penalties", "force_penalty", "peak_force_penalty")
+    assert [policy[k] for k in penalties] == ["scaled", 1.0, 0.0]
     resumed = json.loads((out / "policy.json").read_text())
-    assert (resumed["curriculum_penalties"], resumed["force_penalty"]) == ("fixed", 1.0)
+    assert [resumed[k] for k in penalties] == ["fixed", 1.0, 0.0]
     stage = json.loads((out / "curriculum.json").read_text())
     # k = 0.3^(0.5^i) at i = 2 after the resume: 0.3^0.25
     assert (stage["iteration"], stage["rate"]) == (2, 0.5)
