@@ -47,9 +47,9 @@ def Register(verbs):
                             "full range (e.g. hole.offset_x,hole.offset_y: the "
                             "task's own uncertainty); a resumed run keeps its own")
     train.add_argument("--curriculum-penalties", choices=("scaled", "fixed"),
-                       help="with --curriculum: the end's force penalty times k too "
-                            "(default, as the ANYmal slides' constraints), or at its "
-                            "full weight throughout; a resumed run keeps its own")
+                       help="with --curriculum: the end's force penalties times k "
+                            "too (default, as the ANYmal slides' constraints), or at "
+                            "their full weight throughout; a resumed run keeps its own")
     train.add_argument("--force-penalty", type=NonNegativeFloat, default=1.0,
                        metavar="W",
                        help="the end's penalty per N of the episode's mean force "

@@ -96,7 +96,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     `curriculum_rate` (default `Curriculum.rate`, the slides' 0.997; a resumed
     run keeps its own), leaving the randomise paths `curriculum_exempt` at their
     full range (the task's own uncertainty; a resumed run keeps its own), and
-    with `curriculum_penalties` "scaled" (the default) the end's force penalty
+    with `curriculum_penalties` "scaled" (the default) the end's force penalties
     times the factor too ("fixed": not; a resumed run keeps its own, a run from
     before the choice "fixed"). `force_penalty`: the end's weight per N of the
     episode's mean force (default 1, the thesis'), `peak_force_penalty` per N
