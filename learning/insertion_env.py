@@ -74,6 +74,14 @@ REWARD = dict(step=-1.0, no_contact=-5.0, goal=1.0, xy=1.0, success=500.0,
               fail=-500.0, force=1.0, peak_force=0.0)  # per N of the mean, the peak
 
 
+def PenaltyWeight(name: str, weight) -> float:
+    """`weight` as a float, else an InputError naming `name`: a penalty's weight
+    (per N) is a finite number >= 0."""
+    if not (np.isfinite(weight) and weight >= 0.0):
+        raise InputError(f"{name} must be a finite number >= 0, got {weight!r}")
+    return float(weight)
+
+
 class InsertionEnv(RandomisedEpisodes, gym.Env):
     metadata = {"render_modes": []}
 
@@ -89,12 +97,8 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
         on the mean and the peak force (per N); `scale_penalties`: those weights
         times the curriculum factor;
         `meshcat`: the scene drawn there."""
-        for name, weight in (("force_penalty", force_penalty),
-                             ("peak_force_penalty", peak_force_penalty)):
-            if not (np.isfinite(weight) and weight >= 0.0):
-                raise InputError(f"{name} must be a finite number >= 0, got {weight!r}")
-        self.force_penalty = float(force_penalty)
-        self.peak_force_penalty = float(peak_force_penalty)
+        self.force_penalty = PenaltyWeight("force_penalty", force_penalty)
+        self.peak_force_penalty = PenaltyWeight("peak_force_penalty", peak_force_penalty)
         self.scale_penalties = bool(scale_penalties)
         loaded = LoadScenario(scenario)
         setup = loaded.setup if setup is None else setup

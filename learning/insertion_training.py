@@ -135,10 +135,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     if curriculum_penalties not in CURRICULUM_PENALTIES:
         raise InputError(f"--curriculum-penalties '{curriculum_penalties}': use one "
                          f"of {CURRICULUM_PENALTIES}")
-    for option, weight in (("--force-penalty", force_penalty),
-                           ("--peak-force-penalty", peak_force_penalty)):
-        if not (np.isfinite(weight) and weight >= 0.0):
-            raise InputError(f"{option} must be a finite number >= 0, got {weight!r}")
+    from drakeloop.learning.insertion_env import PenaltyWeight
+    force_penalty = PenaltyWeight("--force-penalty", force_penalty)
+    peak_force_penalty = PenaltyWeight("--peak-force-penalty", peak_force_penalty)
     exempt = _CheckExempt(curriculum_exempt)
     torch.set_num_threads(1)
     out = Path(out)
@@ -146,8 +145,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
                  learning_rate=learning_rate,
                  variable_impedance=bool(variable_impedance),
-                 force_penalty=float(force_penalty),
-                 peak_force_penalty=float(peak_force_penalty))
+                 force_penalty=force_penalty, peak_force_penalty=peak_force_penalty)
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["curriculum_exempt"] = exempt

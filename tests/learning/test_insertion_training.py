@@ -11,6 +11,7 @@ import pytest
 from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
 from drakeloop.errors import InputError
+from drakeloop.learning import insertion_training
 from drakeloop.learning.crawler.weights import ReadWeights
 from drakeloop.learning.insertion_env import InsertionEnv
 from drakeloop.learning.insertion_training import LoadPolicy, Train
@@ -27,30 +28,44 @@ def run(tmp_path_factory):
     settings) that keeps the rate and the exemption; its run.json is made one
     from before the penalties' choice, which resumes with them fixed."""
     out = tmp_path_factory.mktemp("insertion") / "run"
-    Train(out, 48, randomise=True, curriculum=True, curriculum_rate=0.5,
-          curriculum_exempt=["hole.offset_y"], rollout_steps=48, checkpoint_every=48)
-    first = dict(
-        steps=list(pd.read_csv(out / "training.csv").steps),
-        checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
-        status=json.loads((out / "status.json").read_text())["state"],
-        curriculum=json.loads((out / "curriculum.json").read_text())["iteration"],
-        policy=json.loads((out / "policy.json").read_text()))
-    settings = json.loads((out / "run.json").read_text())
-    for key in ("curriculum_penalties", "force_penalty", "peak_force_penalty"):
-        del settings[key]
-    (out / "run.json").write_text(json.dumps(settings))
-    with pytest.raises(InputError, match="other settings"):
-        Train(out, 96, randomise=False, rollout_steps=48)
-    model = Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
-                  checkpoint_every=48)
+    built = []  # each environment's keyword arguments, as training made it
+    make_env = insertion_training._MakeEnv
+
+    def MakeEnv(*args, **kwargs):
+        built.append(kwargs)
+        return make_env(*args, **kwargs)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(insertion_training, "_MakeEnv", MakeEnv)
+        Train(out, 48, randomise=True, curriculum=True, curriculum_rate=0.5,
+              curriculum_exempt=["hole.offset_y"], rollout_steps=48,
+              checkpoint_every=48)
+        first = dict(
+            steps=list(pd.read_csv(out / "training.csv").steps),
+            checkpoint=(out / "checkpoints" / "ppo_48_steps.pt").is_file(),
+            status=json.loads((out / "status.json").read_text())["state"],
+            curriculum=json.loads((out / "curriculum.json").read_text())["iteration"],
+            policy=json.loads((out / "policy.json").read_text()),
+            scale_penalties=[kwargs["scale_penalties"] for kwargs in built])
+        settings = json.loads((out / "run.json").read_text())
+        for key in ("curriculum_penalties", "force_penalty", "peak_force_penalty"):
+            del settings[key]
+        (out / "run.json").write_text(json.dumps(settings))
+        with pytest.raises(InputError, match="other settings"):
+            Train(out, 96, randomise=False, rollout_steps=48)
+        del built[:]
+        model = Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
+                      checkpoint_every=48)
+        first["resumed_scale_penalties"] = [kwargs["scale_penalties"] for kwargs in built]
     return out, first, model
 
 
 def test_a_run_writes_its_policy_resumes_and_exports_the_same_actor(run):
     out, first, model = run
-    policy = first.pop("policy")
-    assert first == dict(steps=[48], checkpoint=True, status="complete",
-                         curriculum=1)
+    policy = first["policy"]
+    assert {k: first[k] for k in ("steps", "checkpoint", "status", "curriculum")} == dict(
+        steps=[48], checkpoint=True, status="complete", curriculum=1)
+    # the environments trained with the penalties the run recorded
+    assert (first["scale_penalties"], first["resumed_scale_penalties"]) == ([True], [False])
     penalties = ("curriculum_penalties", "force_penalty", "peak_force_penalty")
     assert [policy[k] for k in penalties] == ["scaled", 1.0, 0.0]
     resumed = json.loads((out / "policy.json").read_text())
@@ -195,3 +210,13 @@ def test_a_folder_that_is_not_a_policy_is_refused(tmp_path):
     (tmp_path / "policy.json").write_text(json.dumps(dict(task="crawler")))
     with pytest.raises(InputError, match="not an insertion policy"):
         LoadPolicy(tmp_path)
+
+
+@pytest.mark.parametrize("weights, option", [
+    (dict(force_penalty=-1.0), "--force-penalty"),
+    (dict(peak_force_penalty=float("inf")), "--peak-force-penalty")])
+def test_a_bad_penalty_weight_is_refused_before_anything_is_written(tmp_path, weights,
+                                                                    option):
+    with pytest.raises(InputError, match=f"^{option} must be a finite number >= 0"):
+        Train(tmp_path / "run", 48, **weights)
+    assert not (tmp_path / "run").exists()
