@@ -3,14 +3,15 @@ correction that slows the landing, against the nominal insertion, on the same
 draws as `drakeloop insertion eval --seed S` (episode i drawn with S + i).
 
 The nominal approach drives the reference down at 10 mm/s to 4 mm below the
-top; the 10 ms peak force is mostly the peg landing at that speed (at about
-2.2 s). `SlowLanding` is the residual environment's action written by hand,
-not learned: from the first control period the tip is within `NEAR` of the
-believed top, +1 in z for `UP` periods (the descent halved: the correction
-rises at 5 mm/s, 2 mm in all), `HOLD` periods of nothing, then −½ for 2·`UP`
-periods (the 2 mm given back at 2.5 mm/s), then nothing. Its settings were
-chosen on draws 1000–1007. Prints each run's successes and peaks and the
-paired comparison `drakeloop insertion compare` prints (`ComparePeakForces`).
+top; in most episodes the 10 ms peak force is the press as the peg lands and
+the reference goes on down at that speed (2.1–2.5 s). `SlowLanding` is the
+residual environment's action written by hand, not learned: from the first
+control period the tip is within `NEAR` of the believed top, +1 in z for `UP`
+periods (the descent halved: the correction rises at 5 mm/s, 2 mm in all),
+`HOLD` periods of nothing, then −½ for 2·`UP` periods (the 2 mm given back at
+2.5 mm/s), then nothing. Its settings were chosen on draws 1000–1007 (8 of the
+default 100). Prints each run's successes and peaks and the paired comparison
+`drakeloop insertion compare` prints (`ComparePeakForces`).
 
     .venv/bin/python benchmarks/insertion_slow_landing.py [--episodes 100] [--seed 1000] [--workers 2]
 """
