@@ -13,7 +13,8 @@ periods (the descent halved: the correction rises at 5 mm/s, 2 mm in all),
 default 100). Prints each run's successes and peaks and the paired comparison
 `drakeloop insertion compare` prints (`ComparePeakForces`).
 
-    .venv/bin/python benchmarks/insertion_slow_landing.py [--episodes 100] [--seed 1000] [--workers 2]
+    .venv/bin/python benchmarks/insertion_slow_landing.py [--episodes 100] \
+        [--seed 1000] [--workers 2]
 """
 
 import argparse
