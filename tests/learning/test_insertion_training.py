@@ -26,7 +26,8 @@ def run(tmp_path_factory):
     """A run of 48 steps with the curriculum at rate 0.5 (the hole's y exempt
     from it), what it wrote, and its resume to 96 (refused first with other
     settings) that keeps the rate and the exemption; its run.json is made one
-    from before the penalties' choice, which resumes with them fixed."""
+    from before the penalties' choice, which resumes with them fixed; and what
+    each environment was built with (`scale_penalties`), in both runs."""
     out = tmp_path_factory.mktemp("insertion") / "run"
     built = []  # each environment's keyword arguments, as training made it
     make_env = insertion_training._MakeEnv
