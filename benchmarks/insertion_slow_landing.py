@@ -10,8 +10,8 @@ control period the tip is within `NEAR` of the believed top, +1 in z for `UP`
 periods (the descent halved: the correction rises at 5 mm/s, 2 mm in all),
 `HOLD` periods of nothing, then −½ for 2·`UP` periods (the 2 mm given back at
 2.5 mm/s), then nothing. Its settings were chosen on draws 1000–1007 (8 of the
-default 100). Prints each run's successes and peaks and the paired comparison
-`drakeloop insertion compare` prints (`ComparePeakForces`).
+default 100). Prints the paired comparison `drakeloop insertion compare` prints
+(`ComparisonLines`) and the ratio of the median peaks.
 
     .venv/bin/python benchmarks/insertion_slow_landing.py [--episodes 100] \
         [--seed 1000] [--workers 2]
@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from drakeloop.diagrams.scenario import DrawSetup, LoadScenario
-from drakeloop.learning.insertion_comparison import ComparePeakForces
+from drakeloop.learning.insertion_comparison import ComparePeakForces, ComparisonLines
 from drakeloop.learning.insertion_eval import Policy, RunEpisode
 from drakeloop.optimisation.executor import MakeExecutor
 from drakeloop.systems.controllers.insertion_observation import POSITION_SCALE
@@ -80,27 +80,13 @@ def main(argv=None) -> dict:
     nominal, scripted = (pd.DataFrame(rows[i * args.episodes:(i + 1) * args.episodes])
                          for i in range(2))
     result = ComparePeakForces(nominal, scripted)
-    peak, success = result["peak_force"], result["success"]
     print(f"{args.episodes} draws (seeds {args.seed}–{args.seed + args.episodes - 1}), "
-          f"both runs in {wall / 60:.1f} min on {args.workers} workers")
-    for name in ("baseline", "candidate"):
-        spread = peak[name]
-        print(f"{'nominal' if name == 'baseline' else 'slow landing'}: "
-              f"{success[name]} of {args.episodes} in; 10 ms peak median "
-              f"{spread['median']:.1f} N, 99th percentile {spread['p99']:.1f} N, "
-              f"largest {spread['largest']:.1f} N")
-    d = peak["difference"]
-    print(f"slow landing − nominal, same draw: median {d['median']:+.2f} N, mean "
-          f"{d['mean']:+.2f} N (95 % {d['mean_interval'][0]:+.2f} to "
-          f"{d['mean_interval'][1]:+.2f}), lower in {d['lower']} of {args.episodes}, "
-          f"signed-rank p = {d['wilcoxon_p']:.2g}, sign p = {d['sign_p']:.2g}")
+          f"both runs in {wall / 60:.1f} min on {args.workers} workers; baseline: the "
+          "nominal, candidate: the slow landing")
+    print("\n".join(ComparisonLines(result)))
+    peak = result["peak_force"]
     print(f"median peak ratio slow landing / nominal: "
           f"{peak['candidate']['median'] / peak['baseline']['median']:.2f}")
-    times = result["time"]
-    if times["both_succeeded"]:
-        print(f"insertion time where both are in ({times['both_succeeded']}): median "
-              f"{times['baseline_median']:.2f} s and {times['candidate_median']:.2f} s, "
-              f"paired difference {times['difference_median']:+.2f} s")
     return result
 
 

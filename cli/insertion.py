@@ -232,6 +232,7 @@ def _Compare(args) -> int:
 
     from drakeloop.learning.insertion_comparison import (
         ComparePeakForces,
+        ComparisonLines,
         PairEpisodes,
         PlotComparison,
         ReadEpisodes,
@@ -246,26 +247,7 @@ def _Compare(args) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "comparison.json").write_text(json.dumps(result, indent=2) + "\n")
     PlotComparison(baseline, candidate, args.out / "comparison.png")
-    success, peak = result["success"], result["peak_force"]
-    d = peak["difference"]
-    print(f"{result['episodes']} episodes over the same draws; in: baseline "
-          f"{success['baseline']}, candidate {success['candidate']} (only the "
-          f"baseline {success['only_baseline']}, only the candidate "
-          f"{success['only_candidate']}; McNemar p = {success['mcnemar_p']:.3g})")
-    for name in ("baseline", "candidate"):
-        spread = peak[name]
-        print(f"peak force, {name}: median {spread['median']:.1f} N, 99th percentile "
-              f"{spread['p99']:.1f} N, largest {spread['largest']:.1f} N")
-    print(f"candidate − baseline per episode: median {d['median']:+.2f} N, mean "
-          f"{d['mean']:+.2f} N (95 % interval {d['mean_interval'][0]:+.2f} to "
-          f"{d['mean_interval'][1]:+.2f}), lower in {d['lower']} of "
-          f"{result['episodes']}; signed-rank p = {d['wilcoxon_p']:.3g}, sign test "
-          f"p = {d['sign_p']:.3g}")
-    time = result["time"]
-    if time["both_succeeded"]:
-        print(f"insertion time where both are in ({time['both_succeeded']}): median "
-              f"{time['baseline_median']:.2f} s and {time['candidate_median']:.2f} s, "
-              f"the difference's median {time['difference_median']:+.2f} s")
+    print("\n".join(ComparisonLines(result)))
     if any(result["unpaired_episodes"]):
         print(f"left out, in one run only: {result['unpaired_episodes'][0]} of the "
               f"baseline's, {result['unpaired_episodes'][1]} of the candidate's")

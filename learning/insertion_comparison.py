@@ -144,6 +144,36 @@ def ComparePeakForces(baseline: pd.DataFrame, candidate: pd.DataFrame) -> dict:
             ("baseline_median", "candidate_median", "difference_median"), medians))))
 
 
+def ComparisonLines(result: dict) -> list:
+    """`ComparePeakForces`' result as the lines `drakeloop insertion compare`
+    prints: successes with McNemar's test, each run's peaks, the paired
+    difference with its tests, and the insertion times where both are in."""
+    success, peak = result["success"], result["peak_force"]
+    d = peak["difference"]
+    lines = [
+        f"{result['episodes']} episodes over the same draws; in: baseline "
+        f"{success['baseline']}, candidate {success['candidate']} (only the "
+        f"baseline {success['only_baseline']}, only the candidate "
+        f"{success['only_candidate']}; McNemar p = {success['mcnemar_p']:.3g})"]
+    for name in ("baseline", "candidate"):
+        spread = peak[name]
+        lines.append(f"peak force, {name}: median {spread['median']:.1f} N, 99th "
+                     f"percentile {spread['p99']:.1f} N, largest {spread['largest']:.1f} N")
+    lines.append(
+        f"candidate − baseline per episode: median {d['median']:+.2f} N, mean "
+        f"{d['mean']:+.2f} N (95 % interval {d['mean_interval'][0]:+.2f} to "
+        f"{d['mean_interval'][1]:+.2f}), lower in {d['lower']} of "
+        f"{result['episodes']}; signed-rank p = {d['wilcoxon_p']:.3g}, sign test "
+        f"p = {d['sign_p']:.3g}")
+    time = result["time"]
+    if time["both_succeeded"]:
+        lines.append(
+            f"insertion time where both are in ({time['both_succeeded']}): median "
+            f"{time['baseline_median']:.2f} s and {time['candidate_median']:.2f} s, "
+            f"the difference's median {time['difference_median']:+.2f} s")
+    return lines
+
+
 def PlotComparison(baseline, candidate, path) -> None:
     """The candidate's peak force against the baseline's, one dot per episode
     (green where both succeed), and the differences' histogram."""
