@@ -69,6 +69,12 @@ def Register(verbs):
                        help="PPO's learning rate: from 3e-4 falling as the last "
                             "100 episodes succeed (default; the cobot thesis' "
                             "4.4.2), or constant 3e-4; a resumed run keeps its own")
+    train.add_argument("--demonstrator", choices=("slow-landing",),
+                       help="clone this scripted residual (the policy's mean and its "
+                            "value) before PPO: slow-landing halves the descent over "
+                            "the last 4 mm; a resumed run must ask for what it had")
+    train.add_argument("--demonstration-episodes", type=PositiveInt, metavar="N",
+                       help="with --demonstrator: its episodes to clone (default 32)")
     train.add_argument("--workers", type=PositiveInt, default=1,
                        help="environments, in subprocesses or Ray actors")
     AddBackend(train)
@@ -136,7 +142,9 @@ def _Train(args) -> int:
                       variable_impedance=args.variable_impedance,
                       workers=args.workers,
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
-                      learning_rate=args.lr_schedule, backend=args.backend,
+                      learning_rate=args.lr_schedule, demonstrator=args.demonstrator,
+                      demonstration_episodes=args.demonstration_episodes,
+                      backend=args.backend,
                       address=args.address,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "

@@ -49,6 +49,7 @@ PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
 ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
 LEARNING_RATE_SCHEDULES = ("constant", "success")
 CURRICULUM_PENALTIES = ("scaled", "fixed")
+DEMONSTRATION_EPISODES = 32
 
 
 def PolicyKwargs() -> dict:
@@ -81,7 +82,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
           curriculum_exempt=(), curriculum_penalties=None, force_penalty=1.0,
           peak_force_penalty=0.0, variable_impedance=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
-          learning_rate="success", backend="local", address=None, progress=None):
+          learning_rate="success", demonstrator=None, demonstration_episodes=None,
+          backend="local", address=None, progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -107,6 +109,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     quarter of that).
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
+    `demonstrator`: a name of `learning.insertion_demonstration.DEMONSTRATORS`
+    (default none): before PPO, `demonstration_episodes` of it in the training
+    environments, cloned into the policy and its value
+    (`CloneDemonstrations`; default 32), the fit written to `demonstrations.json` and the
+    clone to the step-0 checkpoint; the success schedule starts from their
+    outcomes (the policy starts as their clone). A resumed run must ask for what
+    it had.
     `backend`: the `workers` environments in local processes (one runs here) or
     in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
     import torch
@@ -139,13 +148,27 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     force_penalty = PenaltyWeight("--force-penalty", force_penalty)
     peak_force_penalty = PenaltyWeight("--peak-force-penalty", peak_force_penalty)
     exempt = _CheckExempt(curriculum_exempt)
+    from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
+    if demonstrator is not None and demonstrator not in DEMONSTRATORS:
+        raise InputError(f"--demonstrator '{demonstrator}': known are {DEMONSTRATORS}")
+    if demonstrator is None and demonstration_episodes is not None:
+        raise InputError("--demonstration-episodes: only with --demonstrator")
+    if demonstration_episodes is None:
+        demonstration_episodes = DEMONSTRATION_EPISODES
+    if isinstance(demonstration_episodes, bool) or not isinstance(
+            demonstration_episodes, int) or demonstration_episodes < 1:
+        raise InputError(f"--demonstration-episodes must be an integer >= 1, got "
+                         f"{demonstration_episodes!r}")
     torch.set_num_threads(1)
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
                  seed=int(seed), net_arch=NET_ARCH, rollout_steps=int(rollout_steps),
                  learning_rate=learning_rate,
                  variable_impedance=bool(variable_impedance),
-                 force_penalty=force_penalty, peak_force_penalty=peak_force_penalty)
+                 force_penalty=force_penalty, peak_force_penalty=peak_force_penalty,
+                 demonstrator=demonstrator)
+    if demonstrator is not None:
+        asked["demonstration_episodes"] = demonstration_episodes
     if curriculum:
         asked["curriculum_rate"] = float(curriculum_rate or Curriculum.rate)
         asked["curriculum_exempt"] = exempt
@@ -155,6 +178,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     # a run from before the choice had none
     EarlierRun(out, asked, ("variable_impedance",), missing=False)
     run.setdefault("variable_impedance", False)
+    EarlierRun(out, asked, ("demonstrator",), missing=None)  # none before the choice
+    run.setdefault("demonstrator", None)
     run.setdefault("force_penalty", 1.0)  # from before the choice
     run.setdefault("peak_force_penalty", 0.0)  # from before the choice
     if run["curriculum"]:
@@ -194,6 +219,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             raise InputError(f"{where}: has no learning_rate_schedule to resume")
         state = SuccessRateSchedule.FromJson(resumed["learning_rate_schedule"], where)
         schedule.outcomes = state.outcomes
+    if resumed is None and run["demonstrator"] is not None:
+        _CloneDemonstrator(model, vec, run, out, schedule)
 
     class Progress(BaseCallback):
         def _on_training_start(self):
@@ -233,12 +260,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             self._SetCurriculum()
 
         def _SetCurriculum(self):
-            if not run["curriculum"]:
-                return
-            stage = Curriculum(rate=run["curriculum_rate"],
-                               iteration=self.num_timesteps // run["rollout_steps"])
-            self.training_env.env_method("set_wrapper_attr", "curriculum", stage.factor)
-            (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
+            _SetCurriculum(self.training_env, run, out, self.num_timesteps)
 
     if steps > model.num_timesteps:
         model.learn(steps - model.num_timesteps, reset_num_timesteps=False,
@@ -251,7 +273,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"],
         variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"],
-        peak_force_penalty=run["peak_force_penalty"])
+        peak_force_penalty=run["peak_force_penalty"], demonstrator=run["demonstrator"])
+        | ({"demonstration_episodes": run["demonstration_episodes"]}
+           if run["demonstrator"] is not None else {})
         | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt",
                                 "curriculum_penalties")}
            if run["curriculum"] else {}),
@@ -259,6 +283,40 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))
     return model
+
+
+def _SetCurriculum(vec, run, out, steps):
+    """With a curriculum, its factor at `steps` into every environment of `vec`
+    and into `curriculum.json`."""
+    if not run["curriculum"]:
+        return
+    stage = Curriculum(rate=run["curriculum_rate"], iteration=steps // run["rollout_steps"])
+    vec.env_method("set_wrapper_attr", "curriculum", stage.factor)
+    (out / "curriculum.json").write_text(json.dumps(stage.ToJson(), indent=2))
+
+
+def _CloneDemonstrator(model, vec, run, out, schedule):
+    """The run's demonstrations cloned into `model`'s policy before PPO:
+    `demonstrations.json`, the step-0 checkpoint, `schedule` (if any) seeded
+    with their outcomes."""
+    from drakeloop.learning.insertion_demonstration import (
+        CloneDemonstrations,
+        Demonstrate,
+    )
+    start = time.perf_counter()
+    _SetCurriculum(vec, run, out, 0)
+    shown = Demonstrate(vec, run["demonstration_episodes"], model.gamma)
+    fit = CloneDemonstrations(model.policy, shown, seed=run["seed"])
+    if schedule is not None:
+        for success in shown["successes"]:
+            schedule.Add(success)
+    (out / "demonstrations.json").write_text(json.dumps(dict(
+        demonstrator=run["demonstrator"], episodes=len(shown["successes"]),
+        successes=int(sum(shown["successes"])), steps=len(shown["returns"]),
+        mean_return=float(np.mean(shown["returns"])), **fit,
+        wall_s=round(time.perf_counter() - start, 1)), indent=2))
+    state = {} if schedule is None else dict(learning_rate_schedule=schedule.ToJson())
+    SaveCheckpoint(model, out / "checkpoints" / "ppo_0_steps.pt", **state)
 
 
 def LoadPolicy(folder):
