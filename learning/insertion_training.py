@@ -16,7 +16,9 @@ the end's ±500 must reach the start), GAE λ 0.95, learning rate scheduled by
 the success ratio of the last 100 episodes from 3e-4 down (`"success"`, the
 thesis' 4.4.2: `learning.success_rate_schedule`; the default: over the full
 randomisation, 16,384 steps gave 100 of 100 evaluation episodes with it, 71
-with 3e-4 constant, README) or 3e-4 (`"constant"`).
+with 3e-4 constant, README) or 3e-4 (`"constant"`). With a demonstrator
+the policy and its value start as the clone of its episodes
+(`learning.insertion_demonstration`), not at random.
 """
 
 import json
