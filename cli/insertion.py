@@ -30,8 +30,9 @@ def Register(verbs):
     train = sub.add_parser("train", help="PPO of a residual policy on the nominal "
                                          "insertion (resumes from --out's latest "
                                          "checkpoint)")
-    train.add_argument("--steps", type=PositiveInt, required=True,
-                       help="environment steps (0.1 s each)")
+    train.add_argument("--steps", type=NonNegativeInt, required=True,
+                       help="PPO's environment steps (0.1 s each); 0 with "
+                            "--demonstrator: its clone alone")
     train.add_argument("--no-randomise", action="store_true",
                        help="train at the scenario's nominal values (default: its "
                             "randomisation at each reset)")

@@ -116,8 +116,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     environments, cloned into the policy and its value
     (`CloneDemonstrations`; default 32), the fit written to `demonstrations.json` and the
     clone to the step-0 checkpoint; the success schedule starts from their
-    outcomes (the policy starts as their clone). A resumed run must ask for what
-    it had.
+    outcomes (the policy starts as their clone); `steps` 0: the clone is the
+    policy, no PPO. A resumed run must ask for what it had.
     `backend`: the `workers` environments in local processes (one runs here) or
     in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
     import torch
@@ -153,6 +153,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
     if demonstrator is not None and demonstrator not in DEMONSTRATORS:
         raise InputError(f"--demonstrator '{demonstrator}': known are {DEMONSTRATORS}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
+        raise InputError(f"--steps must be an integer >= 0, got {steps!r}")
+    if steps == 0 and demonstrator is None:
+        raise InputError("--steps 0: only with --demonstrator (its clone is the policy)")
     if demonstrator is None and demonstration_episodes is not None:
         raise InputError("--demonstration-episodes: only with --demonstrator")
     if demonstration_episodes is None:

@@ -123,6 +123,20 @@ def test_a_run_starts_from_the_clone_of_its_demonstrations(tmp_path):
         Train(out, 96, randomise=False, rollout_steps=48)  # without the demonstrator
 
 
+def test_no_steps_makes_the_clone_the_policy(tmp_path):
+    out = tmp_path / "clone"
+    Train(out, 0, randomise=False, demonstrator="slow-landing", demonstration_episodes=1)
+    clone = ReadWeights(out / "checkpoints" / "ppo_0_steps.pt")["policy"]
+    policy = ReadWeights(out / "policy.pt")
+    assert clone.keys() == policy.keys()
+    assert all(torch.equal(clone[k], policy[k]) for k in clone)
+    assert json.loads((out / "policy.json").read_text())["steps"] == 0
+    assert not (out / "training.csv").exists()
+    with pytest.raises(InputError, match=r"^--steps 0: only with --demonstrator"):
+        Train(tmp_path / "ppo", 0)
+    assert not (tmp_path / "ppo").exists()
+
+
 @pytest.mark.parametrize("options, message", [
     (dict(demonstrator="teleoperation"), "--demonstrator 'teleoperation': known are"),
     (dict(demonstration_episodes=4), "--demonstration-episodes: only with"),
