@@ -149,7 +149,8 @@ def _Train(args) -> int:
                       address=args.address,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "
-          "(training.csv has each rollout's reward and successes)")
+          + ("(training.csv has each rollout's reward and successes)" if model.num_timesteps
+             else "(the clone of its demonstrations: demonstrations.json)"))
     return 0
 
 
