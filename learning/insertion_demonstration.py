@@ -33,13 +33,12 @@ from drakeloop.systems.controllers.insertion_observation import (
 NEAR = 0.004  # m above the believed top: the landing begins
 LIFT = 0.002  # m: the correction's rise in z
 GIVE_BACK = -0.5  # the action in z that returns it
-DEMONSTRATORS = ("slow-landing",)
 
 
 def SlowLanding(observation, press_depth=0.004) -> np.ndarray:
     """The demonstrated action (3,) for one observation (`Observe`'s 12 or 15
     entries; the action has 3, the stiffness left alone); `press_depth` (m)
-    the nominal insertion's."""
+    the nominal insertion's (its scenario's `search.press_depth`)."""
     tip_z = observation[2] / POSITION_SCALE  # m about the believed top
     correction_z = observation[11] * CORRECTION_LIMIT
     nominal_z = observation[5] / POSITION_SCALE - correction_z
@@ -52,20 +51,25 @@ def SlowLanding(observation, press_depth=0.004) -> np.ndarray:
     return action
 
 
+DEMONSTRATORS = {"slow-landing": SlowLanding}
+
+
 def Demonstrate(vec_env, episodes: int, gamma: float, demonstrator=SlowLanding) -> dict:
-    """`episodes` ended episodes of `demonstrator` in `vec_env` (an SB3 VecEnv
-    of `InsertionEnv`s, reset here; its environments' draws go on from there):
+    """`episodes` ended episodes of `demonstrator` (observation, the episode's
+    press depth m → action (3,)) in `vec_env` (an SB3 VecEnv of
+    `InsertionEnv`s, reset here; its environments' draws go on from there):
     {observations (N, n), actions (N, m), returns (N,): each step's discounted
     return (`gamma`) to its episode's end, successes: per episode}. An
     episode's end, truncated or not, has the environment's ±500: it is not
     bootstrapped."""
     m = vec_env.action_space.shape[0]
     observations = vec_env.reset()
+    press = [setup.search.press_depth for setup in vec_env.get_attr("setup")]
     open_steps = [[] for _ in range(vec_env.num_envs)]  # (observation, action, reward)
     rows, successes = [], []
     while len(successes) < episodes:
         actions = np.zeros((vec_env.num_envs, m), np.float32)
-        actions[:, :3] = [demonstrator(o) for o in observations]
+        actions[:, :3] = [demonstrator(o, p) for o, p in zip(observations, press)]
         after, rewards, dones, infos = vec_env.step(actions)
         for i in range(vec_env.num_envs):
             open_steps[i].append((observations[i], actions[i], rewards[i]))
@@ -74,6 +78,7 @@ def Demonstrate(vec_env, episodes: int, gamma: float, demonstrator=SlowLanding) 
                     rows.append(_Returns(open_steps[i], gamma))
                     successes.append(bool(infos[i].get("success")))
                 open_steps[i] = []
+                press[i] = vec_env.get_attr("setup", [i])[0].search.press_depth
         observations = after
     observations, actions, returns = (np.concatenate(part) for part in zip(*rows))
     return dict(observations=observations, actions=actions, returns=returns,

@@ -112,9 +112,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     `learning_rate`: "success" (`SuccessRateSchedule`, its window of outcomes
     kept in each checkpoint) or "constant" (3e-4); a resumed run keeps its own.
     `demonstrator`: a name of `learning.insertion_demonstration.DEMONSTRATORS`
-    (default none): before PPO, `demonstration_episodes` of it in the training
-    environments, cloned into the policy and its value
-    (`CloneDemonstrations`; default 32), the fit written to `demonstrations.json` and the
+    (default none): before PPO, `demonstration_episodes` of it (default 32) in
+    the training environments, cloned into the policy and its value
+    (`CloneDemonstrations`), the fit written to `demonstrations.json` and the
     clone to the step-0 checkpoint; the success schedule starts from their
     outcomes (the policy starts as their clone); `steps` 0: the clone is the
     policy, no PPO. A resumed run must ask for what it had.
@@ -152,7 +152,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     exempt = _CheckExempt(curriculum_exempt)
     from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
     if demonstrator is not None and demonstrator not in DEMONSTRATORS:
-        raise InputError(f"--demonstrator '{demonstrator}': known are {DEMONSTRATORS}")
+        raise InputError(f"--demonstrator '{demonstrator}': known are "
+                         f"{sorted(DEMONSTRATORS)}")
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
         raise InputError(f"--steps must be an integer >= 0, got {steps!r}")
     if steps == 0 and demonstrator is None:
@@ -306,12 +307,14 @@ def _CloneDemonstrator(model, vec, run, out, schedule):
     `demonstrations.json`, the step-0 checkpoint, `schedule` (if any) seeded
     with their outcomes."""
     from drakeloop.learning.insertion_demonstration import (
+        DEMONSTRATORS,
         CloneDemonstrations,
         Demonstrate,
     )
     start = time.perf_counter()
     _SetCurriculum(vec, run, out, 0)
-    shown = Demonstrate(vec, run["demonstration_episodes"], model.gamma)
+    shown = Demonstrate(vec, run["demonstration_episodes"], model.gamma,
+                        DEMONSTRATORS[run["demonstrator"]])
     fit = CloneDemonstrations(model.policy, shown, seed=run["seed"])
     if schedule is not None:
         for success in shown["successes"]:
