@@ -18,7 +18,10 @@ scenario (`benchmarks/insertion_slow_landing.py`, which scores it).
 `Demonstrate` runs it on randomised episodes of the training environment;
 `CloneDemonstrations` fits the policy's mean action to the demonstrated
 actions and its value to the demonstrated discounted returns (mean squared
-error, Adam), the exploration std left as the policy has it.
+error, Adam), the exploration std left as the policy has it. Ours: SB3 has no
+behaviour cloning, and the `imitation` library's (not a dependency) fits the
+actions' likelihood, std included, and not the value, which PPO's first
+updates need.
 """
 
 import numpy as np
