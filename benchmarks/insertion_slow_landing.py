@@ -30,7 +30,9 @@ from drakeloop.optimisation.executor import MakeExecutor
 
 def _Episode(item):
     setup, scripted = item
-    act = SlowLanding if scripted else (lambda observation: np.zeros(3, np.float32))
+    press_depth = setup.search.press_depth
+    act = ((lambda observation: SlowLanding(observation, press_depth)) if scripted
+           else (lambda observation: np.zeros(3, np.float32)))
     return RunEpisode(setup, Policy(act))[0]
 
 
