@@ -3,7 +3,7 @@ slow landing (`learning.insertion_demonstration.SlowLanding`, the residual's
 action written by hand, not learned: over the last 4 mm above the top the
 correction rises 2 mm, the descent halved, and is given back once the nominal
 reference has reached its press depth), against the nominal insertion, on the
-same draws as `drakeloop insertion eval --seed S` (episode i drawn with S + i).
+same draws as `drakeloop insertion eval --seed S` (`EvaluationSetups`).
 Its settings were chosen on draws 1000–1007 (8 of the default 100). Prints the
 paired comparison `drakeloop insertion compare` prints (`ComparisonLines`) and
 the ratio of the median peaks; with `--out DIR`, each run's episodes.csv as
@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from drakeloop.diagrams.scenario import DrawSetup, LoadScenario
+from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.insertion_comparison import ComparePeakForces, ComparisonLines
 from drakeloop.learning.insertion_demonstration import SlowLanding
-from drakeloop.learning.insertion_eval import Policy, RunEpisode
+from drakeloop.learning.insertion_eval import EvaluationSetups, Policy, RunEpisode
 from drakeloop.optimisation.executor import MakeExecutor
 
 
@@ -45,9 +45,7 @@ def main(argv=None) -> dict:
     args = parser.parse_args(argv)
     if args.out is not None and args.out.exists():
         parser.error(f"--out {args.out} exists")
-    scenario = LoadScenario("insertion")
-    draws = [DrawSetup(scenario, np.random.default_rng(args.seed + i))
-             for i in range(args.episodes)]
+    draws = EvaluationSetups(LoadScenario("insertion"), args.episodes, args.seed)
     setups = [setup for setup, _ in draws]
     executor = MakeExecutor(args.workers)
     start = time.perf_counter()
@@ -61,12 +59,10 @@ def main(argv=None) -> dict:
                          for i in range(2))
     if args.out is not None:
         for name, table in (("nominal", nominal), ("slow-landing", scripted)):
-            drawn = pd.DataFrame([{**values, "fixture.hydroelastic_modulus":
-                                   setup.fixture.hydroelastic_modulus}
-                                  for setup, values in draws])
             (args.out / name).mkdir(parents=True)
-            pd.concat([pd.DataFrame(dict(episode=range(args.episodes))), table, drawn],
-                      axis=1).to_csv(args.out / name / "episodes.csv", index=False)
+            pd.DataFrame([dict(episode=i, **row, **drawn) for i, (row, (_, drawn))
+                          in enumerate(zip(table.to_dict("records"), draws))]).to_csv(
+                args.out / name / "episodes.csv", index=False)
     result = ComparePeakForces(nominal, scripted)
     print(f"{args.episodes} draws (seeds {args.seed}–{args.seed + args.episodes - 1}), "
           f"both runs in {wall / 60:.1f} min on {args.workers} workers; baseline: the "

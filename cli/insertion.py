@@ -157,13 +157,15 @@ def _Train(args) -> int:
 def _Evaluate(args) -> int:
     import json
 
-    import numpy as np
     import pandas as pd
 
     from drakeloop.diagrams.insertion_station import InsertionStation
-    from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
     from drakeloop.errors import InputError
-    from drakeloop.learning.insertion_eval import ConfigureWorker, EvaluateEpisode
+    from drakeloop.learning.insertion_eval import (
+        ConfigureWorker,
+        EvaluateEpisode,
+        EvaluationSetups,
+    )
     from drakeloop.optimisation.executor import MakeBackendExecutor
     from drakeloop.run_status import MarkRun
     scenario = _scenario_options.Load(args)
@@ -175,16 +177,10 @@ def _Evaluate(args) -> int:
     # a folder that is no policy is refused here; a serial executor's initializer
     # then finds it loaded
     loaded = ConfigureWorker(args.policy)
-    setups = []  # every draw checked before the first episode runs
-    for episode in range(args.episodes):
-        setup, drawn = (scenario.setup, {}) if args.no_randomise else DrawSetup(
-            scenario, np.random.default_rng(args.seed + episode))
-        overrides = {"fixture.hydroelastic_modulus":
-                     setup.fixture.hydroelastic_modulus * args.stiffness_scale}
-        if args.friction is not None:
-            overrides["fixture.friction"] = args.friction
-        setup = WithOverrides(setup, overrides)
-        setups.append((setup, {**drawn, **overrides}))
+    # every draw checked before the first episode runs
+    setups = EvaluationSetups(scenario, args.episodes, args.seed,
+                              randomise=not args.no_randomise,
+                              stiffness_scale=args.stiffness_scale, friction=args.friction)
     # before the folder is made: a backend that cannot start leaves nothing
     executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
                                    initializer=ConfigureWorker, initargs=(args.policy,))

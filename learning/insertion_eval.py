@@ -3,9 +3,10 @@ trained residual policy, in the environment (`learning.insertion_env`), one
 after another or in worker processes (`optimisation.executor`: a local pool or
 Ray): what `drakeloop insertion eval` runs.
 
-Each worker loads the policy once (`ConfigureWorker`) and runs the episodes it
-is given (`EvaluateEpisode`); an episode's result does not depend on which
-worker ran it.
+Episode i of an evaluation seeded S is drawn with S + i (`EvaluationSetups`),
+so that two evaluations of the same seed pair episode by episode. Each worker
+loads the policy once (`ConfigureWorker`) and runs the episodes it is given
+(`EvaluateEpisode`); an episode's result does not depend on which worker ran it.
 """
 
 from typing import Callable, NamedTuple
@@ -15,6 +16,7 @@ import pandas as pd
 
 from drakeloop.diagrams.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion_loop import FrameHole
+from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
 from drakeloop.learning.insertion_env import InsertionEnv
 
 OUTCOMES = ("success", "time", "peak_force", "step_peak_force", "depth", "reward",
@@ -40,6 +42,25 @@ def PolicyFunction(policy: str) -> Policy:
     from drakeloop.learning.insertion_training import LoadPolicy
     act, meta = LoadPolicy(policy)
     return Policy(act, meta["variable_impedance"])
+
+
+def EvaluationSetups(scenario, episodes: int, seed: int, randomise: bool = True,
+                     stiffness_scale: float = 1.0,
+                     friction: float | None = None) -> list[tuple[object, dict]]:
+    """Each episode's setup and the columns its row of episodes.csv records
+    beside `OUTCOMES`: the draws (episode i drawn with `seed` + i, none if not
+    `randomise`), then the fixture's hydroelastic modulus (Pa) scaled by
+    `stiffness_scale` and, if given, its `friction`, both set over the draw."""
+    setups = []
+    for episode in range(episodes):
+        setup, drawn = (DrawSetup(scenario, np.random.default_rng(seed + episode))
+                        if randomise else (scenario.setup, {}))
+        overrides = {"fixture.hydroelastic_modulus":
+                     setup.fixture.hydroelastic_modulus * stiffness_scale}
+        if friction is not None:
+            overrides["fixture.friction"] = friction
+        setups.append((WithOverrides(setup, overrides), {**drawn, **overrides}))
+    return setups
 
 
 def RunEpisode(setup, policy: Policy, meshcat=None) -> tuple[dict, pd.DataFrame]:
