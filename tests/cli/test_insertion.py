@@ -76,3 +76,26 @@ def test_eval_of_a_variable_impedance_policy_reports_its_stiffness(tmp_path):
     # each a mean of 2^e with e in [−1, 1], moved from 1 by the policy
     assert all(0.5 <= f <= 2.0 for f in factors) and factors != [1.0] * 3
     assert (out / "episodes.png").stat().st_size > 10_000  # with the stiffness panel
+
+
+def test_train_offers_the_library_s_schedules_penalties_and_demonstrators():
+    """The CLI names its choices without importing the training modules at
+    start-up; they must be the ones those modules take."""
+    import argparse
+
+    from drakeloop.cli import Parser
+    from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
+    from drakeloop.learning.insertion_training import (
+        CURRICULUM_PENALTIES,
+        LEARNING_RATE_SCHEDULES,
+    )
+
+    def Sub(parser, name):
+        (action,) = [a for a in parser._actions
+                     if isinstance(a, argparse._SubParsersAction)]
+        return action.choices[name]
+    train = Sub(Sub(Parser(), "insertion"), "train")
+    choices = {a.dest: set(a.choices) for a in train._actions if a.choices}
+    assert choices["lr_schedule"] == set(LEARNING_RATE_SCHEDULES)
+    assert choices["curriculum_penalties"] == set(CURRICULUM_PENALTIES)
+    assert choices["demonstrator"] == set(DEMONSTRATORS)
