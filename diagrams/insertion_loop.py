@@ -56,7 +56,7 @@ from drakeloop.systems.controllers.insertion_observation import (
     InsertionObservation,
     StiffnessScale,
 )
-from drakeloop.systems.controllers.onnx_policy import OnnxPolicy, OnnxSizes
+from drakeloop.systems.controllers.onnx_policy import LoadOnnx, OnnxPolicy
 from drakeloop.systems.controllers.spiral_search_insertion import (
     SpiralSearchInsertion,
 )
@@ -167,13 +167,13 @@ def PolicyLoop(scenario: InsertionStation, policy, *, meshcat=None) -> Diagram:
     """
     builder = DiagramBuilder()
     robot = ROBOTS[scenario.robot]
-    file = Path(policy) / "policy.onnx"
-    n_action = OnnxSizes(file)[1]
+    loaded = LoadOnnx(Path(policy) / "policy.onnx")
+    n_action = loaded.outputs
     if n_action not in (3, 6):
-        raise InputError(f"{file}: an insertion policy has 3 outputs (the "
+        raise InputError(f"{loaded.path}: an insertion policy has 3 outputs (the "
                          f"correction) or 6 (and the stiffness), not {n_action}")
     variable = n_action == 6
-    network = OnnxPolicy(file, CONTROL_PERIOD, increment=np.repeat(
+    network = OnnxPolicy(loaded, CONTROL_PERIOD, increment=np.repeat(
         [CORRECTION_INCREMENT, STIFFNESS_INCREMENT], 3)[:n_action])
     loop = builder.AddNamedSystem("loop", MakeInsertionLoop(
         scenario, meshcat=meshcat, residual=True, variable_impedance=variable))

@@ -1,6 +1,7 @@
 """A learned policy exported to ONNX, run inside a Drake diagram (onnxruntime)."""
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
@@ -8,8 +9,25 @@ from pydrake.systems.framework import LeafSystem
 from drakeloop.errors import InputError
 
 
-def _LoadSession(path):
-    """(onnxruntime session on one thread, input name, n_obs, n_action)."""
+class OnnxNetwork(NamedTuple):
+    """An .onnx file loaded: its onnxruntime session (one thread), the name of
+    its input, and its numbers of inputs and outputs."""
+
+    path: Path
+    session: object
+    input_name: str
+    inputs: int
+    outputs: int
+
+
+def LoadOnnx(path) -> OnnxNetwork:
+    """The network in the .onnx file `path`: one float32 input (batch, n_obs),
+    one output (batch, n_action).
+
+    Raises:
+        FileNotFoundError: no such file.
+        InputError: a last dimension that is not fixed.
+    """
     import onnxruntime
     path = Path(path)
     if not path.is_file():
@@ -24,17 +42,7 @@ def _LoadSession(path):
         raise InputError(f"ONNX policy '{path}': its input and output need a "
                          f"fixed last dimension, not {model_input.shape} → "
                          f"{model_output.shape}")
-    return session, model_input.name, n_obs, n_action
-
-
-def OnnxSizes(path) -> tuple[int, int]:
-    """(inputs, outputs) of the network in the .onnx file `path`.
-
-    Raises:
-        FileNotFoundError: no such file.
-        InputError: a dimension that is not fixed.
-    """
-    return _LoadSession(path)[2:]
+    return OnnxNetwork(path, session, model_input.name, n_obs, n_action)
 
 
 class OnnxPolicy(LeafSystem):
@@ -59,21 +67,23 @@ class OnnxPolicy(LeafSystem):
         - action
 
     Args:
-        path: the .onnx file: one float32 input (batch, n_obs), one output
-            (batch, n_action).
+        network: the .onnx file (one float32 input (batch, n_obs), one output
+            (batch, n_action)), or the `OnnxNetwork` `LoadOnnx` loaded from it.
         period: the control period, s.
         low, high: the action bounds (scalars or (n_action,)).
         increment: None, or the incremental policy's step scale (a scalar or
             (n_action,)).
     """
 
-    def __init__(self, path, period, low=-1.0, high=1.0, increment=None):
+    def __init__(self, network, period, low=-1.0, high=1.0, increment=None):
         super().__init__()
-        self._session, self._input_name, n_obs, n_action = _LoadSession(path)
+        if not isinstance(network, OnnxNetwork):
+            network = LoadOnnx(network)
+        path, self._session, self._input_name, n_obs, n_action = network
         self._increment = increment
         if increment is not None:
             if n_obs <= n_action:
-                raise InputError(f"ONNX policy '{Path(path)}': an incremental "
+                raise InputError(f"ONNX policy '{path}': an incremental "
                                  f"policy's input is [observation, action], wider "
                                  f"than its {n_action} outputs; it takes {n_obs}")
             n_obs -= n_action
