@@ -76,6 +76,10 @@ def Register(verbs):
                             "the last 4 mm; a resumed run must ask for what it had")
     train.add_argument("--demonstration-episodes", type=PositiveInt, metavar="N",
                        help="with --demonstrator: its episodes to clone (default 32)")
+    train.add_argument("--exploration-std", type=PositiveFloat, metavar="S",
+                       help="PPO's initial std of each action, of its ±1 range "
+                            "(default e^-2 = 0.135; a clone's fine-tuning may want "
+                            "less); a resumed run must ask for what it had")
     train.add_argument("--workers", type=PositiveInt, default=1,
                        help="environments, in subprocesses or Ray actors")
     AddBackend(train)
@@ -145,6 +149,7 @@ def _Train(args) -> int:
                       seed=args.seed, checkpoint_every=args.checkpoint_every,
                       learning_rate=args.lr_schedule, demonstrator=args.demonstrator,
                       demonstration_episodes=args.demonstration_episodes,
+                      exploration_std=args.exploration_std,
                       backend=args.backend,
                       address=args.address,
                       progress=lambda n: bar.update(n - bar.n))

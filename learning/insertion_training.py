@@ -6,7 +6,7 @@ JSON and as ONNX (the crawler's files: `learning.crawler.weights`,
 read).
 
 Settings (ours; the thesis used PPO with its own): an actor-critic MLP of
-[64, 64] tanh units, exploration std e^−2 (0.14 of the ±1 action: the
+[64, 64] tanh units, exploration std e^−2 by default (0.14 of the ±1 action: the
 correction is the running sum of the actions, and at e^−1 its random walk
 moves the reference by about 0.37 · 0.5 mm · √50 ≈ 1.3 mm in an episode's 50
 steps, more than twice the clearance: the early policy would spoil the nominal
@@ -52,11 +52,13 @@ ROWS = "steps,wall_s,mean_reward,episodes,successes,learning_rate"
 LEARNING_RATE_SCHEDULES = ("constant", "success")
 CURRICULUM_PENALTIES = ("scaled", "fixed")
 DEMONSTRATION_EPISODES = 32
+EXPLORATION_STD = float(np.exp(-2.0))  # of the ±1 action, at the start of PPO
 
 
-def PolicyKwargs() -> dict:
+def PolicyKwargs(exploration_std: float = EXPLORATION_STD) -> dict:
     import torch
-    return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh, log_std_init=-2.0)
+    return dict(net_arch=list(NET_ARCH), activation_fn=torch.nn.Tanh,
+                log_std_init=float(np.log(exploration_std)))
 
 
 def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False,
@@ -85,7 +87,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
           peak_force_penalty=0.0, variable_impedance=False, workers=1, seed=0,
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", demonstrator=None, demonstration_episodes=None,
-          backend="local", address=None, progress=None):
+          exploration_std=None, backend="local", address=None,
+          progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -118,6 +121,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     clone to the step-0 checkpoint; the success schedule starts from their
     outcomes (the policy starts as their clone); `steps` 0: the clone is the
     policy, no PPO. A resumed run must ask for what it had.
+    `exploration_std`: PPO's initial std of each action (default e^−2; a
+    clone's fine-tuning may want less), learned from there; a resumed run must
+    ask for what it had.
     `backend`: the `workers` environments in local processes (one runs here) or
     in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
     import torch
@@ -166,6 +172,13 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
             demonstration_episodes, int) or demonstration_episodes < 1:
         raise InputError(f"--demonstration-episodes must be an integer >= 1, got "
                          f"{demonstration_episodes!r}")
+    if exploration_std is None:
+        exploration_std = EXPLORATION_STD
+    if isinstance(exploration_std, bool) or not (
+            isinstance(exploration_std, (int, float))
+            and 0.0 < exploration_std < float("inf")):
+        raise InputError(f"--exploration-std must be a finite number > 0, got "
+                         f"{exploration_std!r}")
     torch.set_num_threads(1)
     out = Path(out)
     asked = dict(randomise=bool(randomise), curriculum=bool(curriculum),
@@ -173,7 +186,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  learning_rate=learning_rate,
                  variable_impedance=bool(variable_impedance),
                  force_penalty=force_penalty, peak_force_penalty=peak_force_penalty,
-                 demonstrator=demonstrator)
+                 demonstrator=demonstrator, exploration_std=float(exploration_std))
     if demonstrator is not None:
         asked["demonstration_episodes"] = demonstration_episodes
     if curriculum:
@@ -187,6 +200,9 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     run.setdefault("variable_impedance", False)
     EarlierRun(out, asked, ("demonstrator",), missing=None)  # none before the choice
     run.setdefault("demonstrator", None)
+    # e^−2 before the choice
+    EarlierRun(out, asked, ("exploration_std",), missing=EXPLORATION_STD)
+    run.setdefault("exploration_std", EXPLORATION_STD)
     run.setdefault("force_penalty", 1.0)  # from before the choice
     run.setdefault("peak_force_penalty", 0.0)  # from before the choice
     if run["curriculum"]:
@@ -217,7 +233,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     if schedule is not None:
         settings["learning_rate"] = schedule
     model = WithoutTempLogs(PPO("MlpPolicy", vec, seed=run["seed"], verbose=0,
-                                policy_kwargs=PolicyKwargs(), **settings))
+                                policy_kwargs=PolicyKwargs(run["exploration_std"]),
+                                **settings))
     log = out / "training.csv"
     resumed = ResumeLatest(model, out)
     if schedule is not None and resumed is not None:
@@ -280,7 +297,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         randomise=run["randomise"], curriculum=run["curriculum"], seed=run["seed"],
         learning_rate=run["learning_rate"],
         variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"],
-        peak_force_penalty=run["peak_force_penalty"], demonstrator=run["demonstrator"])
+        peak_force_penalty=run["peak_force_penalty"], demonstrator=run["demonstrator"],
+        exploration_std=run["exploration_std"])
         | ({"demonstration_episodes": run["demonstration_episodes"]}
            if run["demonstrator"] is not None else {})
         | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt",

@@ -516,6 +516,8 @@ CASES = [
      "argument --demonstrator"),
     (["insertion", "train", "--steps", "10", "--demonstration-episodes", "4"],
      "--demonstration-episodes: only with --demonstrator"),
+    (["insertion", "train", "--steps", "10", "--exploration-std", "0"],
+     "argument --exploration-std"),
     (["insertion", "train", "--steps", "10", "--workers", "0"], "argument --workers"),
     (["insertion", "train", "--steps", "10", "--curriculum-rate", "0.9"],
      "--curriculum-rate: only with --curriculum"),

@@ -137,8 +137,25 @@ def test_no_steps_makes_the_clone_the_policy(tmp_path):
     assert not (tmp_path / "ppo").exists()
 
 
+def test_the_exploration_std_is_the_clone_s_and_kept_by_the_run(tmp_path):
+    """The clone leaves the std alone: PPO fine-tunes it from the one asked."""
+    out = tmp_path / "clone"
+    Train(out, 0, randomise=False, demonstrator="slow-landing", demonstration_episodes=1,
+          exploration_std=0.05)
+    log_std = ReadWeights(out / "policy.pt")["log_std"].numpy()
+    np.testing.assert_allclose(np.exp(log_std), [0.05] * 3, rtol=1e-6)
+    assert json.loads((out / "run.json").read_text())["exploration_std"] == 0.05
+    assert json.loads((out / "policy.json").read_text())["exploration_std"] == 0.05
+    with pytest.raises(InputError, match="other settings.*exploration_std"):
+        Train(out, 48, randomise=False, demonstrator="slow-landing",
+              demonstration_episodes=1)  # the default, e^-2
+
+
 @pytest.mark.parametrize("options, message", [
     (dict(demonstrator="teleoperation"), "--demonstrator 'teleoperation': known are"),
+    (dict(exploration_std=0.0), "--exploration-std must be a finite number > 0"),
+    (dict(exploration_std=float("inf")), "--exploration-std must be a finite number > 0"),
+    (dict(exploration_std=True), "--exploration-std must be a finite number > 0"),
     (dict(demonstration_episodes=4), "--demonstration-episodes: only with"),
     (dict(demonstrator="slow-landing", demonstration_episodes=0),
      "--demonstration-episodes must be an integer >= 1")])
