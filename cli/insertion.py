@@ -115,6 +115,11 @@ def Register(verbs):
                           help="skip the Meshcat recordings (success.html and "
                                "failure.html: the first of each, run again)")
     AddOutput(evaluate)
+    evaluate.add_argument("--resume", action="store_true",
+                          help="continue a stopped evaluation in --out (its run.json, "
+                               "episodes.csv and logs/): only the episodes it lacks "
+                               "are run; the settings must be its own, --episodes may "
+                               "be more")
     evaluate.set_defaults(run=_Evaluate)
     compare = sub.add_parser("compare", help="two eval runs over the same draws, "
                                              "episode by episode: success and peak "
@@ -169,7 +174,10 @@ def _Evaluate(args) -> int:
     from drakeloop.learning.insertion_eval import (
         ConfigureWorker,
         EvaluateEpisode,
+        EvaluationRecord,
         EvaluationSetups,
+        KeepEpisode,
+        StartEvaluation,
     )
     from drakeloop.optimisation.executor import MakeBackendExecutor
     from drakeloop.run_status import MarkRun
@@ -178,7 +186,10 @@ def _Evaluate(args) -> int:
         raise _scenario_options.NotFor(scenario, "insertion eval", (InsertionStation,))
     if args.friction is not None and not 0.0 <= args.friction < float("inf"):
         raise InputError(f"--friction must be a finite number >= 0, got {args.friction}")
-    CheckOutput(args.out, force=args.force)
+    if args.force and args.resume:
+        raise InputError("--force and --resume: give one (--force starts over, "
+                         "--resume continues)")
+    CheckOutput(args.out, force=args.force or args.resume)
     # a folder that is no policy is refused here; a serial executor's initializer
     # then finds it loaded
     loaded = ConfigureWorker(args.policy)
@@ -186,22 +197,31 @@ def _Evaluate(args) -> int:
     setups = EvaluationSetups(scenario, args.episodes, args.seed,
                               randomise=not args.no_randomise,
                               stiffness_scale=args.stiffness_scale, friction=args.friction)
+    record = EvaluationRecord(scenario, args.policy, args.seed,
+                              randomise=not args.no_randomise,
+                              stiffness_scale=args.stiffness_scale, friction=args.friction)
     # before the folder is made: a backend that cannot start leaves nothing
     executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
                                    initializer=ConfigureWorker, initargs=(args.policy,))
-    args.out.mkdir(parents=True, exist_ok=True)
-    MarkRun(args.out, "partial", episodes=0)
-    finished = {}  # episode → (its row, its log)
-    with ProgressBar(total=args.episodes, desc="insertion eval", unit="episode") as bar:
-        def Finished(episode, result):
+    try:
+        finished = StartEvaluation(args.out, record, setups, args.resume)
+    except BaseException:
+        executor.close()
+        raise
+    if args.resume:
+        print(f"resuming: {len(finished)} of {args.episodes} episodes done")
+    MarkRun(args.out, "partial", episodes=len(finished))
+    left = [e for e in range(args.episodes) if e not in finished]
+    with ProgressBar(total=len(left), desc="insertion eval", unit="episode") as bar:
+        def Finished(index, result):
             row, log = result
-            finished[episode] = (dict(episode=episode, **row, **setups[episode][1]), log)
-            pd.DataFrame([finished[e][0] for e in sorted(finished)]).to_csv(
-                args.out / "episodes.csv", index=False)
+            episode = left[index]
+            KeepEpisode(args.out, finished, episode,
+                        dict(episode=episode, **row, **setups[episode][1]), log)
             MarkRun(args.out, "partial", episodes=len(finished))
             bar.update(1)
         try:
-            executor.map(EvaluateEpisode, [setup for setup, _ in setups],
+            executor.map(EvaluateEpisode, [setups[e][0] for e in left],
                          on_result=Finished)
         finally:
             executor.close()

@@ -48,6 +48,35 @@ def test_episodes_on_two_workers_are_the_episodes_run_here(tmp_path):
         assert table.loc[1, name] == row[name], name
 
 
+def test_a_stopped_eval_resumed_is_the_run_it_would_have_been(tmp_path, capsys):
+    """An evaluation of 1 episode resumed to 3 writes what one of 3 writes;
+    a resume of other settings or of a table whose draws were changed is
+    refused, and the folder is left as it was."""
+    whole, stopped = tmp_path / "whole", tmp_path / "stopped"
+    options = ["insertion", "eval", "--seed", "3", "--no-recordings"]
+    assert main(options + ["--episodes", "3", "--workers", "2", "--out", str(whole)]) == 0
+    assert main(options + ["--episodes", "1", "--out", str(stopped)]) == 0
+    capsys.readouterr()
+    assert main(options + ["--episodes", "3", "--out", str(stopped), "--resume"]) == 0
+    assert "resuming: 1 of 3 episodes done" in capsys.readouterr().out
+    for name in ("episodes.csv", "summary.json", "logs/episode_0002.csv"):
+        assert (stopped / name).read_text() == (whole / name).read_text(), name
+    assert json.loads((stopped / "status.json").read_text())["state"] == "complete"
+    table = (stopped / "episodes.csv").read_text()
+    assert main(options + ["--episodes", "3", "--friction", "0.2", "--out",
+                           str(stopped), "--resume"]) == 2
+    assert "other settings: friction" in capsys.readouterr().err
+    tampered = pd.read_csv(stopped / "episodes.csv")
+    tampered.loc[1, "hole.offset_x"] += 1e-4
+    tampered.to_csv(stopped / "episodes.csv", index=False)
+    changed = (stopped / "episodes.csv").read_text()
+    assert changed != table
+    assert main(options + ["--episodes", "4", "--out", str(stopped), "--resume"]) == 2
+    assert "episode 1: hole.offset_x is" in capsys.readouterr().err
+    assert (stopped / "episodes.csv").read_text() == changed
+    assert not (stopped / "logs" / "episode_0003.csv").exists()
+
+
 def test_a_process_loads_its_policy_once(monkeypatch):
     """The serial executor's initializer runs in the process that loaded the
     policy to check it: it keeps that one."""

@@ -35,3 +35,21 @@ def test_without_randomising_every_episode_is_the_scenario_itself():
         assert setup.hole.offset_x == scenario.setup.hole.offset_x
         assert setup.fixture.friction == scenario.setup.fixture.friction
     assert np.isclose(setups[0][0].fixture.hydroelastic_modulus, 1.0e9)
+
+
+def test_the_record_of_a_policy_changes_with_its_weights(tmp_path):
+    """A policy trained again in the same folder is another policy: a resume
+    must not mix its episodes with the first one's."""
+    from drakeloop.learning.insertion_eval import POLICY_FILES, EvaluationRecord
+    scenario = LoadScenario("insertion")
+    for name in POLICY_FILES:
+        (tmp_path / name).write_bytes(b"weights")
+    first = EvaluationRecord(scenario, str(tmp_path), 0, True, 1.0, None)
+    (tmp_path / "policy.pt").write_bytes(b"other weights")
+    second = EvaluationRecord(scenario, str(tmp_path), 0, True, 1.0, None)
+    assert first["policy_sha256"] != second["policy_sha256"]
+    assert {k: v for k, v in first.items() if k != "policy_sha256"} == {
+        k: v for k, v in second.items() if k != "policy_sha256"}
+    nominal = EvaluationRecord(scenario, "nominal", 0, True, 1.0, 0.15)
+    assert nominal["policy_sha256"] is None and nominal["friction"] == 0.15
+    assert nominal["scenario"]["setup"]["hole"]["clearance"] == 0.0005
