@@ -55,7 +55,7 @@ def LoadEffectsOverlay(path) -> list[EffectConfig]:
                                    f"number, got {value!r}")
         name = str(entry.get("name", ""))
         try:
-            CheckEffectValues(name, params)
+            CheckEffectValues(name, params, str(entry.get("target", "")))
         except InputError as e:
             raise OverlayError(f"{path}: effects[{i}] ({name}): {e}") from None
         effects.append(EffectConfig(name, str(entry.get("target", "")),

@@ -76,10 +76,11 @@ def _CheckTarget(index, effect, joints, plant, urdf):
     """Refuses an effect whose target the robot does not have."""
     kind = effect.target_kind
     joint = effect.target.split("/")[0] if kind == "position" else effect.target
-    if kind == "body":
-        if not plant.HasBodyNamed(effect.target):
-            raise ScenarioError(f"effects[{index}].target: no body '{effect.target}' "
-                                f"in {urdf}")
+    if kind in ("body", "bodies"):
+        for body in effect.target.split(","):
+            if not plant.HasBodyNamed(body):
+                raise ScenarioError(f"effects[{index}].target: no body '{body}' "
+                                    f"in {urdf}")
     elif joint not in joints:
         raise ScenarioError(f"effects[{index}].target: no joint '{joint}' in {urdf}; "
                             f"its joints: {joints}")

@@ -88,7 +88,7 @@ def ValidateScenario(scenario: Scenario) -> Scenario:
         raise ScenarioError(f"duration must be <= {MAX_DURATION:g} s, got {duration:g}")
     for i, effect in enumerate(getattr(setup, "effects", ())):
         try:
-            CheckEffectValues(effect.name, effect.parameters)
+            CheckEffectValues(effect.name, effect.parameters, effect.target)
         except InputError as e:
             raise ScenarioError(f"effects[{i}] ({effect.name}): {e}") from None
     CheckRandomisation(setup, scenario.randomise)

@@ -18,7 +18,12 @@ from drakeloop.effects.friction import (
     StribeckFriction,
     ViscousFriction,
 )
-from drakeloop.effects.inertial import GravityError, InertialError, PayloadMass
+from drakeloop.effects.inertial import (
+    GravityError,
+    InertialError,
+    MassModelError,
+    PayloadMass,
+)
 from drakeloop.effects.mobile import MOBILE_EFFECTS
 from drakeloop.effects.offsets import EffortOffset, SensorBias
 from drakeloop.effects.transmission import Backlash, JointElasticity
@@ -36,7 +41,8 @@ def RegisterEffect(cls: type[Effect]) -> type[Effect]:
 
 for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
              Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
-             SensorBias, JointElasticity, GravityError, InertialError, *MOBILE_EFFECTS):
+             SensorBias, JointElasticity, GravityError, InertialError, MassModelError,
+             *MOBILE_EFFECTS):
     RegisterEffect(_cls)
 
 
@@ -51,18 +57,19 @@ def MakeEffect(name: str, target: str) -> Effect:
     return EffectClass(name)(target)
 
 
-def CheckEffectValues(name: str, values: dict) -> None:
-    """Refuses values of the effect `name` that it cannot take: an unknown
-    effect, a parameter missing (one without a default), unknown, not finite, or
+def CheckEffectValues(name: str, values: dict, target: str = "") -> None:
+    """Refuses values of the effect `name` on `target` that it cannot take: an
+    unknown effect, a parameter missing (one without a default), unknown, not finite, or
     negative where the parameter cannot be (its lower bound is >= 0). Messages
     name the parameter."""
     cls = EffectClass(name)
-    names = [p.name for p in cls.parameters]
+    parameters = cls.ParametersOf(target)
+    names = [p.name for p in parameters]
     for key in values:
         if key not in names:
             raise InputError(f"parameters: '{key}' is not a parameter of {name}"
                              f"{DidYouMean(key, names)}; its parameters: {names}")
-    for p in cls.parameters:
+    for p in parameters:
         if p.name not in values and p.default is not None:
             continue
         if p.name not in values:

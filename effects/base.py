@@ -50,7 +50,7 @@ class Effect:
 
     name: ClassVar[str]
     stage: ClassVar[str]  # "motion" | "load" | "command"
-    target_kind: ClassVar[str] = "joint"  # "joint" | "body" | "position"
+    target_kind: ClassVar[str] = "joint"  # "joint" | "body" | "bodies" | "position"
     parameters: ClassVar[tuple[Parameter, ...]]
     signature: ClassVar[str]  # the operating condition that exposes it
     exposed_by: ClassVar[str]  # variable to plot the residual against
@@ -65,6 +65,12 @@ class Effect:
     @property
     def key(self) -> str:
         return f"{self.name}@{self.target}"
+
+    @classmethod
+    def ParametersOf(cls, target: str) -> tuple[Parameter, ...]:
+        """The parameters of the effect on `target` (default: the class's; an
+        effect on several bodies has some per body)."""
+        return cls.parameters
 
     @property
     def linear_names(self) -> list[str]:
@@ -104,7 +110,8 @@ class Effect:
                 np.stack([m.ravel() for m in mesh], axis=1)]
 
     def Units(self, problem) -> dict[str, str]:
-        joint_type = problem.JointType(self.target) if self.target_kind != "body" \
+        joint_type = problem.JointType(self.target) \
+            if self.target_kind not in ("body", "bodies") \
             else "revolute"
         return {p.name: Unit(p.unit, joint_type) for p in self.parameters}
 
@@ -112,6 +119,18 @@ class Effect:
         """Linear parameters pulled towards 0 where the data barely sees them:
         name → weight relative to the column's norm (default none)."""
         return {}
+
+    def Pull(self, problem) -> dict[str, float]:
+        """Linear parameters pulled towards 0 by (β/σ)² per residual entry, so
+        that a change of σ costs as much as a relative RMS error of 1 (in each
+        joint's spread): name → σ (default none)."""
+        return {}
+
+    def Cones(self, problem) -> list[tuple[np.ndarray, dict[int, np.ndarray]]]:
+        """Linear matrix inequalities on the linear parameters β (in the order
+        of `linear_names`): (F0, {k: F_k}) each, F0 + Σ β_k·F_k ⪰ 0 (default
+        none)."""
+        return []
 
     def Physical(self, problem, values, rows=None) -> dict | None:
         """`values` as a physical effect that predicts the same on the data

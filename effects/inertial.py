@@ -1,6 +1,7 @@
 """Mass-model errors: a payload nobody entered (a point mass on a body), a body
-whose mass and centre of mass the URDF has wrong as gravity sees them, and a
-body whose inertial parameters the URDF has wrong."""
+whose mass and centre of mass the URDF has wrong as gravity sees them, a body
+whose inertial parameters the URDF has wrong, and an arm whose inertial
+parameters the URDF has wrong on every body at once."""
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -147,8 +148,8 @@ class InertialError(_BodyError):
     inequalities); a correction no physical body comes close to is not named
     (`Unresolved`). Written here rather than taken from an identification
     library: the fit is the gap workflow's own linear one, and the consistency a
-    small SLSQP on the 4×4 pseudo-inertia (no SDP solver among the
-    dependencies)."""
+    small SLSQP on the 4×4 pseudo-inertia after it; `MassModelError` instead
+    holds every body physical in the fit itself (a semidefinite program)."""
 
     name = "inertial_error"
     names = INERTIAL_NAMES
@@ -235,22 +236,101 @@ class InertialError(_BodyError):
 
     def Insert(self, parts):
         body = parts.plant.GetBodyByName(self.target)
-        plant = parts.plant
+        return ContextSetter(parts.plant, lambda context, values: _SetChange(
+            body, context, [values[n] for n in INERTIAL_NAMES]))
 
-        def Set(context, values):  # the URDF's inertia plus the change
-            nominal = body.default_spatial_inertia()
-            m = nominal.get_mass()
-            h = m * nominal.get_com()
-            G = nominal.CalcRotationalInertia().CopyToFullMatrix3()
-            d = np.array([values[n] for n in INERTIAL_NAMES])
-            dI = np.array([[d[4], d[5], d[7]], [d[5], d[6], d[8]], [d[7], d[8], d[9]]])
-            mass = max(m + d[0], 1e-9)
-            about_origin = (G + dI) / mass
-            body.SetSpatialInertiaInBodyFrame(context, SpatialInertia(
-                mass, (h + d[1:4]) / mass, UnitInertia(
-                    about_origin[0, 0], about_origin[1, 1], about_origin[2, 2],
-                    about_origin[0, 1], about_origin[0, 2], about_origin[1, 2])))
+
+PULL = 0.01
+"""`MassModelError`'s pull towards the URDF: a change as large as the body
+itself (its mass; mass × size; mass × size²) costs as much as 1 % more RMS
+error, in each joint's spread."""
+
+
+class MassModelError(Effect):
+    """The URDF's mass model of the arm is wrong on every joint body at once: a
+    change of each body's ten inertial parameters (`INERTIAL_NAMES`, in its
+    joint's frame), the target naming the bodies (comma-separated) and each
+    parameter `<body>.<name>`. Fitted in one least squares with every body's
+    pseudo-inertia held positive semidefinite (a linear matrix inequality,
+    Wensing et al. 2017; solved by Drake's Clarabel, `optimisation.gap.fit`), so
+    every body it names is physical, and pulled towards the URDF's values in
+    units of each body's size (`PULL`), which holds what the motion cannot see.
+    What one body's `gravity_error` or `inertial_error` cannot carry: a
+    correction spread over links that the log cannot split between them,
+    FloBaRoID's kind of identification."""
+
+    name = "mass_model_error"
+    stage = "load"
+    target_kind = "bodies"
+    signature = "high_acceleration"
+    exposed_by = "acceleration"
+
+    def __init__(self, target: str):
+        super().__init__(target)
+        self.bodies = tuple(target.split(","))
+        self.parameters = self.ParametersOf(target)
+
+    @classmethod
+    def ParametersOf(cls, target: str) -> tuple:
+        return tuple(Parameter(f"{body}.{p.name}", p.unit, -np.inf, np.inf, linear=True)
+                     for body in target.split(",") for p in InertialError.parameters)
+
+    @classmethod
+    def Targets(cls, problem):
+        bodies = problem.model.JointBodies()
+        return [",".join(bodies)] if len(bodies) > 1 else []
+
+    def Units(self, problem):
+        return {p.name: p.unit for p in self.parameters}
+
+    def _Joints(self, problem) -> list[int]:
+        bodies = problem.model.JointBodies()
+        return [bodies.index(body) for body in self.bodies]
+
+    def Columns(self, problem, values, motion):
+        regressor = problem.model.Regressor(motion)
+        return np.concatenate([regressor[:, :, 10 * j:10 * j + 10]
+                               for j in self._Joints(problem)], axis=2)
+
+    def Pull(self, problem):
+        return {p.name: float(scale) / PULL for p, scale in zip(
+            self.parameters, np.concatenate([_Scales(problem.model.JointInertia(b))
+                                             for b in self.bodies]))}
+
+    def Cones(self, problem):
+        unit = np.eye(10)
+        cones = []
+        for i, body in enumerate(self.bodies):
+            cones.append((PseudoInertia(problem.model.JointInertia(body)),
+                          {10 * i + k: PseudoInertia(unit[k]) for k in range(10)}))
+        return cones
+
+    def Insert(self, parts):
+        plant = parts.plant
+        bodies = [plant.GetBodyByName(body) for body in self.bodies]
+
+        def Set(context, values):
+            for body in bodies:
+                _SetChange(body, context,
+                           [values[f"{body.name()}.{n}"] for n in INERTIAL_NAMES])
         return ContextSetter(plant, Set)
+
+
+def _SetChange(body, context, change):
+    """Sets `body`'s spatial inertia in `context` to the URDF's plus `change`
+    (`INERTIAL_NAMES`' ten, in the body frame)."""
+    nominal = body.default_spatial_inertia()
+    m = nominal.get_mass()
+    h = m * nominal.get_com()
+    G = nominal.CalcRotationalInertia().CopyToFullMatrix3()
+    d = np.asarray(change, float)
+    dI = np.array([[d[4], d[5], d[7]], [d[5], d[6], d[8]], [d[7], d[8], d[9]]])
+    mass = max(m + d[0], 1e-9)
+    about_origin = (G + dI) / mass
+    body.SetSpatialInertiaInBodyFrame(context, SpatialInertia(
+        mass, (h + d[1:4]) / mass, UnitInertia(
+            about_origin[0, 0], about_origin[1, 1], about_origin[2, 2],
+            about_origin[0, 1], about_origin[0, 2], about_origin[1, 2])))
 
 
 def _Scales(nominal) -> np.ndarray:

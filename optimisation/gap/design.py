@@ -111,7 +111,7 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
         effects = []
         for e in named:
             values = {k: v["value"] for k, v in e["parameters"].items()}
-            CheckEffectValues(e["name"], values)
+            CheckEffectValues(e["name"], values, e["target"])
             effects.append(EffectConfig(e["name"], e["target"], values))
         return (Hypothesis(" + ".join(f"{e.name}@{e.target}" for e in effects),
                            tuple(effects)),)
@@ -141,7 +141,7 @@ def HypothesesFromReport(report: dict, names=()) -> tuple:
                    for e in named[:round_ - 1])
     out = []
     for option in options:
-        CheckEffectValues(option["name"], option["parameters"])
+        CheckEffectValues(option["name"], option["parameters"], option["target"])
         effect = EffectConfig(option["name"], option["target"],
                               dict(option["parameters"]))
         out.append(Hypothesis(f"{option['name']}@{option['target']}",

@@ -7,7 +7,8 @@ effort is linear in the remaining parameters β:
 
 (C: the command-stage effects applied to the measured command, M: the
 motion-stage effects, Φ: the load-stage columns), so β comes from bounded linear
-least squares (scipy `lsq_linear`) and θ from a coarse grid, then bounded
+least squares (scipy `lsq_linear`; under linear matrix inequalities, such as a
+body's pseudo-inertia, Drake's Clarabel) and θ from a coarse grid, then bounded
 nonlinear least squares (scipy `least_squares`) over that projected residual.
 Each joint's residual is divided by its measured effort's spread.
 
@@ -111,38 +112,92 @@ def _Apply(problem, effects, values, rows):
     return target, phi, problem.effort[rows][:, c] / scale
 
 
-def _LinearBounds(problem, effects):
-    """(lower, upper, ridge) of the linear parameters, in order."""
-    lower, upper, ridge = [], [], []
+class LinearTerms(NamedTuple):
+    """What bounds and pulls the linear parameters β of a structure, in order:
+    bounds, `ridge` (a pull towards 0 relative to each column's norm), `pull`
+    (σ per parameter: a pull towards 0 of (β/σ)² per residual entry; inf: none)
+    and `cones` ((F0, {index: F}): F0 + Σ β_index·F ⪰ 0, linear matrix
+    inequalities such as a body's pseudo-inertia)."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    ridge: np.ndarray
+    pull: np.ndarray
+    cones: tuple
+
+
+def _LinearBounds(problem, effects) -> LinearTerms:
+    """The `LinearTerms` of the structure's linear parameters."""
+    lower, upper, ridge, pull, cones = [], [], [], [], []
     for effect in effects:
         bounds = effect.Bounds(problem)
         weights = effect.Ridge()
+        sigmas = effect.Pull(problem)
+        first = len(lower)
         for name in effect.linear_names:
             lower.append(bounds[name][0])
             upper.append(bounds[name][1])
             ridge.append(weights.get(name, 0.0))
-    return np.array(lower), np.array(upper), np.array(ridge)
+            pull.append(sigmas.get(name, np.inf))
+        for offset, terms in effect.Cones(problem):
+            cones.append((offset, {first + k: F for k, F in terms.items()}))
+    return LinearTerms(np.array(lower), np.array(upper), np.array(ridge),
+                       np.array(pull), tuple(cones))
 
 
-def _SolveLinear(target, phi, lower, upper, ridge=None):
+def _SolveLinear(target, phi, terms: LinearTerms):
     """Bounded least squares; a parameter with a `ridge` weight r is pulled
     towards 0 by an extra row √r·‖its column‖·β = 0 (a direction the data barely
-    sees stays where the model had it)."""
+    sees stays where the model had it), one with a `pull` σ by √(entries)·β/σ = 0.
+    With `cones`, the same least squares under them, solved by Drake's Clarabel
+    (a semidefinite program: scipy has no conic solver)."""
     if phi.shape[2] == 0:
         return np.zeros(0)
     A = phi.reshape(-1, phi.shape[2])
     b = target.ravel()
+    seen = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
+    extra = []
+    for pulled, weight in ((terms.ridge > 0, np.sqrt(terms.ridge) * seen),
+                           (np.isfinite(terms.pull), np.sqrt(len(b)) / terms.pull)):
+        indices = np.flatnonzero(pulled)
+        rows = np.zeros((len(indices), A.shape[1]))
+        rows[np.arange(len(indices)), indices] = weight[indices]
+        extra.append(rows)
+    A = np.vstack([A, *extra])
+    b = np.concatenate([b, np.zeros(len(A) - len(b))])
+    # each column scaled to norm 1 (with its pull: a column the data does not
+    # see is scaled by the pull that holds it)
     norms = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
     A = A / norms
-    if ridge is not None and np.any(ridge > 0):
-        pulled = np.flatnonzero(ridge > 0)
-        rows = np.zeros((len(pulled), A.shape[1]))
-        rows[np.arange(len(pulled)), pulled] = np.sqrt(ridge[pulled])
-        A = np.vstack([A, rows])
-        b = np.concatenate([b, np.zeros(len(pulled))])
-    result = lsq_linear(A, b, bounds=(lower * norms, upper * norms),
+    if terms.cones:
+        return _SolveConic(A, b, terms, norms) / norms
+    result = lsq_linear(A, b, bounds=(terms.lower * norms, terms.upper * norms),
                         method="bvls" if A.shape[1] <= 30 else "trf")
     return result.x / norms
+
+
+def _SolveConic(A, b, terms: LinearTerms, norms) -> np.ndarray:
+    """min ‖A·x − b‖² within the bounds (× `norms`) and the cones (on x/`norms`),
+    as the quadratic xᵀAᵀA·x − 2bᵀA·x (a k × k problem whatever the rows)."""
+    from pydrake.solvers import ClarabelSolver, MathematicalProgram
+    prog = MathematicalProgram()
+    x = prog.NewContinuousVariables(A.shape[1], "x")
+    prog.AddQuadraticCost(2.0 * A.T @ A, -2.0 * A.T @ b, x, is_convex=True)
+    lower, upper = terms.lower * norms, terms.upper * norms
+    bounded = np.flatnonzero(np.isfinite(lower) | np.isfinite(upper))
+    if len(bounded):
+        prog.AddBoundingBoxConstraint(lower[bounded], upper[bounded], x[bounded])
+    for offset, parts in terms.cones:
+        size = max(float(np.max(np.abs(offset))), 1e-12)  # each cone of order 1
+        indices = sorted(parts)
+        prog.AddLinearMatrixInequalityConstraint(
+            [offset / size] + [parts[i] / (size * norms[i]) for i in indices],
+            x[indices])
+    result = ClarabelSolver().Solve(prog)
+    if not result.is_success():
+        raise ValueError(f"the conic least squares failed: "
+                         f"{result.get_solution_result()}")
+    return result.GetSolution(x)
 
 
 def _Residual(target, phi, beta):
@@ -168,8 +223,7 @@ def _WithLinear(problem, effects, nonlinear, beta):
 def ProjectedFit(problem, effects, nonlinear, rows):
     """β for fixed θ on `rows`; returns (values with β, scaled residual)."""
     target, phi, _ = _Apply(problem, effects, nonlinear, rows)
-    lower, upper, ridge = _LinearBounds(problem, effects)
-    beta = _SolveLinear(target, phi, lower, upper, ridge)
+    beta = _SolveLinear(target, phi, _LinearBounds(problem, effects))
     return _WithLinear(problem, effects, nonlinear, beta), _Residual(target, phi, beta)
 
 
@@ -318,10 +372,10 @@ def CrossValidated(problem, effects, nonlinear, rows, folds) -> CrossValidation:
     """The held-out errors over the folds; `folds` are positions into `rows`, θ
     fixed, β refitted per fold."""
     per_fold, den = [], 0.0
-    lower, upper, ridge = _LinearBounds(problem, effects)
+    terms = _LinearBounds(problem, effects)
     target, phi, measured = _Apply(problem, effects, nonlinear, rows)
     for train, test in folds:
-        beta = _SolveLinear(target[train], phi[train], lower, upper, ridge)
+        beta = _SolveLinear(target[train], phi[train], terms)
         r = _Residual(target[test], phi[test], beta)
         per_fold.append(np.sum(r ** 2, axis=0))
         den = den + np.sum(measured[test] ** 2, axis=0)

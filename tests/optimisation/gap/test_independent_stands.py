@@ -179,6 +179,42 @@ def test_wrong_mass_model_is_named_and_physical(tmp_path):
     assert np.min(np.linalg.eigvalsh(PseudoInertia(corrected))) > -1e-6
 
 
+def test_a_mass_model_wrong_on_both_links_is_one_physical_correction(tmp_path):
+    """Both links of the two-link arm differ from the URDF (link 1: 3.6 kg, centre
+    of mass 0.22 m, 0.05 kg·m² about it, for 3, 0.2, 0.04; link 2: 1.2 kg, 0.12 m,
+    0.008 kg·m² for 1.5, 0.15, 0.01). A planar arm's torques see four
+    combinations of them (link 1 is 0.4 m long): m1·c1 + m2·0.4, link 1's
+    inertia about its joint plus m2·0.4², m2·c2 and link 2's inertia about its
+    joint. `mass_model_error` finds them, every body it leaves physical."""
+    from drakeloop.effects.inertial import INERTIAL_NAMES, PseudoInertia
+    truth = [dict(mass=3.6, com=0.22, inertia=0.05), dict(mass=1.2, com=0.12,
+                                                          inertia=0.008)]
+    report = _Gap(tmp_path, "two_link", [stands.Hidden("inertial_error", j, t)
+                                         for j, t in enumerate(truth)])
+    effect = report["effects"][0]
+    assert (effect["name"], effect["target"]) == ("mass_model_error", "link1,link2"), \
+        dut.FormatSummary(report)
+    urdf = {"link1": np.array([3.0, 0.6, 0, 0, 1e-4, 0, 0.04 + 3.0 * 0.2 ** 2, 0, 0,
+                               0.04 + 3.0 * 0.2 ** 2]),
+            "link2": np.array([1.5, 0.225, 0, 0, 1e-4, 0, 0.01 + 1.5 * 0.15 ** 2, 0,
+                               0, 0.01 + 1.5 * 0.15 ** 2])}
+    fitted = {body: nominal + np.array([effect["parameters"][f"{body}.{n}"]["value"]
+                                        for n in INERTIAL_NAMES])
+              for body, nominal in urdf.items()}
+    for body, theta in fitted.items():
+        assert np.min(np.linalg.eigvalsh(PseudoInertia(theta))) > -1e-6, body
+    (m1, c1, i1), (m2, c2, i2) = ([t["mass"], t["com"], t["inertia"]] for t in truth)
+    one, two = fitted["link1"], fitted["link2"]
+    seen = {"m1·c1 + m2·l1": (one[1] + two[0] * 0.4, m1 * c1 + m2 * 0.4),
+            "I1 + m2·l1²": (one[6] + two[0] * 0.4 ** 2,
+                            i1 + m1 * c1 ** 2 + m2 * 0.4 ** 2),
+            "m2·c2": (two[1], m2 * c2), "I2": (two[6], i2 + m2 * c2 ** 2)}
+    for name, (found, true) in seen.items():
+        assert found == pytest.approx(true, rel=0.03), (name, dut.FormatSummary(report))
+    e = report["relative_error"]
+    assert e["heldout_after"] * 3 <= e["heldout_before"]
+
+
 def test_wrong_first_moment_seen_by_gravity_alone_is_a_gravity_error(tmp_path):
     """The true arm's centre of mass is at 0.17 m, not the URDF's 0.15 m, and its
     inertia about the joint is the URDF's (0.02 + 2·0.15² = 0.065 kg·m², so 0.0072
