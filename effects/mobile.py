@@ -1,7 +1,7 @@
 """Effects on a differential-drive base, for the gap workflow's diff-drive mode
-(`drakeloop.optimisation.gap.diff_drive`, whose problem has `space = "base"`): slip between the wheels and the ground, and
-forces the wheels must overcome (a tether, rolling resistance, an unmodelled
-payload).
+(`drakeloop.optimisation.gap.diff_drive`, whose problem has `space = "base"`):
+slip between the wheels and the ground, and forces the wheels must overcome (a
+tether, rolling resistance, an unmodelled payload).
 
 Two hooks, on the problem's arrays of one run:
 

@@ -132,3 +132,41 @@ def test_a_gravity_error_that_leaves_no_mass_is_refused_by_its_field(tmp_path):
     with pytest.raises(ScenarioError, match="parameters.mass -2.5 kg"):
         handle.Set(plant.CreateDefaultContext(), dict(
             mass=-2.5, first_moment_x=0.0, first_moment_y=0.0, first_moment_z=0.0))
+
+
+def test_mass_model_error_sets_each_body_it_names(tmp_path):
+    """On the pendulum's one body, the change a 0.5 kg point mass at its centre
+    of mass (0, 0, −0.5) m makes: +0.5 kg, −0.25 kg·m along z and
+    0.5·0.5² = +0.125 kg·m² about x and y (about the body origin). The body is
+    then 2.5 kg, its centre of mass where it was, 0.01 kg·m² about it."""
+    from types import SimpleNamespace
+
+    from drakeloop.effects.inertial import INERTIAL_NAMES, MassModelError
+
+    plant = _PendulumPlant(tmp_path)
+    context = plant.CreateDefaultContext()
+    change = dict.fromkeys(INERTIAL_NAMES, 0.0) | dict(
+        mass=0.5, first_moment_z=-0.25, inertia_xx=0.125, inertia_yy=0.125)
+    effect = MassModelError("arm")
+    assert [p.name for p in effect.parameters] == [f"arm.{n}" for n in INERTIAL_NAMES]
+    effect.Insert(SimpleNamespace(plant=plant)).Set(
+        context, {f"arm.{n}": v for n, v in change.items()})
+    inertia = plant.GetBodyByName("arm").CalcSpatialInertiaInBodyFrame(context)
+    assert inertia.get_mass() == pytest.approx(2.5)
+    np.testing.assert_allclose(inertia.get_com(), [0.0, 0.0, -0.5], atol=1e-12)
+    central = inertia.Shift(inertia.get_com()).CalcRotationalInertia()
+    np.testing.assert_allclose(central.CopyToFullMatrix3(), 0.01 * np.eye(3), atol=1e-12)
+
+
+def test_mass_model_error_values_are_checked_against_its_bodies():
+    """Its parameters are per body of its target: one of another body is named."""
+    from drakeloop.effects import CheckEffectValues
+    from drakeloop.effects.inertial import INERTIAL_NAMES
+    from drakeloop.errors import InputError
+
+    values = {f"{b}.{n}": 0.0 for b in ("link1", "link2") for n in INERTIAL_NAMES}
+    CheckEffectValues("mass_model_error", values, "link1,link2")
+    with pytest.raises(InputError, match="'link2.mass' is not a parameter"):
+        CheckEffectValues("mass_model_error", values, "link1")
+    with pytest.raises(InputError, match="needs 'link3.mass'"):
+        CheckEffectValues("mass_model_error", values, "link1,link2,link3")

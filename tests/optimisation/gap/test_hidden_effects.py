@@ -111,8 +111,10 @@ def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
 # Hidden through the diagram, `gravity_error` keeps the inertia about the centre
 # of mass, so the inertia about the joint moves with the centre of mass and the
 # full `inertial_error` is the exact answer; the case where gravity alone differs
-# is on the independent stands (test_independent_stands.py).
-NO_CASE = {"gravity_error"}
+# is on the independent stands (test_independent_stands.py). `mass_model_error`
+# changes several bodies at once; the test stand has one (its case is the
+# independent two-link arm's).
+NO_CASE = {"gravity_error", "mass_model_error"}
 
 
 def test_every_joint_library_effect_has_a_case():
