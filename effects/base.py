@@ -137,6 +137,12 @@ class Effect:
         (default: as they are)."""
         return values
 
+    def Describe(self, problem, values) -> dict[str, str]:
+        """What `values` make, in words, per part (an effect of many
+        parameters: an arm's bodies, URDF → fitted), for the report and the
+        summary in place of the parameters one by one; default none."""
+        return {}
+
     def Unresolved(self, problem, values) -> str | None:
         """Why `values` cannot be told from the log (a delay under one sample), or
         None (default)."""

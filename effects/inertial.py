@@ -305,6 +305,18 @@ class MassModelError(Effect):
                           {10 * i + k: PseudoInertia(unit[k]) for k in range(10)}))
         return cones
 
+    def Describe(self, problem, values):
+        """Per body: its mass and centre of mass, the URDF's → fitted."""
+        out = {}
+        for body in self.bodies:
+            nominal = problem.model.JointInertia(body)
+            fitted = nominal + np.array([values[f"{body}.{n}"] for n in INERTIAL_NAMES])
+            com = [theta[1:4] / max(theta[0], 1e-12) for theta in (nominal, fitted)]
+            out[body] = (f"mass {nominal[0]:.3f} → {fitted[0]:.3f} kg, centre of mass "
+                         + " → ".join("(" + ", ".join(f"{100 * x:.1f}" for x in c) + ")"
+                                      for c in com) + " cm")
+        return out
+
     def Insert(self, parts):
         plant = parts.plant
         bodies = [plant.GetBodyByName(body) for body in self.bodies]

@@ -208,7 +208,9 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
         path.write_bytes(image)
     e = report["relative_error"]
     effects = [dict(name=x["name"], target=x["target"],
-                    parameters=", ".join(
+                    parameters="; ".join(f"{part}: {text}" for part, text in
+                                         x["described"].items())
+                    if x.get("described") else ", ".join(
                         f"{k} = {v['value']:.4g} ± {v['std'] if v['std'] is not None else float('nan'):.2g} {v['unit']}"
                         for k, v in x["parameters"].items()),
                     heldout_improvement=x["heldout_improvement"],

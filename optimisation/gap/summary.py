@@ -31,8 +31,9 @@ def EffectsReport(problem, effects, values, improvements, std=None,
                   undetermined=None) -> list[dict]:
     """One entry per effect: name, target, the signature that suggests it, each
     parameter's value and unit (and standard deviation where `std` gives one),
-    the relative cut of the cross-validated error when it was added, and
-    `undetermined`: its nonlinear parameters left at an end of their range, and
+    the relative cut of the cross-validated error when it was added,
+    `described` where the effect says in words what its values make
+    (`Effect.Describe`: an arm's bodies, URDF → fitted), and `undetermined`: its nonlinear parameters left at an end of their range, and
     those `undetermined[i]` names (`determinacy.Undetermined`), with
     `undetermined_why` saying which ("range_end" or "flat_profile") for each."""
     out = []
@@ -45,12 +46,15 @@ def EffectsReport(problem, effects, values, improvements, std=None,
         if std is not None:
             for name, entry in parameters.items():
                 entry["std"] = float(std[i].get(name, math.nan))
-        out.append(dict(name=effect.name, target=effect.target, parameters=parameters,
-                        heldout_improvement=float(gain), signature=effect.signature,
-                        undetermined=[p.name for p in effect.parameters
-                                      if p.name in why],
-                        undetermined_why={p.name: why[p.name] for p in effect.parameters
-                                          if p.name in why}))
+        entry = dict(name=effect.name, target=effect.target, parameters=parameters,
+                     heldout_improvement=float(gain), signature=effect.signature,
+                     undetermined=[p.name for p in effect.parameters if p.name in why],
+                     undetermined_why={p.name: why[p.name] for p in effect.parameters
+                                       if p.name in why})
+        described = effect.Describe(problem, value)
+        if described:
+            entry["described"] = described
+        out.append(entry)
     return out
 
 
@@ -63,9 +67,14 @@ def FormatSummary(report: dict) -> str:
         f"moved {step:.0%} either way without a significant change in the held-out "
         "error"))
     for effect in report["effects"]:
-        values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
-                           for k, v in effect["parameters"].items())
-        lines.append(f"  {effect['name']} on {effect['target']}: {values}")
+        if effect.get("described"):  # many parameters: what they make, per part
+            lines.append(f"  {effect['name']} on {effect['target']}:")
+            lines.extend(f"    {part}: {text}"
+                         for part, text in effect["described"].items())
+        else:
+            values = ", ".join(f"{k} = {v['value']:.4g} {v['unit']}"
+                               for k, v in effect["parameters"].items())
+            lines.append(f"  {effect['name']} on {effect['target']}: {values}")
         if effect.get("undetermined"):
             why = effect.get("undetermined_why", {})
             loose = ", ".join(f"{name} ({reasons[why.get(name, 'range_end')]})"

@@ -211,6 +211,9 @@ def test_a_mass_model_wrong_on_both_links_is_one_physical_correction(tmp_path):
             "m2·c2": (two[1], m2 * c2), "I2": (two[6], i2 + m2 * c2 ** 2)}
     for name, (found, true) in seen.items():
         assert found == pytest.approx(true, rel=0.03), (name, dut.FormatSummary(report))
+    # the report says per body what the URDF had (3 kg at 20 cm, 1.5 kg at 15 cm)
+    assert effect["described"]["link1"].startswith("mass 3.000 → ")
+    assert "(15.0, 0.0, 0.0) → " in effect["described"]["link2"]
     e = report["relative_error"]
     assert e["heldout_after"] * 3 <= e["heldout_before"]
 
