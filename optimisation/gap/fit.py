@@ -16,6 +16,7 @@ The structure is chosen by greedy forward selection on the held-out error of
 contiguous time blocks (never random samples: neighbouring samples leak).
 """
 
+import hashlib
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -156,33 +157,53 @@ def _SolveLinear(target, phi, terms: LinearTerms):
     A = phi.reshape(-1, phi.shape[2])
     b = target.ravel()
     seen = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
-    extra = []
-    for pulled, weight in ((terms.ridge > 0, np.sqrt(terms.ridge) * seen),
-                           (np.isfinite(terms.pull), np.sqrt(len(b)) / terms.pull)):
-        indices = np.flatnonzero(pulled)
-        rows = np.zeros((len(indices), A.shape[1]))
-        rows[np.arange(len(indices)), indices] = weight[indices]
-        extra.append(rows)
-    A = np.vstack([A, *extra])
-    b = np.concatenate([b, np.zeros(len(A) - len(b))])
-    # each column scaled to norm 1 (with its pull: a column the data does not
-    # see is scaled by the pull that holds it)
-    norms = np.maximum(np.linalg.norm(A, axis=0), 1e-12)
-    A = A / norms
+    # the pulls' rows, each on one parameter: their squares on the Gram's diagonal
+    pulls = np.where(terms.ridge > 0, terms.ridge * seen ** 2, 0.0) + np.where(
+        np.isfinite(terms.pull), len(b) / terms.pull ** 2, 0.0)
+    # each column scaled to norm 1 with its pull (a column the data does not see
+    # is scaled by the pull that holds it)
+    norms = np.maximum(np.sqrt(seen ** 2 + pulls), 1e-12)
     if terms.cones:
-        return _SolveConic(A, b, terms, norms) / norms
+        return _SolveConic(A, b, pulls, terms, norms) / norms
+    pulled = np.flatnonzero(pulls > 0)
+    rows = np.zeros((len(pulled), A.shape[1]))
+    rows[np.arange(len(pulled)), pulled] = np.sqrt(pulls[pulled])
+    A = np.vstack([A, rows]) / norms
+    b = np.concatenate([b, np.zeros(len(pulled))])
     result = lsq_linear(A, b, bounds=(terms.lower * norms, terms.upper * norms),
                         method="bvls" if A.shape[1] <= 30 else "trf")
     return result.x / norms
 
 
-def _SolveConic(A, b, terms: LinearTerms, norms) -> np.ndarray:
-    """min ‖A·x − b‖² within the bounds (× `norms`) and the cones (on x/`norms`),
-    as the quadratic xᵀAᵀA·x − 2bᵀA·x (a k × k problem whatever the rows)."""
+_CONE_GRAMS = {}  # hash of a block of columns → its Gram (the last few kept)
+
+
+def _SolveConic(A, b, pulls, terms: LinearTerms, norms) -> np.ndarray:
+    """min ‖A·x/norms − b‖² + Σ pulls·(x/norms)² within the bounds (× `norms`)
+    and the cones (on x/`norms`), as a quadratic in the k × k Gram, whatever the
+    rows. The Gram of the cones' columns (an arm's mass model: 70 of them, the
+    same in every fit of a selection round) is kept between calls."""
     from pydrake.solvers import ClarabelSolver, MathematicalProgram
+    coned = sorted({i for _, parts in terms.cones for i in parts})
+    rest = [i for i in range(A.shape[1]) if i not in set(coned)]
+    block = np.ascontiguousarray(A[:, coned])
+    key = hashlib.blake2b(block.tobytes(), digest_size=16).digest() + bytes(
+        str(block.shape), "ascii")
+    if key not in _CONE_GRAMS:
+        if len(_CONE_GRAMS) >= 8:
+            _CONE_GRAMS.pop(next(iter(_CONE_GRAMS)))
+        _CONE_GRAMS[key] = block.T @ block
+    gram = np.empty((A.shape[1], A.shape[1]))
+    gram[np.ix_(coned, coned)] = _CONE_GRAMS[key]
+    others = A[:, rest]
+    gram[np.ix_(coned, rest)] = block.T @ others
+    gram[np.ix_(rest, coned)] = gram[np.ix_(coned, rest)].T
+    gram[np.ix_(rest, rest)] = others.T @ others
+    gram[np.diag_indices_from(gram)] += pulls
+    gram /= np.outer(norms, norms)
     prog = MathematicalProgram()
     x = prog.NewContinuousVariables(A.shape[1], "x")
-    prog.AddQuadraticCost(2.0 * A.T @ A, -2.0 * A.T @ b, x, is_convex=True)
+    prog.AddQuadraticCost(2.0 * gram, -2.0 * (A.T @ b) / norms, x, is_convex=True)
     lower, upper = terms.lower * norms, terms.upper * norms
     bounded = np.flatnonzero(np.isfinite(lower) | np.isfinite(upper))
     if len(bounded):
