@@ -29,6 +29,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
+SOFTEST_MARGIN = 1.01  # a stiffness within 1 % of its range's softest is at it
 FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
 FREE_RESPONSE_ROWS = 100  # at most this many rows fit it (it has two unknowns)
 
@@ -114,7 +115,16 @@ class JointElasticity(_Transmission):
         """A compliance damped beyond critical (ζ > `MAXIMUM_DAMPING_RATIO` with
         the link's inertia) is not a gear's spring, whose damping is light: it
         passes the torque as a low-pass filter would, and a lag, a filter in the
-        sensing or a mass-model error is the better guess."""
+        sensing or a mass-model error is the better guess. Nor is one fitted at
+        the softest stiffness of its range (a 2 Hz resonance, softer than any arm
+        that stands): the fit wants a softer spring than a gear can be, and
+        fits something else through it (on the KUKA LWR4+, 65 N·m/rad on joint 0
+        beside a mass-model correction)."""
+        softest = self.Bounds(problem)["stiffness"][0]
+        if values["stiffness"] <= SOFTEST_MARGIN * softest:
+            return (f"stiffness {values['stiffness']:.3g} N·m/rad at the softest of "
+                    f"its range ({softest:.3g} N·m/rad, a 2 Hz resonance): softer "
+                    "than a gear of an arm that stands")
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
         zeta = values["damping"] / (2.0 * np.sqrt(values["stiffness"] * inertia))
         if zeta > MAXIMUM_DAMPING_RATIO:

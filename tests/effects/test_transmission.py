@@ -11,12 +11,29 @@ from drakeloop.effects.transmission import GearFilter, JointElasticity
 
 def test_a_compliance_damped_beyond_critical_is_not_a_gear():
     """k = 100 N·m/rad on 0.05 kg·m²: critical damping 2·√(k·I) = 4.47 N·m·s/rad."""
-    problem = SimpleNamespace(joints=["joint"],
+    problem = SimpleNamespace(joints=["joint"], cutoff=20.0,
                               model=SimpleNamespace(LinkInertia=lambda j: 0.05))
     effect = JointElasticity("joint")
     assert effect.Unresolved(problem, dict(stiffness=100.0, damping=4.4)) is None
     reason = effect.Unresolved(problem, dict(stiffness=100.0, damping=4.6))
     assert reason is not None and "overdamped" in reason
+
+
+def test_a_compliance_at_the_softest_of_its_range_is_not_a_gear():
+    """0.05 kg·m² resonating at 2 Hz: k = 0.05·(2π·2)² = 7.90 N·m/rad, the range's
+    softest; lightly damped (ζ = 0.1) it is still not named, 2 % stiffer it is."""
+    problem = SimpleNamespace(joints=["joint"], cutoff=20.0,
+                              model=SimpleNamespace(LinkInertia=lambda j: 0.05))
+    effect = JointElasticity("joint")
+    softest = 0.05 * (2 * np.pi * 2.0) ** 2
+    assert effect.Bounds(problem)["stiffness"][0] == pytest.approx(softest)
+    damping = lambda k: 0.2 * np.sqrt(k * 0.05)  # noqa: E731
+    reason = effect.Unresolved(problem, dict(stiffness=softest,
+                                             damping=damping(softest)))
+    assert reason is not None and "softest" in reason
+    stiffer = 1.02 * softest
+    assert effect.Unresolved(problem, dict(stiffness=stiffer,
+                                           damping=damping(stiffer))) is None
 
 
 def test_the_gear_filter_is_the_bilinear_transform_of_the_spring_and_damper():
