@@ -106,17 +106,25 @@ def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_another_log():
     (held,) = report["heldout_logs"]
     assert held["after"] < 0.6 * held["before"]
     assert np.isfinite(report["relative_error"]["after"])
-    # The wrist's mass model is what the URDF has wrong (FloBaRoID's identified
-    # model differs there most): a physical correction, and no compliance no
-    # gear of this arm could have (18 N·m/rad was named before gravity_error).
+    # The mass model is what the URDF has wrong (FloBaRoID's identified model
+    # differs from it on every link): a physical correction, and no compliance
+    # no gear of this arm could have (18 N·m/rad was named before gravity_error).
     names = [e["name"] for e in report["effects"]]
-    assert "gravity_error" in names and "joint_elasticity" not in names, names
+    assert {"gravity_error", "mass_model_error"} & set(names), names
+    assert "joint_elasticity" not in names, names
+    from drakeloop.effects.inertial import INERTIAL_NAMES, PseudoInertia
     from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
     model = InverseDynamicsModel(KUKA / "kuka_lwr4.urdf")
     for effect in report["effects"]:
+        values = {k: v["value"] for k, v in effect["parameters"].items()}
         if effect["name"] == "gravity_error":
             mass = model.JointInertia(effect["target"])[0]
-            assert effect["parameters"]["mass"]["value"] >= -0.5 * mass - 1e-9
+            assert values["mass"] >= -0.5 * mass - 1e-9
+        if effect["name"] == "mass_model_error":  # every body physical
+            for body in effect["target"].split(","):
+                theta = model.JointInertia(body) + np.array(
+                    [values[f"{body}.{n}"] for n in INERTIAL_NAMES])
+                assert np.min(np.linalg.eigvalsh(PseudoInertia(theta))) > -1e-6, body
 
 
 NEATO = DATA / "neato_diffdrive" / "data_nov12_milli.mat"
