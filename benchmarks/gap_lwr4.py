@@ -106,8 +106,9 @@ def main():
     print(f"RunGap on the LWR4+ (at most {args.max_effects} effects): {wall:.0f} s "
           "on 2 workers")
     for effect in report["effects"]:
-        values = ", ".join(f"{k} {x['value']:.4g} {x['unit']}"
-                           for k, x in effect["parameters"].items())
+        values = "; ".join(f"{k}: {text}" for k, text in effect["described"].items()) \
+            if effect.get("described") else ", ".join(
+                f"{k} {x['value']:.4g} {x['unit']}" for k, x in effect["parameters"].items())
         print(f"  {effect['name']} on {effect['target']}: {values}")
     (held,) = report["heldout_logs"]
     print("joint | held-out error % nominal | FloBaRoID | ours | ours at or below | "
