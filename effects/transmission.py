@@ -118,8 +118,7 @@ class JointElasticity(_Transmission):
         sensing or a mass-model error is the better guess. Nor is one fitted at
         the softest stiffness of its range (a 2 Hz resonance, softer than any arm
         that stands): the fit wants a softer spring than a gear can be, and
-        fits something else through it (on the KUKA LWR4+, 65 N·m/rad on joint 0
-        beside a mass-model correction)."""
+        fits something else through it."""
         softest = self.Bounds(problem)["stiffness"][0]
         if values["stiffness"] <= SOFTEST_MARGIN * softest:
             return (f"stiffness {values['stiffness']:.3g} N·m/rad at the softest of "
