@@ -21,7 +21,15 @@ def MarkRun(out, state: str, **facts) -> Path:
     path = Path(out) / STATUS
     record = dict(state=state, time=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                   **facts)
-    partial = path.with_suffix(".json.tmp")
-    partial.write_text(json.dumps(record, indent=2) + "\n")
-    partial.replace(path)
+    WriteAtomically(path, lambda partial: partial.write_text(
+        json.dumps(record, indent=2) + "\n"))
     return path
+
+
+def WriteAtomically(path, write) -> None:
+    """`write(partial)` to `path` + ".tmp", then that file renamed to `path`:
+    a kill leaves the old file or the new one, never a torn one."""
+    path = Path(path)
+    partial = path.with_name(path.name + ".tmp")
+    write(partial)
+    partial.replace(path)

@@ -28,6 +28,7 @@ from drakeloop.diagrams.insertion_loop import FrameHole
 from drakeloop.diagrams.scenario import DrawSetup, WithOverrides
 from drakeloop.errors import InputError
 from drakeloop.learning.insertion_env import InsertionEnv
+from drakeloop.run_status import WriteAtomically
 
 OUTCOMES = ("success", "time", "peak_force", "step_peak_force", "depth", "reward",
             "stiffness_scale_x", "stiffness_scale_y", "stiffness_scale_z")
@@ -163,19 +164,13 @@ def KeepEpisode(out, finished: dict, episode: int, row: dict, log: pd.DataFrame)
     episode order; each file through a temporary one, so that a kill leaves
     every row with its log."""
     finished[episode] = (row, log)
-    _Replace(_LogPath(out, episode), lambda path: log.to_csv(path, index=False))
-    _Replace(Path(out) / "episodes.csv", lambda path: pd.DataFrame(
+    WriteAtomically(_LogPath(out, episode), lambda path: log.to_csv(path, index=False))
+    WriteAtomically(Path(out) / "episodes.csv", lambda path: pd.DataFrame(
         [finished[e][0] for e in sorted(finished)]).to_csv(path, index=False))
 
 
 def _LogPath(out, episode: int) -> Path:
     return Path(out) / "logs" / f"episode_{episode:04d}.csv"
-
-
-def _Replace(path: Path, write):
-    partial = path.with_name(path.name + ".tmp")
-    write(partial)
-    partial.replace(path)
 
 
 def RunEpisode(setup, policy: Policy, meshcat=None) -> tuple[dict, pd.DataFrame]:

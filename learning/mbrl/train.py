@@ -38,7 +38,7 @@ from drakeloop.learning.mbrl.env import ENV_IDS, MakeEnv
 from drakeloop.learning.mbrl.mpc import MpcPolicy
 from drakeloop.learning.mbrl.planners import PLANNERS, MakePlanner
 from drakeloop.optimisation.executor import BACKENDS, MakeBackendExecutor
-from drakeloop.run_status import MarkRun
+from drakeloop.run_status import MarkRun, WriteAtomically
 
 RANDOM = "random"
 
@@ -166,19 +166,13 @@ def RolloutEpisode(env, act, seed):
 
 
 # --- the run ------------------------------------------------------------------
-def _WriteAtomically(path: Path, write):
-    partial = path.with_name(path.name + ".tmp")
-    write(partial)
-    partial.replace(path)
-
-
 def _SaveEpisodes(path, episodes):
     def Write(partial):
         with open(partial, "wb") as f:
             np.savez(f, observations=np.stack([e["observations"] for e in episodes]),
                      actions=np.stack([e["actions"] for e in episodes]),
                      rewards=np.stack([e["rewards"] for e in episodes]))
-    _WriteAtomically(path, Write)
+    WriteAtomically(path, Write)
 
 
 def LoadEpisodes(path):
@@ -245,7 +239,7 @@ def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if not (out / "run.json").exists():
-        _WriteAtomically(out / "run.json",
+        WriteAtomically(out / "run.json",
                          lambda p: p.write_text(json.dumps(record, indent=1) + "\n"))
     MarkRun(out, "partial", iterations_done=0)
     say = progress or (lambda text: None)
@@ -260,7 +254,7 @@ def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
     finally:
         executor.close()
     summary = dict(settings=record, iterations=rows)
-    _WriteAtomically(out / "summary.json",
+    WriteAtomically(out / "summary.json",
                      lambda p: p.write_text(json.dumps(summary, indent=1) + "\n"))
     _WriteProgress(out, rows)
     MarkRun(out, "complete", iterations_done=settings.iterations)
@@ -295,7 +289,7 @@ def _Iteration(out, settings, record, iteration, executor, say):
             partial.replace(model_folder)
             fit = dict(fit_s=time.perf_counter() - start, transitions=len(o),
                        final_loss=losses[-1])
-            _WriteAtomically(fit_path, lambda p: p.write_text(json.dumps(fit) + "\n"))
+            WriteAtomically(fit_path, lambda p: p.write_text(json.dumps(fit) + "\n"))
             say(f"iteration {iteration}: model fitted to {len(o)} transitions in "
                 f"{fit['fit_s']:.0f} s (loss {losses[-1]:.3f})")
         fit_s = json.loads(fit_path.read_text())["fit_s"]
@@ -313,7 +307,7 @@ def _Iteration(out, settings, record, iteration, executor, say):
                fit_s=fit_s, episodes_wall_s=wall_s,
                simulate_s=float(sum(e["simulate_s"] for e in episodes)),
                plan_s=float(sum(e["plan_s"] for e in episodes)))
-    _WriteAtomically(summary_path, lambda p: p.write_text(json.dumps(row, indent=1) + "\n"))
+    WriteAtomically(summary_path, lambda p: p.write_text(json.dumps(row, indent=1) + "\n"))
     say(f"{'random episodes' if iteration < 0 else f'iteration {iteration}'}: mean "
         f"return {row['mean']:.1f} (std {row['std']:.1f}) over {count} episodes, "
         f"fit {fit_s:.0f} s, episodes {wall_s:.0f} s")
@@ -333,4 +327,4 @@ def _WriteProgress(out, rows):
                                  f"{row['std']:.4f}", f"{row['fit_s']:.2f}",
                                  f"{row['episodes_wall_s']:.2f}",
                                  f"{row['simulate_s']:.2f}", f"{row['plan_s']:.2f}"])
-    _WriteAtomically(Path(out) / "progress.csv", Write)
+    WriteAtomically(Path(out) / "progress.csv", Write)

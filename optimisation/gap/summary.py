@@ -33,7 +33,8 @@ def EffectsReport(problem, effects, values, improvements, std=None,
     parameter's value and unit (and standard deviation where `std` gives one),
     the relative cut of the cross-validated error when it was added,
     `described` where the effect says in words what its values make
-    (`Effect.Describe`: an arm's bodies, URDF → fitted), and `undetermined`: its nonlinear parameters left at an end of their range, and
+    (`Effect.Describe`: an arm's bodies, URDF → fitted), and `undetermined`:
+    its nonlinear parameters left at an end of their range, and
     those `undetermined[i]` names (`determinacy.Undetermined`), with
     `undetermined_why` saying which ("range_end" or "flat_profile") for each."""
     out = []
