@@ -29,7 +29,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
-SOFTEST_MARGIN = 1.01  # a stiffness within 1 % of its range's softest is at it
+SOFTEST_MARGIN = 1.01  # a parameter within 1 % of its range's softest (lightest) is at it
 FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
 FREE_RESPONSE_ROWS = 100  # at most this many rows fit it (it has two unknowns)
 
@@ -118,14 +118,25 @@ class JointElasticity(_Transmission):
         sensing or a mass-model error is the better guess. Nor is one fitted at
         the softest stiffness of its range (a 2 Hz resonance, softer than any arm
         that stands): the fit wants a softer spring than a gear can be, and
-        fits something else through it."""
-        softest = self.Bounds(problem)["stiffness"][0]
+        fits something else through it. Nor one fitted at the lightest damping
+        of its range (ζ = 0.01 at the softest stiffness, less stiffer): a gear
+        damps its resonance, and one that barely decays fits whatever share of
+        the residual oscillates at its frequency, a harmonic of a periodic
+        exciting trajectory above all."""
+        bounds = self.Bounds(problem)
+        softest = bounds["stiffness"][0]
         if values["stiffness"] <= SOFTEST_MARGIN * softest:
             return (f"stiffness {values['stiffness']:.3g} N·m/rad at the softest of "
                     f"its range ({softest:.3g} N·m/rad, a 2 Hz resonance): softer "
                     "than a gear of an arm that stands")
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
         zeta = values["damping"] / (2.0 * np.sqrt(values["stiffness"] * inertia))
+        lightest = bounds["damping"][0]
+        if values["damping"] <= SOFTEST_MARGIN * lightest:
+            return (f"damping {values['damping']:.3g} N·m·s/rad at the lightest of "
+                    f"its range ({lightest:.3g} N·m·s/rad; ζ = {zeta:.2g} at "
+                    f"{values['stiffness']:.3g} N·m/rad): a resonance no gear leaves "
+                    "undamped")
         if zeta > MAXIMUM_DAMPING_RATIO:
             return (f"damping ratio {zeta:.2g} (stiffness {values['stiffness']:.3g} "
                     f"N·m/rad, damping {values['damping']:.3g} N·m·s/rad): "

@@ -36,6 +36,22 @@ def test_a_compliance_at_the_softest_of_its_range_is_not_a_gear():
                                            damping=damping(stiffer))) is None
 
 
+def test_a_compliance_at_the_lightest_damping_of_its_range_is_not_a_gear():
+    """0.05 kg·m², cutoff 20 Hz: the softest stiffness 7.90 N·m/rad, the lightest
+    damping 0.02·√(7.90·0.05) = 0.0126 N·m·s/rad. At k = 4× the softest that
+    damping is ζ = 0.0126 / (2·√(31.6·0.05)) = 0.005: not named; 2 % more is."""
+    problem = SimpleNamespace(joints=["joint"], cutoff=20.0,
+                              model=SimpleNamespace(LinkInertia=lambda j: 0.05))
+    effect = JointElasticity("joint")
+    softest = 0.05 * (2 * np.pi * 2.0) ** 2
+    lightest = 0.02 * np.sqrt(softest * 0.05)
+    assert effect.Bounds(problem)["damping"][0] == pytest.approx(lightest)
+    reason = effect.Unresolved(problem, dict(stiffness=4 * softest, damping=lightest))
+    assert reason is not None and "lightest" in reason and "ζ = 0.005" in reason
+    assert effect.Unresolved(problem, dict(stiffness=4 * softest,
+                                           damping=1.02 * lightest)) is None
+
+
 def test_the_gear_filter_is_the_bilinear_transform_of_the_spring_and_damper():
     """Against scipy's general bilinear transform, and at DC the static twist
     1/k: the gain of b/a at z = 1."""
