@@ -163,6 +163,10 @@ ROBOTS = {
         urdf="arm6/arm6_peg.urdf", tool_frame="tcp", tool_body="peg",
         sensor_joint="ft_sensor_joint", base_link="base_link",
         initial_guess=(math.pi, -1.5, 2.1, -2.2, -1.5708, -1.5708)),
+    "arm6_gear": RobotSpec(  # the insertion task's gear stage (`gear_stage`)
+        urdf="arm6/arm6_gear.urdf", tool_frame="tcp", tool_body="sun_gear",
+        sensor_joint="ft_sensor_joint", base_link="base_link",
+        initial_guess=(math.pi, -1.5, 2.1, -2.2, -1.5708, -1.5708)),
 }
 WORLDS = {
     "wood_block_table": WorldSpec(

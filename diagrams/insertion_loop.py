@@ -34,6 +34,7 @@ from pydrake.systems.primitives import (
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact_experiment import DivergenceMonitor
 from drakeloop.diagrams.contact_station import ROBOTS
+from drakeloop.diagrams.gear_stage import AddGearStage
 from drakeloop.diagrams.hole_fixture import AddHoleFixture, BelievedTop
 from drakeloop.diagrams.impedance_loop import (
     AddArmStation,
@@ -65,7 +66,8 @@ CONTACT_MODEL = "hydroelastic_with_fallback"
 
 
 def _World(scenario):
-    return lambda plant, scene_graph: AddHoleFixture(plant, scenario)
+    add = AddGearStage if scenario.part == "sun_gear" else AddHoleFixture
+    return lambda plant, scene_graph: add(plant, scenario)
 
 
 def NominalInsertion(scenario: InsertionStation) -> SpiralSearchInsertion:
@@ -79,7 +81,8 @@ def NominalInsertion(scenario: InsertionStation) -> SpiralSearchInsertion:
         approach_speed=s.approach_speed, press_depth=s.press_depth,
         pitch=s.spiral_pitch, spiral_speed=s.spiral_speed,
         spiral_radius=s.spiral_radius, drop=s.drop, insert_speed=s.insert_speed,
-        insert_depth=scenario.success_depth, period=s.period)
+        insert_depth=scenario.success_depth, period=s.period,
+        wiggle_angle=s.wiggle_angle, wiggle_frequency=s.wiggle_frequency)
 
 
 def ResidualInsertion(scenario: InsertionStation) -> Diagram:

@@ -1,11 +1,14 @@
 """The insertion station: arm6 under the impedance loop holding a peg above a hole
-in a compliant fixture (hydroelastic contact). One kind of scenario
+in a compliant fixture (hydroelastic contact), or a sun gear above three free
+planets (`part: sun_gear`, the gear stage). One kind of scenario
 (`diagrams.scenario`); `ValidateInsertionStation` checks every number and name.
 
 The arm, servo, sensor and controller parameters are the contact station's
 (`ContactStation`'s field types); the world is the hole fixture
-(`hole_fixture.AddHoleFixture`), the motion a search (`SearchParams`)."""
+(`hole_fixture.AddHoleFixture`) or the gear stage (`gear_stage.AddGearStage`),
+the motion a search (`SearchParams`)."""
 
+import math
 from dataclasses import dataclass, field
 
 from drakeloop.assets import FindAsset
@@ -23,6 +26,8 @@ from drakeloop.diagrams.scenario_fields import CheckFields, Field
 from drakeloop.errors import ScenarioError
 
 PEG_RADIUS = 0.010  # m, the peg of assets/arm6/arm6_peg.urdf (peg.obj)
+SUN_FACE_BOTTOM = 0.08  # m below the flange: the sun gear's tip, arm6_gear.urdf's TCP
+PARTS = ("peg", "sun_gear")  # what the robot's tool body (its name) is
 
 
 @dataclass(frozen=True)
@@ -65,9 +70,31 @@ class PegParams:
 
 
 @dataclass(frozen=True)
+class GearStageParams:
+    """The gear stage (`gear_stage.AddGearStage`): pin gears, a sun of `sun_pins`
+    on its pitch circle and three planets of `planet_pins` at the same pin pitch,
+    every pin a capsule of `pin_radius`; each hub `clearance` inside its pins'
+    reach into it (the radial play of a seated mesh)."""
+
+    sun_pitch_radius: float = Field(0.010, unit="m", positive=True)
+    sun_pins: int = Field(10, minimum=3)
+    planet_pins: int = Field(10, minimum=3)
+    pin_radius: float = Field(0.0012, unit="m", positive=True)
+    clearance: float = Field(0.0005, unit="m", positive=True)
+    planet_turn: float = Field(0.0)  # the planets' start, in pin pitches (k/3 more)
+    planet_damping: float = Field(1e-4, unit="N·m·s/rad", minimum=0.0)
+
+
+def PlanetPitchRadius(gear: GearStageParams) -> float:
+    """m: the planets' pitch radius, at the sun's pin pitch."""
+    return gear.sun_pitch_radius * gear.planet_pins / gear.sun_pins
+
+
+@dataclass(frozen=True)
 class SearchParams:
     """The nominal insertion: move down, press, search on an Archimedean spiral
-    about the believed hole until the peg drops in, then push in."""
+    about the believed hole until the peg drops in, then push in; for a gear,
+    turned to and fro about the tool's axis as well (`wiggle_angle`)."""
 
     approach_speed: float = Field(0.01, unit="m/s", positive=True)
     press_depth: float = Field(0.004, unit="m", minimum=0.0)  # reference below contact
@@ -77,14 +104,20 @@ class SearchParams:
     drop: float = Field(0.002, unit="m", positive=True)  # below the top: in the hole
     insert_speed: float = Field(0.01, unit="m/s", positive=True)
     period: float = Field(0.01, unit="s", positive=True)
+    # About the tool's axis from the search on (0: none; the gear stage's).
+    wiggle_angle: float = Field(0.0, unit="rad", minimum=0.0)
+    wiggle_frequency: float = Field(1.0, unit="Hz", positive=True)
 
 
 @dataclass(frozen=True)
 class InsertionStation:
-    """Peg-in-hole insertion with arm6 under the impedance loop."""
+    """Peg-in-hole insertion with arm6 under the impedance loop, or the gear
+    stage's sun onto its planets (`part`)."""
 
     robot: str = "arm6_peg"
+    part: str = "peg"  # or "sun_gear" (the gear stage, `gear`)
     hole: HoleParams = field(default_factory=HoleParams)
+    gear: GearStageParams = field(default_factory=GearStageParams)
     fixture: FixtureContact = field(default_factory=FixtureContact)
     peg: PegParams = field(default_factory=PegParams)
     search: SearchParams = field(default_factory=SearchParams)
@@ -115,7 +148,18 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
         raise ScenarioError(
             f"robot: unknown robot '{scenario.robot}'; known: {sorted(ROBOTS)}")
     FindAsset(ROBOTS[scenario.robot].urdf)
+    if scenario.part not in PARTS:
+        raise ScenarioError(
+            f"part: unknown part '{scenario.part}'; known: {sorted(PARTS)}")
+    if ROBOTS[scenario.robot].tool_body != scenario.part:
+        holding = [name for name, spec in ROBOTS.items()
+                   if spec.tool_body == scenario.part]
+        raise ScenarioError(
+            f"robot: '{scenario.robot}' does not hold the part '{scenario.part}'; "
+            f"robots that do: {holding}")
     CheckArmLoop(scenario)
+    if scenario.part == "sun_gear":
+        _CheckGearStage(scenario)
     hole = scenario.hole
     if hole.depth >= hole.fixture_height:
         raise ScenarioError(
@@ -133,3 +177,28 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
         raise ScenarioError(
             "search.drop must be less than success_depth, got "
             f"{scenario.search.drop} and {scenario.success_depth}")
+
+
+def _CheckGearStage(scenario: InsertionStation) -> None:
+    """The pins of two gears must interleave with play at the pitch point (half
+    a pin pitch wider than two pins and the clearance), the hubs be solid, and
+    the sun fit on its tool (`SUN_FACE_BOTTOM` below the flange, the shaft
+    above)."""
+    gear, depth = scenario.gear, scenario.hole.depth
+    half_pitch = math.pi * gear.sun_pitch_radius / gear.sun_pins
+    if half_pitch <= 2 * gear.pin_radius + gear.clearance:
+        raise ScenarioError(
+            f"gear.pin_radius: two pins ({2 * gear.pin_radius:.4g} m) and the "
+            f"clearance ({gear.clearance:.4g} m) do not fit in half a pin pitch "
+            f"({half_pitch:.4g} m at {gear.sun_pins} pins on "
+            f"{gear.sun_pitch_radius:.4g} m)")
+    for name, radius in (("sun_pitch_radius", gear.sun_pitch_radius),
+                         ("planet_pins", PlanetPitchRadius(gear))):
+        if radius - gear.pin_radius - gear.clearance <= 0:
+            raise ScenarioError(
+                f"gear.{name}: the hub's radius {radius:.4g} m less the pin's and "
+                "the clearance is not positive")
+    if depth > SUN_FACE_BOTTOM - 0.05:
+        raise ScenarioError(
+            f"hole.depth: the gears' face width {depth} m exceeds the sun's "
+            f"{SUN_FACE_BOTTOM - 0.05:.3g} m below its shaft")

@@ -1,8 +1,10 @@
-"""The nominal peg insertion: move down, press, spiral-search, push in."""
+"""The nominal peg insertion: move down, press, spiral-search, push in (and, for a
+gear, wiggle about the tool's axis)."""
 
 import math
 
 import numpy as np
+from pydrake.math import RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drakeloop.systems.arm_kinematics import ArmKinematics
@@ -33,7 +35,10 @@ class SpiralSearchInsertion(LeafSystem):
     tip is `drop` below the top (the peg has found the hole, in any phase):
     the reference's (x, y) is set to the tip's and it moves down at
     `insert_speed` to `insert_depth` + `press_depth` below the top. The
-    orientation is the start's throughout.
+    orientation is the start's, turned about the vertical through the tip by
+    `wiggle_angle`·sin(2π·`wiggle_frequency`·τ), τ the time since the search
+    began (0 rad: none): a gear's teeth that land on its mate's are walked
+    into the gaps, and a mate that turns freely is turned into mesh.
 
     `desired_pose` (7,) [p (m); q_wxyz] and `desired_velocity` (6,) [v; ω] in W
     (the reference's change over the last period), as `MotionGenerator`'s;
@@ -48,7 +53,8 @@ class SpiralSearchInsertion(LeafSystem):
 
     def __init__(self, kinematics: ArmKinematics, X_WT0, top, *, approach_speed,
                  press_depth, pitch, spiral_speed, spiral_radius, drop,
-                 insert_speed, insert_depth, period):
+                 insert_speed, insert_depth, period, wiggle_angle=0.0,
+                 wiggle_frequency=1.0):
         super().__init__()
         self._kinematics = kinematics
         self._R = X_WT0.rotation().matrix()
@@ -60,9 +66,10 @@ class SpiralSearchInsertion(LeafSystem):
         self._spiral = (pitch / (2 * math.pi), spiral_speed * period, spiral_radius)
         self._drop_z = self._top[2] - drop
         self._period = period
+        self._wiggle = (wiggle_angle, 2 * math.pi * wiggle_frequency)
         p0 = X_WT0.translation()
-        # [phase, θ (rad), reference x, y, z (m)]
-        self._machine = self.DeclareDiscreteState([APPROACH, 0.0, *p0])
+        # [phase, θ (rad), reference x, y, z (m), τ (s)]
+        self._machine = self.DeclareDiscreteState([APPROACH, 0.0, *p0, 0.0])
         self._pose = self.DeclareDiscreteState(PoseVector(self._R, p0))
         self._velocity = self.DeclareDiscreteState(6)
         self._phase = self.DeclareDiscreteState(1)
@@ -74,7 +81,7 @@ class SpiralSearchInsertion(LeafSystem):
         self.DeclareStateOutputPort("phase", self._phase)
 
     def _Update(self, context, discrete_state):
-        phase, theta, *p = context.get_discrete_state(self._machine).value()
+        phase, theta, *p, tau = context.get_discrete_state(self._machine).value()
         p = np.array(p)
         before = p.copy()
         n = self._kinematics.n
@@ -95,10 +102,19 @@ class SpiralSearchInsertion(LeafSystem):
                                                        math.sin(theta)])
         else:  # INSERT
             p[2] = max(p[2] - self._insert_step, self._insert_z)
+        angle_before = self._WiggleAngle(tau)
+        if phase != APPROACH:
+            tau += self._period
+        angle = self._WiggleAngle(tau)
+        R = RotationMatrix.MakeZRotation(angle).matrix() @ self._R
         discrete_state.get_mutable_vector(self._machine).SetFromVector(
-            [phase, theta, *p])
-        discrete_state.get_mutable_vector(self._pose).SetFromVector(
-            PoseVector(self._R, p))
+            [phase, theta, *p, tau])
+        discrete_state.get_mutable_vector(self._pose).SetFromVector(PoseVector(R, p))
         discrete_state.get_mutable_vector(self._velocity).SetFromVector(
-            [*(p - before) / self._period, 0.0, 0.0, 0.0])
+            [*(p - before) / self._period, 0.0, 0.0,
+             (angle - angle_before) / self._period])
+
+    def _WiggleAngle(self, tau):
+        amplitude, omega = self._wiggle
+        return amplitude * math.sin(omega * tau)
         discrete_state.get_mutable_vector(self._phase).SetFromVector([phase])
