@@ -113,8 +113,8 @@ class SpiralSearchInsertion(LeafSystem):
         discrete_state.get_mutable_vector(self._velocity).SetFromVector(
             [*(p - before) / self._period, 0.0, 0.0,
              (angle - angle_before) / self._period])
+        discrete_state.get_mutable_vector(self._phase).SetFromVector([phase])
 
     def _WiggleAngle(self, tau):
         amplitude, omega = self._wiggle
         return amplitude * math.sin(omega * tau)
-        discrete_state.get_mutable_vector(self._phase).SetFromVector([phase])
