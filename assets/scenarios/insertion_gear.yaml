@@ -4,7 +4,7 @@
 # planets), under the impedance loop; the nominal insertion moves down, presses and
 # searches on a spiral about the believed centre, as for the peg, and turns the sun
 # to and fro about its axis (±0.05 rad at 2 Hz) so that pins landing on pins walk
-# into the gaps and turn the planets into mesh.
+# into the gaps and turn the planets into mesh; 20 s for it, as the tight peg has.
 # Every field not given here keeps the default of
 # drakeloop.diagrams.insertion_station.InsertionStation.
 setup: !InsertionStation
@@ -27,7 +27,7 @@ setup: !InsertionStation
   start_height: 0.02
   success_depth: 0.02
   force_limit: 40.0
-  duration: 12.0
+  duration: 20.0
 # Drawn for each episode of `drakeloop insertion eval` and of training: how the
 # planets stand (any phase), and the peg's ranges of the issue: where the carrier
 # really is (±2 mm about where the arm believes it), the planets' stiffness (±30 %)

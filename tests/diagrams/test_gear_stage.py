@@ -11,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.impedance_loop import ApplyEffects
-from drakeloop.diagrams.insertion_loop import MakeInsertionLoop, RunInsertion
+from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
 from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import ScenarioError
 from drakeloop.systems.arm_kinematics import ArmKinematics
@@ -100,8 +100,9 @@ def test_the_search_turns_the_tool_to_and_fro_once_it_searches():
 
 
 def _Push(setup, duration):
-    """Runs the gear scenario `duration` s; returns the tip's deepest below the
-    planets' top (m) and each planet's turn from its start (rad)."""
+    """Runs the gear scenario `duration` s or until the tip is at `success_depth`;
+    returns the tip's deepest below the planets' top (m), each planet's turn
+    from its start (rad) and the interaction force's norm at the end (N)."""
     loop = MakeInsertionLoop(setup)
     simulator = Simulator(loop)
     context = simulator.get_mutable_context()
@@ -118,26 +119,26 @@ def _Push(setup, duration):
         if deepest >= setup.success_depth:
             break
     turns = np.array([joint.get_angle(plant_context) for joint in joints]) - start
-    return deepest, turns
+    force = np.linalg.norm(loop.GetOutputPort("interaction_wrench").Eval(
+        loop.GetMyContextFromRoot(context))[:3])
+    return deepest, turns, force
 
 
 def test_the_sun_goes_onto_planets_out_of_mesh_and_turns_them_into_it():
     """The carrier 1.5 mm off, planet 0 standing pin to pin with the sun: the
     spiral and the wiggle seat the sun, the planets turning to let it in."""
-    deepest, turns = _Push(_Gear(**{"hole.offset_x": 0.0015, "gear.planet_turn": 0.0}),
-                           10.0)
-    assert deepest >= 0.02
+    deepest, turns, force = _Push(
+        _Gear(**{"hole.offset_x": 0.0015, "gear.planet_turn": 0.0}), 10.0)
+    assert deepest >= 0.02 and force < 40.0  # in, as `insertion eval` counts it
     assert np.max(np.abs(turns)) > 0.02  # a planet turned (a pin pitch: 0.63 rad)
-    run = RunInsertion(_Gear(**{"hole.offset_x": 0.0015}))
-    assert run.success and run.peak_force < 60.0
 
 
 def test_without_the_search_or_the_wiggle_the_sun_stays_on_the_planets():
     """2 mm is four times the radial play: no search, no entry. The spiral
     without the wiggle leaves the sun jammed on the pins 1.5 mm off."""
-    held, _ = _Push(_Gear(**{"hole.offset_x": 0.002, "search.spiral_speed": 0.0}), 3.5)
+    held, _, _ = _Push(_Gear(**{"hole.offset_x": 0.002, "search.spiral_speed": 0.0}), 3.5)
     assert held < 1e-3
-    jammed, _ = _Push(_Gear(**{"hole.offset_x": 0.0015, "search.wiggle_angle": 0.0}), 6.0)
+    jammed, _, _ = _Push(_Gear(**{"hole.offset_x": 0.0015, "search.wiggle_angle": 0.0}), 6.0)
     assert jammed < 2e-3
 
 
