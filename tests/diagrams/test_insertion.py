@@ -214,12 +214,14 @@ def test_the_scenario_is_checked_naming_the_field():
         _Nominal(force_window=0.0005)
 
 
-def test_the_peg_variant_is_the_same_arm_with_another_tool():
-    """arm6_peg.urdf is a copy of arm6.urdf but for the tool: the joints, their
-    placements, the links' inertias and the flange (sensor) frame agree."""
+@pytest.mark.parametrize("variant", ["arm6_peg", "arm6_gear"])
+def test_the_peg_variant_is_the_same_arm_with_another_tool(variant):
+    """arm6_peg.urdf (and the gear stage's arm6_gear.urdf) is a copy of arm6.urdf
+    but for the tool: the joints, their placements, the links' inertias and the
+    flange (sensor) frame agree."""
     import pinocchio as pin
     arm = pin.buildModelFromUrdf(str(FindAsset("arm6/arm6.urdf")))
-    peg = pin.buildModelFromUrdf(str(FindAsset("arm6/arm6_peg.urdf")))
+    peg = pin.buildModelFromUrdf(str(FindAsset(f"arm6/{variant}.urdf")))
     assert list(arm.names) == list(peg.names)
     for i in range(1, arm.njoints - 1):  # the last joint's body carries the tool
         assert arm.jointPlacements[i].isApprox(peg.jointPlacements[i], 1e-15)
