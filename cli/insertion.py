@@ -304,9 +304,10 @@ def _Record(paths, policy, out):
 
 
 def _Plot(paths, path):
-    """The tip's path about the true hole centre (mm) and the interaction force
-    over time, one line per episode, green if it succeeded; for a
-    variable-impedance policy, the stiffness' factor on each axis over time."""
+    """The tip's path about the true hole (or gear carrier) centre (mm) and the
+    interaction force over time, one line per episode, green if it succeeded;
+    for a variable-impedance policy, the stiffness' factor on each axis over
+    time."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -326,11 +327,20 @@ def _Plot(paths, path):
             for axis, style in zip("xyz", ("-", "--", ":")):
                 axes[2].plot(log.t, log[f"stiffness_scale_{axis}"], color=colour,
                              ls=style, lw=0.8)
-    clearance = paths[0][0].hole.clearance
+    setup = paths[0][0]
+    if setup.part == "sun_gear":
+        clearance, gear = setup.gear.clearance, setup.gear
+        title = (f"sun's tip paths (pins of {1e3 * gear.pin_radius:g} mm on "
+                 f"{1e3 * gear.sun_pitch_radius:g} mm)")
+        hole = ("carrier x", "carrier y")
+    else:
+        clearance = setup.hole.clearance
+        title = f"tip paths (peg radius {1e3 * PEG_RADIUS:g} mm)"
+        hole = ("hole x", "hole y")
     top.add_patch(plt.Circle((0, 0), 1e3 * clearance, fill=False, ls="--",
                              label=f"the tip's centre fits: {1e3 * clearance:g} mm"))
-    top.set(xlabel="tip x − hole x (mm)", ylabel="tip y − hole y (mm)",
-            aspect="equal", title=f"tip paths (peg radius {1e3 * PEG_RADIUS:g} mm)")
+    top.set(xlabel=f"tip x − {hole[0]} (mm)", ylabel=f"tip y − {hole[1]} (mm)",
+            aspect="equal", title=title)
     top.legend(loc="upper right", fontsize=8)
     force.set(xlabel="t (s)", ylabel="interaction force (N)",
               title="force every 0.1 s (green: in, red: not in)")
