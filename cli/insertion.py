@@ -33,6 +33,10 @@ def Register(verbs):
     train.add_argument("--steps", type=NonNegativeInt, required=True,
                        help="PPO's environment steps (0.1 s each); 0 with "
                             "--demonstrator: its clone alone")
+    train.add_argument("--scenario", default="insertion",
+                       help="an InsertionStation scenario (default insertion, the "
+                            "peg; insertion_gear the gear stage); a resumed run must "
+                            "ask for what it had")
     train.add_argument("--no-randomise", action="store_true",
                        help="train at the scenario's nominal values (default: its "
                             "randomisation at each reset)")
@@ -156,7 +160,7 @@ def _Train(args) -> int:
                       demonstration_episodes=args.demonstration_episodes,
                       exploration_std=args.exploration_std,
                       backend=args.backend,
-                      address=args.address,
+                      address=args.address, scenario=args.scenario,
                       progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: {args.out.resolve()} "
           + ("(training.csv has each rollout's reward and successes)" if model.num_timesteps

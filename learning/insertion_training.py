@@ -62,9 +62,10 @@ def PolicyKwargs(exploration_std: float = EXPLORATION_STD) -> dict:
 
 
 def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False,
-             force_penalty=1.0, peak_force_penalty=0.0, scale_penalties=False):
+             force_penalty=1.0, peak_force_penalty=0.0, scale_penalties=False,
+             scenario="insertion"):
     from drakeloop.learning.insertion_env import InsertionEnv
-    return InsertionEnv(randomise=None if randomise else {},
+    return InsertionEnv(scenario, randomise=None if randomise else {},
                         curriculum_exempt=curriculum_exempt,
                         variable_impedance=variable_impedance,
                         force_penalty=force_penalty,
@@ -72,11 +73,26 @@ def _MakeEnv(randomise: bool, curriculum_exempt=(), variable_impedance=False,
                         scale_penalties=scale_penalties)
 
 
-def _CheckExempt(paths) -> list:
-    """`paths` as a sorted list, each one of the insertion scenario's randomise
-    entries (else an InputError naming it)."""
+def _CheckScenario(scenario):
+    """The insertion scenario `scenario` (a name or file) names, loaded, else an
+    InputError naming it."""
+    from drakeloop.diagrams.insertion_station import InsertionStation
     try:
-        CheckExempt(LoadScenario("insertion"), paths)
+        loaded = LoadScenario(scenario)
+    except ScenarioError as e:
+        raise InputError(f"--scenario: {e}") from None
+    if not isinstance(loaded.setup, InsertionStation):
+        raise InputError(f"--scenario '{scenario}': a scenario of kind "
+                         f"{type(loaded.setup).__name__}; insertion train needs an "
+                         "InsertionStation")
+    return loaded
+
+
+def _CheckExempt(paths, scenario) -> list:
+    """`paths` as a sorted list, each one of `scenario`'s randomise entries
+    (else an InputError naming it)."""
+    try:
+        CheckExempt(scenario, paths)
     except ScenarioError as e:
         raise InputError(f"--curriculum-exempt: {e}") from None
     return sorted(set(paths))
@@ -88,7 +104,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
           checkpoint_every=2048, rollout_steps=PPO_SETTINGS["n_steps"],
           learning_rate="success", demonstrator=None, demonstration_episodes=None,
           exploration_std=None, backend="local", address=None,
-          progress=None):
+          scenario="insertion", progress=None):
     """Trains (or resumes from the latest checkpoint in `out`, with its settings)
     to `steps` environment steps; writes `run.json`, `status.json` (partial until
     the policy is written), `training.csv` (per rollout: steps, wall s, mean
@@ -125,7 +141,10 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     clone's fine-tuning may want less), learned from there; a resumed run must
     ask for what it had.
     `backend`: the `workers` environments in local processes (one runs here) or
-    in Ray actors (`learning.ray_vec_env`, on the cluster at `address`)."""
+    in Ray actors (`learning.ray_vec_env`, on the cluster at `address`).
+    `scenario`: the InsertionStation scenario trained on (a name or file; the
+    peg's by default, `insertion_gear` the gear stage); a resumed run must ask
+    for what it had."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
@@ -155,7 +174,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     from drakeloop.learning.insertion_env import PenaltyWeight
     force_penalty = PenaltyWeight("--force-penalty", force_penalty)
     peak_force_penalty = PenaltyWeight("--peak-force-penalty", peak_force_penalty)
-    exempt = _CheckExempt(curriculum_exempt)
+    exempt = _CheckExempt(curriculum_exempt, _CheckScenario(scenario))
     from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
     if demonstrator is not None and demonstrator not in DEMONSTRATORS:
         raise InputError(f"--demonstrator '{demonstrator}': known are "
@@ -186,7 +205,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
                  learning_rate=learning_rate,
                  variable_impedance=bool(variable_impedance),
                  force_penalty=force_penalty, peak_force_penalty=peak_force_penalty,
-                 demonstrator=demonstrator, exploration_std=float(exploration_std))
+                 demonstrator=demonstrator, exploration_std=float(exploration_std),
+                 scenario=str(scenario))
     if demonstrator is not None:
         asked["demonstration_episodes"] = demonstration_episodes
     if curriculum:
@@ -203,6 +223,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     # e^−2 before the choice
     EarlierRun(out, asked, ("exploration_std",), missing=EXPLORATION_STD)
     run.setdefault("exploration_std", EXPLORATION_STD)
+    EarlierRun(out, asked, ("scenario",), missing="insertion")  # the peg's before
+    run.setdefault("scenario", "insertion")
     run.setdefault("force_penalty", 1.0)  # from before the choice
     run.setdefault("peak_force_penalty", 0.0)  # from before the choice
     if run["curriculum"]:
@@ -218,7 +240,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     else:
         vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
-                       env_kwargs=dict(randomise=run["randomise"],
+                       env_kwargs=dict(scenario=run["scenario"],
+                                       randomise=run["randomise"],
                                        curriculum_exempt=run.get("curriculum_exempt", []),
                                        variable_impedance=run["variable_impedance"],
                                        force_penalty=run["force_penalty"],
@@ -298,7 +321,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
         learning_rate=run["learning_rate"],
         variable_impedance=run["variable_impedance"], force_penalty=run["force_penalty"],
         peak_force_penalty=run["peak_force_penalty"], demonstrator=run["demonstrator"],
-        exploration_std=run["exploration_std"])
+        exploration_std=run["exploration_std"], scenario=run["scenario"])
         | ({"demonstration_episodes": run["demonstration_episodes"]}
            if run["demonstrator"] is not None else {})
         | ({k: run[k] for k in ("curriculum_rate", "curriculum_exempt",

@@ -25,7 +25,8 @@ from drakeloop.systems.controllers.insertion_observation import (
 def run(tmp_path_factory):
     """A run of 48 steps with the curriculum at rate 0.5 (the hole's y exempt
     from it), what it wrote, and its resume to 96 (refused first with other
-    settings) that keeps the rate and the exemption; its run.json is made one
+    settings, another scenario among them) that keeps the rate and the exemption;
+    its run.json is made one
     from before the penalties' choice, which resumes with them fixed; and what
     each environment was built with (`scale_penalties`), in both runs."""
     out = tmp_path_factory.mktemp("insertion") / "run"
@@ -53,6 +54,9 @@ def run(tmp_path_factory):
         (out / "run.json").write_text(json.dumps(settings))
         with pytest.raises(InputError, match="other settings"):
             Train(out, 96, randomise=False, rollout_steps=48)
+        with pytest.raises(InputError, match="other settings.*'scenario'"):
+            Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
+                  scenario="insertion_gear")
         del built[:]
         model = Train(out, 96, randomise=True, curriculum=True, rollout_steps=48,
                       checkpoint_every=48)
@@ -211,6 +215,30 @@ def test_a_folder_that_is_not_a_policy_is_refused(tmp_path):
     (tmp_path / "policy.json").write_text(json.dumps(dict(task="crawler")))
     with pytest.raises(InputError, match="not an insertion policy"):
         LoadPolicy(tmp_path)
+
+
+def test_a_run_trains_on_the_scenario_it_names(tmp_path):
+    """The gear stage's environments, 48 steps, its name in run.json and
+    policy.json; a scenario of another kind is refused before anything is
+    written."""
+    built = []
+    make_env = insertion_training._MakeEnv
+
+    def MakeEnv(*args, **kwargs):
+        env = make_env(*args, **kwargs)
+        built.append(env.setup.part)
+        return env
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(insertion_training, "_MakeEnv", MakeEnv)
+        Train(tmp_path / "gear", 48, randomise=False, rollout_steps=48,
+              scenario="insertion_gear")
+    assert built == ["sun_gear"]
+    for name in ("run.json", "policy.json"):
+        assert json.loads((tmp_path / "gear" / name).read_text())["scenario"] == (
+            "insertion_gear")
+    with pytest.raises(InputError, match="--scenario 'contact_1d': a scenario of kind"):
+        Train(tmp_path / "other", 48, scenario="contact_1d")
+    assert not (tmp_path / "other").exists()
 
 
 @pytest.mark.parametrize("weights, option", [
