@@ -27,6 +27,7 @@ from drakeloop.errors import ScenarioError
 
 PEG_RADIUS = 0.010  # m, the peg of assets/arm6/arm6_peg.urdf (peg.obj)
 SUN_FACE_BOTTOM = 0.08  # m below the flange: the sun gear's tip, arm6_gear.urdf's TCP
+SUN_ADAPTER_BOTTOM = 0.02  # m below the flange: where arm6_gear.urdf's adapter ends
 PARTS = ("peg", "sun_gear")  # what the robot's tool body (its name) is
 
 
@@ -182,8 +183,8 @@ def ValidateInsertionStation(scenario: InsertionStation) -> None:
 def _CheckGearStage(scenario: InsertionStation) -> None:
     """The pins of two gears must interleave with play at the pitch point (half
     a pin pitch wider than two pins and the clearance), the hubs be solid, and
-    the sun fit on its tool (`SUN_FACE_BOTTOM` below the flange, the shaft
-    above)."""
+    the sun fit on its tool (from `SUN_FACE_BOTTOM` below the flange up to
+    the adapter at most)."""
     gear, depth = scenario.gear, scenario.hole.depth
     half_pitch = math.pi * gear.sun_pitch_radius / gear.sun_pins
     if half_pitch <= 2 * gear.pin_radius + gear.clearance:
@@ -198,7 +199,8 @@ def _CheckGearStage(scenario: InsertionStation) -> None:
             raise ScenarioError(
                 f"gear.{name}: the hub's radius {radius:.4g} m less the pin's and "
                 "the clearance is not positive")
-    if depth > SUN_FACE_BOTTOM - 0.05:
+    if depth > SUN_FACE_BOTTOM - SUN_ADAPTER_BOTTOM:
         raise ScenarioError(
-            f"hole.depth: the gears' face width {depth} m exceeds the sun's "
-            f"{SUN_FACE_BOTTOM - 0.05:.3g} m below its shaft")
+            f"hole.depth: the gears' face width {depth} m exceeds the "
+            f"{SUN_FACE_BOTTOM - SUN_ADAPTER_BOTTOM:.3g} m between the sun's tip and "
+            "its flange adapter")

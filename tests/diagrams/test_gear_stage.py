@@ -150,4 +150,4 @@ def test_the_gear_stage_is_checked_naming_the_field():
     with pytest.raises(ScenarioError, match="part: unknown part"):
         _Gear(part="planet")
     with pytest.raises(ScenarioError, match="hole.depth"):
-        _Gear(**{"hole.depth": 0.035, "hole.fixture_height": 0.05})
+        _Gear(**{"hole.depth": 0.065, "hole.fixture_height": 0.08})
