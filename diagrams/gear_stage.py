@@ -16,7 +16,6 @@ import math
 
 import numpy as np
 from pydrake.geometry import (
-    AddCompliantHydroelasticProperties,
     AddContactMaterial,
     AddRigidHydroelasticProperties,
     Box,
@@ -29,6 +28,7 @@ from pydrake.multibody.plant import CoulombFriction
 from pydrake.multibody.tree import FixedOffsetFrame, RevoluteJoint, SpatialInertia
 
 from drakeloop.diagrams.contact_station import ROBOTS
+from drakeloop.diagrams.hole_fixture import CompliantProperties
 from drakeloop.diagrams.insertion_station import (
     SUN_FACE_BOTTOM,
     InsertionStation,
@@ -41,18 +41,6 @@ PLATE_GAP = 0.001  # m, between the planets' bottom and the carrier plate
 PIN_RESOLUTION = 0.5  # of a pin's radius: the hydroelastic meshes' resolution hint
 PLANET_COLOUR = np.array([0.35, 0.55, 0.35, 1.0])
 SUN_COLOUR = np.array([0.6, 0.62, 0.66, 1.0])
-
-
-def _Compliant(contact, resolution_hint) -> ProximityProperties:
-    props = ProximityProperties()
-    AddContactMaterial(dissipation=contact.dissipation, point_stiffness=1.0e6,
-                       friction=CoulombFriction(contact.friction, contact.friction),
-                       properties=props)
-    props.AddProperty("material", "relaxation_time", contact.relaxation_time)
-    AddCompliantHydroelasticProperties(
-        resolution_hint=resolution_hint,
-        hydroelastic_modulus=contact.hydroelastic_modulus, properties=props)
-    return props
 
 
 def _Rigid(contact, resolution_hint) -> ProximityProperties:
@@ -98,7 +86,7 @@ def AddGearStage(plant, scenario: InsertionStation) -> np.ndarray:
 
     stage = plant.AddModelInstance("gear_stage")
     world = plant.world_body()
-    compliant = _Compliant(contact, hint)
+    compliant = CompliantProperties(contact, hint)
     centre = np.asarray(hole.position) + [hole.offset_x, hole.offset_y]
     planet_radius = PlanetPitchRadius(gear)
     distance = gear.sun_pitch_radius + planet_radius

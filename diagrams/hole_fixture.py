@@ -17,14 +17,16 @@ from drakeloop.diagrams.insertion_station import PEG_RADIUS, InsertionStation
 FIXTURE_COLOUR = np.array([0.35, 0.55, 0.35, 1.0])
 
 
-def _Properties(contact) -> ProximityProperties:
+def CompliantProperties(contact, resolution_hint=0.01) -> ProximityProperties:
+    """The fixture's material (`FixtureContact`), compliant hydroelastic, its
+    meshes at `resolution_hint` (m)."""
     props = ProximityProperties()
     AddContactMaterial(dissipation=contact.dissipation, point_stiffness=1.0e6,
                        friction=CoulombFriction(contact.friction, contact.friction),
                        properties=props)
     props.AddProperty("material", "relaxation_time", contact.relaxation_time)
     AddCompliantHydroelasticProperties(
-        resolution_hint=0.01, hydroelastic_modulus=contact.hydroelastic_modulus,
+        resolution_hint=resolution_hint, hydroelastic_modulus=contact.hydroelastic_modulus,
         properties=props)
     return props
 
@@ -37,7 +39,7 @@ def AddHoleFixture(plant, scenario: InsertionStation) -> np.ndarray:
     into its neighbours), and a floor under the hole. Returns the believed hole
     centre on the fixture's top face, m in W (where the arm starts above)."""
     hole, contact = scenario.hole, scenario.fixture
-    props = _Properties(contact)
+    props = CompliantProperties(contact)
     world = plant.world_body()
     H, T = hole.fixture_height, hole.wall_thickness
     R = PEG_RADIUS + hole.clearance
