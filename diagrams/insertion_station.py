@@ -28,7 +28,7 @@ from drakeloop.errors import ScenarioError
 PEG_RADIUS = 0.010  # m, the peg of assets/arm6/arm6_peg.urdf (peg.obj)
 SUN_FACE_BOTTOM = 0.08  # m below the flange: the sun gear's tip, arm6_gear.urdf's TCP
 SUN_ADAPTER_BOTTOM = 0.02  # m below the flange: where arm6_gear.urdf's adapter ends
-PARTS = ("peg", "sun_gear")  # what the robot's tool body (its name) is
+PARTS = ("peg", "sun_gear")  # the parts an insertion robot holds: its tool body's name
 
 
 @dataclass(frozen=True)
