@@ -333,17 +333,16 @@ def _Plot(paths, path):
                              ls=style, lw=0.8)
     setup = paths[0][0]
     if setup.part == "sun_gear":
-        clearance, gear = setup.gear.clearance, setup.gear
+        gear, centre = setup.gear, "carrier"
+        clearance = gear.clearance
         title = (f"sun's tip paths (pins of {1e3 * gear.pin_radius:g} mm on "
                  f"{1e3 * gear.sun_pitch_radius:g} mm)")
-        hole = ("carrier x", "carrier y")
     else:
-        clearance = setup.hole.clearance
+        clearance, centre = setup.hole.clearance, "hole"
         title = f"tip paths (peg radius {1e3 * PEG_RADIUS:g} mm)"
-        hole = ("hole x", "hole y")
     top.add_patch(plt.Circle((0, 0), 1e3 * clearance, fill=False, ls="--",
                              label=f"the tip's centre fits: {1e3 * clearance:g} mm"))
-    top.set(xlabel=f"tip x − {hole[0]} (mm)", ylabel=f"tip y − {hole[1]} (mm)",
+    top.set(xlabel=f"tip x − {centre} x (mm)", ylabel=f"tip y − {centre} y (mm)",
             aspect="equal", title=title)
     top.legend(loc="upper right", fontsize=8)
     force.set(xlabel="t (s)", ylabel="interaction force (N)",

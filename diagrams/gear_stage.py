@@ -28,7 +28,7 @@ from pydrake.multibody.plant import CoulombFriction
 from pydrake.multibody.tree import FixedOffsetFrame, RevoluteJoint, SpatialInertia
 
 from drakeloop.diagrams.contact_station import ROBOTS
-from drakeloop.diagrams.hole_fixture import CompliantProperties
+from drakeloop.diagrams.hole_fixture import BelievedTop, CompliantProperties
 from drakeloop.diagrams.insertion_station import (
     SUN_FACE_BOTTOM,
     InsertionStation,
@@ -114,4 +114,4 @@ def AddGearStage(plant, scenario: InsertionStation) -> np.ndarray:
             f"planet_joint_{k}", axis, planet.body_frame(), [0.0, 0.0, 1.0],
             damping=gear.planet_damping))
         joint.set_default_angle((gear.planet_turn + k / PLANETS) * pitch_angle)
-    return np.array([*hole.position, hole.fixture_height])
+    return BelievedTop(scenario)

@@ -240,7 +240,7 @@ def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
     out.mkdir(parents=True, exist_ok=True)
     if not (out / "run.json").exists():
         WriteAtomically(out / "run.json",
-                         lambda p: p.write_text(json.dumps(record, indent=1) + "\n"))
+                        lambda p: p.write_text(json.dumps(record, indent=1) + "\n"))
     MarkRun(out, "partial", iterations_done=0)
     say = progress or (lambda text: None)
     executor = MakeBackendExecutor(settings.backend, settings.workers,
@@ -255,7 +255,7 @@ def TrainMbrl(out, settings: MbrlSettings, params=None, *, resume=False,
         executor.close()
     summary = dict(settings=record, iterations=rows)
     WriteAtomically(out / "summary.json",
-                     lambda p: p.write_text(json.dumps(summary, indent=1) + "\n"))
+                    lambda p: p.write_text(json.dumps(summary, indent=1) + "\n"))
     _WriteProgress(out, rows)
     MarkRun(out, "complete", iterations_done=settings.iterations)
     return summary
