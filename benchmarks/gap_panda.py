@@ -10,6 +10,10 @@ the published sigmoid and of what the workflow named. Both models are scored on
 the workflow's own filtered motion and effort, so the comparison is like for like.
 Beside them, every link's gravity with each joint's friction and offset fitted
 at once on the same rows (joint_least_squares.py), with its Coulomb-equivalent.
+And the paper's own sigmoid refitted to this log: its shape (ϕ2, ϕ3) kept, its
+amplitude and an offset fitted per joint to what the nominal model misses, on
+the fitted rows and on the held-out rows apart (`SigmoidScale`): how far this
+log's friction is from the paper's in the paper's own law and inertial model.
 
     .venv/bin/python benchmarks/gap_panda.py [--max-effects 8]
 """
@@ -63,6 +67,17 @@ def CoulombEquivalent(friction, v):
     return float(np.linalg.lstsq(X, friction, rcond=None)[0][0])
 
 
+def SigmoidScale(problem, rows, j) -> float:
+    """a of the least-squares fit measured − nominal ≈ a·sigmoid + o on joint j
+    at `rows`, the sigmoid the paper's (low-passed like the effort): 1 where
+    this log's friction is the paper's."""
+    motion = problem.Subset(rows)
+    missed = problem.effort[rows, j] - problem.model.Effort(motion)[:, j]
+    shape = problem.Smooth(Published(problem.motion.v))[rows, j]
+    X = np.stack([shape, np.ones(len(rows))], axis=1)
+    return float(np.linalg.lstsq(X, missed, rcond=None)[0][0])
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-effects", type=int, default=GapSettings.max_effects)
@@ -87,7 +102,8 @@ def main():
     print(f"RunGap on the Panda (at most {args.max_effects} effects): {wall:.0f} s on 2 "
           f"workers; named: {report['result']}; stopped: {report['stopped']}")
     print("joint | held-out error % nominal | published | ours | all at once | "
-          "Coulomb-equivalent N·m published | ours | all at once")
+          "Coulomb-equivalent N·m published | ours | all at once | "
+          "paper's sigmoid refitted, ÷ paper's: fitted rows, held out")
     for j, name in enumerate(problem.joints):
         err = per[f"{name}/effort"]
         own = np.sqrt(np.mean((measured[:, j] - published[:, j]) ** 2)) / np.sqrt(
@@ -102,7 +118,8 @@ def main():
               f"{100 * err['after']:.1f} | {100 * at_once:.1f} | "
               f"{CoulombEquivalent(Published(v)[:, j], v[:, j]):.3f} | "
               + (f"{CoulombEquivalent(ours, v[:, j]):.3f}" if named else "none named")
-              + f" | {CoulombEquivalent(jointly, v[:, j]):.3f}")
+              + f" | {CoulombEquivalent(jointly, v[:, j]):.3f}"
+              f" | {SigmoidScale(problem, fit, j):.2f}, {SigmoidScale(problem, rows, j):.2f}")
     e = report["relative_error"]
     print(f"all joints (each scaled by its spread), held out: nominal "
           f"{e['heldout_before']:.3f}, published {total:.3f}, ours "
