@@ -13,7 +13,9 @@ fitted at once by least squares on measurements 1–2 (and, in-sample, on 1–3)
 what these effect families can do together, against which the greedy selection
 is judged. And FloBaRoID's model split in two (`FlobaroidSplit`): its gravity
 with the nominal URDF's dynamics, and the nominal gravity with its dynamics,
-each with its friction: which share of its joint errors each half owns.
+each with its friction: which share of its joint errors each half owns. Last,
+each joint body's mass, centre of mass and radius of gyration in the URDF, in
+FloBaRoID's model and in ours (`Bodies`): how plausible each mass model is.
 
     .venv/bin/python benchmarks/gap_lwr4.py [--max-effects 14]
 """
@@ -29,6 +31,7 @@ from joint_least_squares import JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
+from drakeloop.effects.inertial import INERTIAL_NAMES
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
 from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings, RunGap
@@ -71,6 +74,35 @@ def FlobaroidSplit(problem, rows, model, friction) -> dict:
             our_gravity + theirs - their_gravity + friction}
 
 
+def Bodies(parameters: dict) -> str:
+    """Per body (name → its ten inertial parameters, `Regressor`'s order): its
+    mass (kg), the distance of its centre of mass from its joint frame's origin
+    (cm) and its largest radius of gyration about the centre of mass (cm)."""
+    out = []
+    for body, theta in parameters.items():
+        m, com = theta[0], theta[1:4] / theta[0]
+        xx, xy, yy, xz, yz, zz = theta[4:10]
+        about_origin = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        about_com = about_origin - m * (com @ com * np.eye(3) - np.outer(com, com))
+        gyration = np.sqrt(max(np.linalg.eigvalsh(about_com).max(), 0.0) / m)
+        out.append(f"{body} {m:.2f} kg, {100 * np.linalg.norm(com):.1f} cm, "
+                   f"{100 * gyration:.1f} cm")
+    return "; ".join(out)
+
+
+def Inertias(model, effects=()) -> dict:
+    """Per joint body of `model` (an `InverseDynamicsModel`), its ten inertial
+    parameters, with the changes of any `mass_model_error` among `effects` (the
+    report's) added."""
+    out = {body: model.JointInertia(body) for body in model.JointBodies()}
+    for effect in effects:
+        if effect["name"] == "mass_model_error":
+            for body in out:
+                out[body] = out[body] + np.array(
+                    [effect["parameters"][f"{body}.{n}"]["value"] for n in INERTIAL_NAMES])
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-effects", type=int, default=14)
@@ -110,6 +142,12 @@ def main():
             if effect.get("described") else ", ".join(
                 f"{k} {x['value']:.4g} {x['unit']}" for k, x in effect["parameters"].items())
         print(f"  {effect['name']} on {effect['target']}: {values}")
+    print("Per joint body, mass, centre of mass from the joint frame's origin, largest "
+          "radius of gyration:")
+    for name, inertias in (("URDF", Inertias(problem.model)),
+                           ("FloBaRoID", Inertias(model)),
+                           ("ours", Inertias(problem.model, report["effects"]))):
+        print(f"  {name}: {Bodies(inertias)}")
     (held,) = report["heldout_logs"]
     print("joint | held-out error % nominal | FloBaRoID | ours | ours at or below | "
           "all gravity, friction and offsets at once | the same fitted on 1–3")
