@@ -52,7 +52,7 @@ from drakeloop.diagrams.soft_quadruped_loop import (
     ValidateSoftQuadrupedStation,
 )
 from drakeloop.diagrams.strike_station import StrikeStation, ValidateStrikeStation
-from drakeloop.effects import CheckEffectValues
+from drakeloop.effects import CheckEffectValues, MakeEffect
 from drakeloop.errors import InputError, OverlayError, ScenarioError
 
 Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation,
@@ -86,11 +86,20 @@ def ValidateScenario(scenario: Scenario) -> Scenario:
     duration = getattr(setup, "duration", None)
     if duration is not None and duration > MAX_DURATION:
         raise ScenarioError(f"duration must be <= {MAX_DURATION:g} s, got {duration:g}")
+    setting = {}  # body → the index of the effect that sets its inertia
     for i, effect in enumerate(getattr(setup, "effects", ())):
         try:
             CheckEffectValues(effect.name, effect.parameters, effect.target)
         except InputError as e:
             raise ScenarioError(f"effects[{i}] ({effect.name}): {e}") from None
+        for body in MakeEffect(effect.name, effect.target).InertiaBodies():
+            if body in setting:
+                j = setting[body]
+                raise ScenarioError(
+                    f"effects[{i}] ({effect.name}) and effects[{j}] "
+                    f"({setup.effects[j].name}) both set the inertia of {body}; "
+                    "one would overwrite the other: keep one")
+            setting[body] = i
     CheckRandomisation(setup, scenario.randomise)
     return scenario
 

@@ -126,6 +126,14 @@ class Effect:
         joint's spread): name → σ (default none)."""
         return {}
 
+    def InertiaBodies(self) -> tuple[str, ...]:
+        """Bodies whose spatial inertia the effect sets in the Context, from the
+        URDF's: two such effects on one body are not one model (the later would
+        overwrite the earlier in the diagram, and only one of them holds the body
+        physical in the fit), so a structure or a scenario has at most one per
+        body (default none)."""
+        return ()
+
     def Cones(self, problem) -> list[tuple[np.ndarray, dict[int, np.ndarray]]]:
         """Linear matrix inequalities on the linear parameters β (in the order
         of `linear_names`): (F0, {k: F_k}) each, F0 + Σ β_k·F_k ⪰ 0 (default

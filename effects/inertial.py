@@ -69,6 +69,9 @@ class _BodyError(Effect):
     def Ridge(self):
         return dict.fromkeys(self.names, RIDGE)
 
+    def InertiaBodies(self):
+        return (self.target,)
+
     def _Joint(self, problem) -> int:
         return problem.model.JointBodies().index(self.target)
 
@@ -282,6 +285,9 @@ class MassModelError(Effect):
 
     def Units(self, problem):
         return {p.name: p.unit for p in self.parameters}
+
+    def InertiaBodies(self):
+        return self.bodies
 
     def _Joints(self, problem) -> list[int]:
         bodies = problem.model.JointBodies()

@@ -158,7 +158,9 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
     `settings.min_improvement` (relative) and `settings.min_absolute`,
     significantly over the folds (`Significant`), and the log can resolve it
     (`GapProblem.Unresolved`): the preferred of those that do; rivals it cannot
-    be told from are recorded as `ambiguous` (`_Rivals`)."""
+    be told from are recorded as `ambiguous` (`_Rivals`). A candidate that sets
+    the inertia of a body a named effect sets already (`Effect.InertiaBodies`:
+    a `gravity_error` on a body of a named `mass_model_error`) is not tried."""
     library = {k: v for k, v in EFFECTS.items()
                if not settings.library or k in settings.library}
     candidates = problem.Candidates(library)
@@ -171,9 +173,11 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
     try:
         for round_index in range(settings.max_effects):
             chosen = {e.key for e in current.effects}
-            remaining = [c for c in candidates if c.key not in chosen]
+            held = {b for e in current.effects for b in e.InertiaBodies()}
+            remaining = [c for c in candidates if c.key not in chosen
+                         and not held.intersection(c.InertiaBodies())]
             if not remaining:
-                stopped = "every candidate is named"
+                stopped = "every candidate is named or sets a named one's body"
                 break
             base = done
 

@@ -135,3 +135,22 @@ def test_text_then_overrides_apply_in_order():
     stand = dut.LoadSetup("test_stand", text="{duration: 4.0, seed: 3}",
                           overrides=["duration=5.0"])
     assert (stand.duration, stand.seed) == (5.0, 3)
+
+
+def test_two_effects_that_set_one_body_s_inertia_are_refused():
+    """A `gravity_error` on a body a `mass_model_error` also sets: each writes
+    the body's inertia from the URDF's, so the later would overwrite the
+    earlier; the scenario names both and the body."""
+    from drakeloop.diagrams.joint_station import EffectConfig, WithEffects
+    from drakeloop.effects.inertial import GRAVITY_NAMES, INERTIAL_NAMES
+
+    station = dut.LoadSetup("arm6_joints")
+    model = EffectConfig("mass_model_error", "link_a,link_b", {
+        f"{b}.{n}": 0.0 for b in ("link_a", "link_b") for n in INERTIAL_NAMES})
+    gravity = EffectConfig("gravity_error", "link_b", dict.fromkeys(GRAVITY_NAMES, 0.0))
+    other = EffectConfig("gravity_error", "link_c", dict.fromkeys(GRAVITY_NAMES, 0.0))
+    dut.ValidateScenario(dut.Scenario(WithEffects(station, [model, other])))
+    with pytest.raises(ScenarioError, match=r"effects\[2\] \(gravity_error\) and "
+                       r"effects\[0\] \(mass_model_error\) both set the inertia of "
+                       r"link_b"):
+        dut.ValidateScenario(dut.Scenario(WithEffects(station, [model, other, gravity])))

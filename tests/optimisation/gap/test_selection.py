@@ -200,3 +200,17 @@ def test_a_richer_law_needs_a_cut_of_min_absolute_over_a_simpler_one():
         "coulomb_friction@j"]
     cuts = {"actuator_delay@j": 0.9, "actuator_lag@j": 0.9048}
     assert _Keys(dut.SelectEffects(ToyProblem(cuts), settings)) == ["actuator_lag@j"]
+
+
+def test_a_body_a_named_effect_sets_is_not_set_again():
+    """After a `mass_model_error` on bodies a and b, a `gravity_error` on b (whose
+    parameters are the mass model's own, without its physical bound) is not
+    tried, though it would cut the error; one on c is."""
+    cuts = {"mass_model_error@a,b": 0.5, "gravity_error@b": 0.4, "gravity_error@c": 0.2}
+    result = dut.SelectEffects(ToyProblem(cuts), GapSettings(
+        min_improvement=0.03, min_absolute=0.0))
+    assert _Keys(result) == ["mass_model_error@a,b", "gravity_error@c"]
+    tried = [(row["round"], row["name"], row["target"]) for row in result.table]
+    assert (2, "gravity_error", "b") not in tried
+    assert (1, "gravity_error", "b") in tried and (2, "gravity_error", "c") in tried
+    assert result.stopped == "every candidate is named or sets a named one's body"
