@@ -14,7 +14,7 @@ what these effect families can do together, against which the greedy selection
 is judged. And FloBaRoID's model split in two (`FlobaroidSplit`): its gravity
 with the nominal URDF's dynamics, and the nominal gravity with its dynamics,
 each with its friction: which share of its joint errors each half owns. Last,
-each joint body's mass, centre of mass and radius of gyration in the URDF, in
+each joint body's mass, centre of mass and radii of gyration in the URDF, in
 FloBaRoID's model and in ours (`Bodies`): how plausible each mass model is.
 
     .venv/bin/python benchmarks/gap_lwr4.py [--max-effects 14]
@@ -31,7 +31,7 @@ from joint_least_squares import JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
-from drakeloop.effects.inertial import INERTIAL_NAMES
+from drakeloop.effects.inertial import INERTIAL_NAMES, PseudoInertia
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
 from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings, RunGap
@@ -77,16 +77,22 @@ def FlobaroidSplit(problem, rows, model, friction) -> dict:
 def Bodies(parameters: dict) -> str:
     """Per body (name → its ten inertial parameters, `Regressor`'s order): its
     mass (kg), the distance of its centre of mass from its joint frame's origin
-    (cm) and its largest radius of gyration about the centre of mass (cm)."""
+    (cm), its principal radii of gyration about the centre of mass (cm; 0: a
+    point mass, negative: not a body) and whether it is physical (its
+    pseudo-inertia positive semidefinite, to 1e-6 of its largest eigenvalue:
+    the conic fit's round-off)."""
     out = []
     for body, theta in parameters.items():
         m, com = theta[0], theta[1:4] / theta[0]
         xx, xy, yy, xz, yz, zz = theta[4:10]
         about_origin = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
         about_com = about_origin - m * (com @ com * np.eye(3) - np.outer(com, com))
-        gyration = np.sqrt(max(np.linalg.eigvalsh(about_com).max(), 0.0) / m)
+        moments = np.linalg.eigvalsh(about_com)
+        radii = np.sign(moments) * np.sqrt(np.abs(moments) / m)
+        pseudo = np.linalg.eigvalsh(PseudoInertia(theta))
+        physical = "physical" if pseudo[0] >= -1e-6 * pseudo[-1] else "NOT physical"
         out.append(f"{body} {m:.2f} kg, {100 * np.linalg.norm(com):.1f} cm, "
-                   f"{100 * gyration:.1f} cm")
+                   + "/".join(f"{100 * r:.1f}" for r in radii) + f" cm, {physical}")
     return "; ".join(out)
 
 
@@ -142,8 +148,8 @@ def main():
             if effect.get("described") else ", ".join(
                 f"{k} {x['value']:.4g} {x['unit']}" for k, x in effect["parameters"].items())
         print(f"  {effect['name']} on {effect['target']}: {values}")
-    print("Per joint body, mass, centre of mass from the joint frame's origin, largest "
-          "radius of gyration:")
+    print("Per joint body, mass, centre of mass from the joint frame's origin, "
+          "principal radii of gyration:")
     for name, inertias in (("URDF", Inertias(problem.model)),
                            ("FloBaRoID", Inertias(model)),
                            ("ours", Inertias(problem.model, report["effects"]))):

@@ -29,7 +29,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
-SOFTEST_MARGIN = 1.01  # a parameter within 1 % of its range's softest (lightest) is at it
+SOFTEST_MARGIN = 1.01  # a parameter within 1 % of its range's end (softest, widest) is at it
 FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
 FREE_RESPONSE_ROWS = 100  # at most this many rows fit it (it has two unknowns)
 
@@ -236,6 +236,17 @@ class Backlash(_Transmission):
     def Bounds(self, problem):
         span = float(np.ptp(problem.motion.q[:, self.JointIndex(problem)]))
         return {"width": (1e-4, max(2e-4, min(0.2, 0.5 * span)))}
+
+    def Unresolved(self, problem, values):
+        """A play at the widest of its range (0.2 rad, 11°, or half the joint's
+        travel) is not a gear's: the log wants more play than a gear can have,
+        so it is another effect fitted through one (as a sensor bias at the end
+        of its range is)."""
+        widest = self.Bounds(problem)["width"][1]
+        if values["width"] * SOFTEST_MARGIN >= widest:
+            return (f"width {values['width']:.3g} rad at the widest of its range "
+                    f"({widest:.3g} rad): more play than a gear has")
+        return None
 
     def Grid(self, problem):
         return [{"width": w} for w in np.geomspace(*self.Bounds(problem)["width"], 16)]

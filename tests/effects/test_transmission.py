@@ -1,4 +1,5 @@
-"""What a gear's compliance may be named: lightly damped, by its damping ratio."""
+"""What a gear's compliance and play may be named: lightly damped, by its
+damping ratio; a play narrower than the widest of its range."""
 
 from types import SimpleNamespace
 
@@ -60,3 +61,19 @@ def test_the_gear_filter_is_the_bilinear_transform_of_the_spring_and_damper():
     np.testing.assert_allclose(b, b_ref, rtol=1e-12)
     np.testing.assert_allclose(a, a_ref, rtol=1e-12)
     assert np.sum(b) / np.sum(a) == pytest.approx(1 / 120.0, rel=1e-12)
+
+
+def test_a_play_at_the_widest_of_its_range_is_not_a_gear():
+    """A joint that travels 1 rad: the widest play is 0.2 rad (half its travel
+    would be 0.5); one that travels 0.3 rad: half of it, 0.15 rad. A play at the
+    widest is not named, 5 % narrower it is."""
+    from drakeloop.effects.transmission import Backlash
+
+    effect = Backlash("joint")
+    for travel, widest in ((1.0, 0.2), (0.3, 0.15)):
+        q = np.linspace(0.0, travel, 50)[:, None]
+        problem = SimpleNamespace(joints=["joint"], motion=SimpleNamespace(q=q))
+        assert effect.Bounds(problem)["width"][1] == pytest.approx(widest)
+        reason = effect.Unresolved(problem, dict(width=widest))
+        assert reason is not None and "widest" in reason
+        assert effect.Unresolved(problem, dict(width=0.95 * widest)) is None
