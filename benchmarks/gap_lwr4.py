@@ -142,7 +142,7 @@ def main():
     report = RunGap(scenario, logs[:2], settings, heldout_logs=[logs[2]]).report
     wall = time.perf_counter() - start
     print(f"RunGap on the LWR4+ (at most {args.max_effects} effects): {wall:.0f} s "
-          "on 2 workers")
+          f"on 2 workers; stopped: {report['stopped']}")
     for effect in report["effects"]:
         values = "; ".join(f"{k}: {text}" for k, text in effect["described"].items()) \
             if effect.get("described") else ", ".join(
