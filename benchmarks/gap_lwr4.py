@@ -31,7 +31,7 @@ from joint_least_squares import JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
-from drakeloop.effects.inertial import INERTIAL_NAMES, PseudoInertia
+from drakeloop.effects.inertial import GRAVITY_NAMES, INERTIAL_NAMES, PseudoInertia
 from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.inverse import InverseDynamicsModel
 from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings, RunGap
@@ -84,10 +84,7 @@ def Bodies(parameters: dict) -> str:
     out = []
     for body, theta in parameters.items():
         m, com = theta[0], theta[1:4] / theta[0]
-        xx, xy, yy, xz, yz, zz = theta[4:10]
-        about_origin = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-        about_com = about_origin - m * (com @ com * np.eye(3) - np.outer(com, com))
-        moments = np.linalg.eigvalsh(about_com)
+        moments = np.linalg.eigvalsh(_Inertia(theta) - _Parallel(m, com))
         radii = np.sign(moments) * np.sqrt(np.abs(moments) / m)
         pseudo = np.linalg.eigvalsh(PseudoInertia(theta))
         physical = "physical" if pseudo[0] >= -1e-6 * pseudo[-1] else "NOT physical"
@@ -98,15 +95,40 @@ def Bodies(parameters: dict) -> str:
 
 def Inertias(model, effects=()) -> dict:
     """Per joint body of `model` (an `InverseDynamicsModel`), its ten inertial
-    parameters, with the changes of any `mass_model_error` among `effects` (the
-    report's) added."""
+    parameters, with the body effects among `effects` (the report's) applied as
+    the diagram applies them: `mass_model_error` and `inertial_error` add their
+    change, `gravity_error` its mass and first moment, the inertia about the
+    centre of mass kept."""
     out = {body: model.JointInertia(body) for body in model.JointBodies()}
     for effect in effects:
+        value = {k: x["value"] for k, x in effect["parameters"].items()}
         if effect["name"] == "mass_model_error":
-            for body in out:
+            for body in effect["target"].split(","):
                 out[body] = out[body] + np.array(
-                    [effect["parameters"][f"{body}.{n}"]["value"] for n in INERTIAL_NAMES])
+                    [value[f"{body}.{n}"] for n in INERTIAL_NAMES])
+        elif effect["name"] == "inertial_error":
+            out[effect["target"]] = out[effect["target"]] + np.array(
+                [value[n] for n in INERTIAL_NAMES])
+        elif effect["name"] == "gravity_error":
+            theta = out[effect["target"]]
+            central = _Inertia(theta) - _Parallel(theta[0], theta[1:4] / theta[0])
+            m = theta[0] + value["mass"]
+            h = theta[1:4] + np.array([value[n] for n in GRAVITY_NAMES[1:]])
+            about_origin = central + _Parallel(m, h / m)
+            out[effect["target"]] = np.array([m, *h, *about_origin[
+                [0, 0, 1, 0, 1, 2], [0, 1, 1, 2, 2, 2]]])
     return out
+
+
+def _Inertia(theta) -> np.ndarray:
+    """The 3×3 rotational inertia of ten inertial parameters (about the origin)."""
+    xx, xy, yy, xz, yz, zz = theta[4:10]
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+
+
+def _Parallel(m, c) -> np.ndarray:
+    """What a mass m at c adds to an inertia about the origin (kg·m²)."""
+    return m * (c @ c * np.eye(3) - np.outer(c, c))
 
 
 def main():
