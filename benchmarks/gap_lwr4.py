@@ -27,6 +27,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 from joint_least_squares import JointLeastSquares, JointRepaired
 
 from drakeloop.assets import FindAsset
@@ -83,8 +84,9 @@ def Bodies(parameters: dict) -> str:
     the conic fit's round-off)."""
     out = []
     for body, theta in parameters.items():
-        m, com = theta[0], theta[1:4] / theta[0]
-        moments = np.linalg.eigvalsh(_Inertia(theta) - _Parallel(m, com))
+        inertia = pin.Inertia.FromDynamicParameters(theta)
+        m, com = inertia.mass, inertia.lever
+        moments = np.linalg.eigvalsh(inertia.inertia)  # about the centre of mass
         radii = np.sign(moments) * np.sqrt(np.abs(moments) / m)
         pseudo = np.linalg.eigvalsh(PseudoInertia(theta))
         physical = "physical" if pseudo[0] >= -1e-6 * pseudo[-1] else "NOT physical"
@@ -111,24 +113,11 @@ def Inertias(model, effects=()) -> dict:
                 [value[n] for n in INERTIAL_NAMES])
         elif effect["name"] == "gravity_error":
             theta = out[effect["target"]]
-            central = _Inertia(theta) - _Parallel(theta[0], theta[1:4] / theta[0])
             m = theta[0] + value["mass"]
             h = theta[1:4] + np.array([value[n] for n in GRAVITY_NAMES[1:]])
-            about_origin = central + _Parallel(m, h / m)
-            out[effect["target"]] = np.array([m, *h, *about_origin[
-                [0, 0, 1, 0, 1, 2], [0, 1, 1, 2, 2, 2]]])
+            central = pin.Inertia.FromDynamicParameters(theta).inertia
+            out[effect["target"]] = pin.Inertia(m, h / m, central).toDynamicParameters()
     return out
-
-
-def _Inertia(theta) -> np.ndarray:
-    """The 3×3 rotational inertia of ten inertial parameters (about the origin)."""
-    xx, xy, yy, xz, yz, zz = theta[4:10]
-    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-
-
-def _Parallel(m, c) -> np.ndarray:
-    """What a mass m at c adds to an inertia about the origin (kg·m²)."""
-    return m * (c @ c * np.eye(3) - np.outer(c, c))
 
 
 def main():

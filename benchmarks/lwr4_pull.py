@@ -14,7 +14,8 @@ measurements_3 would choose it.
 """
 
 import time
-from pathlib import Path
+
+from gap_lwr4 import KUKA
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup
@@ -23,7 +24,6 @@ from drakeloop.logs import ReadLog
 from drakeloop.optimisation.gap.fit import PerSignalError, ProjectedFit, RelativeError
 from drakeloop.optimisation.gap.workflow import BuildInverseProblem, GapSettings
 
-KUKA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "kuka_lwr4"
 FACTORS = (0.1, 1.0, 3.0, 10.0)
 
 

@@ -29,7 +29,7 @@ from drakeloop.systems.effects.transmission_coupling import TransmissionCoupling
 BACKLASH_STIFFNESS = 2.0e3  # N·m/rad, of the gear's teeth once in contact
 BACKLASH_DAMPING = 2.0  # N·m·s/rad
 MAXIMUM_DAMPING_RATIO = 1.0  # of a gear's compliance that is still named one
-SOFTEST_MARGIN = 1.01  # a parameter within 1 % of its range's end (softest, widest) is at it
+RANGE_END_MARGIN = 1.01  # a parameter within 1 % of its range's end (softest, widest) is at it
 FREE_RESPONSE_DECAYS = 8.0  # time constants of the gear's free response fitted
 FREE_RESPONSE_ROWS = 100  # at most this many rows fit it (it has two unknowns)
 
@@ -125,14 +125,14 @@ class JointElasticity(_Transmission):
         exciting trajectory above all."""
         bounds = self.Bounds(problem)
         softest = bounds["stiffness"][0]
-        if values["stiffness"] <= SOFTEST_MARGIN * softest:
+        if values["stiffness"] <= RANGE_END_MARGIN * softest:
             return (f"stiffness {values['stiffness']:.3g} N·m/rad at the softest of "
                     f"its range ({softest:.3g} N·m/rad, a 2 Hz resonance): softer "
                     "than a gear of an arm that stands")
         inertia = problem.model.LinkInertia(self.JointIndex(problem))
         zeta = values["damping"] / (2.0 * np.sqrt(values["stiffness"] * inertia))
         lightest = bounds["damping"][0]
-        if values["damping"] <= SOFTEST_MARGIN * lightest:
+        if values["damping"] <= RANGE_END_MARGIN * lightest:
             return (f"damping {values['damping']:.3g} N·m·s/rad at the lightest of "
                     f"its range ({lightest:.3g} N·m·s/rad; ζ = {zeta:.2g} at "
                     f"{values['stiffness']:.3g} N·m/rad): a resonance no gear leaves "
@@ -243,7 +243,7 @@ class Backlash(_Transmission):
         so it is another effect fitted through one (as a sensor bias at the end
         of its range is)."""
         widest = self.Bounds(problem)["width"][1]
-        if values["width"] * SOFTEST_MARGIN >= widest:
+        if values["width"] * RANGE_END_MARGIN >= widest:
             return (f"width {values['width']:.3g} rad at the widest of its range "
                     f"({widest:.3g} rad): more play than a gear has")
         return None
