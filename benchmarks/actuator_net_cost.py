@@ -21,8 +21,8 @@ from cost_ratio import CostRatio
 from tick_profile import TickProfile
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
-from drakeloop.diagrams.joint_loop import (
+from drakeloop.diagrams.actuator.actuator_stand import CollectStandLog, MakeActuator
+from drakeloop.diagrams.joint.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     MultisineReference,

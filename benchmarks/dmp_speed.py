@@ -115,7 +115,7 @@ def _Arm6Loop(reference):
 def DiagramSeconds(reference, rounds=3, duration=2.0):
     from pydrake.systems.analysis import Simulator
 
-    from drakeloop.diagrams.strike_station import ARM6_GAINS
+    from drakeloop.diagrams.strike.strike_station import ARM6_GAINS
     diagram, controller = _Arm6Loop(reference)
     best = np.inf
     for _ in range(rounds):

@@ -36,8 +36,8 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 from tick_profile import TickProfile
 
-from drakeloop.diagrams.contact_station import ContactStation
-from drakeloop.diagrams.impedance_loop import AddArmStation, MakeImpedanceLoop
+from drakeloop.diagrams.contact.contact_station import ContactStation
+from drakeloop.diagrams.contact.impedance_loop import AddArmStation, MakeImpedanceLoop
 from drakeloop.systems.controllers.cartesian_impedance_controller import (
     CartesianImpedanceController,
 )

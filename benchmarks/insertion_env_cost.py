@@ -21,8 +21,8 @@ from cost_ratio import CostRatio
 from pydrake.systems.analysis import Simulator
 from tick_profile import TickProfile
 
-from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
-from drakeloop.learning.insertion_env import InsertionEnv
+from drakeloop.diagrams.insertion.insertion_loop import MakeInsertionLoop
+from drakeloop.learning.insertion.env import InsertionEnv
 from drakeloop.systems.controllers.insertion_observation import CONTROL_PERIOD
 
 STEPS = 40

@@ -1,5 +1,5 @@
 """What the residual's action space can buy on the peak force: the scripted
-slow landing (`learning.insertion_demonstration.SlowLanding`, the residual's
+slow landing (`learning.insertion.demonstration.SlowLanding`, the residual's
 action written by hand, not learned: over the last 4 mm above the top the
 correction rises 2 mm, the descent halved, and is given back once the nominal
 reference has reached its press depth), against the nominal insertion, on the
@@ -22,9 +22,9 @@ import numpy as np
 import pandas as pd
 
 from drakeloop.diagrams.scenario import LoadScenario
-from drakeloop.learning.insertion_comparison import ComparePeakForces, ComparisonLines
-from drakeloop.learning.insertion_demonstration import SlowLanding
-from drakeloop.learning.insertion_eval import EvaluationSetups, Policy, RunEpisode
+from drakeloop.learning.insertion.comparison import ComparePeakForces, ComparisonLines
+from drakeloop.learning.insertion.demonstration import SlowLanding
+from drakeloop.learning.insertion.evaluation import EvaluationSetups, Policy, RunEpisode
 from drakeloop.optimisation.executor import MakeExecutor
 
 

@@ -22,9 +22,9 @@ import proxsuite
 from cost_ratio import CostRatio
 from tick_profile import TickProfile
 
-from drakeloop.diagrams.contact_experiment import RunContact1d
-from drakeloop.diagrams.contact_station import ContactStation
-from drakeloop.diagrams.qp_baseline import MakeQpContactLoop
+from drakeloop.diagrams.contact.contact_experiment import RunContact1d
+from drakeloop.diagrams.contact.contact_station import ContactStation
+from drakeloop.diagrams.contact.qp_baseline import MakeQpContactLoop
 from drakeloop.optimisation.qp_crosscheck import SolveWith
 
 

@@ -102,7 +102,7 @@ def _Collect(args) -> int:
     CheckOutput(args.out, force=args.force, file=True, also=[SidecarPath(args.out)],
                 suffixes=(".parquet", ".csv"))
     if args.scenario is None:
-        from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
+        from drakeloop.diagrams.actuator.actuator_stand import CollectStandLog, MakeActuator
         parameters = KeyValues(args.sea, "--sea") if args.actuator == "sea" else {}
         table, columns = CollectStandLog(
             MakeActuator(args.actuator, 1.0 / args.rate, **parameters),
@@ -112,7 +112,7 @@ def _Collect(args) -> int:
         if args.sea:
             raise InputError("--sea sets the stand's SEA; a scenario's actuator is "
                              "set in its file (actuator.parameters)")
-        from drakeloop.diagrams.actuator_excitation import ExciteJoints
+        from drakeloop.diagrams.actuator.actuator_excitation import ExciteJoints
         table, columns = ExciteJoints(
             station, programme=args.programme or "mixed", duration=args.duration,
             rate=args.rate, seed=args.seed, amplitude=args.amplitude)

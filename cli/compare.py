@@ -20,13 +20,13 @@ def Register(verbs):
 
 
 def Run(args) -> int:
-    from drakeloop.diagrams.controller_comparison import (
+    from drakeloop.diagrams.contact.controller_comparison import (
         CompareControllers,
         IkTable,
         MarkdownTable,
         WriteComparison,
     )
-    from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk
+    from drakeloop.diagrams.contact.velocity_ik_comparison import CompareVelocityIk
     station = _scenario_options.Load(args, name="contact_1d",
                                      duration=args.duration).setup
     CheckOutput(args.out, force=args.force)

@@ -124,7 +124,7 @@ def _Train(args) -> int:
 
 
 def _Log(args) -> int:
-    from drakeloop.diagrams.crawler_log import DriveCrawler
+    from drakeloop.diagrams.crawler.crawler_log import DriveCrawler
     from drakeloop.learning.crawler.env import VARIANTS as PARAMS
     from drakeloop.logs import SidecarPath
     CheckOutput(args.out, force=args.force, file=True, also=[SidecarPath(args.out)],

@@ -22,7 +22,7 @@ def Register(verbs):
 
 
 def Run(args) -> int:
-    from drakeloop.diagrams.gap_demo import MakeDemoLog
+    from drakeloop.diagrams.joint.gap_demo import MakeDemoLog
     from drakeloop.diagrams.scenario import LoadScenario
     from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.workflow import GapSettings

@@ -131,7 +131,7 @@ def _Rollout(args) -> int:
 
 
 def _Improve(args) -> int:
-    from drakeloop.diagrams.strike_station import StrikeStation
+    from drakeloop.diagrams.strike.strike_station import StrikeStation
     from drakeloop.learning.primitives.improvement import (
         BuildWorker,
         Improve,

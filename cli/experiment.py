@@ -49,8 +49,8 @@ def RunContact(station, out, *, meshcat=False, controller="impedance") -> int:
     its outputs to `out`."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    from drakeloop.diagrams.contact_experiment import RunContact1d
-    from drakeloop.diagrams.outputs import WriteContactOutputs
+    from drakeloop.diagrams.contact.contact_experiment import RunContact1d
+    from drakeloop.diagrams.contact.outputs import WriteContactOutputs
     server = Meshcat(MeshcatParams(host="localhost"))
     if meshcat:
         print(f"Meshcat is live at {server.web_url()}", flush=True)

@@ -1,12 +1,12 @@
 """`drakeloop insertion train|eval|compare`: a residual policy for the
-peg-in-hole insertion trained with PPO (`learning.insertion_training`), and
+peg-in-hole insertion trained with PPO (`learning.insertion.train`), and
 episodes of the nominal insertion or of a trained policy on it
-(`learning.insertion_eval`, in worker processes or on Ray with `--workers`,
+(`learning.insertion.evaluation`, in worker processes or on Ray with `--workers`,
 `--backend`) with the scenario's randomisation drawn for each: their success
 rate, insertion time and peak force in episodes.csv (kept as it goes),
 summary.json, episodes.png and Meshcat recordings of the first success and the
 first failure. Two such runs over the same draws are compared episode by
-episode with `compare` (`learning.insertion_comparison`)."""
+episode with `compare` (`learning.insertion.comparison`)."""
 
 from pathlib import Path
 
@@ -143,7 +143,7 @@ def _Paths(text: str) -> list[str]:
 
 
 def _Train(args) -> int:
-    from drakeloop.learning.insertion_training import Train
+    from drakeloop.learning.insertion.train import Train
     CheckOutput(args.out, force=True)  # resumed, not refused: only writable
     with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
         model = Train(args.out, args.steps, randomise=not args.no_randomise,
@@ -169,22 +169,12 @@ def _Train(args) -> int:
 
 
 def _Evaluate(args) -> int:
-    import json
-
-    import pandas as pd
-
-    from drakeloop.diagrams.insertion_station import InsertionStation
+    from drakeloop.diagrams.insertion.insertion_station import InsertionStation
     from drakeloop.errors import InputError
-    from drakeloop.learning.insertion_eval import (
-        ConfigureWorker,
-        EvaluateEpisode,
-        EvaluationRecord,
-        EvaluationSetups,
-        KeepEpisode,
-        StartEvaluation,
+    from drakeloop.learning.insertion.evaluation_run import (
+        EvaluateInsertion,
+        SummaryLine,
     )
-    from drakeloop.optimisation.executor import MakeBackendExecutor
-    from drakeloop.run_status import MarkRun
     scenario = _scenario_options.Load(args)
     if not isinstance(scenario.setup, InsertionStation):
         raise _scenario_options.NotFor(scenario, "insertion eval", (InsertionStation,))
@@ -194,78 +184,26 @@ def _Evaluate(args) -> int:
         raise InputError("--force and --resume: give one (--force starts over, "
                          "--resume continues)")
     CheckOutput(args.out, force=args.force or args.resume)
-    # a folder that is no policy is refused here; a serial executor's initializer
-    # then finds it loaded
-    loaded = ConfigureWorker(args.policy)
-    # every draw checked before the first episode runs
-    setups = EvaluationSetups(scenario, args.episodes, args.seed,
-                              randomise=not args.no_randomise,
-                              stiffness_scale=args.stiffness_scale, friction=args.friction)
-    record = EvaluationRecord(scenario, args.policy, args.seed,
-                              randomise=not args.no_randomise,
-                              stiffness_scale=args.stiffness_scale, friction=args.friction)
-    # before the folder is made: a backend that cannot start leaves nothing
-    executor = MakeBackendExecutor(args.backend, args.workers, address=args.address,
-                                   initializer=ConfigureWorker, initargs=(args.policy,))
-    try:
-        finished = StartEvaluation(args.out, record, setups, args.resume)
-    except BaseException:
-        executor.close()
-        raise
-    if args.resume:
-        print(f"resuming: {len(finished)} of {args.episodes} episodes done")
-    MarkRun(args.out, "partial", episodes=len(finished))
-    left = [e for e in range(args.episodes) if e not in finished]
-    with ProgressBar(total=len(left), desc="insertion eval", unit="episode") as bar:
-        def Finished(index, result):
-            row, log = result
-            episode = left[index]
-            KeepEpisode(args.out, finished, episode,
-                        dict(episode=episode, **row, **setups[episode][1]), log)
-            MarkRun(args.out, "partial", episodes=len(finished))
-            bar.update(1)
-        try:
-            executor.map(EvaluateEpisode, [setups[e][0] for e in left],
-                         on_result=Finished)
-        finally:
-            executor.close()
-    rows = [finished[e][0] for e in range(args.episodes)]
-    paths = [(setups[e][0], rows[e], finished[e][1]) for e in range(args.episodes)]
-    table = pd.DataFrame(rows)
-    succeeded = table[table.success]
-    summary = dict(
-        policy=args.policy, episodes=len(table), successes=int(table.success.sum()),
-        success_rate=float(table.success.mean()),
-        time_median=float(succeeded.time.median()) if len(succeeded) else None,
-        peak_force_median=float(table.peak_force.median()),
-        peak_force_p99=float(table.peak_force.quantile(0.99)),
-        peak_force_max=float(table.peak_force.max()),
-        step_peak_force_median=float(table.step_peak_force.median()),
-        variable_impedance=loaded.variable_impedance)
-    if loaded.variable_impedance:  # each episode's mean factor, the median over them
-        summary["stiffness_scale_median"] = [
-            float(table[f"stiffness_scale_{axis}"].median()) for axis in "xyz"]
-    (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    _Plot(paths, args.out / "episodes.png")
-    if not args.no_recordings:
-        _Record(paths, loaded, args.out)
-    MarkRun(args.out, "complete", episodes=len(table))
-    time = (f", insertion time median {summary['time_median']:.2f} s"
-            if summary["time_median"] is not None else "")
-    print(f"{args.policy}: {summary['successes']} of {len(table)} episodes in "
-          f"({100 * summary['success_rate']:.0f} %){time}, peak force median "
-          f"{summary['peak_force_median']:.1f} N, 99th percentile "
-          f"{summary['peak_force_p99']:.1f} N, largest "
-          f"{summary['peak_force_max']:.1f} N (over {setups[0][0].force_window * 1e3:g} "
-          f"ms; at one plant step median {summary['step_peak_force_median']:.1f} N); "
-          f"{args.out.resolve()}")
+    with ProgressBar(total=args.episodes, desc="insertion eval", unit="episode") as bar:
+        def Started(done):
+            if args.resume:
+                print(f"resuming: {done} of {args.episodes} episodes done")
+            bar.update(done)
+        summary = EvaluateInsertion(
+            scenario, args.policy, args.out, args.episodes, args.seed,
+            randomise=not args.no_randomise, stiffness_scale=args.stiffness_scale,
+            friction=args.friction, resume=args.resume, backend=args.backend,
+            workers=args.workers, address=args.address,
+            recordings=not args.no_recordings, on_start=Started,
+            on_episode=lambda: bar.update(1))
+    print(f"{SummaryLine(summary)}; {args.out.resolve()}")
     return 0
 
 
 def _Compare(args) -> int:
     import json
 
-    from drakeloop.learning.insertion_comparison import (
+    from drakeloop.learning.insertion.comparison import (
         ComparePeakForces,
         ComparisonLines,
         PairEpisodes,
@@ -289,67 +227,3 @@ def _Compare(args) -> int:
     print(f"outputs: {(args.out / 'comparison.json').resolve()}, "
           f"{(args.out / 'comparison.png').resolve()}")
     return 0
-
-
-def _Record(paths, policy, out):
-    """success.html and failure.html: the first episode of each, run again with
-    Meshcat (self-contained recordings; a browser opens them)."""
-    from pydrake.geometry import Meshcat, MeshcatParams
-
-    from drakeloop.learning.insertion_eval import RunEpisode
-    for name, wanted in (("success", True), ("failure", False)):
-        setup = next((setup for setup, row, _ in paths if row["success"] == wanted),
-                     None)
-        if setup is None:
-            continue
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
-        RunEpisode(setup, policy, meshcat)
-        (out / f"{name}.html").write_text(meshcat.StaticHtml())
-
-
-def _Plot(paths, path):
-    """The tip's path about the true hole (or gear carrier) centre (mm) and the
-    interaction force over time, one line per episode, green if it succeeded;
-    for a variable-impedance policy, the stiffness' factor on each axis over
-    time."""
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from drakeloop.diagrams.insertion_station import PEG_RADIUS
-    variable = "stiffness_scale_z" in paths[0][2]
-    figure, axes = plt.subplots(1, 3 if variable else 2,
-                                figsize=(16 if variable else 11, 4.5))
-    top, force = axes[:2]
-    for setup, row, log in paths:
-        hole = setup.hole
-        centre = np.asarray(hole.position) + [hole.offset_x, hole.offset_y]
-        colour = "tab:green" if row["success"] else "tab:red"
-        top.plot(1e3 * (log.tip_x - centre[0]), 1e3 * (log.tip_y - centre[1]),
-                 color=colour, lw=0.8)
-        force.plot(log.t, log.force, color=colour, lw=0.8)
-        if variable:
-            for axis, style in zip("xyz", ("-", "--", ":")):
-                axes[2].plot(log.t, log[f"stiffness_scale_{axis}"], color=colour,
-                             ls=style, lw=0.8)
-    setup = paths[0][0]
-    if setup.part == "sun_gear":
-        gear, centre = setup.gear, "carrier"
-        clearance = gear.clearance
-        title = (f"sun's tip paths (pins of {1e3 * gear.pin_radius:g} mm on "
-                 f"{1e3 * gear.sun_pitch_radius:g} mm)")
-    else:
-        clearance, centre = setup.hole.clearance, "hole"
-        title = f"tip paths (peg radius {1e3 * PEG_RADIUS:g} mm)"
-    top.add_patch(plt.Circle((0, 0), 1e3 * clearance, fill=False, ls="--",
-                             label=f"the tip's centre fits: {1e3 * clearance:g} mm"))
-    top.set(xlabel=f"tip x − {centre} x (mm)", ylabel=f"tip y − {centre} y (mm)",
-            aspect="equal", title=title)
-    top.legend(loc="upper right", fontsize=8)
-    force.set(xlabel="t (s)", ylabel="interaction force (N)",
-              title="force every 0.1 s (green: in, red: not in)")
-    if variable:
-        axes[2].set(xlabel="t (s)", ylabel="factor on the stiffness",
-                    title="stiffness: x solid, y dashed, z dotted")
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)

@@ -97,7 +97,7 @@ def Register(verbs):
 
 
 def _Train(args) -> int:
-    from drakeloop.diagrams.soft_quadruped_loop import SoftQuadrupedStation
+    from drakeloop.diagrams.quadruped.soft_quadruped_loop import SoftQuadrupedStation
     from drakeloop.learning.mbrl.dynamics import LoadModel
     from drakeloop.learning.mbrl.evaluation import (
         PlotPredictionError,
@@ -164,7 +164,7 @@ def _Train(args) -> int:
 def _Eval(args) -> int:
     import json
 
-    from drakeloop.diagrams.soft_quadruped_loop import SoftQuadrupedStation
+    from drakeloop.diagrams.quadruped.soft_quadruped_loop import SoftQuadrupedStation
     from drakeloop.learning.mbrl.dynamics import LoadModel
     from drakeloop.learning.mbrl.evaluation import (
         Evaluate,

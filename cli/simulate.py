@@ -36,7 +36,7 @@ def Run(args) -> int:
 
 
 def _SimulateJoints(scenario, out) -> int:
-    from drakeloop.diagrams.joint_loop import (
+    from drakeloop.diagrams.joint.joint_loop import (
         CreateLoopContext,
         MakeJointLoop,
         MultisineReference,

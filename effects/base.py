@@ -9,7 +9,7 @@ ways in:
   bias, a gear's play or compliance), `load` (it adds effort linear in its linear
   parameters: friction, offsets, a payload) or `command` (it changes the commanded
   effort on its way to the joint: delay, lag, saturation);
-- into a Drake diagram (`diagrams.joint_loop`): `ModifyPlant` before the plant is
+- into a Drake diagram (`diagrams.joint.joint_loop`): `ModifyPlant` before the plant is
   finalised (a payload body, a rotor), `Insert` after (a block or a plant
   parameter), returning a handle whose `Set(context, values)` changes the effect's
   parameters in a Context, so one built diagram serves every trial.

@@ -14,8 +14,8 @@ import json
 import math
 import time
 
-from drakeloop.diagrams.contact_experiment import ContactExperiment
-from drakeloop.diagrams.contact_station import ContactStation
+from drakeloop.diagrams.contact.contact_experiment import ContactExperiment
+from drakeloop.diagrams.contact.contact_station import ContactStation
 from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import SimulationDiverged
 

@@ -105,7 +105,7 @@ def _Cycles(graph):
 def test_the_graph_is_read_from_the_source():
     graph = ImportGraph()
     # known edges, one per floor boundary, seen in the files themselves
-    assert "drakeloop.effects" in graph["drakeloop.diagrams.joint_loop"]
+    assert "drakeloop.effects" in graph["drakeloop.diagrams.joint.joint_loop"]
     assert "drakeloop.systems.effects.joint_friction" in graph[
         "drakeloop.effects.friction"]
     assert "drakeloop.errors" in graph["drakeloop.logs"]

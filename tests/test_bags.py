@@ -84,12 +84,12 @@ STORAGES = pytest.mark.parametrize("storage", [StoragePlugin.SQLITE3, StoragePlu
 @pytest.fixture(scope="module")
 def friction_log(tmp_path_factory):
     """10 s of the test stand with a viscous friction its model lacks, in Parquet."""
-    from drakeloop.diagrams.joint_loop import (
+    from drakeloop.diagrams.joint.joint_loop import (
         CreateLoopContext,
         MakeJointLoop,
         SimulateJointLoop,
     )
-    from drakeloop.diagrams.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
     from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import WriteLog
     stand = LoadSetup("test_stand")

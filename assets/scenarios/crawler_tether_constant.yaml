@@ -1,6 +1,6 @@
 # The crawler seed's 'tether-constant' variant (section 4.3): on the wall, a constant 20 N tether to the origin. The seed gives the
 # kinds, not the sizes, of noise and tether forces: ours. Fields not given keep
-# the defaults of drakeloop.diagrams.crawler_loop.CrawlerStation.
+# the defaults of drakeloop.diagrams.crawler.crawler_loop.CrawlerStation.
 setup: !CrawlerStation
   surface: wall
   tether: constant

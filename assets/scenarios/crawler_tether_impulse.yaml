@@ -1,6 +1,6 @@
 # The crawler seed's 'tether-impulse' variant (section 4.3): on the wall, 40 N tether impulses. The seed gives the
 # kinds, not the sizes, of noise and tether forces: ours. Fields not given keep
-# the defaults of drakeloop.diagrams.crawler_loop.CrawlerStation.
+# the defaults of drakeloop.diagrams.crawler.crawler_loop.CrawlerStation.
 setup: !CrawlerStation
   surface: wall
   tether: impulse

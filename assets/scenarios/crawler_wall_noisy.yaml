@@ -1,6 +1,6 @@
 # The crawler seed's 'wall-noisy' variant (section 4.3): on the wall, the sensor noisy and biased. The seed gives the
 # kinds, not the sizes, of noise and tether forces: ours. Fields not given keep
-# the defaults of drakeloop.diagrams.crawler_loop.CrawlerStation.
+# the defaults of drakeloop.diagrams.crawler.crawler_loop.CrawlerStation.
 setup: !CrawlerStation
   surface: wall
   noise_std: [0.005, 0.02]  # m/s, rad/s

@@ -2,7 +2,7 @@
 # a 0.5 mm-clearance hole in a compliant fixture (hydroelastic contact), under the
 # impedance loop; the nominal insertion moves down, presses and searches on a spiral.
 # Every field not given here keeps the default of
-# drakeloop.diagrams.insertion_station.InsertionStation.
+# drakeloop.diagrams.insertion.insertion_station.InsertionStation.
 setup: !InsertionStation
   robot: arm6_peg
   hole:

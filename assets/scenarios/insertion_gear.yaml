@@ -6,7 +6,7 @@
 # to and fro about its axis (±0.05 rad at 2 Hz) so that pins landing on pins walk
 # into the gaps and turn the planets into mesh; 20 s for it, as the tight peg has.
 # Every field not given here keeps the default of
-# drakeloop.diagrams.insertion_station.InsertionStation.
+# drakeloop.diagrams.insertion.insertion_station.InsertionStation.
 setup: !InsertionStation
   robot: arm6_gear
   part: sun_gear

@@ -2,7 +2,7 @@
 # radial clearance instead of 0.5 mm and 20 s for the search (the same arm, peg,
 # fixture, nominal insertion and randomisation).
 # Every field not given here keeps the default of
-# drakeloop.diagrams.insertion_station.InsertionStation.
+# drakeloop.diagrams.insertion.insertion_station.InsertionStation.
 setup: !InsertionStation
   robot: arm6_peg
   hole:

@@ -12,14 +12,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from drakeloop.diagrams.actuator_excitation import SetInitialActuatorState
-from drakeloop.diagrams.joint_loop import (
+from drakeloop.diagrams.actuator.actuator_excitation import SetInitialActuatorState
+from drakeloop.diagrams.joint.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     MultisineReference,
     SimulateJointLoop,
 )
-from drakeloop.diagrams.joint_station import JointStation
+from drakeloop.diagrams.joint.joint_station import JointStation
 from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.series_elastic_actuator import DEFAULTS
 

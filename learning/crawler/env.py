@@ -26,11 +26,11 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.crawler_loop import MakeCrawlerLoop, StartPose
+from drakeloop.diagrams.crawler.crawler_loop import MakeCrawlerLoop, StartPose
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
 from drakeloop.learning.crawler.reward import GaussianMixtureReward
-from drakeloop.learning.randomised_episodes import RandomisedEpisodes
+from drakeloop.learning.common.randomised_episodes import RandomisedEpisodes
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
 # The six variants of the crawler seed (section 4.3), and ours with the wheels'

@@ -1,5 +1,5 @@
-"""A trained policy's actor as ONNX, for `diagrams.crawler_policy_loop` and
-`diagrams.insertion_loop`.
+"""A trained policy's actor as ONNX, for `diagrams.crawler.crawler_policy_loop` and
+`diagrams.insertion.insertion_loop`.
 
 Written with onnx's own graph helpers, not `torch.onnx.export`: the actor is a
 plain MLP, and torch's exporter traces it with torch.export, 1.7 s a policy
@@ -21,7 +21,7 @@ def ExportOnnx(source, path=None) -> Path:
     (batch, n_obs; the crawler's 4, a residual's 6, with r) float32 → the
     action mean (batch, n_action), before the clip to [−1, 1] and, for a
     residual policy, before it is summed into r and IVK is added (all done by
-    `diagrams.crawler_policy_loop`, as `Policy` does them). Default path:
+    `diagrams.crawler.crawler_policy_loop`, as `Policy` does them). Default path:
     `policy.onnx` in the folder."""
     import onnx
     if hasattr(source, "policy"):

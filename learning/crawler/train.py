@@ -27,7 +27,7 @@ from drakeloop.learning.crawler.weights import (
     SaveCheckpoint,
     WithoutTempLogs,
 )
-from drakeloop.learning.curriculum import Curriculum
+from drakeloop.learning.common.curriculum import Curriculum
 from drakeloop.run_status import MarkRun
 
 # The discount (ours, not the seed's 0.99): an action moves the velocity
@@ -70,7 +70,7 @@ def Train(variant: str, out, steps: int, *, residual=False, workers=1, seed=0,
     row by row, `training.csv` (steps, wall time, mean reward per rollout);
     every `checkpoint_every` steps a weights checkpoint (and SB3's zip).
     `curriculum`: the variant's randomisation is narrowed by the factor of
-    `learning.curriculum.Curriculum` at iteration steps done // 512 (a rollout
+    `learning.common.curriculum.Curriculum` at iteration steps done // 512 (a rollout
     of one worker; the steps come with the checkpoint, so a resumed run, on
     any number of workers, continues it), set in every environment before each
     rollout and written to `curriculum.json`. It widens the randomisation only:

@@ -12,7 +12,7 @@ have a fixed length (300 steps, 105 s, the seed's table 4), truncated, never
 terminated, except when the simulator fails (the reason in `info["failure"]`).
 At reset the torso's heading is drawn within ±`heading_spread` rad, from the
 seed given to `reset`; so is the setup, where the scenario (or `randomise=`)
-randomises it (`learning.randomised_episodes`: a chamber's fill time, a leg's
+randomises it (`learning.common.randomised_episodes`: a chamber's fill time, a leg's
 stiffness, the ground's friction), `info["randomised"]` holding the values.
 """
 
@@ -22,14 +22,14 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.scenario import LoadScenario
-from drakeloop.diagrams.soft_quadruped_loop import (
+from drakeloop.diagrams.quadruped.soft_quadruped_loop import (
     OBSERVATION_SIZE,
     START_HEIGHT,
     VALVES,
     MakeSoftQuadrupedLoop,
 )
 from drakeloop.errors import InputError
-from drakeloop.learning.randomised_episodes import RandomisedEpisodes
+from drakeloop.learning.common.randomised_episodes import RandomisedEpisodes
 
 X = 12  # the forward position's index in the observation
 ENV_IDS = {"drakeloop/SoftQuadruped-v0": False,

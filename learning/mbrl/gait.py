@@ -1,10 +1,10 @@
-"""The open-loop benchmark gait (`diagrams.soft_quadruped_loop.BENCHMARK_GAIT`) as
+"""The open-loop benchmark gait (`diagrams.quadruped.soft_quadruped_loop.BENCHMARK_GAIT`) as
 a policy for the environment: the same table the `ValveSequence` system plays,
 indexed by the step."""
 
 import numpy as np
 
-from drakeloop.diagrams.soft_quadruped_loop import BENCHMARK_GAIT
+from drakeloop.diagrams.quadruped.soft_quadruped_loop import BENCHMARK_GAIT
 
 
 class GaitPolicy:

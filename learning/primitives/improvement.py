@@ -1,7 +1,7 @@
 """Policy improvement of a movement primitive on a task's rollouts: PI^BB, and
 beside it, on the same parameters, the project's BoTorch proposals and CMA-ES.
 
-The task is the strike (`diagrams.strike`): the parameters are the primitive's
+The task is the strike (`diagrams.strike.strike`): the parameters are the primitive's
 weights of the station's `improved_joints` (rad), starting at the imitated
 demonstration's; the cost of a rollout is the landing error (m). Rollouts run
 through the project's executor (one process per worker; `Strike` is built once
@@ -57,7 +57,7 @@ _STRIKE = []  # the worker's task, built once by BuildWorker
 
 def BuildWorker(station):
     """The executor's initializer: builds this worker's `Strike` once."""
-    from drakeloop.diagrams.strike import Strike
+    from drakeloop.diagrams.strike.strike import Strike
     _STRIKE[:] = [Strike(station)]
 
 
@@ -159,7 +159,7 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
     """Runs (or resumes) the improvement of the strike and writes its files;
     returns the summary. `executor`: from `MakeExecutor(workers,
     initializer=BuildWorker, initargs=(station,))` (default: one, here)."""
-    from drakeloop.diagrams.strike import Demonstration
+    from drakeloop.diagrams.strike.strike import Demonstration
     from drakeloop.optimisation.executor import MakeExecutor
     settings.Check()
     dmp = Demonstration(station)
@@ -287,7 +287,7 @@ def RecordBestStrike(station, out: Path) -> Path:
     """best_strike.html: a Meshcat recording of the best rollout."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    from drakeloop.diagrams.strike import Strike
+    from drakeloop.diagrams.strike.strike import Strike
     from drakeloop.systems.primitives.discrete_dmp import LoadDmp
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     strike = Strike(station, meshcat=meshcat)

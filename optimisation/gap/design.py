@@ -9,7 +9,7 @@ payload identification); this designs one that separates structures: each
 candidate multisine reference (the scenario's `reference:` fields: tones shared by
 the joints, one amplitude per joint, phases from the seed) is scaled to the
 joints' position, velocity and effort limits, each hypothesis is simulated in the
-scenario's closed loop under it (`diagrams.synthetic_log.SimulateLog`), and the
+scenario's closed loop under it (`diagrams.joint.synthetic_log.SimulateLog`), and the
 reference whose commanded efforts differ most between the closest pair of
 hypotheses, relative to the log's effort noise floor, wins.
 
@@ -33,9 +33,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from drakeloop.diagrams.joint_loop import MultisineReference
-from drakeloop.diagrams.joint_station import EffectConfig, JointStation, RobotUrdf
-from drakeloop.diagrams.synthetic_log import SimulateLog
+from drakeloop.diagrams.joint.joint_loop import MultisineReference
+from drakeloop.diagrams.joint.joint_station import EffectConfig, JointStation, RobotUrdf
+from drakeloop.diagrams.joint.synthetic_log import SimulateLog
 from drakeloop.effects import CheckEffectValues
 from drakeloop.errors import InputError
 from drakeloop.optimisation.gap.inverse import InverseDynamicsModel, Motion

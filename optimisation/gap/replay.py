@@ -19,12 +19,12 @@ import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import least_squares
 
-from drakeloop.diagrams.joint_loop import (
+from drakeloop.diagrams.joint.joint_loop import (
     CreateLoopContext,
     MakeJointLoop,
     SimulateJointLoop,
 )
-from drakeloop.diagrams.joint_station import RobotUrdf, WithEffects
+from drakeloop.diagrams.joint.joint_station import RobotUrdf, WithEffects
 from drakeloop.errors import LogError
 from drakeloop.optimisation.gap.fit import Overlay
 from drakeloop.urdf import UrdfJoints

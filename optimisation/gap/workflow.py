@@ -19,7 +19,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from drakeloop.diagrams.joint_station import EffectConfig, JointStation, RobotUrdf
+from drakeloop.diagrams.joint.joint_station import EffectConfig, JointStation, RobotUrdf
 from drakeloop.effects import EFFECTS, MakeEffect
 from drakeloop.errors import InputError, LogError
 from drakeloop.logs import (

@@ -44,7 +44,7 @@ class CartesianImpedanceController(LeafSystem):
     The same arithmetic (`_impedance_math`) and the same sampling as the wired-up
     blocks (OneEuroFilter → PayloadCompensator → ForceGenerator → ForceRegulator →
     AccelerationIntegrator → CartesianToJointVelocity → ZeroOrderHold, see
-    `diagrams.impedance_loop`), so both give the same trajectory to round-off; it
+    `diagrams.contact.impedance_loop`), so both give the same trajectory to round-off; it
     computes the tool kinematics once per tick instead of once per block, and
     runs the kinematics and the arithmetic as one casadi Function traced from
     `ArmKinematics.ToolPoseAndJacobianExpression` and `_impedance_math` at

@@ -1,8 +1,8 @@
 """The residual insertion policy's interface in numbers, and its observation as
 a system.
 
-What the environment (`learning.insertion_env`) and the policy in a diagram
-(`diagrams.insertion_loop.MakeInsertionLoop(policy=...)`) share, so that
+What the environment (`learning.insertion.env`) and the policy in a diagram
+(`diagrams.insertion.insertion_loop.MakeInsertionLoop(policy=...)`) share, so that
 neither imports the other. Every `CONTROL_PERIOD` the action a ∈ [−1, 1]³
 moves the reference's correction c (m, in W) by a·`CORRECTION_SPEED`·period,
 c held within ±`CORRECTION_LIMIT` per axis; in units of the limit,

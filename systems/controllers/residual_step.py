@@ -2,7 +2,7 @@
 
 What the environment (`learning.crawler.env`), the training wrapper
 (`learning.crawler.residual`) and the policy in a diagram
-(`diagrams.crawler_policy_loop`) share, so that none of them imports another:
+(`diagrams.crawler.crawler_policy_loop`) share, so that none of them imports another:
 the wheel action's scale, the observation's clip bound, and the residual step.
 
 The residual policy acts as IVK(command) / `WHEEL_SPEED` + `RESIDUAL_SCALE` · r,

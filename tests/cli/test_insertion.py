@@ -34,7 +34,7 @@ def test_episodes_on_two_workers_are_the_episodes_run_here(tmp_path):
     import numpy as np
 
     from drakeloop.diagrams.scenario import DrawSetup, LoadScenario
-    from drakeloop.learning.insertion_eval import PolicyFunction, RunEpisode
+    from drakeloop.learning.insertion.evaluation import PolicyFunction, RunEpisode
     out = tmp_path / "eval"
     assert main(["insertion", "eval", "--episodes", "2", "--workers", "2", "--seed", "5",
                  "--no-recordings", "--out", str(out)]) == 0
@@ -80,7 +80,7 @@ def test_a_stopped_eval_resumed_is_the_run_it_would_have_been(tmp_path, capsys):
 def test_a_process_loads_its_policy_once(monkeypatch):
     """The serial executor's initializer runs in the process that loaded the
     policy to check it: it keeps that one."""
-    from drakeloop.learning import insertion_eval
+    from drakeloop.learning.insertion import evaluation as insertion_eval
     loads = []
     monkeypatch.setattr(insertion_eval, "_WORKER", {})
     monkeypatch.setattr(insertion_eval, "PolicyFunction",
@@ -92,7 +92,7 @@ def test_a_process_loads_its_policy_once(monkeypatch):
 
 
 def test_eval_of_a_variable_impedance_policy_reports_its_stiffness(tmp_path):
-    from drakeloop.learning.insertion_training import Train
+    from drakeloop.learning.insertion.train import Train
     policy, out = tmp_path / "policy", tmp_path / "eval"
     Train(policy, 48, randomise=False, variable_impedance=True, rollout_steps=48)
     assert main(["insertion", "eval", "--policy", str(policy), "--episodes", "1",
@@ -113,8 +113,8 @@ def test_train_offers_the_library_s_schedules_penalties_and_demonstrators():
     import argparse
 
     from drakeloop.cli import Parser
-    from drakeloop.learning.insertion_demonstration import DEMONSTRATORS
-    from drakeloop.learning.insertion_training import (
+    from drakeloop.learning.insertion.demonstration import DEMONSTRATORS
+    from drakeloop.learning.insertion.train import (
         CURRICULUM_PENALTIES,
         LEARNING_RATE_SCHEDULES,
     )

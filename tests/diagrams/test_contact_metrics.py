@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from drakeloop.diagrams import contact_metrics as dut
+from drakeloop.diagrams.contact import contact_metrics as dut
 
 DT = 0.002
 

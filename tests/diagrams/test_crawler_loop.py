@@ -9,7 +9,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain
 
-from drakeloop.diagrams.crawler_loop import CrawlerStation, MakeCrawlerLoop
+from drakeloop.diagrams.crawler.crawler_loop import CrawlerStation, MakeCrawlerLoop
 from drakeloop.systems.actuators.wheel_velocity_servo import (
     SetServoGains,
     WheelVelocityServo,

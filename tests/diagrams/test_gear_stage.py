@@ -10,8 +10,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.impedance_loop import ApplyEffects
-from drakeloop.diagrams.insertion_loop import MakeInsertionLoop
+from drakeloop.diagrams.contact.impedance_loop import ApplyEffects
+from drakeloop.diagrams.insertion.insertion_loop import MakeInsertionLoop
 from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.errors import ScenarioError
 from drakeloop.systems.arm_kinematics import ArmKinematics

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams import contact_experiment
-from drakeloop.diagrams import impedance_loop as dut
-from drakeloop.diagrams.contact_station import ContactStation
+from drakeloop.diagrams.contact import contact_experiment
+from drakeloop.diagrams.contact import impedance_loop as dut
+from drakeloop.diagrams.contact.contact_station import ContactStation
 from drakeloop.diagrams.scenario import WithOverrides
 from drakeloop.errors import ScenarioError
 

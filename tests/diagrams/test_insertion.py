@@ -11,14 +11,14 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.hole_fixture import AddHoleFixture
-from drakeloop.diagrams.impedance_loop import ApplyEffects
-from drakeloop.diagrams.insertion_loop import (
+from drakeloop.diagrams.insertion.hole_fixture import AddHoleFixture
+from drakeloop.diagrams.contact.impedance_loop import ApplyEffects
+from drakeloop.diagrams.insertion.insertion_loop import (
     MakeInsertionLoop,
     PeakForce,
     RunInsertion,
 )
-from drakeloop.diagrams.insertion_station import (
+from drakeloop.diagrams.insertion.insertion_station import (
     PEG_RADIUS,
     HoleParams,
     InsertionStation,

@@ -8,9 +8,9 @@ import pytest
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams import joint_loop as dut
+from drakeloop.diagrams.joint import joint_loop as dut
 from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
-from drakeloop.diagrams.joint_station import (
+from drakeloop.diagrams.joint.joint_station import (
     EffectConfig,
     WithEffects,
 )

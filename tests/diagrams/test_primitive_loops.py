@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.contact_station import ROBOTS
-from drakeloop.diagrams.impedance_loop import MakeImpedanceLoop, StartGeometry
-from drakeloop.diagrams.joint_loop import MakeJointLoop
+from drakeloop.diagrams.contact.contact_station import ROBOTS
+from drakeloop.diagrams.contact.impedance_loop import MakeImpedanceLoop, StartGeometry
+from drakeloop.diagrams.joint.joint_loop import MakeJointLoop
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
 from drakeloop.systems.primitives import cartesian_dmp as cartesian

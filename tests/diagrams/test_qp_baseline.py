@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from drakeloop.diagrams import contact_experiment
-from drakeloop.diagrams.contact_station import ContactStation
-from drakeloop.diagrams.qp_baseline import EXPORTED_OUTPUTS, MakeQpContactLoop
+from drakeloop.diagrams.contact import contact_experiment
+from drakeloop.diagrams.contact.contact_station import ContactStation
+from drakeloop.diagrams.contact.qp_baseline import EXPORTED_OUTPUTS, MakeQpContactLoop
 
 SHORT = 5.0  # s
 

@@ -5,11 +5,11 @@ import dataclasses
 
 import pytest
 
-from drakeloop.diagrams import contact_station
+from drakeloop.diagrams.contact import contact_station
 from drakeloop.diagrams import scenario as dut
-from drakeloop.diagrams.crawler_loop import CrawlerStation
-from drakeloop.diagrams.diff_drive_base import DiffDriveBase
-from drakeloop.diagrams.joint_station import JointStation
+from drakeloop.diagrams.crawler.crawler_loop import CrawlerStation
+from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase
+from drakeloop.diagrams.joint.joint_station import JointStation
 from drakeloop.errors import ScenarioError
 
 
@@ -141,7 +141,7 @@ def test_two_effects_that_set_one_body_s_inertia_are_refused():
     """A `gravity_error` on a body a `mass_model_error` also sets: each writes
     the body's inertia from the URDF's, so the later would overwrite the
     earlier; the scenario names both and the body."""
-    from drakeloop.diagrams.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
     from drakeloop.effects.inertial import GRAVITY_NAMES, INERTIAL_NAMES
 
     station = dut.LoadSetup("arm6_joints")

@@ -5,7 +5,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.scenario import LoadScenario
-from drakeloop.diagrams.strike import Strike
+from drakeloop.diagrams.strike.strike import Strike
 
 GRAVITY = 9.81
 

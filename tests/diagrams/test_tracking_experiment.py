@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from drakeloop.cli import main
-from drakeloop.diagrams.contact_station import ContactStation
-from drakeloop.diagrams.tracking_experiment import OFFSETS, RunTracking
+from drakeloop.diagrams.contact.contact_station import ContactStation
+from drakeloop.diagrams.contact.tracking_experiment import OFFSETS, RunTracking
 
 
 @pytest.fixture(scope="module", params=["impedance", "qp"])

@@ -8,7 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.trajectory_timing import (
+from drakeloop.diagrams.joint.trajectory_timing import (
     CheckLimits,
     DrakeToppraDuration,
     Limits,

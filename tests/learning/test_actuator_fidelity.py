@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.actuator_excitation import ExciteJoints
-from drakeloop.diagrams.excitation import Mixed
+from drakeloop.diagrams.actuator.actuator_excitation import ExciteJoints
+from drakeloop.diagrams.actuator.excitation import Mixed
 from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.errors import ScenarioError
 from drakeloop.learning.actuator_net.data import JointSeries

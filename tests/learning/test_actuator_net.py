@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drakeloop.diagrams.actuator_stand import CollectStandLog, MakeActuator
+from drakeloop.diagrams.actuator.actuator_stand import CollectStandLog, MakeActuator
 from drakeloop.learning.actuator_net import data
 from drakeloop.learning.actuator_net.train import (
     Evaluate,

@@ -9,8 +9,8 @@ import pytest
 import torch
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.crawler_loop import StartPose
-from drakeloop.diagrams.crawler_policy_loop import MakeCrawlerPolicyLoop
+from drakeloop.diagrams.crawler.crawler_loop import StartPose
+from drakeloop.diagrams.crawler.crawler_policy_loop import MakeCrawlerPolicyLoop
 from drakeloop.learning.crawler.env import CrawlerEnv
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.features import ScaledObservation

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from drakeloop.errors import InputError
-from drakeloop.learning.curriculum import Curriculum
+from drakeloop.learning.common.curriculum import Curriculum
 
 
 def test_the_factor_follows_the_slides_rule():

@@ -16,7 +16,7 @@ import torch
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drakeloop.diagrams.soft_quadruped_loop import MakeSoftQuadrupedLoop
+from drakeloop.diagrams.quadruped.soft_quadruped_loop import MakeSoftQuadrupedLoop
 from drakeloop.learning.mbrl.dynamics import (
     EnsembleDynamics,
     LoadModel,

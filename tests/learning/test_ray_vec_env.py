@@ -22,7 +22,7 @@ def _CartPole():
 
 
 def test_steps_resets_and_attributes_are_those_of_sb3s_own(local_ray):
-    from drakeloop.learning.ray_vec_env import RayVecEnv
+    from drakeloop.learning.common.ray_vec_env import RayVecEnv
     ours, theirs = RayVecEnv([_CartPole] * 2), DummyVecEnv([_CartPole] * 2)
     for vec in (ours, theirs):
         vec.seed(7)
@@ -52,7 +52,7 @@ def test_an_insertion_run_on_ray_trains_the_policy_of_a_local_run(local_ray, tmp
     import torch
 
     from drakeloop.learning.crawler.weights import ReadWeights
-    from drakeloop.learning.insertion_training import Train
+    from drakeloop.learning.insertion.train import Train
     for backend in ("local", "ray"):
         Train(tmp_path / backend, 24, randomise=True, rollout_steps=24,
               backend=backend)

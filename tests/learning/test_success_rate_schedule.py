@@ -3,7 +3,7 @@
 import pytest
 
 from drakeloop.errors import InputError
-from drakeloop.learning.success_rate_schedule import SuccessRateSchedule
+from drakeloop.learning.common.success_rate_schedule import SuccessRateSchedule
 
 
 def test_the_rate_follows_the_last_window_of_outcomes():

@@ -61,7 +61,7 @@ def test_a_short_tuning_run_lowers_the_cost_of_the_default_gains(tmp_path):
 
 
 def test_randomised_tuning_compares_every_point_on_the_same_draws(tmp_path):
-    from drakeloop.diagrams.contact_experiment import ContactExperiment
+    from drakeloop.diagrams.contact.contact_experiment import ContactExperiment
     from drakeloop.diagrams.scenario import LoadScenario, WithOverrides
     from drakeloop.optimisation.tuning_run import TuneContact
     randomise = LoadScenario("contact_1d_randomised").randomise

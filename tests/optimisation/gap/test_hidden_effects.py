@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint_station import EffectConfig
+from drakeloop.diagrams.joint.joint_station import EffectConfig
 from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
-from drakeloop.diagrams.synthetic_log import SensorNoise, WriteSyntheticLog
+from drakeloop.diagrams.joint.synthetic_log import SensorNoise, WriteSyntheticLog
 from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect
 from drakeloop.logs import ReadLog

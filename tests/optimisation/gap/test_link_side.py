@@ -9,7 +9,7 @@ import yaml
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
-from drakeloop.diagrams.synthetic_log import WriteSyntheticLog
+from drakeloop.diagrams.joint.synthetic_log import WriteSyntheticLog
 from drakeloop.effects import EFFECTS
 from drakeloop.errors import LogError
 from drakeloop.logs import ReadLog

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.contact_station import ContactStation
-from drakeloop.diagrams.velocity_ik_comparison import CompareVelocityIk, DrakeDiffIk
+from drakeloop.diagrams.contact.contact_station import ContactStation
+from drakeloop.diagrams.contact.velocity_ik_comparison import CompareVelocityIk, DrakeDiffIk
 from drakeloop.systems.controllers.velocity_qp_controller import VelocityQpController
 from drakeloop.systems.robot_dynamics import PinocchioRobot
 

@@ -1,0 +1,1 @@
+"""drakeloop.diagrams.actuator: single-joint actuator test stands and their excitation."""

@@ -1,0 +1,1 @@
+"""drakeloop.diagrams.crawler: the magnetic crawler: its loop, its logs, and a policy driving it."""

@@ -1,0 +1,1 @@
+"""drakeloop.diagrams.mobile: mobile bases as the gap workflow knows them."""

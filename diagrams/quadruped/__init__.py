@@ -1,0 +1,1 @@
+"""drakeloop.diagrams.quadruped: legged robots: the PneuNet soft quadruped."""

@@ -1,0 +1,2 @@
+"""drakeloop.learning.common: what the learners share: the curriculum, the
+success-rate schedule, randomised episodes and the Ray vector environment."""
