@@ -92,7 +92,7 @@ def main(argv=None) -> list[CostRatio]:
     print(ratio.Line())
     ticks = round(arm.duration / arm.controller_period)
     for kind, scenario in scenarios.items():
-        profile = TickProfile(lambda: _SecondsPerSimSecond(scenario), ticks)
+        profile = TickProfile(lambda scenario=scenario: _SecondsPerSimSecond(scenario), ticks)
         print(f"where a control period goes, {kind} actuators (one round more, "
               "under cProfile):")
         print("\n".join(profile))

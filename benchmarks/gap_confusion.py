@@ -59,7 +59,7 @@ def _Cases(count, noises, seed):
                               seed=int(rng.integers(1 << 30))))
     for stand in stands.STANDS:
         for noise in noises:
-            for i in range(count):
+            for _ in range(count):
                 cases.append(dict(effect=NONE, stand=stand, noise=noise, hidden=None,
                                   seed=int(rng.integers(1 << 30))))
     return cases

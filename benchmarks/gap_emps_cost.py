@@ -40,7 +40,7 @@ def main():
     for mode in ("inverse", "replay"):
         for workers in (1, 2):
             settings = GapSettings(mode=mode, workers=workers)
-            seconds = _Time(lambda: RunGap(scenario, log, settings))
+            seconds = _Time(lambda settings=settings: RunGap(scenario, log, settings))
             rows.append((mode, workers, seconds))
             print(f"analysis, {mode:7s} mode, {workers} worker(s): {seconds:6.2f} s "
                   f"= {seconds / replay:5.1f} replays")
@@ -52,7 +52,7 @@ def main():
     sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
     logs = [ReadLog(DATA.parent / "kuka_lwr4" / f"measurements_{i}.npz", sidecar)
             for i in (1, 2)]
-    one, two = [_Time(lambda: RunGap(kuka, logs, GapSettings(workers=w)))
+    one, two = [_Time(lambda w=w: RunGap(kuka, logs, GapSettings(workers=w)))
                 for w in (1, 2)]
     print(f"KUKA LWR4+ inverse analysis: {one:.1f} s with 1 worker, {two:.1f} s "
           f"with 2: ratio {one / two:.2f}")

@@ -161,7 +161,7 @@ def main() -> list[CostRatio]:
     ticks = round(ROUND / ContactStation().controller_period)
     profiles = {}
     for name, simulator in simulators.items():
-        profiles[name] = TickProfile(lambda: _Timed(simulator, ROUND), ticks)
+        profiles[name] = TickProfile(lambda simulator=simulator: _Timed(simulator, ROUND), ticks)
         print(f"where a tick goes, {labels[name]} (one round more, under cProfile):")
         print("\n".join(profiles[name]))
     return [CostRatio.FromRounds(

@@ -12,6 +12,7 @@ is a bug and keeps its traceback (exit 1).
 
 import argparse
 import sys
+from importlib import metadata
 
 from drakeloop.cli import (
     actuator_net,
@@ -38,6 +39,8 @@ def Parser() -> argparse.ArgumentParser:
         prog="drakeloop",
         description="Model-based control, learning and optimisation of robots, "
                     "built on Drake.")
+    parser.add_argument("--version", action="version",
+                        version=f"drakeloop {metadata.version('drakeloop')}")
     verbs = parser.add_subparsers(dest="verb", required=True)
     for verb in VERBS:
         verb.Register(verbs)

@@ -25,7 +25,8 @@ def _Widths(text: str) -> tuple[int, ...]:
     try:
         widths = tuple(int(x) for x in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"give widths like 300 or 200,200, got '{text}'")
+        raise argparse.ArgumentTypeError(
+            f"give widths like 300 or 200,200, got '{text}'") from None
     if not widths or min(widths) < 1:
         raise argparse.ArgumentTypeError(f"widths must be >= 1, got '{text}'")
     return widths

@@ -39,18 +39,18 @@ from pydrake.common.yaml import yaml_load, yaml_load_typed
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact.contact_station import ContactStation, ValidateContactStation
 from drakeloop.diagrams.crawler.crawler_loop import CrawlerStation, ValidateCrawlerStation
-from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadOverlayOf
 from drakeloop.diagrams.insertion.insertion_station import (
     InsertionStation,
     ValidateInsertionStation,
 )
 from drakeloop.diagrams.joint.joint_station import JointStation, ValidateJointStation
-from drakeloop.diagrams.randomisation import CheckRandomisation, Distribution, Nominal
+from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
 from drakeloop.diagrams.quadruped.soft_quadruped_loop import (
     SoftQuadrupedStation,
     ValidateSoftQuadrupedStation,
 )
+from drakeloop.diagrams.randomisation import CheckRandomisation, Distribution, Nominal
 from drakeloop.diagrams.strike.strike_station import StrikeStation, ValidateStrikeStation
 from drakeloop.effects import CheckEffectValues, MakeEffect
 from drakeloop.errors import InputError, OverlayError, ScenarioError

@@ -24,8 +24,8 @@ it exists. Proposals depend only on the seed and on earlier rounds' results, so
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

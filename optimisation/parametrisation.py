@@ -13,8 +13,8 @@ other four are ours, in our units: θ₂, θ₃ the rotational stiffness and dam
 QP baseline's impedance (stiffness, damping, virtual mass).
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

@@ -39,7 +39,7 @@ class TrialStore:
             except json.JSONDecodeError:
                 if number != len(lines):
                     raise InputError(f"{self.path}:{number}: not a JSON record "
-                                     "(only a last line cut short is tolerated)")
+                                     "(only a last line cut short is tolerated)") from None
                 self.dropped += 1
         if self.dropped:
             # rewrite without the torn line so that appends start on a fresh line

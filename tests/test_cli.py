@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -17,6 +18,16 @@ def test_help_does_not_import_drake_or_torch():
             "assert 'pydrake' not in sys.modules and 'torch' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True,
                    capture_output=True)
+
+
+def test_version_is_the_installed_distribution_s(capsys):
+    import tomllib
+    with pytest.raises(SystemExit) as exit:
+        dut.main(["--version"])
+    assert exit.value.code == 0
+    pyproject = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml")
+                              .read_text())
+    assert capsys.readouterr().out == f"drakeloop {pyproject['project']['version']}\n"
 
 
 def test_experiment_writes_its_outputs(tmp_path):
@@ -140,9 +151,9 @@ def test_every_verb_is_a_module_with_register_and_run():
         "simulate", "gap", "gap_design", "gap_twist", "demo", "actuator_net", "compare", "tune",
         "crawler", "experiment", "dmp", "mbrl", "insertion"}
     subcommands = dut.Parser()._subparsers._group_actions[0].choices
-    assert set(subcommands) == {"simulate", "gap", "gap-design", "gap-twist", "demo", "actuator-net",
-                                "compare", "tune", "crawler", "experiment", "dmp", "mbrl",
-                                "insertion"}
+    assert set(subcommands) == {"simulate", "gap", "gap-design", "gap-twist", "demo",
+                                "actuator-net", "compare", "tune", "crawler", "experiment",
+                                "dmp", "mbrl", "insertion"}
 
 
 def test_the_mbrl_verbs_offer_the_environments():

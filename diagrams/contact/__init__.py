@@ -1,1 +1,2 @@
-"""drakeloop.diagrams.contact: the arm in Cartesian contact: the impedance loop, the QP baseline, the 1-D contact and tracking experiments."""
+"""drakeloop.diagrams.contact: the arm in Cartesian contact: the impedance loop,
+the QP baseline, the 1-D contact and tracking experiments."""

@@ -4,7 +4,8 @@ The tool starts `start_height` above the wooden block, the reference is held
 `reference_depth` inside it, and the normal force is recorded for `duration` s.
 """
 
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd

@@ -6,8 +6,9 @@ velocity-level IK comparison of `velocity_ik_comparison` when given) and the
 overlaid force and tracking plots."""
 
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 

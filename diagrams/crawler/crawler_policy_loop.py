@@ -24,7 +24,11 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, Multiplexer, PassThrough, Saturation
 
-from drakeloop.diagrams.crawler.crawler_loop import CrawlerLoop, CrawlerStation, MakeCrawlerLoop
+from drakeloop.diagrams.crawler.crawler_loop import (
+    CrawlerLoop,
+    CrawlerStation,
+    MakeCrawlerLoop,
+)
 from drakeloop.systems.controllers.correction_bounds_system import (
     CorrectionBoundsSystem,
 )

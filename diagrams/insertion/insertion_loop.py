@@ -34,13 +34,13 @@ from pydrake.systems.primitives import (
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact.contact_experiment import DivergenceMonitor
 from drakeloop.diagrams.contact.contact_station import ROBOTS
-from drakeloop.diagrams.insertion.gear_stage import AddGearStage
-from drakeloop.diagrams.insertion.hole_fixture import AddHoleFixture, BelievedTop
 from drakeloop.diagrams.contact.impedance_loop import (
     AddArmStation,
     ApplyEffects,
     BuildImpedanceLoop,
 )
+from drakeloop.diagrams.insertion.gear_stage import AddGearStage
+from drakeloop.diagrams.insertion.hole_fixture import AddHoleFixture, BelievedTop
 from drakeloop.diagrams.insertion.insertion_station import (
     InsertionStation,
     ValidateInsertionStation,

@@ -12,8 +12,8 @@ import numpy as np
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.joint.joint_station import EffectConfig
-from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.diagrams.joint.synthetic_log import SensorNoise, WriteSyntheticLog
+from drakeloop.diagrams.scenario import LoadSetup
 
 SCENARIO = "scenarios/arm6_joints.yaml"
 

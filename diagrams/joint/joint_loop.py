@@ -117,7 +117,7 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
         effect.ModifyPlant(parts)
     plant.Finalize()
     handles = {}
-    for effect, config in zip(effects, scenario.effects):
+    for effect in effects:
         handles[effect.key] = effect.Insert(parts)
 
     actuator = None

@@ -9,8 +9,9 @@ for `patience` epochs and keeps the best weights. Seeded: the same seed gives th
 same weights.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 

@@ -29,21 +29,15 @@ from pydrake.systems.analysis import Simulator
 from drakeloop.diagrams.crawler.crawler_loop import MakeCrawlerLoop, StartPose
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
-from drakeloop.learning.crawler.reward import GaussianMixtureReward
 from drakeloop.learning.common.randomised_episodes import RandomisedEpisodes
+from drakeloop.learning.crawler.reward import GaussianMixtureReward
+from drakeloop.learning.environments import CRAWLER_VARIANTS
 from drakeloop.systems.controllers.residual_step import OBSERVATION_HIGH, WHEEL_SPEED
 
-# The six variants of the crawler seed (section 4.3), and ours with the wheels'
-# contact randomised at each episode, one scenario file each:
-# assets/scenarios/crawler_<variant>.yaml.
-VARIANT_NAMES = ("ideal", "noisy", "wall-noisy", "tether-constant", "tether-impulse",
-                 "tether-sinusoidal", "randomised")
-SCENARIOS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}") for v in VARIANT_NAMES}
+SCENARIOS = {v: LoadScenario(f"crawler_{v.replace('-', '_')}") for v in CRAWLER_VARIANTS}
 VARIANTS = {v: scenario.setup for v, scenario in SCENARIOS.items()}
 
 
-def EnvId(variant: str) -> str:
-    return f"drakeloop/Crawler-{variant}-v0"
 
 
 class CrawlerEnv(RandomisedEpisodes, gym.Env):
@@ -125,13 +119,3 @@ class CrawlerEnv(RandomisedEpisodes, gym.Env):
         true = self._loop.diagram.GetOutputPort("velocity").Eval(
             self._simulator.get_context())
         return observation, reward, False, truncated, {"velocity": true.copy()}
-
-
-def RegisterEnvironments() -> list[str]:
-    """Registers every variant with gymnasium as `EnvId(variant)` (again is a
-    no-op); returns the ids. Nothing registers on import."""
-    for variant in VARIANTS:
-        if EnvId(variant) not in gym.registry:
-            gym.register(id=EnvId(variant), entry_point=CrawlerEnv,
-                         kwargs=dict(variant=variant))
-    return [EnvId(variant) for variant in VARIANTS]

@@ -11,7 +11,8 @@ def WriteEvaluation(result: dict, out, title: str, about=None) -> list[Path]:
     import matplotlib.pyplot as plt
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    summary = dict(title=title, **(about or {}), rmse_v=float(np.sqrt(np.mean(result["rmse_v"] ** 2))),
+    summary = dict(title=title, **(about or {}),
+                   rmse_v=float(np.sqrt(np.mean(result["rmse_v"] ** 2))),
                    rmse_w=float(np.sqrt(np.mean(result["rmse_w"] ** 2))),
                    grid={k: np.asarray(v).tolist() for k, v in result.items()})
     (out / "evaluation.json").write_text(json.dumps(summary, indent=2))

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from drakeloop.errors import InputError
+from drakeloop.learning.common.curriculum import Curriculum
 from drakeloop.learning.crawler.checkpoints import EarlierRun, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.residual import MakeEnv
@@ -27,7 +28,6 @@ from drakeloop.learning.crawler.weights import (
     SaveCheckpoint,
     WithoutTempLogs,
 )
-from drakeloop.learning.common.curriculum import Curriculum
 from drakeloop.run_status import MarkRun
 
 # The discount (ours, not the seed's 0.99): an action moves the velocity

@@ -51,8 +51,8 @@ from pydrake.systems.framework import EventStatus
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.contact.contact_station import ROBOTS
-from drakeloop.diagrams.insertion.hole_fixture import BelievedTop
 from drakeloop.diagrams.contact.impedance_loop import ApplyEffects
+from drakeloop.diagrams.insertion.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion.insertion_loop import Inserted, MakeInsertionLoop, PeakForce
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
@@ -211,11 +211,3 @@ class InsertionEnv(RandomisedEpisodes, gym.Env):
             info["stiffness_scale"] = StiffnessScale(self._exponent)[:3]
         return (self._Observation(tip, force, reference), float(reward),
                 bool(success or failed), bool(truncated), info)
-
-
-def RegisterEnvironment() -> str:
-    """Registers `ENV_ID` with gymnasium (again is a no-op); nothing registers on
-    import."""
-    if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point=InsertionEnv)
-    return ENV_ID

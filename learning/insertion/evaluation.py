@@ -17,8 +17,9 @@ resumed from them (`StartEvaluation`) and runs only the episodes it lacks.
 import dataclasses
 import hashlib
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd

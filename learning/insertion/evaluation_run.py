@@ -7,8 +7,8 @@ Meshcat recordings of the first success and the first failure
 until the last of them is written."""
 
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import pandas as pd
 

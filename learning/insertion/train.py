@@ -29,6 +29,8 @@ import numpy as np
 
 from drakeloop.diagrams.scenario import CheckExempt, LoadScenario
 from drakeloop.errors import InputError, ScenarioError
+from drakeloop.learning.common.curriculum import Curriculum
+from drakeloop.learning.common.success_rate_schedule import SuccessRateSchedule
 from drakeloop.learning.crawler.checkpoints import EarlierRun, LastWallTime
 from drakeloop.learning.crawler.export import ExportOnnx
 from drakeloop.learning.crawler.weights import (
@@ -39,8 +41,6 @@ from drakeloop.learning.crawler.weights import (
     SaveCheckpoint,
     WithoutTempLogs,
 )
-from drakeloop.learning.common.curriculum import Curriculum
-from drakeloop.learning.common.success_rate_schedule import SuccessRateSchedule
 from drakeloop.optimisation.executor import BACKENDS
 from drakeloop.run_status import MarkRun
 

@@ -21,13 +21,13 @@ import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
-from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.diagrams.quadruped.soft_quadruped_loop import (
     OBSERVATION_SIZE,
     START_HEIGHT,
     VALVES,
     MakeSoftQuadrupedLoop,
 )
+from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
 from drakeloop.learning.common.randomised_episodes import RandomisedEpisodes
 
@@ -119,16 +119,6 @@ class SoftQuadrupedEnv(RandomisedEpisodes, gym.Env):
         reward = float(ForwardVelocity(self._last, observation, self.control_period))
         self._last, self._steps = observation, self._steps + 1
         return observation.copy(), reward, False, self._steps >= self.episode_steps, {}
-
-
-def RegisterEnvironments() -> list[str]:
-    """Registers both environments with gymnasium (again is a no-op); returns
-    their ids. Nothing registers on import."""
-    for env_id, continuous in ENV_IDS.items():
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=SoftQuadrupedEnv,
-                         kwargs=dict(continuous=continuous))
-    return list(ENV_IDS)
 
 
 def MakeEnv(env_id: str, **kwargs) -> SoftQuadrupedEnv:

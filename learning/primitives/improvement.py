@@ -201,7 +201,7 @@ def Improve(station, out, *, settings=ImprovementSettings(), resume=False,
             count = min(len(proposals), settings.budget - done)
             missing = [i for i in range(count) if (round_, i) not in trials]
 
-            def Record(index, result, round_=round_, missing=missing):
+            def Record(index, result, round_=round_, missing=missing, proposals=proposals):
                 i = missing[index]
                 trial = dict(kind="trial", round=round_, candidate=i,
                              theta=proposals[i].tolist(), **result)

@@ -458,7 +458,7 @@ def FitStructure(problem, effects, nonlinear, rows, folds, *, new=None,
 def CandidateEffects(problem, library) -> list[Effect]:
     """Every effect of `library` on every target it can take in `problem`."""
     out = []
-    for name, cls in library.items():
+    for cls in library.values():
         for target in cls.Targets(problem):
             out.append(cls(target))
     return out

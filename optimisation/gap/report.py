@@ -211,7 +211,8 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
                     parameters="; ".join(f"{part}: {text}" for part, text in
                                          x["described"].items())
                     if x.get("described") else ", ".join(
-                        f"{k} = {v['value']:.4g} ± {v['std'] if v['std'] is not None else float('nan'):.2g} {v['unit']}"
+                        f"{k} = {v['value']:.4g} ± "
+                        f"{v['std'] if v['std'] is not None else float('nan'):.2g} {v['unit']}"
                         for k, v in x["parameters"].items()),
                     heldout_improvement=x["heldout_improvement"],
                     undetermined=", ".join(x.get("undetermined", [])))
@@ -229,10 +230,12 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
 <p>Relative error ‖measured − model‖/‖measured‖: fitted part
 {e['before']:.4f} → {e['after']:.4f}; held-out block {e['heldout_before']:.4f} →
 {e['heldout_after']:.4f}.</p>
-<h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement', 'undetermined'])}
+<h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement',
+                                     'undetermined'])}
 {heldout}
 <h2>Where the nominal model disagrees</h2>
-{HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction', 'lift'])}
+{HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction',
+                             'lift'])}
 <h2>Plots</h2>{embedded}
 <h2>Every candidate tried</h2>
 {HtmlTable(report['candidates'], ['round', 'name', 'target', 'score', 'improvement'])}

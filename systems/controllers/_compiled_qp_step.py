@@ -79,8 +79,9 @@ class CompiledQpStep:
 
     The caller writes q, v and the rest of the traced function's arguments;
     the step writes crba, h, J, drift there. `Run` returns whether the QP was
-    solved with a finite solution; then `solve_time` (µs), and views `x` (z = [q̈; τ; s]), `torque` (τ
-    clipped to its bound) and `task_acceleration` (J q̈ + J̇q̇, [a; ω̇] in W).
+    solved with a finite solution; then `solve_time` (µs), and views `x`
+    (z = [q̈; τ; s]), `torque` (τ clipped to its bound) and `task_acceleration`
+    (J q̈ + J̇q̇, [a; ω̇] in W).
     Like Drake's Python systems, it is never freed (DESIGN.md).
     """
 

@@ -11,8 +11,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.insertion.hole_fixture import AddHoleFixture
 from drakeloop.diagrams.contact.impedance_loop import ApplyEffects
+from drakeloop.diagrams.insertion.hole_fixture import AddHoleFixture
 from drakeloop.diagrams.insertion.insertion_loop import (
     MakeInsertionLoop,
     PeakForce,

@@ -8,8 +8,8 @@ import pytest
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.joint import joint_loop as dut
 from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
+from drakeloop.diagrams.joint import joint_loop as dut
 from drakeloop.diagrams.joint.joint_station import (
     EffectConfig,
     WithEffects,

@@ -5,11 +5,11 @@ import dataclasses
 
 import pytest
 
-from drakeloop.diagrams.contact import contact_station
 from drakeloop.diagrams import scenario as dut
+from drakeloop.diagrams.contact import contact_station
 from drakeloop.diagrams.crawler.crawler_loop import CrawlerStation
-from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase
 from drakeloop.diagrams.joint.joint_station import JointStation
+from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase
 from drakeloop.errors import ScenarioError
 
 

@@ -7,13 +7,13 @@ import pytest
 from gymnasium.utils.env_checker import check_env as GymnasiumCheck
 from stable_baselines3.common.env_checker import check_env as Sb3Check
 
-from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.diagrams.quadruped.soft_quadruped_loop import (
     BENCHMARK_GAIT,
     LEGS,
     ChamberTorques,
     MakeSoftQuadrupedLoop,
 )
+from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.mbrl.env import ForwardVelocity, SoftQuadrupedEnv
 
 

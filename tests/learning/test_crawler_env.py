@@ -5,12 +5,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from drakeloop.learning.crawler.env import (
-    VARIANTS,
-    CrawlerEnv,
-    EnvId,
-    RegisterEnvironments,
-)
+from drakeloop.learning.crawler.env import VARIANTS, CrawlerEnv
+from drakeloop.learning.environments import CrawlerEnvId as EnvId
 from drakeloop.systems.controllers.inverse_velocity_kinematics import WheelSpeeds
 from drakeloop.systems.controllers.residual_step import WHEEL_SPEED
 
@@ -22,8 +18,6 @@ def test_passes_gymnasium_and_stable_baselines3_checks():
 
 
 def test_the_same_seed_gives_the_same_100_step_rollout():
-    RegisterEnvironments()
-
     def Rollout():
         env = gym.make(EnvId("tether-impulse"))
         obs, _ = env.reset(seed=7)
@@ -53,7 +47,6 @@ def test_ivk_as_a_policy_tracks_and_earns_reward(variant):
 
 
 def test_every_variant_has_a_versioned_id():
-    assert RegisterEnvironments() == RegisterEnvironments()  # again: a no-op
     assert sorted(VARIANTS) == ["ideal", "noisy", "randomised", "tether-constant",
                                 "tether-impulse", "tether-sinusoidal", "wall-noisy"]
     for variant in VARIANTS:

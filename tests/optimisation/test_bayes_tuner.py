@@ -98,9 +98,9 @@ class _KillAfter:
 
 
 def _Comparable(store):
-    return sorted((json.dumps({k: v for k, v in r.items()
+    return sorted(json.dumps({k: v for k, v in r.items()
                                if k not in ("timestamp", "duration")},
-                              sort_keys=True) for r in store.records))
+                              sort_keys=True) for r in store.records)
 
 
 @pytest.mark.parametrize("kill_after", [3, 11])  # inside round 0, inside round 2

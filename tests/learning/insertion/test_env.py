@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 
 from drakeloop.diagrams.scenario import LoadScenario, WithOverrides
 from drakeloop.errors import InputError
-from drakeloop.learning.insertion.env import REWARD, InsertionEnv, RegisterEnvironment
+from drakeloop.learning.insertion.env import REWARD, InsertionEnv
 from drakeloop.systems.controllers.insertion_observation import (
     CONTROL_PERIOD,
     CORRECTION_LIMIT,
@@ -35,10 +35,8 @@ def test_passes_gymnasium_and_stable_baselines3_checks(env):
 
 
 def test_the_same_seed_gives_the_same_randomised_rollout():
-    RegisterEnvironment()
-
-    def Rollout(seed):
-        env = gym.make("drakeloop/PegInsertion-v0")
+    def Rollout(seed):  # gymnasium 1.x's form: the module registers the ids
+        env = gym.make("drakeloop.learning.environments:drakeloop/PegInsertion-v0")
         obs, info = env.reset(seed=seed)
         rng = np.random.default_rng(0)
         out = [obs]

@@ -11,8 +11,8 @@ import pytest
 from drakeloop.diagrams.insertion.hole_fixture import BelievedTop
 from drakeloop.diagrams.insertion.insertion_loop import MakeInsertionLoop, RunInsertion
 from drakeloop.errors import InputError
-from drakeloop.learning.insertion import train as insertion_training
 from drakeloop.learning.crawler.weights import ReadWeights
+from drakeloop.learning.insertion import train as insertion_training
 from drakeloop.learning.insertion.env import InsertionEnv
 from drakeloop.learning.insertion.train import LoadPolicy, Train
 from drakeloop.systems.controllers.insertion_observation import (

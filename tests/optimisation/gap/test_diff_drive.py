@@ -12,8 +12,8 @@ import pytest
 from drakeloop.assets import FindAsset
 from drakeloop.cli import main
 from drakeloop.diagrams.crawler.crawler_log import DriveCrawler
-from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase
 from drakeloop.diagrams.effects_overlay import LoadEffectsOverlay
+from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase
 from drakeloop.diagrams.scenario import LoadSetup
 from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect

@@ -14,8 +14,8 @@ import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.joint.joint_station import EffectConfig
-from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.diagrams.joint.synthetic_log import SensorNoise, WriteSyntheticLog
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.effects import EFFECTS
 from drakeloop.effects.mobile import MobileEffect
 from drakeloop.logs import ReadLog

@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from drakeloop.assets import FindAsset
-from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.diagrams.joint.synthetic_log import WriteSyntheticLog
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.effects import EFFECTS
 from drakeloop.errors import LogError
 from drakeloop.logs import ReadLog
@@ -46,7 +46,8 @@ def test_gear_effects_are_tried_only_where_the_drive_is_measured(logs):
     on_drive = _Problem(scenario, drive)
     on_link = _Problem(scenario, link)
     assert on_drive.link_measured == [] and on_link.link_measured == [0]
-    names = lambda p: {e.name for e in gapfit.CandidateEffects(p, EFFECTS)}
+    def names(p):
+        return {e.name for e in gapfit.CandidateEffects(p, EFFECTS)}
     assert GEAR <= names(on_drive)
     assert names(on_link) == names(on_drive) - GEAR
     # The same measured motion either way.

@@ -4,8 +4,8 @@ import pytest
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.joint.joint_station import EffectConfig
-from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.diagrams.joint.synthetic_log import SimulateLog
+from drakeloop.diagrams.scenario import LoadSetup, WithOverrides
 from drakeloop.logs import ColumnSpec, ReadLog, WriteLog
 from drakeloop.optimisation.gap import workflow as dut
 
