@@ -1,4 +1,4 @@
-"""`drakeloop gap twist --fit LOG... --held-out LOG... --out DIR`: the gap
+"""`drakeloop gap twist --fit LOGS --held-out LOGS --out DIR`: the gap
 between a gear's motor and link encoders (`optimisation.gap.gear_twist`), for
 recordings of drives that measure both (the KUKA KR300's `rec_*.mat`).
 

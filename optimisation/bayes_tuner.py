@@ -67,7 +67,10 @@ def EvaluationSeed(seed: int, round_: int, candidate: int, repeat: int) -> int:
 
 
 class Tuner:
-    """Args:
+    """Bayesian optimisation of a cost over `space`, round by round, every
+    proposal and evaluation kept in `store`.
+
+    Args:
         space: what is searched.
         evaluate: executor-style `map(fn, tasks, on_result)` runs `task_fn` on
             task dicts {theta, gains, seed, ...} and calls `on_result(i, result)`

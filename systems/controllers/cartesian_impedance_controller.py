@@ -63,7 +63,10 @@ class CartesianImpedanceController(LeafSystem):
     `interaction_wrench` (6,) ft_act at the tool centre point in W; `brake_factor`
     (1,) α.
 
-    Args: as the blocks of the same names (units there), plus
+    The other keyword arguments are those of the blocks of the same names (units
+    there).
+
+    Args:
         kinematics: `ArmKinematics` of the arm, tool frame = tool centre point;
             revolute and prismatic joints.
         p_TS_T: (3,) m, sensor origin in the tool frame.
@@ -71,6 +74,7 @@ class CartesianImpedanceController(LeafSystem):
             second; needs a C++ compiler) rather than in casadi's virtual
             machine; None (default): compiled where a compiler is found.
         variable_stiffness: declare the input `stiffness_scale`.
+
     Numeric parameters: "stiffness", "damping", "force_gain", "brake_gain",
     "switching" [release_factor, contact_on_force, contact_off_force,
     use_braking], "filter" [min_cutoff, beta, derivative_cutoff, bypass],
