@@ -6,11 +6,12 @@ import numpy as np
 from drakeloop.diagrams.insertion.insertion_station import PEG_RADIUS
 
 
-def PlotEpisodes(paths, path):
+def PlotEpisodes(paths, path=None):
     """The tip's path about the true hole (or gear carrier) centre (mm) and the
     interaction force over time, one line per episode, green if it succeeded;
     for a variable-impedance policy, the stiffness' factor on each axis over
-    time."""
+    time. `paths`: (setup, row, log) per episode (`RunEpisode`'s). Saved to
+    `path` (and closed) if given, else the figure is returned."""
     variable = "stiffness_scale_z" in paths[0][2]
     figure, axes = plt.subplots(1, 3 if variable else 2,
                                 figsize=(16 if variable else 11, 4.5))
@@ -46,5 +47,8 @@ def PlotEpisodes(paths, path):
         axes[2].set(xlabel="t (s)", ylabel="factor on the stiffness",
                     title="stiffness: x solid, y dashed, z dotted")
     figure.tight_layout()
+    if path is None:
+        return figure
     figure.savefig(path, dpi=110)
     plt.close(figure)
+    return None
