@@ -75,10 +75,11 @@ def Table(headers, rows, widths=None):
 
 
 def Section(document, title, name):
+    """A section whose `name` is a label pages can refer to ({ref}`name`)."""
     section = nodes.section(ids=[nodes.make_id(name)], names=[nodes.fully_normalize_name(
         name)])
     section += nodes.title(text=title)
-    document.note_implicit_target(section)
+    document.note_explicit_target(section)
     return section
 
 
@@ -148,6 +149,33 @@ class CliDirective(Directive):
                 section += self._Verb(document, f"{title} {name}", child,
                                       helps.get(name))
         return section
+
+
+def _LeafVerbs(parser, prefix="drakeloop"):
+    sub = _Subparsers(parser)
+    if sub is None:
+        yield prefix, parser
+        return
+    for name, child in sub.choices.items():
+        yield from _LeafVerbs(child, f"{prefix} {name}")
+
+
+class OutputsDirective(Directive):
+    """Per verb, from its parser: the output it writes, and whether --force and
+    --resume are options."""
+
+    def run(self):
+        from drakeloop.cli import Parser
+        rows = []
+        for name, parser in _LeafVerbs(Parser()):
+            options = {o for a in parser._actions for o in a.option_strings}
+            out = next((a for a in parser._actions if "--out" in a.option_strings), None)
+            rows.append([("code", name),
+                         "required" if out is not None and out.required else
+                         "optional" if out is not None else "none (prints)",
+                         "yes" if "--force" in options else "no",
+                         "yes" if "--resume" in options else "no"])
+        return [Table(["verb", "--out", "--force", "--resume"], rows, [4, 2, 1, 1])]
 
 
 # ----------------------------------------------------------------------- scenario
@@ -391,6 +419,7 @@ class PydrakeSystemDirective(Directive):
 
 def setup(app):
     app.add_directive("drakeloop-cli", CliDirective)
+    app.add_directive("drakeloop-outputs", OutputsDirective)
     app.add_directive("drakeloop-scenario", ScenarioDirective)
     app.add_directive("drakeloop-effects", EffectsDirective)
     app.add_directive("drakeloop-log-format", LogFormatDirective)
