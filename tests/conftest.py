@@ -15,6 +15,7 @@ for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
 import matplotlib  # noqa: E402
+import pytest  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 matplotlib.use("Agg")
@@ -24,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 # The suite's longest modules (one to four minutes each on 2 cores, from CI's
 # --durations) go first, so that the two workers of `-n 2 --dist loadscope` finish
 # together instead of one starting a long module when the other runs out of work.
-_LONG_FIRST = ("learning/test_crawler_ppo.py",
+_LONG_FIRST = ("test_docs.py", "learning/test_crawler_ppo.py",
                "systems/controllers/test_operational_space_qp_controller.py",
                "optimisation/gap/test_hidden_effects.py",
                "optimisation/gap/test_real_machines.py",
@@ -39,3 +40,18 @@ def pytest_collection_modifyitems(items):
     root = Path(__file__).parent
     items.sort(key=lambda item: rank.get(item.path.relative_to(root).as_posix(),
                                          len(rank)))  # stable: the rest keep their order
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """The path of headless Chromium; a skip without it, a failure under CI=true."""
+    import shutil
+
+    from chromium import BROWSERS
+    found = next((path for path in map(shutil.which, BROWSERS) if path), None)
+    if found is None:
+        message = "no Chromium: apt-get install chromium (.ci/venv does)"
+        if os.environ.get("CI"):
+            pytest.fail(message)
+        pytest.skip(message)
+    return found

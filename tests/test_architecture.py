@@ -14,7 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 FLOORS = {"systems": 1, "effects": 2, "diagrams": 3, "optimisation": 4, "learning": 4,
           "cli": 5}
-OUTSIDE = {"tests", "benchmarks", "build", "dist", ".venv"}
+OUTSIDE = {"tests", "benchmarks", "build", "dist", ".venv", "docs", "examples", "out"}
 
 
 def _Modules() -> dict[str, Path]:

@@ -4,47 +4,13 @@ the arm and the block it presses, framed; every image of a gap report loads. The
 screenshots are kept in each test's folder. Each check is first shown to fail on
 a page that should fail it."""
 
-import os
 import re
-import shutil
-import subprocess
 
 import numpy as np
-import pytest
 import yaml
-from matplotlib.image import imread
+from chromium import LoadedImages, Screenshot
 
 from drakeloop.cli import main
-
-BROWSERS = ("chromium", "chromium-browser", "google-chrome")
-SCENE_WAIT_MS = 12_000  # swiftshader renders WebGL on the CPU: a recording loads in ~6 s
-
-
-@pytest.fixture(scope="module")
-def browser():
-    found = next((path for path in map(shutil.which, BROWSERS) if path), None)
-    if found is None:
-        message = "no Chromium: apt-get install chromium (.ci/venv does)"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    return found
-
-
-def _Chromium(browser, tmp_path, *arguments) -> str:
-    """Runs headless Chromium with its own profile (two may run at once)."""
-    result = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
-         "--enable-unsafe-swiftshader", f"--user-data-dir={tmp_path / 'profile'}",
-         *arguments], capture_output=True, text=True, timeout=180)
-    assert result.returncode == 0, result.stderr[-2000:]
-    return result.stdout
-
-
-def Screenshot(browser, page, png, *, wait_ms=SCENE_WAIT_MS, size=(1100, 800)):
-    _Chromium(browser, png.parent, f"--window-size={size[0]},{size[1]}",
-              f"--timeout={wait_ms}", f"--screenshot={png}", page.as_uri())
-    return imread(png)[..., :3]
 
 
 def ColouredShare(pixels) -> float:
@@ -71,24 +37,6 @@ def test_the_contact_recording_shows_the_arm_and_the_block_framed(browser, tmp_p
     blue = pixels[..., 2] - pixels[..., 0] > 0.25  # the arm's links
     wood = pixels[..., 0] - pixels[..., 2] > 0.25  # the block it presses
     assert blue.mean() > 0.003 and wood.mean() > 0.003
-
-
-PROBE = """<script>window.addEventListener("load", () => {
-  const images = [...document.images];
-  const broken = images.filter(i => !(i.complete && i.naturalWidth > 0)).length;
-  document.body.setAttribute("data-images", images.length + " " + broken);
-});</script>"""
-
-
-def LoadedImages(browser, page, copy) -> tuple[int, int]:
-    """(images, broken images) of `page` after its load event: a copy of it with
-    a probe script, opened in Chromium (the page itself is not written)."""
-    html = page.read_text()
-    end = html.lower().rindex("</body>")
-    copy.write_text(html[:end] + PROBE + html[end:])
-    dom = _Chromium(browser, copy.parent, "--dump-dom", copy.as_uri())
-    images, broken = re.search(r'data-images="(\d+) (\d+)"', dom).groups()
-    return int(images), int(broken)
 
 
 def test_every_image_of_a_gap_report_loads(browser, tmp_path):
