@@ -124,7 +124,9 @@ class CliDirective(Directive):
         document = self.state.document
         parser = Parser()
         out = [_Paragraph(parser.description or ""),
-               nodes.literal_block(text=parser.format_usage().strip())]
+               nodes.literal_block(text=parser.format_usage().strip()),
+               Table(["option", "value", "default", "what it does"], _OptionRows(parser),
+                     [3, 2, 2, 6])]
         verbs = _Subparsers(parser)
         helps = {a.dest: a.help for a in verbs._choices_actions}
         for name, sub in verbs.choices.items():
