@@ -71,9 +71,13 @@ def test_d_optimal_design_dwells_at_low_speed_and_recovers_the_stribeck_peak(tmp
     assert "drakeloop gap design --effects stribeck_friction" in first.Format()
     WriteGapOutputs(first, tmp_path / "gap")
     assert "<td>smoothing_ratio</td>" in (tmp_path / "gap" / "report.html").read_text()
+    # Each candidate simulated over 10 s, half the scenario's duration (the
+    # default), to keep the test at a third of its time: the design it picks must
+    # still dwell at low speed and recover the peak from a full-length log.
     assert main(["gap", "design", "--scenario", str(scenario), "--report",
                  str(tmp_path / "gap" / "gap_report.json"), "--effects",
-                 "stribeck_friction", "--out", str(tmp_path / "design")]) == 0
+                 "stribeck_friction", "--duration", "10", "--out",
+                 str(tmp_path / "design")]) == 0
     record = json.loads((tmp_path / "design" / "design.json").read_text())
     assert record["criterion"] == "d_optimality"
     scores = [c["d_optimality"] for c in record["candidates"]]

@@ -15,6 +15,7 @@ from drakeloop.optimisation.gap import workflow as dut
 
 PANDA = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "panda"
 JOINTS = [f"panda_joint{i}" for i in range(1, 8)]
+LIBRARY = ("coulomb_friction", "viscous_friction", "stribeck_friction", "effort_offset")
 # Table I: τ_f = ϕ1 / (1 + exp(−ϕ2 (q̇ + ϕ3))) − ϕ1 / (1 + exp(−ϕ2 ϕ3)), per joint.
 PHI1 = np.array([0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489])
 PHI2 = np.array([5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336])
@@ -59,8 +60,11 @@ def panda():
     if not PANDA.exists():
         pytest.skip(f"{PANDA} is not here (the shared data folder is missing)")
     log = ReadLog(PANDA, FindAsset("sidecars/panda.yaml"))
+    # The friction laws and offsets only: 3 s here. The whole library (the mass
+    # model's candidates too, 140 s on 2 workers) is benchmarks/gap_panda.py's run,
+    # its table on the results page.
     return dut.RunGap(LoadSetup(FindAsset("scenarios/panda.yaml")), log,
-                      dut.GapSettings(workers=2))
+                      dut.GapSettings(workers=2, library=LIBRARY))
 
 
 def test_the_nominal_model_holds_the_arm_at_rest():
@@ -96,9 +100,10 @@ def test_friction_is_named_where_the_paper_found_it(panda):
                                      v[:, j])
             ratios[joint] = ours / CoulombEquivalent(PublishedFriction(v)[:, j],
                                                      v[:, j])
-    # Measured 2026-12-24: within 15 % on joints 3, 4, 6 and 7; joint 5 17.6 %
-    # under and joint 1 22 % over, beside the mass model the workflow names
-    # (before `mass_model_error`, joint 5 was within 15 %: 11 % under).
+    # Measured 2026-12-25 with the friction laws and offsets (LIBRARY): within
+    # 15 % on joints 3 to 7, joint 1 27 % over. With the whole library the workflow
+    # also names a mass model, and joint 5 is 17.6 % under, joint 1 22 % over
+    # (benchmarks/gap_panda.py).
     close = [j for j, r in ratios.items() if abs(r - 1) <= 0.15]
     assert len(close) >= 4, ratios
     assert all(abs(r - 1) <= 0.3 for r in ratios.values()), ratios

@@ -84,15 +84,19 @@ def test_emps_closed_loop_replay_closes_the_force_gap():
 
 
 def test_kuka_inverse_finds_friction_or_offsets_that_hold_on_another_log():
-    """Fitted on measurements_1 alone (on both of the first two the same
-    assertions hold, in three times the time: held-out 0.42 of the nominal
-    error instead of 0.48), scored on measurements_3."""
+    """Fitted on measurements_1 alone, scored on measurements_3, with the
+    friction laws, offsets, the mass model's two forms and elasticity (36 s on 2
+    workers; the whole library took 126 s and named the same kinds, held-out 0.48
+    of the nominal error both ways; benchmarks/gap_lwr4.py runs it on both logs,
+    its table on the results page)."""
     for i in (1, 3):
         _Require(KUKA / f"measurements_{i}.npz")
     sidecar = FindAsset("sidecars/kuka_lwr4.yaml")
     logs = [ReadLog(KUKA / f"measurements_{i}.npz", sidecar) for i in (1, 3)]
     scenario = LoadSetup(FindAsset("scenarios/kuka_lwr4.yaml"))
-    result = dut.RunGap(scenario, logs[0], dut.GapSettings(workers=2),
+    library = ("coulomb_friction", "viscous_friction", "effort_offset", "gravity_error",
+               "mass_model_error", "joint_elasticity")
+    result = dut.RunGap(scenario, logs[0], dut.GapSettings(workers=2, library=library),
                         heldout_logs=[logs[1]])
     report = result.report
     frictional = [e for e in report["effects"] if e["name"] in (
