@@ -163,10 +163,25 @@ def _ReadTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
                        f"{type(e).__name__}: {e}") from None
 
 
+def _Unique(path: Path, names) -> None:
+    """Refuses a table whose column names repeat (pandas would rename the
+    second `x` to `x.1`, and which one the sidecar means is not known)."""
+    names = [str(n) for n in names]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        where = {n: [i + 1 for i, m in enumerate(names) if m == n] for n in repeated}
+        raise LogError(f"{path}: column name(s) given more than once: " + "; ".join(
+            f"'{n}' (columns {', '.join(map(str, where[n]))})" for n in repeated)
+            + "; rename them so that each column has its own name")
+
+
 def _ParseTable(path: Path) -> tuple[pd.DataFrame, dict[str, float]]:
     if path.suffix == ".parquet":
+        import pyarrow.parquet as pq
+        _Unique(path, pq.read_schema(path).names)
         return pd.read_parquet(path), {}
     if path.suffix == ".csv":
+        _Unique(path, pd.read_csv(path, header=None, nrows=1).iloc[0].tolist())
         return pd.read_csv(path), {}
     if path.suffix == ".mat":
         from scipy.io import loadmat

@@ -89,8 +89,11 @@ class ProcessExecutor:
 
 
 def StartRay(address=None, workers=None):
-    """Ray, connected to the cluster at `address` ("HOST:PORT"), or to a local
-    one of `workers` CPUs started here when None (once per process).
+    """Ray, connected to the cluster at `address` ("HOST:PORT"), or to a fresh
+    local one of `workers` CPUs started here when None (once per process):
+    `address="local"`, so that a cluster someone else started on this machine
+    (which a bare `ray.init()` attaches to, from Ray's record of the latest one)
+    is never used by accident.
 
     Raises:
         InputError: Ray is not installed.
@@ -101,7 +104,7 @@ def StartRay(address=None, workers=None):
         raise InputError("--backend ray needs Ray: pip install "
                          "'drakeloop[ray]'") from None
     if not ray.is_initialized():
-        ray.init(address=address, num_cpus=None if address else workers,
+        ray.init(address=address or "local", num_cpus=None if address else workers,
                  include_dashboard=False, log_to_driver=False,
                  configure_logging=False)
     return ray

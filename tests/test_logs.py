@@ -2,6 +2,7 @@
 Input files are never written."""
 
 import hashlib
+import re
 
 import numpy as np
 import pandas as pd
@@ -72,6 +73,24 @@ def test_misspelt_column_is_named_with_a_suggestion(tmp_path):
     table = _Table().rename(columns={"tau": "taus"})
     with pytest.raises(dut.LogError, match=r"column 'tau'.*did you mean 'taus'"):
         dut.ReadLog(_Write(tmp_path, table))
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_a_column_name_given_twice_is_refused_with_both_columns(tmp_path, suffix):
+    table = _Table()
+    table.insert(3, "q_again", table.q + 1.0)
+    path = _Write(tmp_path, table, name=f"log{suffix}")
+    if suffix == ".csv":  # as a lab's export writes it: the header says q twice
+        text = path.read_text().splitlines()
+        path.write_text("\n".join(["t,q,tau,q", *text[1:]]) + "\n")
+    else:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        pq.write_table(pa.Table.from_arrays([pa.array(table[c]) for c in table],
+                                            names=["t", "q", "tau", "q"]), path)
+    message = f"log{suffix}: column name(s) given more than once: 'q' (columns 2, 4)"
+    with pytest.raises(dut.LogError, match=re.escape(message)):
+        dut.ReadLog(path)
 
 
 def test_missing_sidecar_is_named(tmp_path):
