@@ -36,8 +36,9 @@ in which units (`CheckSignals`). Simulated logs are written in the same format, 
 they can stand in for measured ones. Reading never writes to the input files.
 """
 
+import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -76,6 +77,8 @@ class Log:
     table: pd.DataFrame
     columns: dict[str, ColumnSpec]
     path: Path
+    # column → how its unit was converted on reading ("deg → rad, × 0.01745")
+    conversions: dict[str, str] = field(default_factory=dict)
 
     @property
     def t(self) -> np.ndarray:
@@ -114,6 +117,60 @@ class Log:
 
 def SidecarPath(table_path) -> Path:
     return Path(table_path).with_suffix(".yaml")
+
+
+# A joint signal's kind (the part after `<joint>/`) → the units the models use for
+# it (a revolute joint's, a prismatic one's). A sidecar may log it in any unit of
+# the same dimension (deg, mm, rpm, N·mm, mN·m...): it is converted on reading.
+SIGNAL_UNITS = {
+    **dict.fromkeys(("position", "position_reference", "position_command",
+                     "link_position"), ("rad", "m")),
+    **dict.fromkeys(("velocity", "velocity_reference", "velocity_command",
+                     "link_velocity"), ("rad/s", "m/s")),
+    "acceleration": ("rad/s²", "m/s²"),
+    **dict.fromkeys(("effort", "sensed_effort"), ("N·m", "N")),
+}
+
+
+def _PintText(unit: str) -> str:
+    return (unit.replace("·", "*").replace("²", "**2").replace("³", "**3")
+            .replace("^", "**"))
+
+
+def ConvertedUnit(unit: str, signal: str, where: str) -> tuple[str, float]:
+    """(the model's unit, the factor to it) for a column of `signal` logged in
+    `unit`, through pint (a unit the models use, and any signal whose kind is not
+    in SIGNAL_UNITS, as they are: factor 1).
+
+    Raises:
+        LogError: a unit pint does not know, or one of another dimension than the
+            signal's (naming `where`, the unit and the units the signal takes).
+    """
+    unit = NormalUnit(unit)
+    wanted = SIGNAL_UNITS.get(str(signal).rsplit("/", 1)[-1])
+    if wanted is None or unit in wanted:
+        return unit, 1.0
+    import pint
+    registry = _Registry()
+    try:
+        factor, root = registry.get_root_units(registry.parse_units(_PintText(unit)))
+    except (pint.errors.PintError, AttributeError, TypeError, ValueError,
+            SyntaxError) as e:
+        raise LogError(f"{where}: unit '{unit}' is not a unit pint knows ({e}); "
+                       f"{signal} is in {' or '.join(wanted)}") from None
+    for target in wanted:
+        target_factor, target_root = registry.get_root_units(
+            registry.parse_units(_PintText(target)))
+        if root == target_root:
+            return target, factor / target_factor
+    raise LogError(f"{where}: unit '{unit}' is not of {signal}'s dimension: it is in "
+                   f"{' or '.join(wanted)}, or another unit of their dimension")
+
+
+@functools.cache
+def _Registry():
+    import pint
+    return pint.UnitRegistry()
 
 
 def NormalUnit(unit: str) -> str:
@@ -443,7 +500,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
     t = np.arange(len(raw)) * float(period) if period else _Numbers(
         raw, time_name, path)
     table = {"t": t}
-    columns = {}
+    columns, conversions = {}, {}
     elements = {}
     for name, entry in entries.items():
         if "at" in entry:
@@ -471,10 +528,14 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
             values[0 if entry["at"] == "first" else -1] = elements[name] * factor
         else:
             values = _Numbers(raw, name, path) * factor
-        table[name] = values
-        columns[name] = ColumnSpec(str(entry["signal"]), NormalUnit(entry["unit"]),
-                                   entry["role"], scale, entry.get("at"),
-                                   entry.get("over", "held"))
+        unit, to_model = ConvertedUnit(entry["unit"], entry["signal"],
+                                       f"{sidecar}: columns.{name}")
+        if to_model != 1.0 or unit != NormalUnit(entry["unit"]):
+            conversions[name] = (f"{NormalUnit(entry['unit'])} → {unit}, "
+                                 f"× {to_model:.6g}")
+        table[name] = values * to_model
+        columns[name] = ColumnSpec(str(entry["signal"]), unit, entry["role"], scale,
+                                   entry.get("at"), entry.get("over", "held"))
     for name, values in table.items():
         if name in elements:
             continue
@@ -494,7 +555,7 @@ def _Log(path, sidecar, raw, scalars, time_name, entries, period) -> Log:
         raise LogError(f"{path}: time column '{time_name}' is not strictly "
                        f"increasing: {kind} stamp at row {row} "
                        f"(t = {t[row]:.6g} s after {t[row - 1]:.6g} s)")
-    return Log(pd.DataFrame(table), columns, path)
+    return Log(pd.DataFrame(table), columns, path, conversions)
 
 
 def CheckSignals(log: Log, known: dict[str, str]) -> None:

@@ -137,10 +137,10 @@ def test_unknown_signal_and_wrong_unit_against_the_model(tmp_path):
                                            "does not have.*'stand_joint/position'"):
         RunGap(scenario, log)
     bad = yaml.safe_load(yaml.safe_dump(SIDECAR))
-    bad["columns"]["q"]["unit"] = "deg"
+    bad["columns"]["q"]["unit"] = "mm"  # a length, converted to m; the joint turns
     log = dut.ReadLog(_Write(tmp_path, _Table(), bad))
     with pytest.raises(dut.LogError, match=r"'q' \(stand_joint/position\) is in "
-                                           "'deg' but the model uses 'rad'"):
+                                           "'m' but the model uses 'rad'"):
         RunGap(scenario, log)
 
 
@@ -272,3 +272,69 @@ def test_bad_text_folders_are_named(tmp_path):
     sidecar.write_text(yaml.safe_dump(doc))
     with pytest.raises(dut.LogError, match=r"text.q.file must be a file name"):
         dut.ReadLog(folder, sidecar)
+
+
+def test_units_as_labs_log_them_are_converted_to_the_model_s(tmp_path):
+    table = _Table()
+    plain = dut.ReadLog(_Write(tmp_path, table, name="plain.csv"))
+    sidecar = dict(SIDECAR, columns=dict(
+        q=dict(signal="stand_joint/position", unit="deg", role="measurement"),
+        v=dict(signal="stand_joint/velocity", unit="rpm", role="measurement"),
+        tau=dict(signal="stand_joint/effort", unit="N·mm", role="measurement")))
+    logged = table.assign(q=np.degrees(table.q), v=60 / (2 * np.pi) * np.cos(table.t),
+                          tau=1e3 * table.tau)
+    converted = dut.ReadLog(_Write(tmp_path, logged, sidecar, name="lab.csv"))
+    np.testing.assert_allclose(converted.Signal("stand_joint/position"),
+                               plain.Signal("stand_joint/position"), rtol=1e-12)
+    np.testing.assert_allclose(converted.Signal("stand_joint/velocity"),
+                               np.cos(table.t), rtol=1e-12)  # 1 rpm = 2π/60 rad/s
+    np.testing.assert_allclose(converted.Signal("stand_joint/effort"),
+                               plain.Signal("stand_joint/effort"), rtol=1e-12)
+    assert {c: s.unit for c, s in converted.columns.items()} == {
+        "q": "rad", "v": "rad/s", "tau": "N·m"}
+    assert converted.conversions["q"] == f"deg → rad, × {np.pi / 180:.6g}"
+    assert plain.conversions == {}
+
+
+@pytest.mark.parametrize("unit, message", [
+    ("N", r"columns\.q: unit 'N' is not of stand_joint/position's dimension: it is "
+          r"in rad or m"),
+    ("furlongs_per_fortnight_squared", r"columns\.q: unit .* is not a unit pint knows"),
+    ("percent", r"columns\.q: unit 'percent' is not of stand_joint/position's")])
+def test_a_unit_of_another_dimension_is_refused_with_the_column(tmp_path, unit, message):
+    sidecar = dict(SIDECAR, columns=dict(SIDECAR["columns"], q=dict(
+        signal="stand_joint/position", unit=unit, role="measurement")))
+    with pytest.raises(dut.LogError, match=message):
+        dut.ReadLog(_Write(tmp_path, _Table(), sidecar))
+
+
+def test_the_gap_report_records_a_conversion_and_finds_what_it_finds_in_si(tmp_path):
+    from drakeloop.diagrams.joint.joint_loop import (
+        CreateLoopContext,
+        MakeJointLoop,
+        SimulateJointLoop,
+    )
+    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    stand = LoadSetup("test_stand", overrides=["duration=8"])
+    machine = WithEffects(stand, [EffectConfig("effort_offset", "stand_joint",
+                                               {"offset": 0.8})])
+    loop = MakeJointLoop(machine, log_period=stand.controller_period)
+    table, columns = SimulateJointLoop(
+        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 8.0)
+    si = dut.ReadLog(dut.WriteLog(table, tmp_path / "si.parquet", columns))
+    lab = table.assign(**{"stand_joint/position": np.degrees(table["stand_joint/position"]),
+                          "stand_joint/effort": 1e3 * table["stand_joint/effort"]})
+    columns = dict(columns)
+    columns["stand_joint/position"] = dut.ColumnSpec("stand_joint/position", "deg",
+                                                     "measurement")
+    columns["stand_joint/effort"] = dut.ColumnSpec("stand_joint/effort", "mN·m",
+                                                   "measurement")
+    lab_log = dut.ReadLog(dut.WriteLog(lab, tmp_path / "lab.parquet", columns))
+    a, b = RunGap(stand, si).report, RunGap(stand, lab_log).report
+    assert a["result"] == b["result"] == "effort_offset@stand_joint"
+    assert b["effects"][0]["parameters"]["offset"]["value"] == pytest.approx(
+        a["effects"][0]["parameters"]["offset"]["value"], rel=1e-6)
+    assert b["unit_conversions"] == {str(tmp_path / "lab.parquet"): {
+        "stand_joint/position": f"deg → rad, × {np.pi / 180:.6g}",
+        "stand_joint/effort": "mN·m → N·m, × 0.001"}}
+    assert a["unit_conversions"] == {}

@@ -386,7 +386,13 @@ class LogFormatDirective(Directive):
         facts = [["format", logs.FORMAT], ["table files", ", ".join(logs.TABLE_SUFFIXES)],
                  ["role", ", ".join(logs.ROLES)], ["at", ", ".join(logs.AT)],
                  ["over", ", ".join(logs.OVER)]]
+        kinds = [[("code", f"<joint>/{kind}"), " or ".join(units)]
+                 for kind, units in logs.SIGNAL_UNITS.items()]
         return [Table(["sidecar key", "accepted"], facts, [1, 4]),
+                _Paragraph("A joint signal's units in the model (revolute or prismatic); "
+                           "a column logged in another unit of the same dimension is "
+                           "converted on reading (pint):"),
+                Table(["signal", "model unit"], kinds, [2, 2]),
                 _Paragraph("Each entry of `columns:` (drakeloop.logs.ColumnSpec):"),
                 Table(["field", "type", "default", "what it is"], rows, [1, 1, 1, 5])]
 

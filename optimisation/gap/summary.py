@@ -95,6 +95,9 @@ def FormatSummary(report: dict) -> str:
     e = report["relative_error"]
     lines.append(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
                  f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
+    for log, conversions in (report.get("unit_conversions") or {}).items():
+        lines.append(f"units converted on reading {log}: " + "; ".join(
+            f"{column} {how}" for column, how in conversions.items()))
     if report.get("noise_floor"):
         floors = ", ".join(f"{joint} {value:.3g} ({report['effort_timing'][joint]})"
                            for joint, value in report["noise_floor"].items())

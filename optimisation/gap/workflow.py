@@ -459,6 +459,9 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
     report = dict(
         mode=settings.mode,
         logs=[str(x.path) for x in logs],
+        # each log's columns converted to the model's units on reading
+        unit_conversions={str(x.path): x.conversions for x in (*logs, *heldout_logs)
+                          if x.conversions},
         result=NO_EFFECT if not E else ", ".join(e.key for e in E),
         where=[w.AsDict() for w in where],
         effects=EffectsReport(problem, structure.effects, structure.values,
