@@ -96,8 +96,9 @@ def ReadFitted(folder: Path) -> FittedDmp:
 
 def WriteRollout(fitted: FittedDmp, out: Path, *, goal=None, duration=None,
                  span=None, period=0.001) -> list[Path]:
-    """The primitive's motion (from rest at its start, towards `goal`, over τ
-    = `duration`) for `span` s (default τ) as `rollout.csv` and its sidecar,
+    """The primitive's motion (from its start, with the demonstration's start
+    velocity scaled, towards `goal`, over τ = `duration`) for `span` s
+    (default τ) as `rollout.csv` and its sidecar,
     and `rollout.png`."""
     import matplotlib.pyplot as plt
     dmp = fitted.dmp

@@ -44,8 +44,9 @@ class CartesianDmpSource(LeafSystem):
                                            dmp.gains.overlap)
         self._goal_index = self.DeclareNumericParameter(
             BasicVector(np.concatenate([linear.goal, dmp.goal])))
-        initial = np.concatenate([[1.0], linear.start, np.zeros(3), dmp.start,
-                                  np.zeros(3)])
+        # the position starts with its demonstration's velocity, the rotation at rest
+        initial = np.concatenate([[1.0], linear.start, linear.StartScaledVelocity(),
+                                  dmp.start, np.zeros(3)])
         self._state = self.DeclareDiscreteState(initial)
         # the first step at t = period: over [k·period, (k+1)·period) the state
         # holds the motion at k·period (the rollout's sample k), as the motion

@@ -26,6 +26,14 @@ swung the pan to −4 rad); there k = 1 and the shape is kept as demonstrated.
 The term −(g − y₀) x cancels the spring's pull towards g at the start, so the
 acceleration there is the forcing's alone, wherever the goal is.
 
+Starting in motion. A demonstration cut from a longer motion does not start at
+rest: the primitive starts with its velocity ẏ₀_d, as the scaled velocity z₀ =
+k τ_d ẏ₀_d (movement_primitives' `start_yd`): z is unchanged by a new τ (in
+phase time the system does not depend on τ) and scales with k as the rest of the
+motion does, so a rollout to a new goal and duration is still the demonstration
+scaled and retimed. The acceleration at the start is then the demonstration's
+too, since the target G is fitted from its velocity and acceleration.
+
 Weights are in the units of the position (m or rad); times in s.
 """
 
@@ -105,6 +113,8 @@ class DiscreteDmp:
             ratio of g − y₀ to it (1 where the demonstration was flat).
         flat: (n,) bool, the DoFs whose demonstration returned near its start.
         gains: DmpGains.
+        start_velocity: ẏ₀_d (n,), units of the position per s: the
+            demonstration's velocity at its start (default zeros: from rest).
     """
     weights: np.ndarray
     start: np.ndarray
@@ -113,13 +123,16 @@ class DiscreteDmp:
     demonstrated_amplitude: np.ndarray
     flat: np.ndarray
     gains: DmpGains = field(default_factory=DmpGains)
+    start_velocity: np.ndarray | None = None
 
     def __post_init__(self):
         w = np.asarray(self.weights, dtype=float)
         if w.ndim != 2:
             raise InputError(f"weights must be (DoF, weights), got shape {w.shape}")
         n = w.shape[0]
-        for name in ("start", "goal", "demonstrated_amplitude"):
+        if self.start_velocity is None:
+            object.__setattr__(self, "start_velocity", np.zeros(n))
+        for name in ("start", "goal", "demonstrated_amplitude", "start_velocity"):
             value = np.asarray(getattr(self, name), dtype=float)
             if value.shape != (n,):
                 raise InputError(f"{name} must have {n} values, got shape {value.shape}")
@@ -148,6 +161,11 @@ class DiscreteDmp:
         amplitude = np.where(self.flat, 1.0, self.demonstrated_amplitude)
         return np.where(self.flat, 1.0, (goal - start) / amplitude)
 
+    def StartScaledVelocity(self, start=None, goal=None) -> np.ndarray:
+        """z₀ = k τ_d ẏ₀_d (n,): the scaled velocity the primitive starts with
+        for a start and goal (default its own), whatever its τ."""
+        return self.Scale(start, goal) * self.duration * self.start_velocity
+
     def Target(self, x, start=None, goal=None) -> np.ndarray:
         """G(x) (…, n), the spring's moving target at phase x."""
         start = self.start if start is None else np.asarray(start, dtype=float)
@@ -157,10 +175,11 @@ class DiscreteDmp:
         return goal - (goal - start) * x + self.Scale(start, goal) * forcing
 
     def Rollout(self, times, *, start=None, goal=None, duration=None) -> Trajectory:
-        """The motion from rest at `start` over uniformly spaced `times` (s,
-        from 0), with start, goal and τ held. Integrated exactly for a target
-        G that is linear between samples (first-order hold), so the only error
-        is G's curvature within a sample."""
+        """The motion from `start` (with the demonstration's start velocity,
+        scaled: `StartScaledVelocity`) over uniformly spaced `times` (s, from 0),
+        with start, goal and τ held. Integrated exactly for a target G that is
+        linear between samples (first-order hold), so the only error is G's
+        curvature within a sample."""
         times = np.asarray(times, dtype=float)
         tau = self.duration if duration is None else float(duration)
         start = self.start if start is None else np.asarray(start, dtype=float)
@@ -171,7 +190,8 @@ class DiscreteDmp:
         a, b = self.gains.alpha_z, self.gains.beta_z
         x = np.exp(-self.gains.alpha_x * times / tau)
         target = self.Target(x, start, goal) - start  # (N, n), about y₀
-        y, z = Respond(a, b, tau, steps[0], target)
+        initial = np.stack([np.zeros(self.num_dofs), self.StartScaledVelocity(start, goal)])
+        y, z = Respond(a, b, tau, steps[0], target, initial)
         acceleration = a * (b * (target - y) - z) / tau ** 2
         return Trajectory(times, y + start, z / tau, acceleration)
 
@@ -180,7 +200,8 @@ class DiscreteDmp:
                     start=self.start.tolist(), goal=self.goal.tolist(),
                     duration=self.duration,
                     demonstrated_amplitude=self.demonstrated_amplitude.tolist(),
-                    flat=self.flat.tolist(), gains=vars(self.gains).copy())
+                    flat=self.flat.tolist(), gains=vars(self.gains).copy(),
+                    start_velocity=self.start_velocity.tolist())
 
 
 def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
@@ -195,7 +216,9 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     Schaal's slide 35). Measured on cos(2πt) over 1 s at 1 ms with 30 weights,
     the largest reproduction error is 5.2e-4 by ridge and 1.5e-2 by LWR, whose
     local fits ignore their neighbours' overlap; hence ridge by default.
-    The primitive starts at rest, so a demonstration should too.
+    The primitive starts with the demonstration's velocity at its first sample
+    (its second-order one-sided difference), so a demonstration cut from a
+    longer motion is reproduced from its first sample on.
 
     Args:
         times: (N,) s, increasing; the duration τ is their span.
@@ -227,7 +250,7 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     amplitude = goal - start
     span = np.ptp(Y, axis=0)
     flat = np.abs(amplitude) < FLAT_AMPLITUDE * np.maximum(span, 1e-12)
-    return DiscreteDmp(weights, start, goal, tau, amplitude, flat, gains)
+    return DiscreteDmp(weights, start, goal, tau, amplitude, flat, gains, velocity[0])
 
 
 def DemonstrationArrays(times, positions, minimum: int, what: str):
@@ -262,7 +285,10 @@ def DmpFromJson(data: dict, source="dmp.json") -> DiscreteDmp:
                            np.array(data["start"], dtype=float),
                            np.array(data["goal"], dtype=float), float(data["duration"]),
                            np.array(data["demonstrated_amplitude"], dtype=float),
-                           np.array(data["flat"], dtype=bool), gains)
+                           np.array(data["flat"], dtype=bool), gains,
+                           # files written before it: from rest
+                           np.array(data.get("start_velocity", np.zeros(
+                               len(data["start"]))), dtype=float))
     except KeyError as e:
         raise InputError(f"{source}: field {e} is missing") from None
     except (TypeError, ValueError) as e:  # InputError is a ValueError

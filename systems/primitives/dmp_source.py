@@ -36,7 +36,8 @@ def DmpSource_(T):
         user). Either may change during the movement: a new goal keeps
         position and velocity continuous; a new τ keeps the position and
         retimes the velocity at once (ẏ = z/τ). The start y₀ (`SetStart`; the
-        default Context starts the state there, at rest) and the weights
+        default Context starts the state there, with the demonstration's start
+        velocity, zero for one that started at rest) and the weights
         (`SetWeights`, so that trials of policy improvement reuse one diagram)
         are parameters too.
 
@@ -61,8 +62,8 @@ def DmpSource_(T):
                 BasicVector_[T]([dmp.duration]))
             self._weights_index = self.DeclareNumericParameter(
                 BasicVector_[T](dmp.weights.ravel()))
-            self.DeclareContinuousState(
-                BasicVector_[T](np.concatenate([[1.0], dmp.start, np.zeros(n)])))
+            self.DeclareContinuousState(BasicVector_[T](np.concatenate(
+                [[1.0], dmp.start, dmp.StartScaledVelocity()])))
             self.DeclareVectorOutputPort("desired_position", n, self._CalcPosition,
                                          {self.all_state_ticket()})
             self.DeclareVectorOutputPort("desired_state", 2 * n, self._CalcState)
@@ -78,10 +79,14 @@ def DmpSource_(T):
             context.get_mutable_numeric_parameter(self._goal_index).SetFromVector(goal)
 
         def SetStart(self, context, start):
-            """Sets y₀ and puts the state there, at rest, at phase 1."""
-            n = self._dmp.num_dofs
+            """Sets y₀ and puts the state there at phase 1, with the primitive's
+            start velocity scaled for this start and the goal in the Context
+            (`DiscreteDmp.StartScaledVelocity`; zero for a demonstration that
+            started at rest): set a new goal first."""
+            goal = context.get_numeric_parameter(self._goal_index).CopyToVector()
             context.get_mutable_numeric_parameter(self._start_index).SetFromVector(start)
-            context.SetContinuousState(np.concatenate([[1.0], start, np.zeros(n)]))
+            context.SetContinuousState(np.concatenate(
+                [[1.0], start, self._dmp.StartScaledVelocity(start, goal)]))
 
         def SetWeights(self, context, weights):
             """weights: (n, m) as the primitive's."""

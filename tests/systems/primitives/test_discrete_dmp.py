@@ -112,3 +112,55 @@ def test_json_round_trip_and_bad_files(tmp_path):
     path.write_text(json.dumps(data))
     with pytest.raises(InputError, match="dmp.json: field 'goal' is missing"):
         dut.LoadDmp(path)
+
+
+def _CutDemonstration():
+    """Two joints, 1.5 s at 1 kHz, cut from a longer motion: the first at rest at
+    its first sample (a minimum-jerk rise), the second moving at 0.33 rad/s."""
+    t = np.arange(0.0, 1.5005, 0.001)
+    s = t / 1.5
+    rise = 0.8 * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+    # 0.4 sin(ω t + φ) seen from t = 0: velocity 0.4 ω cos φ = 0.33 rad/s there
+    omega, phase = 2.0, np.arccos(0.33 / 0.8)
+    moving = 0.4 * np.sin(omega * t + phase) - 0.4 * np.sin(phase)
+    return t, np.stack([rise, moving], 1)
+
+
+def test_a_demonstration_cut_from_a_longer_motion_is_reproduced_from_its_start():
+    t, demo = _CutDemonstration()
+    dmp = dut.Imitate(t, demo, 30)
+    np.testing.assert_allclose(dmp.start_velocity, [0.0, 0.33], atol=1e-5)
+    rollout = dmp.Rollout(t)
+    rms = np.sqrt(np.mean((rollout.position - demo) ** 2, axis=0))
+    assert np.all(rms < 1.5e-3), rms  # the issue's target, with 30 weights
+    assert rollout.velocity[0] == pytest.approx([0.0, 0.33], abs=1e-5)
+    # from rest (as before) the moving joint was several mrad off
+    at_rest = dut.DiscreteDmp(dmp.weights, dmp.start, dmp.goal, dmp.duration,
+                              dmp.demonstrated_amplitude, dmp.flat, dmp.gains)
+    old = np.sqrt(np.mean((at_rest.Rollout(t).position - demo) ** 2, axis=0))
+    assert old[1] > 3 * rms[1]
+
+
+def test_the_start_velocity_scales_with_the_goal_and_the_tempo():
+    """y − y₀ = k (y_d − y₀_d) retimed by τ/τ_d: ẏ(0) = k (τ_d / τ) ẏ₀_d."""
+    t, demo = _CutDemonstration()
+    dmp = dut.Imitate(t, demo[:, :1] + 0.5 * t[:, None], 30)  # leaves at 0.5 rad/s
+    k, tau = 2.0, 3.0
+    goal = dmp.start + k * dmp.demonstrated_amplitude
+    times = np.arange(0.0, tau + 5e-4, 0.001)
+    rollout = dmp.Rollout(times, goal=goal, duration=tau)
+    assert rollout.velocity[0, 0] == pytest.approx(k * 1.5 / tau * dmp.start_velocity[0],
+                                                   rel=1e-9)
+    scaled = dmp.start + k * (dmp.Rollout(t).position - dmp.start)
+    # to the integration's error on the two grids (G's curvature in a sample)
+    np.testing.assert_allclose(rollout.position[::2], scaled, atol=1e-5)
+
+
+def test_the_start_velocity_survives_json_and_older_files_start_at_rest(tmp_path):
+    t, demo = _CutDemonstration()
+    dmp = dut.Imitate(t, demo, 12)
+    again = dut.DmpFromJson(json.loads(json.dumps(dmp.ToJson())))
+    np.testing.assert_array_equal(again.start_velocity, dmp.start_velocity)
+    older = dmp.ToJson()
+    del older["start_velocity"]
+    np.testing.assert_array_equal(dut.DmpFromJson(older).start_velocity, [0.0, 0.0])

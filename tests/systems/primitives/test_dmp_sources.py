@@ -106,3 +106,13 @@ def test_both_sources_convert_to_autodiff():
     DmpSource(Imitate(T, DEMONSTRATION, 6)).ToAutoDiffXd()
     t = np.arange(0.0, 1.0, 0.01)
     RhythmicDmpSource(ImitatePeriod(t, np.sin(2 * np.pi * t), 8)).ToAutoDiffXd()
+
+
+def test_a_source_of_a_cut_demonstration_starts_moving_as_the_rollout_does():
+    t = np.arange(0.0, 1.0005, 0.001)
+    demo = np.stack([0.3 * t + 0.2 * np.sin(3 * t), MINIMUM_JERK], 1)  # 0.9 rad/s, rest
+    dmp = Imitate(t, demo, 20)
+    _, logged = _Run(DmpSource(dmp), 1.0)
+    rollout = dmp.Rollout(t)
+    np.testing.assert_allclose(logged[0, 2:], [0.9, 0.0], atol=1e-4)  # ẏ(0)
+    np.testing.assert_allclose(logged[:, :2], rollout.position, atol=1e-5)
