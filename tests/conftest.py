@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 # The suite's longest modules (one to four minutes each on 2 cores, from CI's
 # --durations) go first, so that the two workers of `-n 2 --dist loadscope` finish
 # together instead of one starting a long module when the other runs out of work.
-_LONG_FIRST = ("test_docs.py", "learning/test_crawler_ppo.py",
+_LONG_FIRST = ("test_docs.py", "test_parsers_never_crash.py", "learning/test_crawler_ppo.py",
                "systems/controllers/test_operational_space_qp_controller.py",
                "optimisation/gap/test_hidden_effects.py",
                "optimisation/gap/test_real_machines.py",

@@ -1,0 +1,194 @@
+"""Parsers that no input crashes: every generated input either reads, or is
+refused with one of the errors a user fixes (`USER_ERRORS`, which the CLI prints
+as one line and exit 2); anything else escaping is a bug (hypothesis shows the
+input). 2,000 inputs each, derandomised so that CI draws the same ones every run;
+`benchmarks/parser_fuzz.py` draws more, at random."""
+
+import json
+import os
+import string
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from drakeloop.errors import USER_ERRORS
+
+EXAMPLES = int(os.environ.get("DRAKELOOP_FUZZ_EXAMPLES", "2000"))
+DERANDOMIZE = os.environ.get("DRAKELOOP_FUZZ_RANDOM", "") == ""
+SETTINGS = settings(max_examples=EXAMPLES, deadline=None, derandomize=DERANDOMIZE,
+                    suppress_health_check=list(HealthCheck), database=None)
+FOLDER = Path(tempfile.mkdtemp(prefix="drakeloop-fuzz-"))
+
+NAMES = st.sampled_from(["t", "q", "tau", "v", "time", "q ", "Q", "", "t.1", "é", "a,b"])
+TOKENS = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr),
+                   st.integers(-10**20, 10**20).map(str),
+                   st.sampled_from(["", "nan", "inf", "-inf", "NaN", "1e400", "0x10",
+                                    "1,5", " 3 ", "true", "None", "\"2\"", "'", "\x00"]),
+                   st.text(string.printable, max_size=6))
+SIDECAR = dict(time="t", columns=dict(
+    q=dict(signal="stand_joint/position", unit="rad", role="measurement"),
+    tau=dict(signal="stand_joint/effort", unit="N·m", role="measurement")))
+YAML_SCALARS = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6),
+                         st.floats(allow_nan=True, allow_infinity=True),
+                         st.text(string.printable, max_size=8))
+YAML_VALUES = st.recursive(YAML_SCALARS, lambda inner: st.one_of(
+    st.lists(inner, max_size=4),
+    st.dictionaries(st.text(string.ascii_letters + "_./", max_size=10), inner,
+                    max_size=4)), max_leaves=12)
+
+
+def _Refused(read, *arguments):
+    """Calls `read`; a user error is a refusal, anything else propagates."""
+    try:
+        read(*arguments)
+    except USER_ERRORS:
+        pass
+
+
+def _File(name: str, data) -> Path:
+    path = FOLDER / name
+    if isinstance(data, bytes):
+        path.write_bytes(data)
+    else:
+        path.write_text(data, encoding="utf-8", errors="surrogatepass")
+    return path
+
+
+@SETTINGS
+@given(header=st.lists(NAMES, min_size=1, max_size=5),
+       rows=st.lists(st.lists(TOKENS, min_size=0, max_size=6), max_size=30),
+       separator=st.sampled_from([",", ";", "\t"]), bom=st.booleans())
+def test_csv_logs(header, rows, separator, bom):
+    from drakeloop.logs import ReadLog
+    text = ("\ufeff" if bom else "") + "\n".join(
+        separator.join(cells) for cells in [header, *rows]) + "\n"
+    path = _File("log.csv", text)
+    _File("log.yaml", yaml.safe_dump(SIDECAR, allow_unicode=True))
+    _Refused(ReadLog, path)
+
+
+COLUMN_ENTRIES = st.fixed_dictionaries({}, optional=dict(
+    signal=st.one_of(YAML_SCALARS, st.sampled_from(
+        ["stand_joint/position", "stand_joint/velocity", "stand_joint/effort", "x/y/z",
+         "/"])),
+    unit=st.one_of(YAML_SCALARS, st.sampled_from(
+        ["rad", "deg", "mm", "rpm", "N·mm", "N", "1/0", "m**", "kg**1e9"])),
+    role=st.one_of(YAML_SCALARS, st.sampled_from(["measurement", "input"])),
+    scale=YAML_SCALARS, at=YAML_SCALARS, over=YAML_SCALARS))
+SIDECARS = st.one_of(YAML_VALUES, st.fixed_dictionaries({}, optional=dict(
+    time=YAML_SCALARS, format=YAML_SCALARS, record=YAML_SCALARS,
+    columns=st.dictionaries(st.sampled_from(["q", "tau", "v", "x"]), COLUMN_ENTRIES,
+                            max_size=3))))
+
+
+@SETTINGS
+@given(sidecar=SIDECARS)
+def test_sidecars(sidecar):
+    from drakeloop.logs import ReadLog
+    t = np.arange(50) * 0.001
+    path = FOLDER / "sidecar_log.csv"
+    if not path.exists():
+        pd.DataFrame(dict(t=t, q=np.sin(t), tau=np.cos(t), v=t)).to_csv(path, index=False)
+    _File("sidecar_log.yaml", yaml.safe_dump(sidecar, allow_unicode=True))
+    _Refused(ReadLog, path)
+
+
+@SETTINGS
+@given(arrays=st.dictionaries(
+    st.text(string.ascii_letters + "[]_", min_size=1, max_size=6),
+    st.one_of(st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=20)
+              .map(np.array),
+              st.lists(st.lists(st.integers(-5, 5), min_size=2, max_size=2), max_size=8)
+              .map(np.array),
+              st.text(max_size=5).map(np.array),
+              st.just(np.array([{"a": 1}], dtype=object))), max_size=4),
+       as_mat=st.booleans())
+def test_npz_and_mat_logs(arrays, as_mat):
+    from scipy.io import savemat
+
+    from drakeloop.logs import ReadLog
+    path = FOLDER / ("log.mat" if as_mat else "log.npz")
+    try:
+        if as_mat:
+            savemat(path, arrays)
+        else:
+            np.savez(path, **arrays)  # an object array is a pickle: refused on reading
+    except (ValueError, TypeError, OverflowError):
+        return  # not a file these writers make
+    path.with_suffix(".yaml").write_text(yaml.safe_dump(dict(
+        SIDECAR, time=next(iter(arrays), "t")), allow_unicode=True))
+    _Refused(ReadLog, path)
+
+
+def _ScenarioKeys():
+    import dataclasses
+
+    from drakeloop.diagrams.joint.joint_station import JointStation
+    keys = []
+
+    def Walk(cls, prefix):
+        for f in dataclasses.fields(cls):
+            keys.append(prefix + f.name)
+            if dataclasses.is_dataclass(f.type):
+                Walk(f.type, f"{prefix}{f.name}.")
+    Walk(JointStation, "")
+    return keys
+
+
+@SETTINGS
+@given(data=st.data())
+def test_scenario_overrides_and_text(data):
+    from drakeloop.diagrams.scenario import LoadScenario
+    keys = st.one_of(st.sampled_from(_ScenarioKeys()),
+                     st.text(string.ascii_letters + "._[]0", max_size=12))
+    overrides = data.draw(st.lists(st.tuples(keys, YAML_VALUES).map(
+        lambda kv: f"{kv[0]}={yaml.safe_dump(kv[1], default_flow_style=True).strip()}"),
+        max_size=3))
+    raw = data.draw(st.lists(st.sampled_from(["=", "x", "duration=", "=3", "a=b=c",
+                                              "duration=[", "duration=1e999"]),
+                             max_size=1))
+    text = data.draw(st.one_of(st.just(""), YAML_VALUES.map(
+        lambda v: yaml.safe_dump(v, default_flow_style=True))))
+    _Refused(lambda: LoadScenario("test_stand", text=text, overrides=[*overrides, *raw]))
+
+
+@SETTINGS
+@given(document=st.one_of(YAML_VALUES, st.fixed_dictionaries({"effects": st.lists(
+    st.fixed_dictionaries({}, optional=dict(
+        name=st.one_of(YAML_SCALARS, st.sampled_from(
+            ["coulomb_friction", "viscous_friction", "actuator_delay", "backlash",
+             "payload_mass", "mass_model_error", "sensor_bias"])),
+        target=st.one_of(YAML_SCALARS, st.sampled_from(
+            ["stand_joint", "stand_joint/position", "arm", "tool", "a,b"])),
+        parameters=st.one_of(YAML_VALUES, st.dictionaries(
+            st.sampled_from(["force", "coefficient", "delay", "width", "mass", "bias",
+                             "x"]), YAML_SCALARS, max_size=3)))), max_size=3)})))
+def test_effects_overlays(document):
+    from drakeloop.diagrams.scenario import LoadScenario
+    path = _File("overlay.yaml", yaml.safe_dump(document, allow_unicode=True))
+    _Refused(lambda: LoadScenario("test_stand", overlay=str(path)))
+
+
+@SETTINGS
+@given(meta=st.one_of(YAML_VALUES, st.fixed_dictionaries(
+           {}, optional={k: st.one_of(YAML_SCALARS, st.lists(YAML_SCALARS, max_size=3))
+                         for k in ("format", "activation", "inputs", "sample_period",
+                                   "effort_limit", "history", "hidden", "scales",
+                                   "units", "input_mean", "input_std")})),
+       arrays=st.dictionaries(st.sampled_from(["w0", "b0", "w1", "b1", "x", "input_mean"]),
+                              st.lists(st.floats(allow_nan=True), max_size=6)
+                              .map(np.array), max_size=4),
+       broken_json=st.booleans())
+def test_actuator_net_model_files(meta, arrays, broken_json):
+    from drakeloop.systems.actuators.actuator_net_model import LoadModel
+    folder = FOLDER / "model"
+    folder.mkdir(exist_ok=True)
+    (folder / "metadata.json").write_text(
+        "{" if broken_json else json.dumps(meta, allow_nan=True))
+    np.savez(folder / "weights.npz", **arrays)
+    _Refused(LoadModel, folder)
