@@ -1,5 +1,5 @@
 """More generated inputs for the parsers than CI draws: the property-based tests of
-`tests/test_parsers_never_crash.py` (CSV, Parquet-free table files .npz and .mat,
+`tests/test_parsers_never_crash.py` (CSV, Parquet, .npz and .mat logs,
 sidecars, scenario overrides and text, effects overlays, actuator-net model files),
 each with `--examples` inputs drawn at random (CI: 2,000 each, the same every run).
 Prints each parser's inputs and wall time; a crash fails with the input that made it.

@@ -1,8 +1,9 @@
 """Parsers that no input crashes: every generated input either reads, or is
 refused with one of the errors a user fixes (`USER_ERRORS`, which the CLI prints
 as one line and exit 2); anything else escaping is a bug (hypothesis shows the
-input). 2,000 inputs each, derandomised so that CI draws the same ones every run;
-`benchmarks/parser_fuzz.py` draws more, at random."""
+input). ROS 2 bags are not generated here. 2,000 inputs each, derandomised so
+that CI draws the same ones every run; `benchmarks/parser_fuzz.py` draws more, at
+random."""
 
 import json
 import os
@@ -107,18 +108,20 @@ def test_sidecars(sidecar):
               .map(np.array),
               st.text(max_size=5).map(np.array),
               st.just(np.array([{"a": 1}], dtype=object))), max_size=4),
-       as_mat=st.booleans())
-def test_npz_and_mat_logs(arrays, as_mat):
+       suffix=st.sampled_from([".npz", ".mat", ".parquet"]))
+def test_npz_mat_and_parquet_logs(arrays, suffix):
     from scipy.io import savemat
 
     from drakeloop.logs import ReadLog
-    path = FOLDER / ("log.mat" if as_mat else "log.npz")
+    path = FOLDER / f"log{suffix}"
     try:
-        if as_mat:
+        if suffix == ".mat":
             savemat(path, arrays)
-        else:
+        elif suffix == ".npz":
             np.savez(path, **arrays)  # an object array is a pickle: refused on reading
-    except (ValueError, TypeError, OverflowError):
+        else:
+            pd.DataFrame({k: v.ravel() for k, v in arrays.items()}).to_parquet(path)
+    except (ValueError, TypeError, OverflowError):  # pyarrow's are ValueError's too
         return  # not a file these writers make
     path.with_suffix(".yaml").write_text(yaml.safe_dump(dict(
         SIDECAR, time=next(iter(arrays), "t")), allow_unicode=True))
