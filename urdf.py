@@ -13,6 +13,9 @@ import numpy as np
 
 from drakeloop.errors import ScenarioError
 
+WORLD = "world"  # the link name both Drake and pinocchio read as the world
+DRAKE_NAMESPACE = "http://drake.mit.edu"  # of the `drake:` tags in a URDF
+
 
 def CheckUrdf(urdf: Path) -> ET.Element:
     """The root of the URDF at `urdf`; refuses a file that is not one."""
@@ -74,7 +77,7 @@ def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
             continue
         values = {}
         for child in actuator:
-            drake = child.tag.startswith("{http://drake.mit.edu}")
+            drake = child.tag.startswith(f"{{{DRAKE_NAMESPACE}}}")
             tag = child.tag.split("}")[-1]
             if drake and tag in ("rotor_inertia", "gear_ratio"):
                 values[tag] = float(child.get("value"))
@@ -83,14 +86,46 @@ def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
     return armature
 
 
+
+def WithWorldDeclared(urdf: Path) -> Path:
+    """`urdf` itself, or, where a joint's parent is a `world` link the file does not
+    declare (as Drake's own models do: Drake loads them, pinocchio's URDF parser
+    refuses them), a copy that declares `<link name="world"/>` (`_Copy`); the file
+    itself is never modified."""
+    root = _Root(urdf)
+    declared = {link.get("name") for link in root.findall("link")}
+    parents = {j.find("parent").get("link") for j in root.findall("joint")
+               if j.find("parent") is not None}
+    if WORLD not in parents or WORLD in declared:
+        return Path(urdf)
+    tree = ET.parse(urdf)
+    tree.getroot().insert(0, ET.Element("link", name=WORLD))
+    return _Copy(tree, urdf)
+
+
 def WithoutJointDynamics(urdf: Path) -> Path:
-    """A copy of `urdf` without its joints' <dynamics> (damping, friction), in a
-    temporary folder; the file itself is never modified."""
+    """A copy of `urdf` without its joints' <dynamics> (damping, friction)
+    (`_Copy`); the file itself is never modified."""
     _Root(urdf)
     tree = ET.parse(urdf)
     for joint in tree.getroot().iter("joint"):
         for dynamics in joint.findall("dynamics"):
             joint.remove(dynamics)
+    return _Copy(tree, urdf)
+
+
+def _Copy(tree: ET.ElementTree, urdf: Path) -> Path:
+    """`tree` written to a temporary folder under `urdf`'s name, its relative mesh
+    paths made absolute (resolved from `urdf`'s folder) so that they still load;
+    `package://` and other URIs are kept."""
+    # ElementTree would write Drake's tags as `ns0:rotor_inertia`, which Drake's
+    # parser does not read: keep their prefix
+    ET.register_namespace("drake", DRAKE_NAMESPACE)
+    folder = Path(urdf).resolve().parent
+    for mesh in tree.getroot().iter("mesh"):
+        name = mesh.get("filename", "")
+        if name and "://" not in name and not Path(name).is_absolute():
+            mesh.set("filename", str(folder / name))
     out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / Path(urdf).name
     tree.write(out)
     return out

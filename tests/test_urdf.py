@@ -51,6 +51,7 @@ def test_units_follow_the_joint_type():
 def test_stripping_joint_dynamics_writes_a_copy(path):
     stripped = dut.WithoutJointDynamics(path)
     assert stripped != path and "<dynamics" not in stripped.read_text()
+    assert "<drake:gear_ratio" in stripped.read_text()
     assert path.read_text() == URDF  # the input is never modified
 
 
@@ -59,3 +60,52 @@ def test_two_root_links_are_refused(tmp_path):
     file.write_text('<robot name="r"><link name="a"/><link name="b"/></robot>')
     with pytest.raises(ScenarioError, match=r"one root link, has \['a', 'b'\]"):
         dut.RootLink(file)
+
+
+def test_an_undeclared_world_is_declared_in_a_copy_whose_meshes_still_load(tmp_path):
+    welded = tmp_path / "welded.urdf"
+    text = URDF.replace('<link name="base"/>', '<link name="base"><visual><geometry>'
+                        '<mesh filename="meshes/base.obj"/></geometry></visual></link>'
+                        '<joint name="weld" type="fixed"><parent link="world"/>'
+                        '<child link="base"/></joint>')
+    welded.write_text(text)
+    declared = dut.WithWorldDeclared(welded)
+    assert declared != welded and welded.read_text() == text  # never modified
+    assert dut.RootLink(declared) == dut.WORLD
+    assert f'filename="{tmp_path / "meshes" / "base.obj"}"' in declared.read_text()
+    assert dut.WithWorldDeclared(declared) == declared  # declared already: as it is
+    assert dut.UrdfJoints(declared) == dut.UrdfJoints(welded)
+    # Drake's tags keep their prefix (Drake's parser reads `drake:rotor_inertia`)
+    assert "<drake:rotor_inertia" in declared.read_text()
+    assert dut.ReflectedInertia(declared, ["shoulder"]) == pytest.approx([0.05])
+
+
+def test_a_robot_welded_to_an_undeclared_world_goes_through_the_gap_workflow(tmp_path):
+    """As Drake's own models are written: pinocchio's parser alone refuses it."""
+    from dataclasses import replace
+
+    from drakeloop.assets import FindAsset
+    from drakeloop.diagrams.joint.joint_loop import (
+        CreateLoopContext,
+        MakeJointLoop,
+        SimulateJointLoop,
+    )
+    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.scenario import LoadSetup
+    from drakeloop.logs import ReadLog, WriteLog
+    from drakeloop.optimisation.gap.workflow import RunGap
+    urdf = tmp_path / "stand_on_world.urdf"
+    urdf.write_text(FindAsset("test_stand/test_stand.urdf").read_text().replace(
+        '<link name="tool"/>', '<link name="tool"/><joint name="base" type="fixed">'
+        '<parent link="world"/><child link="stand"/></joint>'))
+    stand = LoadSetup("test_stand", overrides=[f"robot={urdf}", "duration=10"])
+    machine = replace(WithEffects(stand, [EffectConfig(
+        "viscous_friction", "stand_joint", {"coefficient": 0.6})]),
+        time_step=stand.controller_period / 4)
+    loop = MakeJointLoop(machine, log_period=stand.controller_period)
+    table, columns = SimulateJointLoop(
+        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 10.0)
+    result = RunGap(stand, ReadLog(WriteLog(table, tmp_path / "log.parquet", columns)))
+    (effect,) = result.report["effects"]
+    assert (effect["name"], effect["target"]) == ("viscous_friction", "stand_joint")
+    assert effect["parameters"]["coefficient"]["value"] == pytest.approx(0.6, rel=0.05)

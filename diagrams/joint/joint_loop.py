@@ -40,7 +40,7 @@ from drakeloop.logs import ColumnSpec
 from drakeloop.systems.controllers.cascaded_position_controller import (
     CascadedPositionController,
 )
-from drakeloop.urdf import RootLink, UnitsOf, UrdfJoints
+from drakeloop.urdf import WORLD, RootLink, UnitsOf, UrdfJoints
 
 DIVERGENCE_POSITION = 1e3  # m or rad: beyond it a run is declared diverged
 # s between divergence checks: reading the state after every plant step cost a
@@ -104,7 +104,8 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     plant = builder.AddSystem(MultibodyPlant(scenario.time_step))
     plant.set_name("plant")
     (instance,) = Parser(plant).AddModels(str(urdf))
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(RootLink(urdf)))
+    if RootLink(urdf) != WORLD:  # else the URDF welds itself to the world
+        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(RootLink(urdf)))
     plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]

@@ -14,7 +14,7 @@ from pathlib import Path
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.errors import ScenarioError
-from drakeloop.urdf import CheckUrdf, WithoutJointDynamics
+from drakeloop.urdf import CheckUrdf, WithoutJointDynamics, WithWorldDeclared
 
 
 @dataclass(frozen=True)
@@ -82,10 +82,10 @@ class JointStation:
 
 
 def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
-    """The URDF file of the scenario's robot, dynamics tags stripped if asked.
+    """The URDF file of the scenario's robot, dynamics tags stripped if asked,
+    an undeclared `world` link its first joint welds to declared.
 
-    A stripped copy is written to a temporary folder; the original is never
-    modified.
+    Such a copy is written to a temporary folder; the original is never modified.
     """
     if not scenario.robot:
         raise ScenarioError("robot: no URDF given")
@@ -99,6 +99,7 @@ def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
             raise ScenarioError(
                 f"robot: '{scenario.robot}' is neither a file nor an asset") from None
     CheckUrdf(path)
+    path = WithWorldDeclared(path)
     if not scenario.strip_joint_dynamics:
         return path
     return WithoutJointDynamics(path)
