@@ -11,10 +11,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from drakeloop.errors import ScenarioError
+from drakeloop.errors import DidYouMean, ScenarioError
 
 WORLD = "world"  # the link name both Drake and pinocchio read as the world
 DRAKE_NAMESPACE = "http://drake.mit.edu"  # of the `drake:` tags in a URDF
+XACRO_NAMESPACE = "http://www.ros.org/wiki/xacro"
 
 
 def CheckUrdf(urdf: Path) -> ET.Element:
@@ -103,6 +104,38 @@ def WithWorldDeclared(urdf: Path) -> Path:
     return _Copy(tree, urdf)
 
 
+def ExpandXacro(xacro_file: Path, arguments: dict) -> Path:
+    """The URDF a .xacro describes, with `arguments` (name → value, as
+    `name:=value` on xacro's command line), expanded by the `xacro` package
+    (ROS's own, from PyPI: no ROS installation) into a copy (`_Copy`; includes
+    and meshes resolved from the file's folder).
+
+    Raises:
+        ScenarioError: xacro refused the file (an undefined argument, a missing
+            include, `$(find pkg)` without ROS), naming the file and its words.
+    """
+    import xacro
+    try:
+        document = xacro.process_file(str(xacro_file), mappings={
+            str(k): str(v).lower() if isinstance(v, bool) else str(v)
+            for k, v in arguments.items()})
+    except Exception as e:  # xacro's XacroException, and its parser's errors
+        raise ScenarioError(f"robot: {xacro_file}: xacro cannot expand it: "
+                            f"{' '.join(str(e).split())}") from None
+    declared = set()
+    for path in [str(xacro_file), *xacro.all_includes]:
+        for element in ET.parse(path).getroot().iter(f"{{{XACRO_NAMESPACE}}}arg"):
+            declared.add(element.get("name"))
+    for name in arguments:
+        if name not in declared:
+            raise ScenarioError(f"robot_args.{name}: {xacro_file} declares no such "
+                                f"argument{DidYouMean(name, declared)}; it declares "
+                                f"{sorted(declared)}")
+    tree = ET.ElementTree(ET.fromstring(document.toxml()))
+    stem = Path(xacro_file).stem  # arm.urdf.xacro → arm.urdf; arm.xacro → arm.urdf
+    return _Copy(tree, xacro_file, name=stem if stem.endswith(".urdf") else f"{stem}.urdf")
+
+
 def WithoutJointDynamics(urdf: Path) -> Path:
     """A copy of `urdf` without its joints' <dynamics> (damping, friction)
     (`_Copy`); the file itself is never modified."""
@@ -114,18 +147,18 @@ def WithoutJointDynamics(urdf: Path) -> Path:
     return _Copy(tree, urdf)
 
 
-def _Copy(tree: ET.ElementTree, urdf: Path) -> Path:
-    """`tree` written to a temporary folder under `urdf`'s name, its relative mesh
-    paths made absolute (resolved from `urdf`'s folder) so that they still load;
-    `package://` and other URIs are kept."""
+def _Copy(tree: ET.ElementTree, urdf: Path, name: str | None = None) -> Path:
+    """`tree` written to a temporary folder under `urdf`'s name (or `name`), its
+    relative mesh paths made absolute (resolved from `urdf`'s folder) so that they
+    still load; `package://` and other URIs are kept."""
     # ElementTree would write Drake's tags as `ns0:rotor_inertia`, which Drake's
     # parser does not read: keep their prefix
     ET.register_namespace("drake", DRAKE_NAMESPACE)
     folder = Path(urdf).resolve().parent
     for mesh in tree.getroot().iter("mesh"):
-        name = mesh.get("filename", "")
-        if name and "://" not in name and not Path(name).is_absolute():
-            mesh.set("filename", str(folder / name))
-    out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / Path(urdf).name
+        filename = mesh.get("filename", "")
+        if filename and "://" not in filename and not Path(filename).is_absolute():
+            mesh.set("filename", str(folder / filename))
+    out = Path(tempfile.mkdtemp(prefix="drakeloop_urdf_")) / (name or Path(urdf).name)
     tree.write(out)
     return out

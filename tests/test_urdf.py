@@ -109,3 +109,107 @@ def test_a_robot_welded_to_an_undeclared_world_goes_through_the_gap_workflow(tmp
     (effect,) = result.report["effects"]
     assert (effect["name"], effect["target"]) == ("viscous_friction", "stand_joint")
     assert effect["parameters"]["coefficient"]["value"] == pytest.approx(0.6, rel=0.05)
+
+
+XACRO = """<?xml version="1.0"?>
+<robot name="stand" xmlns:xacro="http://www.ros.org/wiki/xacro"
+       xmlns:drake="http://drake.mit.edu">
+  <xacro:arg name="arm_mass" default="2.0"/>
+  <xacro:include filename="parts/arm.xacro"/>
+  <link name="stand"/>
+  <xacro:arm parent="stand" mass="$(arg arm_mass)" length="0.3"/>
+</robot>
+"""
+ARM_MACRO = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro" xmlns:drake="http://drake.mit.edu">
+  <xacro:macro name="arm" params="parent mass length">
+    <link name="arm">
+      <inertial><origin xyz="${length / 2} 0 0"/><mass value="${mass}"/>
+        <inertia ixx="0.002" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial>
+      <visual><geometry><mesh filename="meshes/arm.obj"/></geometry></visual>
+    </link>
+    <joint name="stand_joint" type="revolute">
+      <parent link="${parent}"/><child link="arm"/><axis xyz="0 1 0"/>
+      <limit lower="-3.2" upper="3.2" velocity="6.0" effort="40.0"/>
+    </joint>
+    <transmission name="stand_tr"><type>transmission_interface/SimpleTransmission</type>
+      <joint name="stand_joint"/>
+      <actuator name="motor"><drake:rotor_inertia value="2.0e-5"/>
+        <drake:gear_ratio value="50"/></actuator>
+    </transmission>
+  </xacro:macro>
+</robot>
+"""
+
+
+@pytest.fixture
+def xacro_stand(tmp_path):
+    (tmp_path / "parts").mkdir()
+    (tmp_path / "parts" / "arm.xacro").write_text(ARM_MACRO)
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "arm.obj").write_text("v 0 0 0\nv 0.3 0 0\nv 0 0.03 0\nf 1 2 3\n")
+    path = tmp_path / "stand.urdf.xacro"
+    path.write_text(XACRO)
+    return path
+
+
+def test_a_xacro_expands_with_its_arguments_and_includes(xacro_stand):
+    import xml.etree.ElementTree as ET
+    urdf = dut.ExpandXacro(xacro_stand, {"arm_mass": 3.5})
+    assert urdf.name == "stand.urdf" and xacro_stand.read_text() == XACRO
+    root = ET.parse(urdf).getroot()
+    assert float(root.find("link[@name='arm']/inertial/mass").get("value")) == 3.5
+    assert root.find("link[@name='arm']/inertial/origin").get("xyz") == "0.15 0 0"
+    assert root.find(".//mesh").get("filename") == str(
+        xacro_stand.parent / "meshes" / "arm.obj")
+    assert dut.ReflectedInertia(urdf, ["stand_joint"]) == pytest.approx([0.05])
+    with pytest.raises(ScenarioError, match=r"robot_args\.arm_mas: .* declares no such "
+                       r"argument \(did you mean 'arm_mass'\?\)"):
+        dut.ExpandXacro(xacro_stand, {"arm_mas": 3.5})
+    (xacro_stand.parent / "parts" / "arm.xacro").unlink()
+    with pytest.raises(ScenarioError, match=r"stand\.urdf\.xacro: xacro cannot expand "
+                       r"it: .*arm\.xacro"):
+        dut.ExpandXacro(xacro_stand, {})
+
+
+def test_a_xacro_robot_simulates_and_its_gap_is_found(xacro_stand, tmp_path):
+    """The same stand as assets/test_stand, from the xacro: the loop in Drake,
+    the inverse model in pinocchio, both from the expansion with robot_args."""
+    from dataclasses import replace
+
+    from drakeloop.diagrams.joint.joint_loop import (
+        CreateLoopContext,
+        MakeJointLoop,
+        SimulateJointLoop,
+    )
+    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.scenario import LoadSetup
+    from drakeloop.logs import ReadLog, WriteLog
+    from drakeloop.optimisation.gap.workflow import RunGap
+    stand = LoadSetup("test_stand", overrides=[f"robot={xacro_stand}", "duration=10",
+                                               "robot_args={arm_mass: 2.0}"])
+    machine = replace(WithEffects(stand, [EffectConfig(
+        "coulomb_friction", "stand_joint", {"force": 1.0, "smoothing_velocity": 0.01})]),
+        time_step=stand.controller_period / 4)
+    loop = MakeJointLoop(machine, log_period=stand.controller_period)
+    table, columns = SimulateJointLoop(
+        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 10.0)
+    result = RunGap(stand, ReadLog(WriteLog(table, tmp_path / "log.parquet", columns)))
+    (effect,) = result.report["effects"]
+    assert (effect["name"], effect["target"]) == ("coulomb_friction", "stand_joint")
+    assert effect["parameters"]["force"]["value"] == pytest.approx(1.0, rel=0.05)
+    with pytest.raises(ScenarioError, match=r"robot_args: \['arm_mass'\] given, but "
+                       r"robot 'test_stand/test_stand.urdf' is not a \.xacro"):
+        from drakeloop.diagrams.joint.joint_station import RobotUrdf
+        RobotUrdf(LoadSetup("test_stand", overrides=["robot_args={arm_mass: 2.0}"]))
+
+
+def test_a_robot_drake_cannot_load_is_the_user_s_error_naming_it(tmp_path):
+    from drakeloop.diagrams.joint.joint_loop import MakeJointLoop
+    from drakeloop.diagrams.scenario import LoadSetup
+    urdf = tmp_path / "untyped.urdf"  # Drake wants a transmission's <type>
+    urdf.write_text(URDF)
+    stand = LoadSetup("test_stand", overrides=[f"robot={urdf}"])
+    with pytest.raises(ScenarioError, match=r"robot: Drake cannot load .*untyped\.urdf.*"
+                       r"Transmission element is missing a type"):
+        MakeJointLoop(stand)

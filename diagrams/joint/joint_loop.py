@@ -103,7 +103,11 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(scenario.time_step))
     plant.set_name("plant")
-    (instance,) = Parser(plant).AddModels(str(urdf))
+    try:
+        (instance,) = Parser(plant).AddModels(str(urdf))
+    except RuntimeError as e:  # Drake's parser: the user's file, not our bug
+        raise ScenarioError(f"robot: Drake cannot load {scenario.robot}: "
+                            f"{' '.join(str(e).split())}") from None
     if RootLink(urdf) != WORLD:  # else the URDF welds itself to the world
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(RootLink(urdf)))
     plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)

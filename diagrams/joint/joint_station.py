@@ -8,13 +8,14 @@ tests and the demo generate logs from (DESIGN.md rule 1). An effects overlay
 
 import dataclasses
 import math
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.errors import ScenarioError
-from drakeloop.urdf import CheckUrdf, WithoutJointDynamics, WithWorldDeclared
+from drakeloop.urdf import CheckUrdf, ExpandXacro, WithoutJointDynamics, WithWorldDeclared
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,10 @@ class ActuatorParams:
 
 @dataclass(frozen=True)
 class JointStation:
-    robot: str = ""  # an asset path (emps/emps.urdf) or a file path
+    robot: str = ""  # an asset path (emps/emps.urdf) or a file path: .urdf or .xacro
+    # a .xacro's arguments (name → value), as `xacro robot.xacro name:=value` takes
+    robot_args: dict[str, typing.Union[str, float, int, bool]] = field(
+        default_factory=dict)
     strip_joint_dynamics: bool = False  # drop URDF <dynamics damping/friction>
     gravity: list[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])
     controller: CascadedControllerParams = field(
@@ -82,8 +86,9 @@ class JointStation:
 
 
 def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
-    """The URDF file of the scenario's robot, dynamics tags stripped if asked,
-    an undeclared `world` link its first joint welds to declared.
+    """The URDF file of the scenario's robot (a .xacro expanded with its
+    `robot_args`), dynamics tags stripped if asked, an undeclared `world` link its
+    first joint welds to declared.
 
     Such a copy is written to a temporary folder; the original is never modified.
     """
@@ -98,6 +103,11 @@ def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
         except FileNotFoundError:
             raise ScenarioError(
                 f"robot: '{scenario.robot}' is neither a file nor an asset") from None
+    if path.suffix == ".xacro":
+        path = ExpandXacro(path, scenario.robot_args)
+    elif scenario.robot_args:
+        raise ScenarioError(f"robot_args: {sorted(scenario.robot_args)} given, but "
+                            f"robot '{scenario.robot}' is not a .xacro file")
     CheckUrdf(path)
     path = WithWorldDeclared(path)
     if not scenario.strip_joint_dynamics:
