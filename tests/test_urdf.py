@@ -1,5 +1,7 @@
 """What drakeloop reads from a URDF itself, on a small URDF written here."""
 
+from pathlib import Path
+
 import pytest
 
 from drakeloop import urdf as dut
@@ -213,3 +215,29 @@ def test_a_robot_drake_cannot_load_is_the_user_s_error_naming_it(tmp_path):
     with pytest.raises(ScenarioError, match=r"robot: Drake cannot load .*untyped\.urdf.*"
                        r"Transmission element is missing a type"):
         MakeJointLoop(stand)
+
+
+ANYMAL = Path(__file__).resolve().parents[1] / ".." / "shared" / "robots" / "anymal_c"
+
+
+def test_the_maker_s_anymal_c_loads_and_lists_of_another_length_are_refused():
+    """ANYbotics' own URDF (package:// meshes, sensor links, no transmissions) in
+    a joint loop; a station's per-joint lists of one joint are refused naming all
+    twelve, not an IndexError."""
+    if not ANYMAL.exists():
+        pytest.skip(f"{ANYMAL} is not here (the shared folder is missing)")
+    from drakeloop.diagrams.joint.joint_loop import MakeJointLoop
+    from drakeloop.diagrams.scenario import LoadSetup
+    urdf = ANYMAL / "urdf" / "anymal.urdf"
+    one = LoadSetup("test_stand", overrides=[f"robot={urdf}"])
+    with pytest.raises(ScenarioError, match=r"controller\.position_gain must have 12 "
+                       r"entries, got 1 \(robot .*anymal\.urdf has 12 joints: LF_HAA, "):
+        MakeJointLoop(one)
+    twelve = LoadSetup("test_stand", overrides=[
+        f"robot={urdf}", *(f"controller.{name}=[{', '.join([value] * 12)}]" for name, value in
+                           (("position_gain", "40"), ("velocity_gain", "8"),
+                            ("effort_gain", "1"), ("output_limit", "80"))),
+        f"reference.offset=[{', '.join(['0.1'] * 12)}]",
+        f"reference.amplitude=[{', '.join(['0.2'] * 12)}]"])
+    loop = MakeJointLoop(twelve)
+    assert loop.joints[:3] == ["LF_HAA", "LF_HFE", "LF_KFE"] and len(loop.joints) == 12

@@ -33,7 +33,11 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.diagrams.effect_parts import EffectParts
-from drakeloop.diagrams.joint.joint_station import JointStation, RobotUrdf
+from drakeloop.diagrams.joint.joint_station import (
+    JointStation,
+    RobotUrdf,
+    ValidateJointStation,
+)
 from drakeloop.effects import MakeEffect
 from drakeloop.errors import ScenarioError, SimulationDiverged
 from drakeloop.logs import ColumnSpec
@@ -114,6 +118,11 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]
     n = len(joints)
+    try:  # the per-joint lists against this robot's joints, before they are used
+        ValidateJointStation(scenario, n)
+    except ScenarioError as e:
+        raise ScenarioError(f"{e} (robot {scenario.robot} has {n} joints: "
+                            f"{', '.join(joints)})") from None
     parts = EffectParts(builder, plant, instance, scenario.controller_period)
     effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
     for i, effect in enumerate(effects):
