@@ -87,7 +87,6 @@ def ReflectedInertia(urdf: Path, joints: list[str]) -> np.ndarray:
     return armature
 
 
-
 def WithWorldDeclared(urdf: Path) -> Path:
     """`urdf` itself, or, where a joint's parent is a `world` link the file does not
     declare (as Drake's own models do: Drake loads them, pinocchio's URDF parser
