@@ -34,9 +34,9 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.diagrams.joint.joint_station import (
+    CheckJointCounts,
     JointStation,
     RobotUrdf,
-    ValidateJointStation,
 )
 from drakeloop.effects import MakeEffect
 from drakeloop.errors import ScenarioError, SimulationDiverged
@@ -118,11 +118,7 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]
     n = len(joints)
-    try:  # the per-joint lists against this robot's joints, before they are used
-        ValidateJointStation(scenario, n)
-    except ScenarioError as e:
-        raise ScenarioError(f"{e} (robot {scenario.robot} has {n} joints: "
-                            f"{', '.join(joints)})") from None
+    CheckJointCounts(scenario, joints)  # before the lists are indexed by joint
     parts = EffectParts(builder, plant, instance, scenario.controller_period)
     effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
     for i, effect in enumerate(effects):

@@ -127,6 +127,24 @@ def _CheckList(values, name, length=None, positive=False, minimum=None):
             raise ScenarioError(f"{name}[{i}] must be >= {minimum:g}, got {v:g}")
 
 
+def CheckJointCounts(scenario: JointStation, joints: list[str]) -> None:
+    """Raises `ScenarioError` naming the first per-joint list (controller gains
+    and limits, reference offset and amplitude) whose length is not the robot's
+    number of `joints`, and the joints; the values are `ValidateJointStation`'s."""
+    c, r = scenario.controller, scenario.reference
+    lists = {}
+    if c.position_gain:
+        lists |= {f"controller.{name}": getattr(c, name) for name in (
+            "position_gain", "velocity_gain", "effort_gain", "output_limit")}
+    if r.amplitude:
+        lists |= {"reference.amplitude": r.amplitude, "reference.offset": r.offset}
+    for name, values in lists.items():
+        if len(values) != len(joints):
+            raise ScenarioError(
+                f"{name} must have {len(joints)} entries, got {len(values)} (robot "
+                f"{scenario.robot} has {len(joints)} joints: {', '.join(joints)})")
+
+
 def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
     """Raises `ScenarioError` naming the first bad field (with `num_joints`, also
     a per-joint list of another length); returns the scenario."""
