@@ -1,9 +1,9 @@
 """Parsers that no input crashes: every generated input either reads, or is
 refused with one of the errors a user fixes (`USER_ERRORS`, which the CLI prints
 as one line and exit 2); anything else escaping is a bug (hypothesis shows the
-input). ROS 2 bags are not generated here. 2,000 inputs each, derandomised so
-that CI draws the same ones every run; `benchmarks/parser_fuzz.py` draws more, at
-random."""
+input). ROS 2 bags: their sidecars against one bag (the bag file itself is not
+generated). 2,000 inputs each, derandomised so that CI draws the same ones every
+run; `benchmarks/parser_fuzz.py` draws more, at random."""
 
 import json
 import os
@@ -195,3 +195,67 @@ def test_actuator_net_model_files(meta, arrays, broken_json):
         "{" if broken_json else json.dumps(meta, allow_nan=True))
     np.savez(folder / "weights.npz", **arrays)
     _Refused(LoadModel, folder)
+
+
+def _Bag() -> Path:
+    """One small rosbag2 folder (sqlite3), written once with rosbags' own writer:
+    /joint_states (JointState of joints a, b) and /odom_yaw (a Float64), 50
+    messages each, 1 ms apart."""
+    folder = FOLDER / "bag"
+    if folder.exists():
+        return folder
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    types = store.types
+    with Writer(folder, version=9, storage_plugin=StoragePlugin.SQLITE3) as writer:
+        states = writer.add_connection("/joint_states", "sensor_msgs/msg/JointState",
+                                       typestore=store)
+        yaw = writer.add_connection("/odom_yaw", "std_msgs/msg/Float64", typestore=store)
+        for i in range(50):
+            ns = 10**18 + i * 10**6
+            header = types["std_msgs/msg/Header"](stamp=types[
+                "builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9),
+                frame_id="")
+            state = types["sensor_msgs/msg/JointState"](
+                header=header, name=["a", "b"], position=np.array([0.1 * i, -0.1 * i]),
+                velocity=np.array([0.1, -0.1]), effort=np.array([1.0, 2.0]))
+            writer.write(states, ns, store.serialize_cdr(state, "sensor_msgs/msg/JointState"))
+            writer.write(yaw, ns + 3, store.serialize_cdr(
+                types["std_msgs/msg/Float64"](data=0.01 * i), "std_msgs/msg/Float64"))
+    return folder
+
+
+BAG_COLUMNS = st.fixed_dictionaries(dict(
+    topic=st.sampled_from(["/joint_states", "/odom_yaw", "/x", "joint_states"]),
+    field=st.sampled_from(
+        ["position[a]", "position[b]", "position[1]", "position[7]", "position[z]",
+         "effort[a]", "velocity[b]", "data", "velocity", "name", "header.stamp.sec",
+         "header", "position[a].x", "position[", "[0]", "data.yaw", ".", ""]),
+    signal=st.sampled_from(["a/position", "a/effort", "b/velocity", "base/yaw", "a"]),
+    unit=st.sampled_from(["rad", "N·m", "rad/s", "deg", "N"]),
+    role=st.sampled_from(["measurement", "input"])),
+    optional=dict(at=YAML_SCALARS, over=st.sampled_from(["held", "preceding", "x"])))
+VALID_BAG = (dict(stamp="header", base="/joint_states"), dict(q=dict(
+    topic="/joint_states", field="position[a]", signal="a/position", unit="deg",
+    role="measurement"), yaw=dict(topic="/odom_yaw", field="data", signal="base/yaw",
+                                  unit="rad", role="measurement")))
+BAG_SETTINGS = st.one_of(
+    st.just(VALID_BAG[0]),
+    st.fixed_dictionaries(dict(
+        stamp=st.sampled_from(["header", "receive", "x"]),
+        base=st.sampled_from(["/joint_states", "/odom_yaw", "/none"])),
+        optional=dict(align=st.sampled_from(["hold", "linear", "x"]))),
+    YAML_VALUES)
+
+
+@SETTINGS
+@given(settings_=BAG_SETTINGS,
+       columns=st.one_of(st.just(VALID_BAG[1]), st.dictionaries(
+           st.sampled_from(["q", "tau", "yaw", "v"]), BAG_COLUMNS, max_size=3)))
+def test_ros2_bag_sidecars(settings_, columns):
+    from drakeloop.logs import ReadLog
+    bag = _Bag()
+    sidecar = _File("bag_sidecar.yaml", yaml.safe_dump(
+        dict(format="drakeloop-log/1", bag=settings_, columns=columns), allow_unicode=True))
+    _Refused(ReadLog, bag, sidecar)
