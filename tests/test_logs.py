@@ -309,18 +309,11 @@ def test_a_unit_of_another_dimension_is_refused_with_the_column(tmp_path, unit, 
 
 
 def test_the_gap_report_records_a_conversion_and_finds_what_it_finds_in_si(tmp_path):
-    from drakeloop.diagrams.joint.joint_loop import (
-        CreateLoopContext,
-        MakeJointLoop,
-        SimulateJointLoop,
-    )
-    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.joint.joint_station import EffectConfig
+    from drakeloop.diagrams.joint.synthetic_log import SimulateLog
     stand = LoadSetup("test_stand", overrides=["duration=8"])
-    machine = WithEffects(stand, [EffectConfig("effort_offset", "stand_joint",
-                                               {"offset": 0.8})])
-    loop = MakeJointLoop(machine, log_period=stand.controller_period)
-    table, columns = SimulateJointLoop(
-        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 8.0)
+    table, columns = SimulateLog(stand, [EffectConfig("effort_offset", "stand_joint",
+                                                      {"offset": 0.8})])
     si = dut.ReadLog(dut.WriteLog(table, tmp_path / "si.parquet", columns))
     lab = table.assign(**{"stand_joint/position": np.degrees(table["stand_joint/position"]),
                           "stand_joint/effort": 1e3 * table["stand_joint/effort"]})

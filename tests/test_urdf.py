@@ -84,30 +84,20 @@ def test_an_undeclared_world_is_declared_in_a_copy_whose_meshes_still_load(tmp_p
 
 def test_a_robot_welded_to_an_undeclared_world_goes_through_the_gap_workflow(tmp_path):
     """As Drake's own models are written: pinocchio's parser alone refuses it."""
-    from dataclasses import replace
-
     from drakeloop.assets import FindAsset
-    from drakeloop.diagrams.joint.joint_loop import (
-        CreateLoopContext,
-        MakeJointLoop,
-        SimulateJointLoop,
-    )
-    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.joint.joint_station import EffectConfig
+    from drakeloop.diagrams.joint.synthetic_log import WriteSyntheticLog
     from drakeloop.diagrams.scenario import LoadSetup
-    from drakeloop.logs import ReadLog, WriteLog
+    from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.workflow import RunGap
     urdf = tmp_path / "stand_on_world.urdf"
     urdf.write_text(FindAsset("test_stand/test_stand.urdf").read_text().replace(
         '<link name="tool"/>', '<link name="tool"/><joint name="base" type="fixed">'
         '<parent link="world"/><child link="stand"/></joint>'))
     stand = LoadSetup("test_stand", overrides=[f"robot={urdf}", "duration=10"])
-    machine = replace(WithEffects(stand, [EffectConfig(
-        "viscous_friction", "stand_joint", {"coefficient": 0.6})]),
-        time_step=stand.controller_period / 4)
-    loop = MakeJointLoop(machine, log_period=stand.controller_period)
-    table, columns = SimulateJointLoop(
-        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 10.0)
-    result = RunGap(stand, ReadLog(WriteLog(table, tmp_path / "log.parquet", columns)))
+    log = WriteSyntheticLog(tmp_path / "log.parquet", stand, [EffectConfig(
+        "viscous_friction", "stand_joint", {"coefficient": 0.6})])
+    result = RunGap(stand, ReadLog(log))
     (effect,) = result.report["effects"]
     assert (effect["name"], effect["target"]) == ("viscous_friction", "stand_joint")
     assert effect["parameters"]["coefficient"]["value"] == pytest.approx(0.6, rel=0.05)
@@ -177,26 +167,16 @@ def test_a_xacro_expands_with_its_arguments_and_includes(xacro_stand):
 def test_a_xacro_robot_simulates_and_its_gap_is_found(xacro_stand, tmp_path):
     """The same stand as assets/test_stand, from the xacro: the loop in Drake,
     the inverse model in pinocchio, both from the expansion with robot_args."""
-    from dataclasses import replace
-
-    from drakeloop.diagrams.joint.joint_loop import (
-        CreateLoopContext,
-        MakeJointLoop,
-        SimulateJointLoop,
-    )
-    from drakeloop.diagrams.joint.joint_station import EffectConfig, WithEffects
+    from drakeloop.diagrams.joint.joint_station import EffectConfig
+    from drakeloop.diagrams.joint.synthetic_log import WriteSyntheticLog
     from drakeloop.diagrams.scenario import LoadSetup
-    from drakeloop.logs import ReadLog, WriteLog
+    from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.workflow import RunGap
     stand = LoadSetup("test_stand", overrides=[f"robot={xacro_stand}", "duration=10",
                                                "robot_args={arm_mass: 2.0}"])
-    machine = replace(WithEffects(stand, [EffectConfig(
-        "coulomb_friction", "stand_joint", {"force": 1.0, "smoothing_velocity": 0.01})]),
-        time_step=stand.controller_period / 4)
-    loop = MakeJointLoop(machine, log_period=stand.controller_period)
-    table, columns = SimulateJointLoop(
-        loop, CreateLoopContext(loop, initial_position=stand.reference.offset), 10.0)
-    result = RunGap(stand, ReadLog(WriteLog(table, tmp_path / "log.parquet", columns)))
+    log = WriteSyntheticLog(tmp_path / "log.parquet", stand, [EffectConfig(
+        "coulomb_friction", "stand_joint", {"force": 1.0, "smoothing_velocity": 0.01})])
+    result = RunGap(stand, ReadLog(log))
     (effect,) = result.report["effects"]
     assert (effect["name"], effect["target"]) == ("coulomb_friction", "stand_joint")
     assert effect["parameters"]["force"]["value"] == pytest.approx(1.0, rel=0.05)
