@@ -4,6 +4,7 @@ executed, its generated reference names everything the code has, and its index a
 a gallery page open in Chromium with their figures."""
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -98,7 +99,7 @@ def site(tmp_path_factory):
         [sys.executable, "-m", "sphinx", "-E", "-W", "--keep-going", "-b", "html",
          "-d", str(out / "doctrees"), str(DOCS), str(out / "html")],
         cwd=ROOT, capture_output=True, text=True, timeout=1200,
-        env={**__import__("os").environ, "MPLBACKEND": "Agg"})
+        env={**os.environ, "MPLBACKEND": "Agg"})
     assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-6000:]
     return out / "html"
 

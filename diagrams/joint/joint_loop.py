@@ -112,8 +112,9 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     except RuntimeError as e:  # Drake's parser: the user's file, not our bug
         raise ScenarioError(f"robot: Drake cannot load {scenario.robot}: "
                             f"{' '.join(str(e).split())}") from None
-    if RootLink(urdf) != WORLD:  # else the URDF welds itself to the world
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(RootLink(urdf)))
+    root = RootLink(urdf)
+    if root != WORLD:  # else the URDF welds itself to the world
+        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(root))
     plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
     joints = [name for name, _ in UrdfJoints(urdf)]
     types = [t for _, t in UrdfJoints(urdf)]
