@@ -145,9 +145,9 @@ def CheckJointCounts(scenario: JointStation, joints: list[str]) -> None:
                 f"{scenario.robot} has {len(joints)} joints: {', '.join(joints)})")
 
 
-def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
-    """Raises `ScenarioError` naming the first bad field (with `num_joints`, also
-    a per-joint list of another length); returns the scenario."""
+def ValidateJointStation(scenario: JointStation):
+    """Raises `ScenarioError` naming the first bad field; returns the scenario.
+    The per-joint lists' lengths against a robot: `CheckJointCounts`."""
     for name in ("duration", "time_step", "controller_period"):
         value = getattr(scenario, name)
         if not (math.isfinite(value) and value > 0):
@@ -167,16 +167,13 @@ def ValidateJointStation(scenario: JointStation, num_joints: int | None = None):
         raise ScenarioError("actuator.model: a 'net' actuator needs a model folder")
     c = scenario.controller
     if c.position_gain:
-        n = len(c.position_gain) if num_joints is None else num_joints
+        n = len(c.position_gain)
         # negative gains are positive feedback: the loop diverges
         _CheckList(c.position_gain, "controller.position_gain", n, minimum=0.0)
         _CheckList(c.velocity_gain, "controller.velocity_gain", n, minimum=0.0)
         _CheckList(c.effort_gain, "controller.effort_gain", n, minimum=0.0)
         _CheckList(c.output_limit, "controller.output_limit", n, positive=True)
     r = scenario.reference
-    if r.amplitude and num_joints is not None:
-        _CheckList(r.amplitude, "reference.amplitude", num_joints)
-        _CheckList(r.offset, "reference.offset", num_joints)
     _CheckList(r.frequencies, "reference.frequencies", positive=True)
     for i, effect in enumerate(scenario.effects):
         if not effect.name or not effect.target:
