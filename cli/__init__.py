@@ -25,13 +25,14 @@ from drakeloop.cli import (
     gap_design,
     gap_twist,
     insertion,
+    locomotion,
     mbrl,
     simulate,
     tune,
 )
 
 VERBS = (simulate, gap, gap_design, gap_twist, demo, actuator_net, compare, tune, crawler,
-         experiment, dmp, mbrl, insertion)
+         experiment, dmp, mbrl, insertion, locomotion)
 
 
 def Parser() -> argparse.ArgumentParser:

@@ -6,7 +6,7 @@ as manipulation's `Scenario` holds its drivers): the arm's `ContactStation`, a
 robot's `JointStation`, a `DiffDriveBase` for the gap workflow, the
 `CrawlerStation`, the `StrikeStation` of the movement primitives, the
 `SoftQuadrupedStation` of model-based RL, the arm's `InsertionStation` of
-peg-in-hole insertion. A new kind of robot or task adds a
+peg-in-hole insertion, ANYmal C's `QuadrupedStation` of legged locomotion. A new kind of robot or task adds a
 member here, never a schema.
 A file says which with Drake's YAML tag:
 
@@ -46,6 +46,10 @@ from drakeloop.diagrams.insertion.insertion_station import (
 )
 from drakeloop.diagrams.joint.joint_station import JointStation, ValidateJointStation
 from drakeloop.diagrams.mobile.diff_drive_base import DiffDriveBase, ValidateDiffDriveBase
+from drakeloop.diagrams.quadruped.quadruped_station import (
+    QuadrupedStation,
+    ValidateQuadrupedStation,
+)
 from drakeloop.diagrams.quadruped.soft_quadruped_loop import (
     SoftQuadrupedStation,
     ValidateSoftQuadrupedStation,
@@ -56,7 +60,8 @@ from drakeloop.effects import CheckEffectValues, MakeEffect
 from drakeloop.errors import InputError, OverlayError, ScenarioError
 
 Setup = typing.Union[ContactStation, JointStation, DiffDriveBase, CrawlerStation,
-                     StrikeStation, SoftQuadrupedStation, InsertionStation]
+                     StrikeStation, SoftQuadrupedStation, InsertionStation,
+                     QuadrupedStation]
 KINDS = typing.get_args(Setup)
 _VALIDATORS = {ContactStation: ValidateContactStation,
                JointStation: ValidateJointStation,
@@ -64,7 +69,8 @@ _VALIDATORS = {ContactStation: ValidateContactStation,
                CrawlerStation: ValidateCrawlerStation,
                StrikeStation: ValidateStrikeStation,
                SoftQuadrupedStation: ValidateSoftQuadrupedStation,
-               InsertionStation: ValidateInsertionStation}
+               InsertionStation: ValidateInsertionStation,
+               QuadrupedStation: ValidateQuadrupedStation}
 _EARLIER_KINDS = {"joint_loop": "JointStation", "diff_drive": "DiffDriveBase"}
 
 

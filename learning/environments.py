@@ -33,6 +33,8 @@ ENVIRONMENTS = {
     "drakeloop/SoftQuadrupedContinuous-v0": ("drakeloop.learning.mbrl.env:SoftQuadrupedEnv",
                                              dict(continuous=True)),
     "drakeloop/PegInsertion-v0": ("drakeloop.learning.insertion.env:InsertionEnv", {}),
+    "drakeloop/AnymalLocomotion-v0": ("drakeloop.learning.locomotion.env:AnymalLocomotionEnv",
+                                      {}),
 }
 
 

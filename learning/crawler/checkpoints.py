@@ -40,8 +40,8 @@ def CheckpointSteps(path: Path) -> int:
     return int(path.stem.split("_")[1])
 
 
-def Checkpoints(out: Path) -> list[Path]:
-    return sorted((out / "checkpoints").glob("ppo_*_steps.pt"), key=CheckpointSteps)
+def Checkpoints(out: Path, prefix: str = "ppo") -> list[Path]:
+    return sorted((out / "checkpoints").glob(f"{prefix}_*_steps.pt"), key=CheckpointSteps)
 
 
 def LastWallTime(file: Path) -> float:

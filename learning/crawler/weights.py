@@ -129,13 +129,14 @@ def WithoutTempLogs(model):
     return model
 
 
-def ResumeLatest(model, out: Path) -> dict | None:
+def ResumeLatest(model, out: Path, prefix: str = "ppo") -> dict | None:
     """Loads the latest weights checkpoint of the training folder `out` (if any)
     into the SB3 `model` (its policy, optimizer and step count), drops the
     rows of `out/training.csv` past it (those rollouts are run again), and
-    returns the checkpoint (None if there is none)."""
+    returns the checkpoint (None if there is none). `prefix`: the checkpoints'
+    file names' (`<prefix>_<steps>_steps.pt`)."""
     from drakeloop.learning.crawler.checkpoints import Checkpoints
-    checkpoints = Checkpoints(Path(out))
+    checkpoints = Checkpoints(Path(out), prefix)
     if not checkpoints:
         return None
     state = ReadWeights(checkpoints[-1])
