@@ -147,7 +147,10 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=params.time_step, contact_model="point",
-        discrete_contact_approximation="sap"), builder)
+        discrete_contact_approximation="sap",
+        # The state output is the current state, not the last step's sample:
+        # the policy, updated at the instant of a step, sees that state.
+        use_sampled_output_ports=False), builder)
     parser = Parser(plant)
     robot = _Robot(params)
     package = FindAsset("anymal_c/package.xml")

@@ -6,7 +6,11 @@ Drake diagram of `diagrams.quadruped.quadruped_station`.
 Observation: `LocomotionObservation`'s 108 numbers (base attitude and
 velocities, joints, the last three position errors and actions, the command).
 Action: 12 joint position targets about the standing pose, in [−1, 1] ×
-`action_scale`, held for the station's control period (5 ms, 200 Hz).
+`action_scale`, held for the station's control period (5 ms, 200 Hz). It
+reaches the drives one plant step (2.5 ms) after the observation it answers,
+as it does in `diagrams.quadruped.locomotion_policy_loop`, where the policy's
+update and the plant's step at one instant are simultaneous (the policy's
+computing time); the two walk alike to round-off.
 
 Reward, per step (each term a rate per second × the control period):
 
@@ -55,6 +59,7 @@ from drakeloop.systems.sensors.locomotion_observation import ObservationSize
 
 COMMAND_LOW = np.array([-0.5, -0.5, -1.0])  # m/s, m/s, rad/s
 COMMAND_HIGH = np.array([1.5, 0.5, 1.0])
+OBSERVATION_BOUND = 100.0  # every entry is O(1) (LocomotionObservation's scales)
 FALL_HEIGHT = 0.25  # m, the base's origin
 FALL_TILT = 0.5  # the base's z axis's upward component below this (60°)
 CLEARANCE = 0.08  # m, the swing feet's target height
@@ -86,12 +91,13 @@ class AnymalLocomotionEnv(gym.Env):
         self._loop = loop = MakeQuadrupedLoop(setup, meshcat)
         self._simulator = Simulator(loop.diagram)
         self._dt = setup.control_period
+        self._plant_steps = round(setup.control_period / setup.time_step)  # per step
         n = len(loop.joints)
         self._q = np.array([j.position_start() for j in loop.joints])
         self._v = loop.plant.num_positions() + np.array([j.velocity_start()
                                                         for j in loop.joints])
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (ObservationSize(n),),
-                                                dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND,
+                                                (ObservationSize(n),), dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         diagram = loop.diagram
         self._action_port, self._command_port = (diagram.GetInputPort("action"),
@@ -144,14 +150,20 @@ class AnymalLocomotionEnv(gym.Env):
         return self._Observation(), {"heading": heading, "machine": machine}
 
     def _Observation(self):
-        return self._observation_port.Eval(self._simulator.get_context()).astype(np.float32)
+        return np.clip(self._observation_port.Eval(self._simulator.get_context()),
+                       -OBSERVATION_BOUND, OBSERVATION_BOUND).astype(np.float32)
 
     def step(self, action):
         action = np.clip(np.asarray(action, float), -1.0, 1.0)
         context = self._Context()
-        self._action_port.FixValue(context, action)
+        # The times as Drake computes the plant's steps (a whole number × the
+        # step), not sums: the action must change just before the step it
+        # drives, to the bit.
+        h, r = self.setup.time_step, self._plant_steps
         try:
-            self._simulator.AdvanceTo(context.get_time() + self._dt)
+            self._simulator.AdvanceTo((self._steps * r + 1) * h)
+            self._action_port.FixValue(context, action)
+            self._simulator.AdvanceTo((self._steps + 1) * r * h)
         except RuntimeError as e:
             return (np.zeros(self.observation_space.shape, np.float32), 0.0, True, False,
                     {"failure": f"simulator failed at t = {context.get_time():.3f} s: {e}"})

@@ -25,7 +25,9 @@ def _Spaces():
     import gymnasium as gym
 
     from drakeloop.systems.sensors.locomotion_observation import ObservationSize
-    return (gym.spaces.Box(-np.inf, np.inf, (ObservationSize(12),), dtype=np.float32),
+    from drakeloop.learning.locomotion.env import OBSERVATION_BOUND
+    return (gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (ObservationSize(12),),
+                           dtype=np.float32),
             gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32))
 
 

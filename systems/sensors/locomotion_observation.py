@@ -33,10 +33,12 @@ class LocomotionObservation(LeafSystem):
         output_ports:
         - observation
 
-    The history is sampled every `period` at mid-period (offset period/2), so
-    that it holds the action in force whichever way the action is driven: a
-    fixed input set at the period's start (an environment) or a policy
-    updating at it (`OnnxPolicy`), which both see the same observation.
+    The newest error and action are the present ones (the action input, the
+    joints now); the two before them are samples taken every `period` at the
+    instant the policy acts, before it acts. The action input is constant
+    around those instants whichever way it is driven (an environment's fixed
+    input, changed a plant step later, or `OnnxPolicy`'s output, changed at
+    them), so both see the same observation.
 
     Args:
         plant: the robot's MultibodyPlant.
@@ -61,25 +63,29 @@ class LocomotionObservation(LeafSystem):
         self._state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
         self._action = self.DeclareVectorInputPort("action", n)
         self._command = self.DeclareVectorInputPort("command", 3)
-        self._history = self.DeclareDiscreteState(2 * HISTORY * n)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, period / 2, self._Sample)
-        self.DeclareVectorOutputPort("observation", ObservationSize(n), self._Calc,
-                                     {self.input_port_ticket(self._state.get_index()),
-                                      self.input_port_ticket(self._command.get_index()),
-                                      self.xd_ticket()})
+        # [errors (HISTORY − 1 earlier samples, newest first); actions (same)]
+        self._history = self.DeclareDiscreteState(2 * (HISTORY - 1) * n)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Sample)
+        self.DeclareVectorOutputPort("observation", ObservationSize(n), self._Calc)
+
+    def _Present(self, context):
+        """(error q* − q, action) now."""
+        action = self._action.Eval(context)
+        return self._pose + self._scale * action - self._state.Eval(context)[self._q], action
 
     def _Sample(self, context, discrete_state):
-        x = self._state.Eval(context)
-        action = self._action.Eval(context)
-        error = self._pose + self._scale * action - x[self._q]
+        error, action = self._Present(context)
         old = context.get_discrete_state(self._history).value()
-        n, h = self._n, HISTORY
-        errors, actions = old[:h * n], old[h * n:]
+        n, m = self._n, (HISTORY - 1) * self._n
+        errors, actions = old[:m], old[m:]
         discrete_state.get_mutable_vector(self._history).SetFromVector(np.concatenate([
             error, errors[:-n], action, actions[:-n]]))
 
     def _Calc(self, context, output: BasicVector):
         x = self._state.Eval(context)
+        error, action = self._Present(context)
+        history = context.get_discrete_state(self._history).value()
+        m = (HISTORY - 1) * self._n
         w, *xyz = x[self._quaternion]
         norm = np.sqrt(w * w + np.dot(xyz, xyz))
         R = Quaternion(w / norm, *(np.asarray(xyz) / norm)).rotation()  # R_WB
@@ -87,5 +93,5 @@ class LocomotionObservation(LeafSystem):
             -R[2, :],  # gravity's direction (world −z) in the base frame
             R.T @ x[self._linear], ANGULAR_VELOCITY_SCALE * (R.T @ x[self._angular]),
             x[self._q] - self._pose, JOINT_VELOCITY_SCALE * x[self._v],
-            context.get_discrete_state(self._history).value(),
+            error, history[:m], action, history[m:],
             self._command.Eval(context)]))
