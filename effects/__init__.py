@@ -13,6 +13,12 @@ from drakeloop.effects.actuator import (
     EffortSaturation,
 )
 from drakeloop.effects.base import Effect, Parameter, Unit
+from drakeloop.effects.drive import (
+    EffortScale,
+    LoadDependentFriction,
+    RotorInertia,
+    TorqueRipple,
+)
 from drakeloop.effects.friction import (
     CoulombFriction,
     StribeckFriction,
@@ -42,6 +48,7 @@ def RegisterEffect(cls: type[Effect]) -> type[Effect]:
 for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
              Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
              SensorBias, JointElasticity, GravityError, InertialError, MassModelError,
+             RotorInertia, EffortScale, LoadDependentFriction, TorqueRipple,
              *MOBILE_EFFECTS):
     RegisterEffect(_cls)
 

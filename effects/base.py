@@ -50,7 +50,8 @@ class Effect:
 
     name: ClassVar[str]
     stage: ClassVar[str]  # "motion" | "load" | "command"
-    target_kind: ClassVar[str] = "joint"  # "joint" | "body" | "bodies" | "position"
+    # "joint" | "joints" (comma-separated) | "body" | "bodies" | "position"
+    target_kind: ClassVar[str] = "joint"
     parameters: ClassVar[tuple[Parameter, ...]]
     signature: ClassVar[str]  # the operating condition that exposes it
     exposed_by: ClassVar[str]  # variable to plot the residual against
@@ -87,6 +88,10 @@ class Effect:
 
     def JointIndex(self, problem) -> int:
         return problem.joints.index(self.target)
+
+    def JointIndices(self, problem) -> list[int]:
+        """The joints the effect acts on (default its one)."""
+        return [self.JointIndex(problem)]
 
     def Bounds(self, problem) -> dict[str, tuple[float, float]]:
         """Bounds per parameter; subclasses scale some by the data."""

@@ -123,6 +123,17 @@ DRAWS = {
     "joint_elasticity": lambda r, s: dict(stiffness=_U(r, 80.0, 200.0),
                                           damping=_U(r, 1.0, 2.0)),
     "backlash": lambda r, s: dict(width=_U(r, 0.01, 0.03)),
+    "rotor_inertia": lambda r, s: dict(inertia=_U(r, 0.01, 0.03) * s),
+    "effort_scale": lambda r, s: dict(scale=_U(r, 1.08, 1.2) if r.uniform() < 0.5
+                                      else _U(r, 0.8, 0.92)),
+    "load_dependent_friction": lambda r, s: dict(coulomb=_U(r, 0.1, 0.3) * s,
+                                                 drive=_U(r, 0.1, 0.25),
+                                                 backdrive=_U(r, 0.2, 0.4)),
+    "torque_ripple": lambda r, s: dict(period=_U(r, 0.15, 0.3),
+                                       cos1=_U(r, 0.2, 0.5, True) * s,
+                                       sin1=_U(r, 0.2, 0.5, True) * s,
+                                       cos2=_U(r, 0.05, 0.15, True) * s,
+                                       sin2=_U(r, 0.05, 0.15, True) * s),
 }
 REVOLUTE_ONLY = {"joint_elasticity", "backlash"}
 # Stands each effect is drawn on where it is observable at all: a loose gear shows
@@ -221,7 +232,10 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
     true = _Dynamics(s, payload, [replace(k, **wrong.get(j, {}))
                                   for j, k in enumerate(s.links)])
     nominal = _Dynamics(s, 0.0)
-    rotor = [k.rotor for k in s.links]
+    # A rotor the URDF does not know of (or heavier than it says).
+    rotor = [k.rotor + sum(e.parameters["inertia"] for e in hidden
+                           if e.name == "rotor_inertia" and e.joint == j)
+             for j, k in enumerate(s.links)]
     two_inertia = {e.joint: e for e in hidden
                    if e.name in ("joint_elasticity", "backlash")}
     rng = np.random.default_rng(seed)
@@ -256,6 +270,34 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                 out += p["offset"]
         return out
 
+    def Ripple(j, q):
+        """A torque periodic in the link's angle that the drive must supply."""
+        out = 0.0
+        for e in hidden:
+            if e.name == "torque_ripple" and e.joint == j:
+                p = e.parameters
+                w = 2 * math.pi * q / p["period"]
+                out += (p["cos1"] * math.cos(w) + p["sin1"] * math.sin(w)
+                        + p["cos2"] * math.cos(2 * w) + p["sin2"] * math.sin(2 * w))
+        return out
+
+    def PassedOn(j, u, v):
+        """The drive's effort u after a gear whose dry friction grows with what
+        it passes on, y = u − (Fc + μ·|y|)·tanh(v/ε) (μ: drive while y·v ≥ 0,
+        backdrive otherwise), solved for y case by case."""
+        for e in hidden:
+            if e.name != "load_dependent_friction" or e.joint != j:
+                continue
+            p = e.parameters
+            sm = _Smoothed(v)
+            free = u - p["coulomb"] * sm
+            for y_sign in (1.0, -1.0):
+                mu = p["drive"] if y_sign * v >= 0 else p["backdrive"]
+                y = free / (1.0 + mu * sm * y_sign)
+                if y * y_sign >= 0:
+                    return y
+        return u
+
     def GearTorque(j, dq, dv):
         """Torque the gear of joint j passes on for a twist dq (motor − link)."""
         e = two_inertia[j]
@@ -280,6 +322,7 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         if lag is not None:
             j = lag.joint
             tau[j] = x[-1]
+        tau = [PassedOn(j, tau[j], vl[j]) for j in range(n)]
         M, bias = true.MassAndBias(ql, vl)
         link_force = [0.0] * n  # what each gear passes to its link
         dx = [0.0] * len(x)
@@ -295,9 +338,9 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         for j in range(n):
             if j in rigid:
                 Mr[j][j] += rotor[j]
-                r.append(tau[j] - bias[j] - Friction(j, vl[j]))
+                r.append(tau[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j]))
             else:
-                r.append(link_force[j] - bias[j] - Friction(j, vl[j]))
+                r.append(link_force[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j]))
         accel = _Solve(Mr, r)
         for j in range(n):
             dx[j] = vm[j]
@@ -339,7 +382,7 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                          velocity=False)[0]
         peak = float(np.max(np.abs(clean[f"effort{limit.joint}"])))
     dry = [e.joint for e in hidden
-           if e.name in ("coulomb_friction", "stribeck_friction")]
+           if e.name in ("coulomb_friction", "stribeck_friction", "load_dependent_friction")]
     link_velocity = [2 * n + 2 * j + 1 if j in two_inertia else n + j for j in dry]
     commands = []
     out = {"t": np.arange(steps) * h}
@@ -376,6 +419,9 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
             if limit is not None:
                 L = limit.parameters["limit"] * peak
                 a[limit.joint] = max(-L, min(L, a[limit.joint]))
+            for e in hidden:  # a torque constant off: the joint gets k × command
+                if e.name == "effort_scale":
+                    a[e.joint] *= e.parameters["scale"]
             substeps = REVERSAL_SUBSTEPS if any(
                 abs(x[i]) < REVERSAL_SPEED for i in link_velocity) else SUBSTEPS
             count = max(1, int(math.ceil(substeps * (stop - start) / h - 1e-9)))

@@ -85,9 +85,11 @@ def _CheckTarget(index, effect, joints, plant, urdf):
             if not plant.HasBodyNamed(body):
                 raise ScenarioError(f"effects[{index}].target: no body '{body}' "
                                     f"in {urdf}")
-    elif joint not in joints:
-        raise ScenarioError(f"effects[{index}].target: no joint '{joint}' in {urdf}; "
-                            f"its joints: {joints}")
+    else:
+        for name in joint.split(",") if kind == "joints" else [joint]:
+            if name not in joints:
+                raise ScenarioError(f"effects[{index}].target: no joint '{name}' in "
+                                    f"{urdf}; its joints: {joints}")
 
 
 def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,

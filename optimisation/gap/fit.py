@@ -76,7 +76,7 @@ def _Apply(problem, effects, values, rows):
     measured = problem.effort
     commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]
     if commands:
-        changed = sorted({e.JointIndex(problem) for e, _ in commands})
+        changed = sorted({j for e, _ in commands for j in e.JointIndices(problem)})
         # Effects on the held command (a clip) act before the alignment, those on
         # the effort's time course (a delay, a lag) after it.
         commanded = problem.raw_effort

@@ -91,6 +91,23 @@ CASES = {
         dict(stiffness=0.10, damping=1.7),
         # A tone near the resonance (5.6–7.9 Hz) so that the compliance shows.
         dict(frequencies=[0.23, 0.61, 1.37, 3.9])),
+    # A rotor the URDF lacks, on top of the stand's own (0.05 kg·m² reflected).
+    "rotor_inertia": (JOINT, lambda r: dict(inertia=_Uniform(r, 0.01, 0.03)),
+                      dict(inertia=0.05), None),
+    "effort_scale": (JOINT, lambda r: dict(scale=_Uniform(r, 1.08, 1.2) if r.uniform()
+                                           < 0.5 else _Uniform(r, 0.8, 0.92)),
+                     dict(scale=0.01), None),
+    "load_dependent_friction": (
+        JOINT, lambda r: dict(coulomb=_Uniform(r, 0.1, 0.3), drive=_Uniform(r, 0.1, 0.25),
+                              backdrive=_Uniform(r, 0.2, 0.4)),
+        dict(coulomb=0.10, drive=0.10, backdrive=0.10), None),
+    "torque_ripple": (
+        JOINT, lambda r: dict(period=_Uniform(r, 0.15, 0.3),
+                              cos1=_Uniform(r, 0.2, 0.5, True),
+                              sin1=_Uniform(r, 0.2, 0.5, True),
+                              cos2=_Uniform(r, 0.05, 0.15, True),
+                              sin2=_Uniform(r, 0.05, 0.15, True)),
+        dict(period=0.01, cos1=0.05, sin1=0.05, cos2=0.15, sin2=0.15), None),
 }
 
 

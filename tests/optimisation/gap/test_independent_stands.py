@@ -234,3 +234,52 @@ def test_wrong_first_moment_seen_by_gravity_alone_is_a_gravity_error(tmp_path):
         0.04, rel=0.02)
     e = report["relative_error"]
     assert e["heldout_after"] * 3 <= e["heldout_before"]
+
+
+def _Named(report, name, target):
+    (effect,) = [e for e in report["effects"] if (e["name"], e["target"]) == (name, target)]
+    return {k: v["value"] for k, v in effect["parameters"].items()}
+
+
+def test_a_rotor_the_urdf_lacks_is_named_on_its_joint(tmp_path):
+    """Joint 2 of the two-link arm has 0.02 kg·m² more reflected rotor inertia
+    than its URDF's 0.01 (the armature a hand-written URDF leaves out)."""
+    report = _Gap(tmp_path, "two_link", [stands.Hidden("rotor_inertia", 1,
+                                                       dict(inertia=0.02))])
+    assert report["effects"][0]["name"] == "rotor_inertia", dut.FormatSummary(report)
+    assert _Named(report, "rotor_inertia", "joint2")["inertia"] == \
+        pytest.approx(0.02, rel=0.03)
+
+
+def test_both_drives_off_by_one_torque_constant_is_one_shared_scale(tmp_path):
+    """Both drives give 1.12× their command: one scale on both joints, not a
+    lighter link and an offset."""
+    hidden = [stands.Hidden("effort_scale", j, dict(scale=1.12)) for j in (0, 1)]
+    report = _Gap(tmp_path, "two_link", hidden)
+    assert [(e["name"], e["target"]) for e in report["effects"]] == [
+        ("effort_scale", "joint1,joint2")], dut.FormatSummary(report)
+    assert _Named(report, "effort_scale", "joint1,joint2")["scale"] == \
+        pytest.approx(1.12, rel=0.005)
+
+
+def test_a_gear_whose_friction_grows_with_its_load(tmp_path):
+    truth = dict(coulomb=0.2, drive=0.15, backdrive=0.3)
+    report = _Gap(tmp_path, "pendulum",
+                  [stands.Hidden("load_dependent_friction", 0, truth)])
+    assert report["effects"][0]["name"] == "load_dependent_friction", \
+        dut.FormatSummary(report)
+    found = _Named(report, "load_dependent_friction", "joint1")
+    for key, value in truth.items():
+        assert found[key] == pytest.approx(value, rel=0.08), key
+
+
+def test_a_torque_ripple_and_its_period_are_found(tmp_path):
+    truth = dict(period=0.21, cos1=0.4, sin1=-0.3, cos2=0.1, sin2=0.08)
+    report = _Gap(tmp_path, "pendulum", [stands.Hidden("torque_ripple", 0, truth)])
+    assert report["effects"][0]["name"] == "torque_ripple", dut.FormatSummary(report)
+    found = _Named(report, "torque_ripple", "joint1")
+    assert found["period"] == pytest.approx(0.21, rel=0.005)
+    for key in ("cos1", "sin1"):
+        assert found[key] == pytest.approx(truth[key], rel=0.05), key
+    for key in ("cos2", "sin2"):
+        assert found[key] == pytest.approx(truth[key], abs=0.02), key
