@@ -62,6 +62,7 @@ FOOT_RADIUS = 0.03  # m, the URDF's foot spheres
 # vertical on the front legs and back on the hind legs, the knees bent 0.8 rad
 # the other way (legged_gym's ANYmal C default pose).
 STANDING_POSE = [0.0, 0.4, -0.8, 0.0, 0.4, -0.8, 0.0, -0.4, 0.8, 0.0, -0.4, 0.8]
+NET_ORIENTATION = [-1.0, -1.0, 1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0]
 
 
 @dataclass
@@ -79,6 +80,15 @@ class QuadrupedStation:
     # that the two actuators differ in their dynamics, not their stiffness.
     position_gain: float = Field(50.0, unit="N·m/rad", positive=True)
     velocity_gain: float = Field(1.5, unit="N·m·s/rad", minimum=0.0)
+    # How each drive is mounted, for the net (actuator_net only): +1 where the
+    # joint's positive direction is the data's, −1 where the drive is mounted
+    # mirrored. The one knee the net learned from carries the robot with
+    # positive torque, and the net has barely seen large negative ones (its
+    # torque for a held error of −1 rad is −24 N·m, for +1 rad +36); the default
+    # is the sign of each joint's torque standing (ideal actuator, measured:
+    # HFE −11.7/+6.7, KFE +16.5/−20.1 N·m front/hind, HAA ±0.1 left/right), so
+    # that every drive carries the robot on the side the net knows.
+    net_orientation: list[float] = Field(NET_ORIENTATION, length=12)
     standing_pose: list[float] = Field(STANDING_POSE, unit="rad", length=12)
     action_scale: float = Field(0.5, unit="rad", positive=True)  # target − pose per unit action
     start_height: float = Field(0.6, unit="m", positive=True)  # the base's origin at reset
@@ -115,6 +125,9 @@ def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
     if abs(ratio - round(ratio)) > 1e-9 * ratio:
         raise ScenarioError(f"control_period ({params.control_period} s) must be a "
                             f"whole number of time_step ({params.time_step} s)")
+    if any(abs(x) != 1.0 for x in params.net_orientation):
+        raise ScenarioError(f"net_orientation: each entry is +1 or -1, got "
+                            f"{params.net_orientation}")
     if params.spread_floor >= 1.0:
         raise ScenarioError(f"spread_floor must be < 1, got {params.spread_floor}")
     if params.effects:
@@ -184,9 +197,9 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
         _JointStateSelector(plant, joints)))
     builder.Connect(plant.get_state_output_port(), joint_state.get_input_port())
     actuator = builder.AddNamedSystem("actuator", _Actuator(params, n, effort_limit))
-    builder.Connect(command.get_output_port(), actuator.GetInputPort("command"))
-    builder.Connect(joint_state.get_output_port(), actuator.GetInputPort("state"))
-    builder.Connect(actuator.GetOutputPort("effort"), plant.get_actuation_input_port())
+    effort = _Oriented(builder, params, command.get_output_port(),
+                       joint_state.get_output_port(), actuator)
+    builder.Connect(effort, plant.get_actuation_input_port())
 
     observation = builder.AddNamedSystem("observation", LocomotionObservation(
         plant, base, joints, params.standing_pose, params.action_scale, params.control_period))
@@ -202,7 +215,7 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
     builder.ExportInput(observation.GetInputPort("command"), "command")
     builder.ExportOutput(observation.GetOutputPort("observation"), "observation")
     builder.ExportOutput(plant.get_state_output_port(), "state")
-    builder.ExportOutput(actuator.GetOutputPort("effort"), "effort")
+    builder.ExportOutput(effort, "effort")
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams(
             role=Role.kProximity, prefix="robot", publish_period=1 / 32))
@@ -234,6 +247,25 @@ def _ActionToCommand(params, n):
     y0 = np.concatenate([params.standing_pose, np.zeros(2 * n)])
     return AffineSystem(np.zeros((0, 0)), np.zeros((0, n)), np.zeros(0),
                         np.zeros((3 * n, 0)), D, y0)
+
+
+def _Oriented(builder, params, command, state, actuator):
+    """Connects the actuator between the command and the joints' state; for the
+    net, each drive in its mounting (`net_orientation`): commands and state in,
+    effort out, times the joint's sign. Returns the effort port."""
+    if params.actuator != "actuator_net":
+        builder.Connect(command, actuator.GetInputPort("command"))
+        builder.Connect(state, actuator.GetInputPort("state"))
+        return actuator.GetOutputPort("effort")
+    sign = np.diag(params.net_orientation)
+    for port, size, name in ((command, 3, "command"), (state, 2, "state")):
+        flip = builder.AddNamedSystem(f"{name}_in_drive_frame", MatrixGain(
+            np.kron(np.eye(size), sign)))
+        builder.Connect(port, flip.get_input_port())
+        builder.Connect(flip.get_output_port(), actuator.GetInputPort(name))
+    out = builder.AddNamedSystem("effort_in_joint_frame", MatrixGain(sign))
+    builder.Connect(actuator.GetOutputPort("effort"), out.get_input_port())
+    return out.get_output_port()
 
 
 def _Actuator(params, n, effort_limit):

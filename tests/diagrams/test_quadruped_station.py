@@ -2,6 +2,7 @@
 policy sees, and the per-episode machine draws."""
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.quadruped.quadruped_station import (
     JOINTS,
+    NET_ORIENTATION,
     STANDING_POSE,
     DrawMachine,
     MakeQuadrupedLoop,
@@ -82,9 +84,10 @@ def test_the_ideal_actuator_is_a_pd_law_within_the_limits():
     np.testing.assert_allclose(effort[1:], expected[1:], rtol=1e-12)
 
 
-def test_the_actuator_net_drives_the_joints(tmp_path):
+def test_the_actuator_net_drives_the_joints_each_in_its_mounting(tmp_path):
     """A net whose weights are zero gives its output bias as torque on every
-    joint, whatever the state: the net is what drives the plant."""
+    joint, whatever the state, signed by how the drive is mounted: the net is
+    what drives the plant."""
     n_in, hidden = 6, 4
     model = ActuatorNetModel(
         sample_period=0.0025, history=[0.0, 0.01, 0.02],
@@ -96,7 +99,8 @@ def test_the_actuator_net_drives_the_joints(tmp_path):
     loop = MakeQuadrupedLoop(QuadrupedStation(actuator="actuator_net",
                                               actuator_model=str(folder)))
     context = _Run(loop, 0.01)
-    np.testing.assert_allclose(loop.diagram.GetOutputPort("effort").Eval(context), 7.0)
+    np.testing.assert_allclose(loop.diagram.GetOutputPort("effort").Eval(context),
+                               7.0 * np.array(NET_ORIENTATION))
     with pytest.raises(ScenarioError, match="actuator_model: actuator_net needs"):
         MakeQuadrupedLoop(QuadrupedStation(actuator="actuator_net"))
     with pytest.raises(ScenarioError, match=r"time_step \(0.005 s\) must be <= the net's"):
@@ -163,6 +167,33 @@ def test_a_drawn_machine_stays_within_its_spreads_and_a_floor_leaves_the_middle_
     assert np.all(np.abs(scales - 1.0) >= 0.15 - 1e-12)  # outside the training ±15 %
     with pytest.raises(ScenarioError, match="spread_floor must be < 1"):
         ValidateScenario(LoadScenario("anymal", overrides=["spread_floor=1.0"]))
+
+
+def test_the_net_in_its_mountings_carries_the_robot_as_the_ideal_actuator_does(tmp_path):
+    """The project's ANYmal knee net (trained on the shared data when it is
+    here): standing on it, the robot settles within 2 cm of where it settles on
+    the ideal PD at the net's own slopes; mounted all alike (+1), the drives
+    whose standing torque is negative ask the net for torques it never saw, and
+    the robot sinks."""
+    from drakeloop.learning.actuator_net.data import LoadAnymalWindows
+    from drakeloop.learning.actuator_net.train import Train, TrainSettings
+    folder = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "anymal_actuator"
+    if not folder.exists():
+        pytest.skip(f"{folder} is not here (the shared folder is missing)")
+    net = Train([LoadAnymalWindows(folder)], TrainSettings()).Save(tmp_path / "net")
+
+    def Height(**fields):
+        loop = MakeQuadrupedLoop(QuadrupedStation(**fields))
+        context = _Run(loop, 3.0)
+        plant_context = loop.plant.GetMyContextFromRoot(context)
+        return loop.plant.EvalBodyPoseInWorld(plant_context, loop.base).translation()[2]
+
+    ideal = Height()
+    assert 0.4 < ideal < 0.5  # crouched on 50 N·m/rad, from 0.6 m
+    assert Height(actuator="actuator_net", actuator_model=str(net)) == \
+        pytest.approx(ideal, abs=0.02)
+    assert Height(actuator="actuator_net", actuator_model=str(net),
+                  net_orientation=[1.0] * 12) < ideal - 0.1
 
 
 def test_bad_fields_are_refused_naming_them():
