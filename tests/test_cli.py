@@ -101,6 +101,9 @@ def test_simulate_then_gap_finds_the_hidden_offset_and_the_overlay_repairs_it(
     # the report shows the summary the CLI prints, and no empty held-out table
     assert "effort_offset on stand_joint: offset = " in html
     assert "Held-out logs" not in html
+    # what the model leaves: nothing of size, said in the summary and the page
+    assert not report["unexplained"]["missing"]
+    assert "<h2>What is left</h2><p>nothing of size is left" in html
     # The repaired model reproduces the true machine's effort.
     assert dut.main(["simulate", "test_stand", "--effects",
                      str(out / "effects_overlay.yaml"),

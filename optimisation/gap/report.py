@@ -161,6 +161,27 @@ def _PerSignalTable(report) -> str:
         rows, ["signal", *columns])
 
 
+def _UnexplainedSection(report) -> str:
+    """What the final model leaves: the statement, per joint against the noise
+    floor, the bands and conditions of the worst joint."""
+    left = report.get("unexplained")
+    if not left:
+        return ""
+    rows = [dict(joint=joint, heldout_rms=left["heldout_rms"][joint],
+                 ratio_to_noise_floor=left["ratio_to_noise_floor"][joint],
+                 share_of_effort=left["share_of_effort"][joint])
+            for joint in left["heldout_rms"]]
+    mark = "<b>" if left["missing"] else ""
+    return (f"<h2>What is left</h2><p>{mark}{html.escape(left['statement'])}"
+            f"{'</b>' if mark else ''}</p>"
+            + HtmlTable(rows, ["joint", "heldout_rms", "ratio_to_noise_floor",
+                               "share_of_effort"])
+            + f"<p>Its power on {html.escape(left['joint'])}, by band:</p>"
+            + HtmlTable(left["bands"], ["low_hz", "high_hz", "share"])
+            + (HtmlTable(left["where"], ["signal", "condition", "share", "lift"])
+               if left["where"] else ""))
+
+
 def HtmlTable(rows, keys):
     head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
     body = ""
@@ -233,6 +254,7 @@ def WriteGapOutputs(result, out: Path, *, command="") -> list[Path]:
 <h2>Effects</h2>{HtmlTable(effects, ['name', 'target', 'parameters', 'heldout_improvement',
                                      'undetermined'])}
 {heldout}
+{_UnexplainedSection(report)}
 <h2>Where the nominal model disagrees</h2>
 {HtmlTable(report['where'], ['signal', 'condition', 't_start', 't_end', 'share', 'fraction',
                              'lift'])}

@@ -107,6 +107,8 @@ def FormatSummary(report: dict) -> str:
                      "samples from that timing (reported, not applied)")
     if report.get("stopped"):
         lines.append(f"stopped: {report['stopped']}")
+    if report.get("unexplained"):
+        lines.append(f"what is left: {report['unexplained']['statement']}")
     for other in report.get("heldout_logs", []):
         lines.append(f"  held-out log {other['log']} ({other['mode']}): "
                      f"{other['before']:.3f} -> {other['after']:.3f}")

@@ -354,9 +354,20 @@ def _Largest(scaled, problem):
     return f"{scaled[i] * problem.spread[c[i]]:.3g} RMS on {problem.joints[c[i]]}"
 
 
-def _Where(problem, rows):
-    """Localisation of the nominal model's residual."""
-    residual, _ = gapfit.PredictionResidual(problem, [], [], rows)
+# The held-out residual, over the noise floor, above which the model is said
+# to miss something (a model that explains the log leaves its noise, ratio ~1),
+# where it is also at least UNEXPLAINED_SHARE of the joint's effort (RMS): an
+# effect named right leaves a remainder of its approximations (a gear's
+# elasticity, found within 2 %, leaves 0.1 % of the effort, 86× a low floor).
+UNEXPLAINED_RATIO = 5.0
+UNEXPLAINED_SHARE = 0.01
+# Frequency bands (Hz) the remainder's power is shared over, up to the cutoff.
+BANDS = (0.0, 0.5, 2.0, 8.0)
+
+
+def _Where(problem, rows, effects=(), values=()):
+    """Localisation of a model's residual (default the nominal model's)."""
+    residual, _ = gapfit.PredictionResidual(problem, list(effects), list(values), rows)
     t = problem.t[rows]
     conditions = []
     for j in problem.compared:
@@ -365,6 +376,58 @@ def _Where(problem, rows):
                                      problem.effort[rows, j]))
     signals = [f"{problem.joints[j]}/effort" for j in problem.compared]
     return Localise(t, residual, signals, conditions)
+
+
+def Unexplained(problem, structure, rows) -> dict:
+    """What the final model leaves of the log on `rows` (held out): per compared
+    joint its RMS (effort units) and its ratio to the noise floor; the joint of
+    the largest ratio, how its remainder's power shares out over frequency bands
+    up to the comparison's cutoff, and the conditions where it concentrates.
+    `missing` is True where a joint's ratio reaches UNEXPLAINED_RATIO and its
+    remainder UNEXPLAINED_SHARE of its effort: the model still misses something,
+    and `statement` says it in a sentence."""
+    from scipy.signal import welch
+
+    residual, measured = gapfit.PredictionResidual(problem, structure.effects,
+                                                   structure.values, rows)
+    c = problem.compared
+    rms = np.sqrt(np.mean(residual ** 2, axis=0))
+    share = rms / np.maximum(np.sqrt(np.mean(measured ** 2, axis=0)), 1e-300)
+    floor = np.maximum(problem.noise_floor[c], 1e-12)
+    ratio = rms / floor
+    above = (ratio >= UNEXPLAINED_RATIO) & (share >= UNEXPLAINED_SHARE)
+    i = int(np.argmax(np.where(above, ratio, -1.0))) if above.any() else \
+        int(np.argmax(ratio))
+    joint = problem.joints[c[i]]
+    f, power = welch(residual[:, i] - residual[:, i].mean(), fs=1.0 / problem.h,
+                     nperseg=min(len(rows), 4096))
+    edges = [b for b in BANDS if b < problem.cutoff] + [problem.cutoff]
+    total = float(power[f <= problem.cutoff].sum()) or 1.0
+    bands = [dict(low_hz=lo, high_hz=hi, share=float(power[(f >= lo) & (f < hi)].sum())
+                  / total) for lo, hi in zip(edges, edges[1:])]
+    where = [w.AsDict() for w in _Where(problem, rows, structure.effects,
+                                        structure.values)
+             if w.condition != "all" and w.signal == f"{joint}/effort"][:3]
+    missing = bool(above[i])
+    band = max(bands, key=lambda b: b["share"])
+    statement = (
+        f"the model still misses something the library does not express: the held-out "
+        f"remainder on {joint} is {ratio[i]:.3g}× its noise floor "
+        f"({rms[i] * problem.spread[c[i]]:.3g} RMS, {share[i]:.1%} of its effort), "
+        f"{band['share']:.0%} of it between "
+        f"{band['low_hz']:g} and {band['high_hz']:g} Hz"
+        + (f", most where {where[0]['condition']}" if where else "")
+        if missing else
+        f"nothing of size is left: the held-out remainder is at most {share[i]:.2%} of "
+        f"the effort ({ratio[i]:.3g}× the noise floor, on {joint})")
+    return dict(
+        heldout_rms={problem.joints[j]: float(rms[k] * problem.spread[j])
+                     for k, j in enumerate(c)},
+        ratio_to_noise_floor={problem.joints[j]: float(ratio[k]) for k, j in enumerate(c)},
+        share_of_effort={problem.joints[j]: float(share[k]) for k, j in enumerate(c)},
+        joint=joint, bands=bands, where=where, missing=missing,
+        threshold=dict(ratio=UNEXPLAINED_RATIO, share=UNEXPLAINED_SHARE),
+        statement=statement)
 
 
 def TimingOffset(problem, structure, rows) -> float | None:
@@ -468,6 +531,7 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
                               structure.improvements, structure.std, undetermined),
         ambiguous=selection.ambiguous,
         stopped=selection.stopped,
+        unexplained=Unexplained(problem, structure, heldout_rows),
         noise_floor={problem.joints[j]: float(problem.noise_floor[j]
                                               * problem.spread[j])
                      for j in problem.compared},

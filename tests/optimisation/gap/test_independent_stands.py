@@ -283,3 +283,24 @@ def test_a_torque_ripple_and_its_period_are_found(tmp_path):
         assert found[key] == pytest.approx(truth[key], rel=0.05), key
     for key in ("cos2", "sin2"):
         assert found[key] == pytest.approx(truth[key], abs=0.02), key
+
+
+def test_what_the_library_cannot_express_is_reported_as_left(tmp_path):
+    """A ripple of 0.02 rad period passes at up to 50 Hz, above the comparison's
+    band, where no candidate can follow it: the report says the model still
+    misses something, on which joint and how far above the noise floor; a clean
+    log leaves nothing of size."""
+    hidden = [stands.Hidden("torque_ripple", 0, dict(period=0.02, cos1=0.4, sin1=0.3,
+                                                     cos2=0.0, sin2=0.0))]
+    report = _Gap(tmp_path / "ripple", "pendulum", hidden)
+    left = report["unexplained"]
+    assert left["missing"] and left["joint"] == "joint1"
+    assert left["ratio_to_noise_floor"]["joint1"] > 10 * left["threshold"]["ratio"]
+    assert left["share_of_effort"]["joint1"] > left["threshold"]["share"]
+    assert sum(b["share"] for b in left["bands"]) == pytest.approx(1.0, abs=0.05)
+    summary = dut.FormatSummary(report)
+    assert "what is left: the model still misses something the library does not " \
+           "express: the held-out remainder on joint1 is" in summary
+    clean = _Gap(tmp_path / "clean", "pendulum")["unexplained"]
+    assert not clean["missing"]
+    assert clean["ratio_to_noise_floor"]["joint1"] < clean["threshold"]["ratio"]
