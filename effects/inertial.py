@@ -201,7 +201,7 @@ class InertialError(_BodyError):
         # of the boundary accepted (floor), in units of the pseudo-inertia's size.
         size = float(scale[-1])
         floor, margin = -1e-6 * size, 1e-4 * size
-        if Lowest(np.zeros(unseen.shape[1])) >= floor:
+        if Lowest(np.zeros(unseen.shape[1])) >= floor and IsBody(nominal + change):
             return dict(values)
         if not unseen.size:
             return None
@@ -210,7 +210,7 @@ class InertialError(_BodyError):
                          method="SLSQP", constraints=[dict(
                              type="ineq", fun=lambda z: Lowest(z) - margin)],
                          options=dict(maxiter=200, ftol=1e-12))
-        if Lowest(found.x) >= floor:
+        if Lowest(found.x) >= floor and IsBody(nominal + change + unseen @ found.x):
             completed = change + unseen @ found.x
             return {n: float(v) for n, v in zip(INERTIAL_NAMES, completed)}
         # No completion of what the motion cannot see will do: the physical body
@@ -233,7 +233,7 @@ class InertialError(_BodyError):
             options=dict(maxiter=300, ftol=1e-14))
         physical = float(np.min(np.linalg.eigvalsh(PseudoInertia(nominal + found.x))))
         lost = np.linalg.norm(R @ found.x - fitted) / max(np.linalg.norm(fitted), 1e-300)
-        if physical < floor or lost > 1.0 - KEPT:
+        if physical < floor or lost > 1.0 - KEPT or not IsBody(nominal + found.x):
             return None
         return {n: float(v) for n, v in zip(INERTIAL_NAMES, found.x)}
 
@@ -330,25 +330,54 @@ class MassModelError(Effect):
         def Set(context, values):
             for body in bodies:
                 _SetChange(body, context,
-                           [values[f"{body.name()}.{n}"] for n in INERTIAL_NAMES])
+                           [values[f"{body.name()}.{n}"] for n in INERTIAL_NAMES],
+                           "mass_model_error")
         return ContextSetter(plant, Set)
 
 
-def _SetChange(body, context, change):
-    """Sets `body`'s spatial inertia in `context` to the URDF's plus `change`
-    (`INERTIAL_NAMES`' ten, in the body frame)."""
-    nominal = body.default_spatial_inertia()
+def ChangedInertia(nominal, change) -> SpatialInertia:
+    """The spatial inertia (body frame) of a body whose URDF inertia is `nominal`
+    (a SpatialInertia) changed by `change` (`INERTIAL_NAMES`' ten).
+
+    Raises:
+        ScenarioError: the body this makes cannot exist (a mass not positive, or
+            a rotational inertia breaking the triangle inequalities: Drake's
+            `IsPhysicallyValid`), naming its mass and principal moments.
+    """
     m = nominal.get_mass()
     h = m * nominal.get_com()
     G = nominal.CalcRotationalInertia().CopyToFullMatrix3()
     d = np.asarray(change, float)
     dI = np.array([[d[4], d[5], d[7]], [d[5], d[6], d[8]], [d[7], d[8], d[9]]])
-    mass = max(m + d[0], 1e-9)
+    mass = m + d[0]
+    if not mass > 0.0:
+        raise ScenarioError(f"a mass of {mass:.4g} kg (the URDF's {m:.4g} kg "
+                            f"{d[0]:+.4g}): a body's mass must be positive")
     about_origin = (G + dI) / mass
-    body.SetSpatialInertiaInBodyFrame(context, SpatialInertia(
-        mass, (h + d[1:4]) / mass, UnitInertia(
-            about_origin[0, 0], about_origin[1, 1], about_origin[2, 2],
-            about_origin[0, 1], about_origin[0, 2], about_origin[1, 2])))
+    inertia = SpatialInertia(mass, (h + d[1:4]) / mass, UnitInertia(
+        about_origin[0, 0], about_origin[1, 1], about_origin[2, 2],
+        about_origin[0, 1], about_origin[0, 2], about_origin[1, 2]), skip_validity_check=True)
+    if not inertia.IsPhysicallyValid():
+        com = inertia.get_com()
+        central = inertia.Shift(com).CalcRotationalInertia().CopyToFullMatrix3()
+        moments = np.linalg.eigvalsh(central)
+        raise ScenarioError(
+            f"mass {mass:.4g} kg with principal moments about its centre of mass "
+            f"{', '.join(f'{x:.4g}' for x in moments)} kg·m², which no body has "
+            "(none may be negative, nor larger than the other two together)")
+    return inertia
+
+
+def _SetChange(body, context, change, effect="inertial_error"):
+    """Sets `body`'s spatial inertia in `context` to the URDF's plus `change`
+    (`INERTIAL_NAMES`' ten, in the body frame); refuses a body that cannot exist
+    (`ChangedInertia`), naming the effect and the body."""
+    try:
+        inertia = ChangedInertia(body.default_spatial_inertia(), change)
+    except ScenarioError as e:
+        raise ScenarioError(f"effects: {effect} on {body.name()} leaves it a body "
+                            f"that cannot exist: {e}") from None
+    body.SetSpatialInertiaInBodyFrame(context, inertia)
 
 
 def _Scales(nominal) -> np.ndarray:
@@ -358,6 +387,17 @@ def _Scales(nominal) -> np.ndarray:
     inertia = np.trace(PseudoInertia(nominal)[:3, :3])  # ½tr(I) per axis summed
     length = max(np.sqrt(max(inertia, 0.0) / mass), 0.05)
     return np.array([mass, *[mass * length] * 3, *[mass * length ** 2] * 6])
+
+
+def IsBody(parameters) -> bool:
+    """Whether ten inertial parameters (about the frame's origin) are a body
+    Drake accepts (`SpatialInertia.IsPhysicallyValid`)."""
+    m, h = float(parameters[0]), np.asarray(parameters[1:4], float)
+    if not m > 0.0:
+        return False
+    xx, xy, yy, xz, yz, zz = np.asarray(parameters[4:10], float) / m
+    return SpatialInertia(m, h / m, UnitInertia(xx, yy, zz, xy, xz, yz),
+                          skip_validity_check=True).IsPhysicallyValid()
 
 
 def PseudoInertia(parameters) -> np.ndarray:

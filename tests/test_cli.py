@@ -182,3 +182,21 @@ def test_a_payload_found_on_a_body_is_reported(tmp_path):
     assert (effect["name"], effect["target"]) == ("payload_mass", "tool")
     assert effect["parameters"]["mass"]["value"] == pytest.approx(0.8, rel=0.05)
     assert "data:image/png;base64" in (out / "report.html").read_text()
+
+
+def test_an_overlay_with_a_body_that_cannot_exist_is_refused_in_one_line(tmp_path, capsys):
+    """The arm's inertia about x raised by 0.05 kg·m² (central moments 0.052,
+    0.02, 0.02 kg·m²: the first exceeds the other two together): `simulate`
+    refuses the overlay naming the effect and the body, and writes nothing."""
+    from drakeloop.effects.inertial import INERTIAL_NAMES
+    overlay = tmp_path / "impossible.yaml"
+    overlay.write_text(yaml.safe_dump(dict(effects=[dict(
+        name="inertial_error", target="arm",
+        parameters=dict.fromkeys(INERTIAL_NAMES, 0.0) | dict(inertia_xx=0.05))])))
+    assert dut.main(["simulate", "test_stand", "--effects", str(overlay),
+                     "--out", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "effects: inertial_error on arm leaves it a body that cannot exist: mass 2 kg" \
+        in err
+    assert not (tmp_path / "run").exists() or not any((tmp_path / "run").iterdir())

@@ -170,3 +170,34 @@ def test_mass_model_error_values_are_checked_against_its_bodies():
         CheckEffectValues("mass_model_error", values, "link1")
     with pytest.raises(InputError, match="needs 'link3.mass'"):
         CheckEffectValues("mass_model_error", values, "link1,link2,link3")
+
+
+@pytest.mark.parametrize("name, key", [("inertial_error", "{n}"),
+                                       ("mass_model_error", "arm.{n}")])
+def test_an_inertial_correction_no_body_has_is_refused_naming_effect_and_body(
+        tmp_path, name, key):
+    """The pendulum's 2 kg arm (0.01 kg·m² about its centre of mass on each axis)
+    given 0.05 kg·m² more about x only: its central moments 0.06, 0.01, 0.01
+    break the triangle inequality (0.06 > 0.01 + 0.01), which Drake's
+    IsPhysicallyValid refuses; so does a mass taken below zero. The refusal is
+    one user error, never Drake's traceback."""
+    from types import SimpleNamespace
+
+    from drakeloop.effects import MakeEffect
+    from drakeloop.effects.inertial import INERTIAL_NAMES, IsBody
+    from drakeloop.errors import ScenarioError
+
+    plant = _PendulumPlant(tmp_path)
+    handle = MakeEffect(name, "arm").Insert(SimpleNamespace(plant=plant))
+    change = dict.fromkeys(INERTIAL_NAMES, 0.0) | dict(inertia_xx=0.05)
+    with pytest.raises(ScenarioError, match=rf"effects: {name} on arm leaves it a body "
+                       r"that cannot exist: mass 2 kg with principal moments .*0\.06 "
+                       r"kg·m², which no body has"):
+        handle.Set(plant.CreateDefaultContext(),
+                   {key.format(n=n): v for n, v in change.items()})
+    with pytest.raises(ScenarioError, match=r"a mass of -0\.5 kg"):
+        handle.Set(plant.CreateDefaultContext(), {key.format(n=n): v for n, v in (
+            dict.fromkeys(INERTIAL_NAMES, 0.0) | dict(mass=-2.5)).items()})
+    nominal = np.array([2.0, 0.0, 0.0, -1.0, 0.51, 0.0, 0.51, 0.0, 0.0, 0.01])
+    assert IsBody(nominal)  # the arm itself, about its joint
+    assert not IsBody(nominal + np.array([0, 0, 0, 0, 0.05, 0, 0, 0, 0, 0]))
