@@ -25,8 +25,12 @@ def Register(verbs):
                        help="PPO (SB3) or TRPO (sb3-contrib, the slides'); a resumed "
                             "run must ask for what it had")
     train.add_argument("--steps", type=PositiveInt, required=True, help="environment steps")
+    train.add_argument("--envs", type=PositiveInt, default=8,
+                       help="environments stepped together (each update sees "
+                            "256 steps of each)")
     train.add_argument("--workers", type=PositiveInt, default=1,
-                       help="environments in parallel (subprocesses, or Ray actors)")
+                       help="processes: 1 (every environment in this one) or --envs "
+                            "(one each: subprocesses, or Ray actors)")
     train.add_argument("--backend", default="local", choices=["local", "ray"],
                        help="where the environments run")
     train.add_argument("--address", help="with --backend ray: the cluster's address "
@@ -69,7 +73,7 @@ def _Train(args) -> int:
     with ProgressBar(total=args.steps, desc="training", unit="step") as bar:
         model = Train(args.actuator, args.out, args.steps,
                       actuator_model=args.actuator_model, algorithm=args.algorithm,
-                      workers=args.workers, seed=args.seed,
+                      envs=args.envs, workers=args.workers, seed=args.seed,
                       checkpoint_every=args.checkpoint_every, backend=args.backend,
                       address=args.address, progress=lambda n: bar.update(n - bar.n))
     print(f"policy after {model.num_timesteps} steps: "

@@ -5,8 +5,8 @@ weights checkpoint, nothing pickled read.
 
 The actor and critic are the slides' MLPs: two hidden layers of 256 and 128
 tanh units. The curriculum factor k_c (k₀ 0.3, k_d 0.997, the slides') goes one
-iteration on per rollout (`n_steps` steps of each worker), so a resumed run,
-on any number of workers, continues it.
+iteration on per rollout (`ROLLOUT_STEPS` steps of each environment), so a
+resumed run continues it.
 
 Files of `out`: `run.json` (the settings, which a resumed run keeps),
 `status.json` (partial, then complete), `training.csv` (steps, wall s, mean
@@ -39,27 +39,35 @@ from drakeloop.learning.locomotion.policy import (
 )
 from drakeloop.run_status import MarkRun
 
-# Per worker and rollout: 1000 steps, 5 s of walking (half an episode).
-ROLLOUT_STEPS = 1000
-PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=ROLLOUT_STEPS, batch_size=500,
+# Per environment and rollout: 256 steps (1.3 s). With the default 8
+# environments an update sees 2,048 steps of 8 episodes and commands; with one
+# environment and 1,000-step rollouts (measured over 330 k steps) each update saw
+# one command, and the mean reward did not rise.
+ROLLOUT_STEPS = 256
+ENVIRONMENTS = 8
+PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=ROLLOUT_STEPS, batch_size=512,
                     n_epochs=5, gamma=0.99, gae_lambda=0.95, clip_range=0.2,
                     ent_coef=0.0, max_grad_norm=1.0)
-TRPO_SETTINGS = dict(learning_rate=1e-3, n_steps=ROLLOUT_STEPS, batch_size=500,
+TRPO_SETTINGS = dict(learning_rate=1e-3, n_steps=ROLLOUT_STEPS, batch_size=512,
                      gamma=0.99, gae_lambda=0.95, target_kl=0.01)
 ACTUATORS = {"ideal": "ideal", "net": "actuator_net"}
+COMMAND_EVERY = 500  # steps (2.5 s): four commands an episode
 
 
 def MakeEnv(actuator: str, actuator_model: str | None):
     from drakeloop.learning.locomotion.env import AnymalLocomotionEnv
-    return AnymalLocomotionEnv(actuator=ACTUATORS[actuator], actuator_model=actuator_model)
+    return AnymalLocomotionEnv(actuator=ACTUATORS[actuator], actuator_model=actuator_model,
+                               command_every=COMMAND_EVERY)
 
 
 def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo",
-          workers=1, seed=0, checkpoint_every=50_000, backend="local", address=None,
-          progress=None):
+          envs=ENVIRONMENTS, workers=1, seed=0, checkpoint_every=50_000,
+          backend="local", address=None, progress=None):
     """Trains (or resumes, with the settings of `out/run.json`) to `steps` total
     environment steps; returns the SB3 model. `actuator`: "ideal" or "net"
-    (then `actuator_model`, a trained net's folder, is required)."""
+    (then `actuator_model`, a trained net's folder, is required). `envs`
+    environments, all in this process (`workers` 1) or one per worker process
+    (`workers` = `envs`: subprocesses, or Ray actors with `backend` "ray")."""
     import torch
     from sb3_contrib import TRPO
     from stable_baselines3 import PPO
@@ -71,15 +79,18 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
         raise InputError(f"--actuator '{actuator}': known are {sorted(ACTUATORS)}")
     if algorithm not in ALGORITHMS:
         raise InputError(f"--algorithm '{algorithm}': known are {list(ALGORITHMS)}")
+    if workers not in (1, envs):
+        raise InputError(f"--workers {workers}: give 1 (the {envs} environments in this "
+                         f"process) or {envs} (one per process, --envs)")
     if actuator == "net" and actuator_model is None:
         raise InputError("--actuator net needs --actuator-model DIR (a net trained by "
                          "'drakeloop actuator-net train --anymal ...')")
     torch.set_num_threads(1)  # the network is small; the simulator is the cost
     out = Path(out)
-    run = dict(actuator=actuator, algorithm=algorithm, seed=seed,
+    run = dict(actuator=actuator, algorithm=algorithm, seed=seed, envs=envs,
                actuator_model=None if actuator_model is None else
                str(Path(actuator_model).resolve()))
-    run = EarlierRun(out, run, ("actuator", "algorithm"))
+    run = EarlierRun(out, run, ("actuator", "algorithm", "envs"))
     MakeEnv(actuator, run["actuator_model"]).close()  # a bad setup fails here, once
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
@@ -89,7 +100,7 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
         vectorised = dict(vec_env_cls=RayVecEnv, vec_env_kwargs=dict(address=address))
     else:
         vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
-    vec = make_vec_env(MakeEnv, n_envs=workers, seed=run["seed"],
+    vec = make_vec_env(MakeEnv, n_envs=envs, seed=run["seed"],
                        env_kwargs=dict(actuator=actuator,
                                        actuator_model=run["actuator_model"]), **vectorised)
     Algorithm, settings = ((PPO, PPO_SETTINGS) if algorithm == "ppo"
@@ -135,7 +146,7 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
 
     class Checkpoint(BaseCallback):
         def _on_step(self):
-            if self.n_calls % max(checkpoint_every // workers, 1) == 0:
+            if self.n_calls % max(checkpoint_every // envs, 1) == 0:
                 SaveCheckpoint(self.model, out / "checkpoints" /
                                f"{algorithm}_{self.num_timesteps}_steps.pt")
             return True

@@ -119,12 +119,12 @@ def test_training_writes_weights_resumes_and_the_folder_evaluates(tmp_path):
     from drakeloop.learning.locomotion.policy import Policy
     from drakeloop.learning.locomotion.train import Train
     out = tmp_path / "run"
-    Train("ideal", out, 1000, checkpoint_every=1000)
-    assert (out / "checkpoints" / "ppo_1000_steps.pt").is_file()
-    model = Train("ideal", out, 2000, checkpoint_every=1000)  # resumed
-    assert model.num_timesteps == 2000
+    Train("ideal", out, 512, envs=2, checkpoint_every=512)  # one rollout: 2 × 256
+    assert (out / "checkpoints" / "ppo_512_steps.pt").is_file()
+    model = Train("ideal", out, 1024, envs=2, checkpoint_every=512)  # resumed
+    assert model.num_timesteps == 1024
     rows = (out / "training.csv").read_text().splitlines()
-    assert [r.split(",")[0] for r in rows[1:]] == ["1000", "2000"]
+    assert [r.split(",")[0] for r in rows[1:]] == ["512", "1024"]
     curriculum = json.loads((out / "curriculum.json").read_text())
     assert curriculum["iteration"] == 2
     assert curriculum["factor"] == pytest.approx(0.3 ** (0.997 ** 2))
@@ -132,7 +132,9 @@ def test_training_writes_weights_resumes_and_the_folder_evaluates(tmp_path):
     np.testing.assert_allclose(Policy(out)(observation),
                                model.predict(observation, deterministic=True)[0])
     with pytest.raises(Exception, match="resuming a run of other settings"):
-        Train("ideal", out, 3000, algorithm="trpo")
+        Train("ideal", out, 3000, envs=2, algorithm="trpo")
+    with pytest.raises(Exception, match="--workers 3: give 1"):
+        Train("ideal", tmp_path / "other", 3000, envs=2, workers=3)
 
     evaluation = tmp_path / "eval"
     assert main(["locomotion", "eval", "--policy", str(out), "--episodes", "2",
