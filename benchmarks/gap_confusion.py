@@ -20,6 +20,15 @@ asked; plus N clean logs per stand and noise level. For each case the workflow
 - the false-effect rate on clean logs per noise level;
 - the held-out error ratio (before / after) where an effect was hidden,
 
+With `--combined N`, N logs of the two-link arm with two to four effects at
+once on different joints, as a real arm has (each joint's friction, Coulomb or
+viscous, and a payload, a delay or a rotor the URDF lacks), and, one log in
+four, a torque ripple too fast for the comparison's band, which the library
+cannot express: per effect class the share of its occurrences named (right
+target), the false effects named (in how many logs), the parameters within
+10 %, and whether `unexplained` was reported on the logs that hold the
+inexpressible ripple (and not on the others); written to combined.json.
+
 and writes them to `--out` (confusion.json, confusion.png). Cases run on
 `--workers` processes. Wall time: about 6 s per case on one core of the
 development machine (2 cores), plus 15–90 s for a case that needs a design.
@@ -63,6 +72,85 @@ def _Cases(count, noises, seed):
                 cases.append(dict(effect=NONE, stand=stand, noise=noise, hidden=None,
                                   seed=int(rng.integers(1 << 30))))
     return cases
+
+
+# What a combined log may hold beside each joint's friction, and the ripple no
+# candidate can follow (0.02 rad: up to 50 Hz at the arm's speeds, above the
+# comparison's 20 Hz band).
+EXTRAS = ("payload_mass", "actuator_delay", "rotor_inertia")
+INEXPRESSIBLE = dict(period=0.02, cos1=0.4, sin1=0.3, cos2=0.0, sin2=0.0)
+
+
+def _CombinedCases(count, noises, seed):
+    rng = np.random.default_rng(seed + 1)
+    cases = []
+    for i in range(count):
+        hidden = [stands.Hidden(name, j, stands.DRAWS[name](rng, 1.0)) for j, name in
+                  enumerate(rng.choice(["coulomb_friction", "viscous_friction"], 2))]
+        for name in rng.choice(EXTRAS, int(rng.integers(0, 3)), replace=False):
+            joint = "tool" if name == "payload_mass" else int(rng.integers(2))
+            hidden.append(stands.Hidden(name, joint, stands.DRAWS[name](rng, 1.0)))
+        outside = i % 4 == 3
+        if outside:
+            hidden.append(stands.Hidden("torque_ripple", int(rng.integers(2)),
+                                        dict(INEXPRESSIBLE)))
+        cases.append(dict(stand="two_link", noise=noises[i % len(noises)],
+                          hidden=hidden, outside=outside,
+                          seed=int(rng.integers(1 << 30))))
+    return cases
+
+
+def _RunCombined(case):
+    from drakeloop.diagrams.scenario import LoadSetup
+    from drakeloop.logs import ReadLog
+    from drakeloop.optimisation.gap.workflow import RunGap
+
+    started = time.perf_counter()
+    joints = stands.STANDS[case["stand"]].joints
+    with tempfile.TemporaryDirectory() as folder:
+        scenario_path, log_path = stands.WriteStand(
+            folder, case["stand"], case["hidden"], noise=case["noise"], seed=case["seed"])
+        report = RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
+    truth = {}
+    for h in case["hidden"]:
+        if h.name == "torque_ripple":
+            continue
+        target = "tool" if h.name == "payload_mass" else joints[h.joint]
+        truth[(h.name, target)] = dict(h.parameters)
+    found = {(e["name"], e["target"]): e for e in report["effects"]}
+    named = {f"{k[0]}@{k[1]}": k in found for k in truth}
+    errors = {f"{k[0]}@{k[1]}": max(_Errors(found[k], v).values())
+              for k, v in truth.items() if k in found}
+    return dict(noise=case["noise"], outside=case["outside"],
+                truth=[f"{n}@{t}" for n, t in truth], named=named,
+                parameter_errors=errors,
+                false=[f"{n}@{t}" for n, t in found if (n, t) not in truth],
+                unexplained=report["unexplained"]["missing"],
+                statement=report["unexplained"]["statement"],
+                relative_error=report["relative_error"],
+                seconds=time.perf_counter() - started)
+
+
+def SummariseCombined(results):
+    by_class = {}
+    for r in results:
+        for key, hit in r["named"].items():
+            name = key.split("@")[0]
+            c = by_class.setdefault(name, dict(occurrences=0, named=0, within_10=0))
+            c["occurrences"] += 1
+            c["named"] += hit
+            c["within_10"] += r["parameter_errors"].get(key, math.inf) <= 0.10
+    outside = [r for r in results if r["outside"]]
+    inside = [r for r in results if not r["outside"]]
+    return dict(
+        logs=len(results),
+        by_class={k: v | dict(named_share=v["named"] / v["occurrences"],
+                              within_10_share=v["within_10"] / max(v["named"], 1))
+                  for k, v in by_class.items()},
+        all_named_share=sum(all(r["named"].values()) for r in results) / max(len(results), 1),
+        logs_with_a_false_effect=sum(bool(r["false"]) for r in results) / max(len(results), 1),
+        unexplained_where_outside=sum(r["unexplained"] for r in outside) / max(len(outside), 1),
+        unexplained_where_inside=sum(r["unexplained"] for r in inside) / max(len(inside), 1))
 
 
 def _TruthTarget(case, joints):
@@ -252,9 +340,13 @@ def main():
     parser.add_argument("--effects", default="", help="only these effects (comma list)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--combined", type=int, default=0,
+                        help="logs with several effects at once (then only those)")
     parser.add_argument("--out", type=Path, default=Path("out/gap_confusion"))
     args = parser.parse_args()
     noises = args.noise.split(",")
+    if args.combined:
+        return _MainCombined(args, noises)
     cases = _Cases(args.cases, noises, args.seed)
     if args.effects:
         keep = set(args.effects.split(","))
@@ -286,6 +378,32 @@ def main():
           f" min {summary['heldout_ratio_min']:.2f}")
     print(f"wall time {summary['wall_seconds']:.0f} s on {args.workers} workers; "
           f"written to {args.out}")
+
+
+def _MainCombined(args, noises):
+    args.out.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    results = []
+    with ProcessPoolExecutor(args.workers) as pool:
+        for r in pool.map(_RunCombined, _CombinedCases(args.combined, noises, args.seed)):
+            results.append(r)
+            print(f"{r['noise']:>5} {', '.join(r['truth'])}"
+                  f"{' + inexpressible ripple' if r['outside'] else ''} -> missed "
+                  f"{[k for k, v in r['named'].items() if not v]}, false {r['false']}, "
+                  f"unexplained {r['unexplained']}", flush=True)
+            (args.out / "combined_cases.json").write_text(json.dumps(results, indent=1))
+    summary = SummariseCombined(results)
+    summary["wall_seconds"] = time.perf_counter() - started
+    (args.out / "combined.json").write_text(json.dumps(summary, indent=1))
+    for name, c in summary["by_class"].items():
+        print(f"{name:>18}: named in {c['named']} of {c['occurrences']} "
+              f"({c['named_share']:.0%}), parameters within 10 % in "
+              f"{c['within_10_share']:.0%} of those")
+    print(f"every effect of a log named in {summary['all_named_share']:.0%} of "
+          f"{summary['logs']} logs; a false effect in {summary['logs_with_a_false_effect']:.0%};"
+          f" unexplained reported on {summary['unexplained_where_outside']:.0%} of the logs "
+          f"with the inexpressible ripple, {summary['unexplained_where_inside']:.0%} of "
+          f"the others; wall time {summary['wall_seconds']:.0f} s on {args.workers} workers")
 
 
 if __name__ == "__main__":

@@ -21,7 +21,15 @@ class EffortScale(_CommandEffect):
     """The joint gets k times its commanded effort (a drive's torque constant,
     or its current sensor's gain, off by k). On several joints at once
     (target "joint1,joint2"), one k for all: drives of one type, or one
-    supply voltage."""
+    supply voltage.
+
+    The gap workflow tries the shared one only (where two or more joints are
+    commanded): on one joint a gain is a scale of everything that joint's
+    effort holds, which its motion cannot tell from its mass model and its
+    friction together, and tried there it took the place of a payload and a
+    friction on the test stand (round 1: 0.068 against the payload's 0.122,
+    then a load-dependent friction and an inertial error to mend it). A
+    per-joint scale still enters scenarios and overlays."""
 
     name = "effort_scale"
     target_kind = "joints"
@@ -32,7 +40,7 @@ class EffortScale(_CommandEffect):
     @classmethod
     def Targets(cls, problem):
         joints = [problem.joints[j] for j in problem.commanded]
-        return joints + ([",".join(joints)] if len(joints) > 1 else [])
+        return [",".join(joints)] if len(joints) > 1 else []
 
     @property
     def joints(self) -> list[str]:

@@ -114,6 +114,17 @@ def _Cuts(current: Scored, result: Scored, settings) -> list[int | None]:
             and (before - after) >= settings.min_improvement * before]
 
 
+def Tied(result: Scored, best: Scored, settings) -> bool:
+    """Whether the folds cannot tell `result` from `best` (the lowest error):
+    its fold-by-fold excess is within `SIGNIFICANCE` standard errors. Where the
+    folds are not given, within `settings.min_absolute`."""
+    difference = _FoldDifference(result, best)
+    if difference is None:
+        return result.cv_error - best.cv_error < settings.min_absolute
+    mean, se = difference
+    return mean <= SIGNIFICANCE * se
+
+
 _STATE = {}  # per worker process: the problem
 
 
@@ -136,17 +147,16 @@ def _Count(effect) -> int:
 
 
 def _Preferred(scored, settings):
-    """Of the fits within `settings.tie` (relative) of the lowest error, the one
-    with the fewest parameters, then the one first in the library, then the
-    lowest error. A fit with fewer parameters than the lowest error's also
-    counts as tied within `settings.min_absolute` of it: a richer law is not
-    preferred for a cut no effect would be named for on top of the simpler one."""
+    """Of the fits tied with the lowest error, the one with the fewest
+    parameters, then the one first in the library, then the lowest error. Tied:
+    within `settings.tie` (relative), or, for a fit with fewer parameters than
+    the lowest error's, where the folds cannot tell it from that one (`Tied`): a
+    richer law is not preferred for a cut the log's own spread does not show."""
     order = {name: i for i, name in enumerate(EFFECTS)}
     best, best_effect = min(scored, key=lambda rc: rc[0].cv_error)
     close = [(r, c) for r, c in scored
              if r.cv_error <= best.cv_error * (1 + settings.tie)
-             or (_Count(c) < _Count(best_effect)
-                 and r.cv_error - best.cv_error < settings.min_absolute)]
+             or (_Count(c) < _Count(best_effect) and Tied(r, best, settings))]
     close.sort(key=lambda rc: (_Count(rc[1]), order[rc[1].name], rc[0].cv_error))
     return close[0]
 
@@ -209,7 +219,8 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = "no candidate cuts the held-out error enough"
                 break
             significant = [(r, c) for r, c in scored if any(
-                Significant(current, r, where) for where in _Cuts(current, r, settings))]
+                Significant(current, r, where)
+                for where in _Cuts(current, r, settings))]
             if not significant:
                 best_effect = _Preferred(scored, settings)[1]
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "

@@ -86,12 +86,14 @@ def FormatSummary(report: dict) -> str:
     for entry in report.get("ambiguous", []):
         chosen = entry["chosen"]
         rivals = " or ".join(f"{a['name']} on {a['target']} ({_Values(a)}, "
-                             f"held-out {a['cv_error']:.4f})"
+                             f"held-out {a['cv_error']:.4f}, "
+                             f"{_Compared(a['cv_error'], chosen['cv_error'])})"
                              for a in entry["alternatives"])
-        lines.append(f"  ambiguous (round {entry['round']}): {chosen['name']} on "
-                     f"{chosen['target']} (held-out {chosen['cv_error']:.4f}) "
-                     f"explains the log no better than {rivals}; an experiment "
-                     "that excites where they differ would tell them apart")
+        lines.append(f"  ambiguous (round {entry['round']}): the folds cannot tell "
+                     f"{chosen['name']} on {chosen['target']} (held-out "
+                     f"{chosen['cv_error']:.4f}, named: fewer parameters or first in "
+                     f"the library) from {rivals}; an experiment that excites where "
+                     "they differ would tell them apart (drakeloop gap design)")
     e = report["relative_error"]
     lines.append(f"relative error: {e['before']:.3f} -> {e['after']:.3f} (fitted), "
                  f"{e['heldout_before']:.3f} -> {e['heldout_after']:.3f} (held out)")
@@ -119,6 +121,15 @@ def FormatSummary(report: dict) -> str:
             f"{f['before']['position']:.3f} -> {f['after']['position']:.3f} m, "
             f"yaw {f['before']['yaw']:.4f} -> {f['after']['yaw']:.4f} rad")
     return "\n".join(lines)
+
+
+def _Compared(rival: float, chosen: float) -> str:
+    """`rival`'s held-out error against the chosen one's, in words."""
+    if rival < chosen:
+        return f"{(chosen - rival) / chosen:.0%} lower"
+    if rival > chosen:
+        return f"{(rival - chosen) / chosen:.0%} higher"
+    return "the same"
 
 
 def _Values(entry) -> str:

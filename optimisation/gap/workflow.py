@@ -62,6 +62,9 @@ class GapSettings:
         min_improvement: a candidate must cut the held-out error by this fraction
         min_absolute: ... and by at least this much (relative error units): what a
             model already explains to within half a per cent is not improved.
+            (A fewer-parameter fit ties with a better one only where the folds
+            cannot tell them apart, `selection.Tied`; this margin only where the
+            folds are not given.)
         tie: candidates within this fraction of the best count as equal.
         max_effects: at most this many effects are added.
         edge: s trimmed at both ends (filter transients; default four periods

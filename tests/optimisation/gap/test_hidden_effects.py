@@ -94,9 +94,6 @@ CASES = {
     # A rotor the URDF lacks, on top of the stand's own (0.05 kg·m² reflected).
     "rotor_inertia": (JOINT, lambda r: dict(inertia=_Uniform(r, 0.01, 0.03)),
                       dict(inertia=0.05), None),
-    "effort_scale": (JOINT, lambda r: dict(scale=_Uniform(r, 1.08, 1.2) if r.uniform()
-                                           < 0.5 else _Uniform(r, 0.8, 0.92)),
-                     dict(scale=0.01), None),
     "load_dependent_friction": (
         JOINT, lambda r: dict(coulomb=_Uniform(r, 0.1, 0.3), drive=_Uniform(r, 0.1, 0.25),
                               backdrive=_Uniform(r, 0.2, 0.4)),
@@ -131,7 +128,9 @@ def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
 # is on the independent stands (test_independent_stands.py). `mass_model_error`
 # changes several bodies at once; the test stand has one (its case is the
 # independent two-link arm's).
-NO_CASE = {"gravity_error", "mass_model_error"}
+# `effort_scale` is tried on two joints or more, shared (the one-joint stand's
+# is a scale of its whole effort): its case is the independent two-link arm's.
+NO_CASE = {"gravity_error", "mass_model_error", "effort_scale"}
 
 
 def test_every_joint_library_effect_has_a_case():
