@@ -6,8 +6,8 @@ as manipulation's `Scenario` holds its drivers): the arm's `ContactStation`, a
 robot's `JointStation`, a `DiffDriveBase` for the gap workflow, the
 `CrawlerStation`, the `StrikeStation` of the movement primitives, the
 `SoftQuadrupedStation` of model-based RL, the arm's `InsertionStation` of
-peg-in-hole insertion, ANYmal C's `QuadrupedStation` of legged locomotion. A new kind of robot or task adds a
-member here, never a schema.
+peg-in-hole insertion, ANYmal C's `QuadrupedStation` of legged locomotion. A
+new kind of robot or task adds a member here, never a schema.
 A file says which with Drake's YAML tag:
 
     setup: !JointStation

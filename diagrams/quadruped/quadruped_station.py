@@ -25,7 +25,7 @@ Per-episode inertial and kinematic draws (`DrawMachine`) are written into a
 Context's parameters, so an episode needs no rebuild.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -107,7 +107,6 @@ class QuadrupedStation:
     com_spread: float = Field(0.02, unit="m", minimum=0.0)
     joint_spread: float = Field(0.02, unit="m", minimum=0.0)
     spread_floor: float = Field(0.0, minimum=0.0)
-    effects: list = field(default_factory=list)  # none: the schema's common field
 
 
 def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
@@ -130,8 +129,6 @@ def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
                             f"{params.net_orientation}")
     if params.spread_floor >= 1.0:
         raise ScenarioError(f"spread_floor must be < 1, got {params.spread_floor}")
-    if params.effects:
-        raise ScenarioError("effects: a QuadrupedStation takes none")
 
 
 class QuadrupedLoop(NamedTuple):

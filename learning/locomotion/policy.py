@@ -24,8 +24,8 @@ def PolicyKwargs() -> dict:
 def _Spaces():
     import gymnasium as gym
 
-    from drakeloop.systems.sensors.locomotion_observation import ObservationSize
     from drakeloop.learning.locomotion.env import OBSERVATION_BOUND
+    from drakeloop.systems.sensors.locomotion_observation import ObservationSize
     return (gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (ObservationSize(12),),
                            dtype=np.float32),
             gym.spaces.Box(-1.0, 1.0, (12,), dtype=np.float32))

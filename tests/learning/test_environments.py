@@ -29,7 +29,8 @@ def test_the_entry_point_registers_every_id_without_drake():
         "print(sorted(i for i in gym.registry if i.startswith('drakeloop/')),"
         " 'pydrake' in sys.modules)")
     assert printed == f"{sorted(dut.ENVIRONMENTS)} False"
-    assert len(dut.ENVIRONMENTS) == 10  # 7 crawler variants, 2 quadrupeds, insertion
+    assert len(dut.ENVIRONMENTS) == 11  # 7 crawler variants, 2 soft quadrupeds, insertion,
+    # ANYmal C
 
 
 def test_gym_make_with_the_module_form_makes_the_crawler():

@@ -66,11 +66,14 @@ def test_a_robot_whose_drives_give_way_falls_and_the_episode_ends():
                                velocity_gain=0.1)
     env = AnymalLocomotionEnv(weak)
     env.reset(seed=0)
+    fell_at = None
     for step in range(400):
         _, _, terminated, truncated, info = env.step(np.zeros(12))
         if terminated:
+            fell_at = (step + 1) * DT
             break
-    assert terminated and info["fallen"] and not truncated and step * DT < 2.0
+    assert fell_at is not None and fell_at < 2.0
+    assert info["fallen"] and not truncated
 
 
 def test_the_onnx_policy_in_a_diagram_walks_as_the_environment_does(env, tmp_path):
