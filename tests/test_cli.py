@@ -152,7 +152,7 @@ def test_an_internal_error_keeps_its_traceback(monkeypatch, tmp_path):
 def test_every_verb_is_a_module_with_register_and_run():
     assert {v.__name__.rsplit(".", 1)[1] for v in dut.VERBS} == {
         "simulate", "gap", "gap_design", "gap_twist", "demo", "actuator_net", "compare", "tune",
-        "crawler", "experiment", "dmp", "mbrl", "insertion"}
+        "crawler", "experiment", "dmp", "mbrl", "insertion", "locomotion"}
     subcommands = dut.Parser()._subparsers._group_actions[0].choices
     assert set(subcommands) == {"simulate", "gap", "gap-design", "gap-twist", "demo",
                                 "actuator-net", "compare", "tune", "crawler", "experiment",
