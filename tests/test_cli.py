@@ -156,7 +156,7 @@ def test_every_verb_is_a_module_with_register_and_run():
     subcommands = dut.Parser()._subparsers._group_actions[0].choices
     assert set(subcommands) == {"simulate", "gap", "gap-design", "gap-twist", "demo",
                                 "actuator-net", "compare", "tune", "crawler", "experiment",
-                                "dmp", "mbrl", "insertion"}
+                                "dmp", "mbrl", "insertion", "locomotion"}
 
 
 def test_the_mbrl_verbs_offer_the_environments():
