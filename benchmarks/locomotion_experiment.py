@@ -49,6 +49,8 @@ def main():
     parser.add_argument("--actuator-model", type=Path, required=True)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--rows", default="ideal:own,ideal:unseen,net:own,net:unseen",
+                        help="which policy:machine rows to run")
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
     model = f"actuator_model={args.actuator_model}"
@@ -58,8 +60,12 @@ def main():
             "actuator=actuator_net", model]).setup,
         "unseen": LoadScenario("anymal_unseen", overrides=[model]).setup,
     }
-    runs = [("ideal", args.ideal, "ideal (its training)"), ("ideal", args.ideal, "unseen"),
-            ("net", args.net, "net (its training)"), ("net", args.net, "unseen")]
+    folders = dict(ideal=args.ideal, net=args.net)
+    runs = []
+    for row in args.rows.split(","):
+        name, machine = row.split(":")
+        runs.append((name, folders[name], f"{name} (its training)" if machine == "own"
+                     else "unseen"))
     table = []
     for name, folder, machine in runs:
         policy = Policy(folder)
@@ -79,6 +85,7 @@ def main():
               f"{_Text(row['yaw_rate_error_to_1'])} | {_Text(row['speed_at_1_5'])} |")
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "experiment.json").write_text(json.dumps(table, indent=2) + "\n")
+    print(f"episodes of {args.duration:g} s, seeds from 1000; written to {args.out}")
 
 
 if __name__ == "__main__":

@@ -43,7 +43,12 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex, FixedOffsetFrame, SpatialInertia
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import AffineSystem, DiscreteTimeDelay, MatrixGain
+from pydrake.systems.primitives import (
+    AffineSystem,
+    DiscreteTimeDelay,
+    MatrixGain,
+    ZeroOrderHold,
+)
 
 from drakeloop.assets import FindAsset
 from drakeloop.diagrams.scenario_fields import CheckFields, Field
@@ -124,6 +129,10 @@ def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
     if abs(ratio - round(ratio)) > 1e-9 * ratio:
         raise ScenarioError(f"control_period ({params.control_period} s) must be a "
                             f"whole number of time_step ({params.time_step} s)")
+    steps = params.sensing_delay / params.time_step
+    if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0):
+        raise ScenarioError(f"sensing_delay ({params.sensing_delay} s) must be a whole "
+                            f"number of time_step ({params.time_step} s)")
     if any(abs(x) != 1.0 for x in params.net_orientation):
         raise ScenarioError(f"net_orientation: each entry is +1 or -1, got "
                             f"{params.net_orientation}")
@@ -140,6 +149,7 @@ class QuadrupedLoop(NamedTuple):
     effort_limit: np.ndarray  # N·m, per joint
     observation: LocomotionObservation
     joint_origins: list  # each joint's parent frame pose (RigidTransform) as built
+    sensing_delay: object  # the buffer of the sensed state (delay or hold), or None
 
 
 def _Robot(params):
@@ -201,10 +211,16 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
     observation = builder.AddNamedSystem("observation", LocomotionObservation(
         plant, base, joints, params.standing_pose, params.action_scale, params.control_period))
     state = plant.get_state_output_port()
+    # The observation is read when a step is due, before the step's events: a
+    # buffer of k samples taken at the steps shows the state (k + 1) steps old
+    # (a zero-order hold, k = 0, one step old).
     delay_steps = round(params.sensing_delay / params.time_step)
+    delay = None
     if delay_steps > 0:
+        size = plant.num_multibody_states()
         delay = builder.AddNamedSystem("sensing_delay", DiscreteTimeDelay(
-            params.time_step, delay_steps, plant.num_multibody_states()))
+            params.time_step, delay_steps - 1, size) if delay_steps > 1 else
+            ZeroOrderHold(params.time_step, size))
         builder.Connect(state, delay.get_input_port())
         state = delay.get_output_port()
     builder.Connect(state, observation.GetInputPort("state"))
@@ -222,7 +238,19 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
                if isinstance(j.frame_on_parent(), FixedOffsetFrame) else None
                for j in joints]
     return QuadrupedLoop(diagram, plant, base, joints, feet, effort_limit, observation,
-                         origins)
+                         origins, delay)
+
+
+def StartSensing(loop: QuadrupedLoop, root_context) -> None:
+    """Fills the sensing delay's buffer with the plant's state in `root_context`
+    (as if the robot had been still there): call it after setting the state a
+    run starts from (its default buffer is zeros, a base quaternion of zero)."""
+    if loop.sensing_delay is None:
+        return
+    x = loop.plant.GetPositionsAndVelocities(loop.plant.GetMyContextFromRoot(root_context))
+    context = loop.sensing_delay.GetMyMutableContextFromRoot(root_context)
+    size = context.get_discrete_state_vector().size()
+    context.SetDiscreteState(np.tile(x, size // len(x)))
 
 
 def _EffortLimits(robot) -> np.ndarray:

@@ -52,6 +52,7 @@ from drakeloop.diagrams.quadruped.quadruped_station import (
     DrawMachine,
     MakeQuadrupedLoop,
     QuadrupedStation,
+    StartSensing,
 )
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.errors import InputError
@@ -133,6 +134,7 @@ class AnymalLocomotionEnv(gym.Env):
         q = plant.GetPositions(plant_context)
         q[self._q] += self.np_random.uniform(-0.05, 0.05, len(self._q))
         plant.SetPositions(plant_context, q)
+        StartSensing(loop, context)
         self._fixed = "command" in options
         if self._fixed:
             self.command = np.asarray(options["command"], float)

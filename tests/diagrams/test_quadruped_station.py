@@ -202,5 +202,7 @@ def test_bad_fields_are_refused_naming_them():
     with pytest.raises(ScenarioError, match="control_period .* must be a whole number "
                                             "of time_step"):
         LoadScenario("anymal", overrides=["control_period=0.006"])
+    with pytest.raises(ScenarioError, match=r"sensing_delay \(0.003 s\) must be a whole"):
+        LoadScenario("anymal", overrides=["sensing_delay=0.003"])
     with pytest.raises(ScenarioError, match="standing_pose must have 12 entries"):
         LoadScenario("anymal", overrides=["standing_pose=[0.0]"])

@@ -162,3 +162,26 @@ def test_the_verbs_refuse_bad_input_in_one_line(tmp_path, capsys):
                  "test_stand", "--out", str(tmp_path / "b")]) == 2
     assert "this verb takes QuadrupedStation" in capsys.readouterr().err
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_a_sensing_delay_shows_the_state_one_control_period_late():
+    """With the state sensed 5 ms late (one control period), under the same
+    open-loop actions the delayed observation of the base and joints at step k
+    is the prompt one at step k − 1; at reset the buffer holds the start, not
+    zeros (a base quaternion of zero)."""
+    setup = LoadScenario("anymal").setup
+    prompt = AnymalLocomotionEnv(setup, randomise=False)
+    late = AnymalLocomotionEnv(dataclasses.replace(setup, sensing_delay=0.005),
+                               randomise=False)
+    actions = np.random.default_rng(2).uniform(-0.5, 0.5, (20, 12))
+    seen = []
+    for env in (prompt, late):
+        observation, _ = env.reset(seed=4, options={"command": [0.5, 0.0, 0.0]})
+        rows = [observation]
+        for action in actions:
+            rows.append(env.step(action)[0])
+        seen.append(np.array(rows))
+    state = slice(0, 33)  # gravity, base velocities, joint positions and velocities
+    np.testing.assert_array_equal(seen[1][0, state], seen[0][0, state])
+    np.testing.assert_allclose(seen[1][1:, state], seen[0][:-1, state], atol=1e-6)
+    assert np.abs(seen[1][5:, state] - seen[0][5:, state]).max() > 1e-3  # it moved
