@@ -23,11 +23,12 @@ asked; plus N clean logs per stand and noise level. For each case the workflow
 With `--combined N`, N logs of the two-link arm with two to four effects at
 once on different joints, as a real arm has (each joint's friction, Coulomb or
 viscous, and a payload, a delay or a rotor the URDF lacks), and, one log in
-four, a torque ripple too fast for the comparison's band, which the library
-cannot express: per effect class the share of its occurrences named (right
-target), the false effects named (in how many logs), the parameters within
-10 %, and whether `unexplained` was reported on the logs that hold the
-inexpressible ripple (and not on the others); written to combined.json.
+four, a tight spot in a gear (1 N·m more dry friction over 0.1 rad of one
+joint's travel), which the library has no form for: per effect class the share
+of its occurrences named (right target), the false effects named (in how many
+logs), the parameters within 10 %, and whether `unexplained` was reported on
+the logs that hold the tight spot (and not on the others); written to
+combined.json.
 
 and writes them to `--out` (confusion.json, confusion.png). Cases run on
 `--workers` processes. Wall time: about 6 s per case on one core of the
@@ -74,11 +75,10 @@ def _Cases(count, noises, seed):
     return cases
 
 
-# What a combined log may hold beside each joint's friction, and the ripple no
-# candidate can follow (0.02 rad: up to 50 Hz at the arm's speeds, above the
-# comparison's 20 Hz band).
+# What a combined log may hold beside each joint's friction, and the effect the
+# library has no form for: a tight spot, dry friction over part of the travel.
 EXTRAS = ("payload_mass", "actuator_delay", "rotor_inertia")
-INEXPRESSIBLE = dict(period=0.02, cos1=0.4, sin1=0.3, cos2=0.0, sin2=0.0)
+INEXPRESSIBLE = dict(force=1.0, width=0.05)
 
 
 def _CombinedCases(count, noises, seed):
@@ -92,8 +92,10 @@ def _CombinedCases(count, noises, seed):
             hidden.append(stands.Hidden(name, joint, stands.DRAWS[name](rng, 1.0)))
         outside = i % 4 == 3
         if outside:
-            hidden.append(stands.Hidden("torque_ripple", int(rng.integers(2)),
-                                        dict(INEXPRESSIBLE)))
+            joint = int(rng.integers(2))
+            centre = stands.STANDS["two_link"].offset[joint]  # where the joint dwells
+            hidden.append(stands.Hidden("tight_spot", joint,
+                                        INEXPRESSIBLE | dict(centre=centre)))
         cases.append(dict(stand="two_link", noise=noises[i % len(noises)],
                           hidden=hidden, outside=outside,
                           seed=int(rng.integers(1 << 30))))
@@ -113,7 +115,7 @@ def _RunCombined(case):
         report = RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
     truth = {}
     for h in case["hidden"]:
-        if h.name == "torque_ripple":
+        if h.name == "tight_spot":
             continue
         target = "tool" if h.name == "payload_mass" else joints[h.joint]
         truth[(h.name, target)] = dict(h.parameters)
@@ -388,7 +390,7 @@ def _MainCombined(args, noises):
         for r in pool.map(_RunCombined, _CombinedCases(args.combined, noises, args.seed)):
             results.append(r)
             print(f"{r['noise']:>5} {', '.join(r['truth'])}"
-                  f"{' + inexpressible ripple' if r['outside'] else ''} -> missed "
+                  f"{' + a tight spot' if r['outside'] else ''} -> missed "
                   f"{[k for k, v in r['named'].items() if not v]}, false {r['false']}, "
                   f"unexplained {r['unexplained']}", flush=True)
             (args.out / "combined_cases.json").write_text(json.dumps(results, indent=1))
@@ -402,7 +404,7 @@ def _MainCombined(args, noises):
     print(f"every effect of a log named in {summary['all_named_share']:.0%} of "
           f"{summary['logs']} logs; a false effect in {summary['logs_with_a_false_effect']:.0%};"
           f" unexplained reported on {summary['unexplained_where_outside']:.0%} of the logs "
-          f"with the inexpressible ripple, {summary['unexplained_where_inside']:.0%} of "
+          f"with the tight spot, {summary['unexplained_where_inside']:.0%} of "
           f"the others; wall time {summary['wall_seconds']:.0f} s on {args.workers} workers")
 
 

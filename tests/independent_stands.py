@@ -281,6 +281,17 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                         + p["cos2"] * math.cos(2 * w) + p["sin2"] * math.sin(2 * w))
         return out
 
+    def TightSpot(j, q, v):
+        """A tight spot in a gear (an effect the library has no form for): dry
+        friction `force` more while the joint is within `width` of `centre`."""
+        out = 0.0
+        for e in hidden:
+            if e.name == "tight_spot" and e.joint == j:
+                p = e.parameters
+                if abs(q - p["centre"]) < p["width"]:
+                    out += p["force"] * _Smoothed(v)
+        return out
+
     def PassedOn(j, u, v):
         """The drive's effort u after a gear whose dry friction grows with what
         it passes on, y = u − (Fc + μ·|y|)·tanh(v/ε) (μ: drive while y·v ≥ 0,
@@ -338,9 +349,11 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         for j in range(n):
             if j in rigid:
                 Mr[j][j] += rotor[j]
-                r.append(tau[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j]))
+                r.append(tau[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j])
+                         - TightSpot(j, ql[j], vl[j]))
             else:
-                r.append(link_force[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j]))
+                r.append(link_force[j] - bias[j] - Friction(j, vl[j]) - Ripple(j, ql[j])
+                         - TightSpot(j, ql[j], vl[j]))
         accel = _Solve(Mr, r)
         for j in range(n):
             dx[j] = vm[j]
@@ -382,7 +395,8 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                          velocity=False)[0]
         peak = float(np.max(np.abs(clean[f"effort{limit.joint}"])))
     dry = [e.joint for e in hidden
-           if e.name in ("coulomb_friction", "stribeck_friction", "load_dependent_friction")]
+           if e.name in ("coulomb_friction", "stribeck_friction", "load_dependent_friction",
+                         "tight_spot")]
     link_velocity = [2 * n + 2 * j + 1 if j in two_inertia else n + j for j in dry]
     commands = []
     out = {"t": np.arange(steps) * h}
