@@ -286,15 +286,16 @@ def test_a_torque_ripple_and_its_period_are_found(tmp_path):
 
 
 def test_what_the_library_cannot_express_is_reported_as_left(tmp_path):
-    """A ripple of 0.02 rad period passes at up to 50 Hz, above the comparison's
-    band, where no candidate can follow it: the report says the model still
-    misses something, on which joint and how far above the noise floor; a clean
-    log leaves nothing of size."""
-    hidden = [stands.Hidden("torque_ripple", 0, dict(period=0.02, cos1=0.4, sin1=0.3,
-                                                     cos2=0.0, sin2=0.0))]
-    report = _Gap(tmp_path / "ripple", "pendulum", hidden)
+    """A tight spot in the gear (1 N·m more dry friction within 0.05 rad of
+    0.3 rad, where the joint dwells), which the library has no form for: the
+    report says the model still misses something, on which joint, how far above
+    the noise floor, and where (the positions around the spot); a clean log
+    leaves nothing of size."""
+    hidden = [stands.Hidden("tight_spot", 0, dict(force=1.0, width=0.05, centre=0.3))]
+    report = _Gap(tmp_path / "spot", "pendulum", hidden)
     left = report["unexplained"]
-    assert left["missing"] and left["joint"] == "joint1"
+    assert left["missing"] and left["joint"] == "joint1", dut.FormatSummary(report)
+    assert any(w["condition"].startswith("position_range") for w in left["where"])
     assert left["ratio_to_noise_floor"]["joint1"] > 10 * left["threshold"]["ratio"]
     assert left["share_of_effort"]["joint1"] > left["threshold"]["share"]
     assert sum(b["share"] for b in left["bands"]) == pytest.approx(1.0, abs=0.05)
