@@ -38,6 +38,29 @@ def _Row(episodes):
         speed_at_1_5=float(np.mean(fast)) if fast else None)
 
 
+def PlotTraining(folders: dict, path: Path) -> Path:
+    """Each run's mean reward per step and falls per rollout against its steps
+    (from its training.csv)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pandas as pd
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    for name, folder in folders.items():
+        table = pd.read_csv(Path(folder) / "training.csv")
+        smooth = table.rolling(20, min_periods=1).mean()
+        left.plot(table["steps"], smooth["mean_reward"], label=name)
+        right.plot(table["steps"], smooth["episodes_ended"], label=name)
+    left.set(xlabel="environment steps", ylabel="mean reward a step (20 rollouts)")
+    right.set(xlabel="environment steps",
+              ylabel="episodes ended a rollout (20)\nfalls and 10 s time-outs")
+    left.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _Text(value, digits=3):
     return "—" if value is None else f"{value:.{digits}g}"
 
@@ -61,6 +84,8 @@ def main():
         "unseen": LoadScenario("anymal_unseen", overrides=[model]).setup,
     }
     folders = dict(ideal=args.ideal, net=args.net)
+    args.out.mkdir(parents=True, exist_ok=True)
+    PlotTraining(folders, args.out / "training.png")
     runs = []
     for row in args.rows.split(","):
         name, machine = row.split(":")
