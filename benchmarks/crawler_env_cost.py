@@ -33,7 +33,7 @@ def _StepsPerSecond(workers):
     return rate
 
 
-class _TimedSimulator:
+class TimedSimulator:
     """The environment's Simulator, adding up the time its AdvanceTo takes."""
 
     def __init__(self, simulator):
@@ -53,7 +53,7 @@ def main():
         print(f"{workers} worker(s): {_StepsPerSecond(workers):.0f} env steps/s")
     env = CrawlerEnv("tether-constant")
     env.reset(seed=0)
-    env._simulator = _TimedSimulator(env._simulator)  # the same simulator, timed
+    env._simulator = TimedSimulator(env._simulator)  # the same simulator, timed
     rng = np.random.default_rng(0)
     start = time.perf_counter()
     for _ in range(STEPS):

@@ -11,6 +11,7 @@ the same actor in torch (target ≤ 25 µs a call).
 """
 
 import argparse
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -22,22 +23,10 @@ from drakeloop.diagrams.quadruped.quadruped_station import MakeQuadrupedLoop
 from drakeloop.diagrams.scenario import LoadScenario
 from drakeloop.learning.locomotion.env import AnymalLocomotionEnv
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from crawler_env_cost import TimedSimulator  # noqa: E402
+
 STEPS = 2000  # 10 s at 200 Hz
-
-
-class _TimedSimulator:
-    """The environment's Simulator, adding up the time its AdvanceTo takes."""
-
-    def __init__(self, simulator):
-        self._simulator, self.seconds = simulator, 0.0
-
-    def AdvanceTo(self, t):
-        start = time.perf_counter()
-        self._simulator.AdvanceTo(t)
-        self.seconds += time.perf_counter() - start
-
-    def __getattr__(self, name):
-        return getattr(self._simulator, name)
 
 
 def _BareStation(setup):
@@ -55,7 +44,7 @@ def _BareStation(setup):
 def _Environment(setup):
     env = AnymalLocomotionEnv(setup, episode_steps=10 ** 9)
     env.reset(seed=0)
-    env._simulator = _TimedSimulator(env._simulator)  # the same simulator, timed
+    env._simulator = TimedSimulator(env._simulator)  # the same simulator, timed
     rng = np.random.default_rng(0)
     start = time.perf_counter()
     for _ in range(STEPS):

@@ -122,3 +122,13 @@ class RayVecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class, indices=None):
         return self._Get(a.IsWrapped.remote(wrapper_class) for a in self._Targets(indices))
+
+
+def VecEnvKeywords(backend: str, workers: int, address=None) -> dict:
+    """`make_vec_env`'s keywords for a backend: "ray", the environments in Ray
+    actors (on the cluster at `address`); "local", in subprocesses when
+    `workers` > 1, else in this process."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    if backend == "ray":
+        return dict(vec_env_cls=RayVecEnv, vec_env_kwargs=dict(address=address))
+    return dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)

@@ -149,7 +149,8 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from drakeloop.learning.common.ray_vec_env import VecEnvKeywords
 
     if learning_rate not in LEARNING_RATE_SCHEDULES:
         raise InputError(f"learning_rate '{learning_rate}': known are "
@@ -234,11 +235,7 @@ def Train(out, steps: int, *, randomise=True, curriculum=False, curriculum_rate=
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
-    if backend == "ray":
-        from drakeloop.learning.common.ray_vec_env import RayVecEnv
-        vectorised = dict(vec_env_cls=RayVecEnv, vec_env_kwargs=dict(address=address))
-    else:
-        vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    vectorised = VecEnvKeywords(backend, workers, address)
     vec = make_vec_env(_MakeEnv, n_envs=workers, seed=run["seed"],
                        env_kwargs=dict(scenario=run["scenario"],
                                        randomise=run["randomise"],

@@ -73,7 +73,8 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from drakeloop.learning.common.ray_vec_env import VecEnvKeywords
 
     if actuator not in ACTUATORS:
         raise InputError(f"--actuator '{actuator}': known are {sorted(ACTUATORS)}")
@@ -95,11 +96,7 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
-    if backend == "ray":
-        from drakeloop.learning.common.ray_vec_env import RayVecEnv
-        vectorised = dict(vec_env_cls=RayVecEnv, vec_env_kwargs=dict(address=address))
-    else:
-        vectorised = dict(vec_env_cls=SubprocVecEnv if workers > 1 else DummyVecEnv)
+    vectorised = VecEnvKeywords(backend, workers, address)
     vec = make_vec_env(MakeEnv, n_envs=envs, seed=run["seed"],
                        env_kwargs=dict(actuator=actuator,
                                        actuator_model=run["actuator_model"]), **vectorised)
