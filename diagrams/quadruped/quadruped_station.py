@@ -2,10 +2,13 @@
 position targets through the actuator the scenario names: the legged
 locomotion station of the ANYmal actuator-net slides (Hwangbo et al. 2019).
 
-    action (12) ─► q* = pose + scale·action ─► [q*, 0, 0] ─► actuator ─► plant
-        │                                                 ▲ effort │
-        ▼                                                 └─ state ┘
-    observation ◄─ LocomotionObservation ◄─ [state (sensing delay), command]
+    action (12) ─► q* = pose + scale·action (+ gait) ─► [q*, 0, 0] ─► actuator ─► plant
+        │                                                        ▲ effort │
+        ▼                                                        └─ state ┘
+    observation ◄─ LocomotionObservation ◄─ [state (sensing delay), command, gait phase]
+
+`gait` "trot" adds `TrotGait`'s offsets to the targets (the policy corrects
+a trot), and its phase to the observation; "none" leaves the policy alone.
 
 `actuator` "ideal": τ = clip(kp·(q* − q) − kd·q̇, ±the URDF's effort limit)
 (`PdActuator`); "actuator_net": the project's `ActuatorNet` trained by
@@ -47,6 +50,7 @@ from pydrake.systems.primitives import (
     AffineSystem,
     DiscreteTimeDelay,
     MatrixGain,
+    Multiplexer,
     ZeroOrderHold,
 )
 
@@ -56,6 +60,7 @@ from drakeloop.errors import ScenarioError
 from drakeloop.systems.actuators.actuator_net import ActuatorNet
 from drakeloop.systems.actuators.actuator_net_model import LoadModel
 from drakeloop.systems.actuators.pd_actuator import PdActuator
+from drakeloop.systems.primitives.trot_gait import TrotGait
 from drakeloop.systems.sensors.locomotion_observation import LocomotionObservation
 
 ACTUATORS = ("ideal", "actuator_net")
@@ -63,6 +68,10 @@ JOINTS = tuple(f"{leg}_{joint}" for leg in ("LF", "RF", "LH", "RH")
                for joint in ("HAA", "HFE", "KFE"))
 FEET = ("LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT")
 FOOT_RADIUS = 0.03  # m, the URDF's foot spheres
+FOOT_CENTRE = [0.0, 0.0, 0.0225]  # m, their centres in the FOOT frames
+GAITS = ("none", "trot")
+# The trot's diagonal pairs: LF with RH, RF with LH, half a period apart.
+TROT_PHASE = [0.0, np.pi, np.pi, 0.0]  # rad, per leg in JOINTS' order
 # The standing pose (rad, in JOINTS' order): the hips 0.4 rad forward of the
 # vertical on the front legs and back on the hind legs, the knees bent 0.8 rad
 # the other way (legged_gym's ANYmal C default pose).
@@ -112,6 +121,18 @@ class QuadrupedStation:
     com_spread: float = Field(0.02, unit="m", minimum=0.0)
     joint_spread: float = Field(0.02, unit="m", minimum=0.0)
     spread_floor: float = Field(0.0, minimum=0.0)
+    # The gait the policy corrects (`systems.primitives.trot_gait`), added to
+    # its targets: `none` (the slides': the policy alone) or `trot` (Lee et al.
+    # 2020's prior: each leg folds by gait_lift at the hip and twice that at
+    # the knee in swing and extends by gait_push in stance, diagonal pairs half
+    # a period apart). Measured open loop with the ideal actuator: the drives'
+    # 50 N·m/rad let two legs sag until the swing feet stay on the ground
+    # without the push; with lift 0.3 and push 0.3 rad the feet are in the air
+    # 23-34 % of the time.
+    gait: str = "trot"  # one of GAITS
+    gait_frequency: float = Field(2.0, unit="Hz", positive=True)
+    gait_lift: float = Field(0.3, unit="rad", minimum=0.0)
+    gait_push: float = Field(0.3, unit="rad", minimum=0.0)
 
 
 def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
@@ -119,6 +140,8 @@ def ValidateQuadrupedStation(params: QuadrupedStation) -> None:
     CheckFields(params)
     if params.actuator not in ACTUATORS:
         raise ScenarioError(f"actuator '{params.actuator}': known are {list(ACTUATORS)}")
+    if params.gait not in GAITS:
+        raise ScenarioError(f"gait '{params.gait}': known are {list(GAITS)}")
     if params.actuator == "actuator_net" and not params.actuator_model:
         raise ScenarioError("actuator_model: actuator_net needs a trained net's folder "
                             "(drakeloop actuator-net train --anymal ...)")
@@ -198,8 +221,16 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
         joint.set_default_angle(angle)
 
     n = len(JOINTS)
+    gait = params.gait != "none"
     command = builder.AddNamedSystem("command", _ActionToCommand(params, n))
-    builder.ExportInput(command.get_input_port(), "action")
+    if gait:
+        trot = builder.AddNamedSystem("gait", _Trot(params))
+        targets = builder.AddNamedSystem("action_and_gait", Multiplexer([n, n]))
+        builder.ExportInput(targets.get_input_port(0), "action")
+        builder.Connect(trot.GetOutputPort("offset"), targets.get_input_port(1))
+        builder.Connect(targets.get_output_port(), command.get_input_port())
+    else:
+        builder.ExportInput(command.get_input_port(), "action")
     joint_state = builder.AddNamedSystem("joint_state", MatrixGain(
         _JointStateSelector(plant, joints)))
     builder.Connect(plant.get_state_output_port(), joint_state.get_input_port())
@@ -209,7 +240,8 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
     builder.Connect(effort, plant.get_actuation_input_port())
 
     observation = builder.AddNamedSystem("observation", LocomotionObservation(
-        plant, base, joints, params.standing_pose, params.action_scale, params.control_period))
+        plant, base, joints, params.standing_pose, params.action_scale, params.control_period,
+        gait))
     state = plant.get_state_output_port()
     # The observation is read when a step is due, before the step's events: a
     # buffer of k samples taken at the steps shows the state (k + 1) steps old
@@ -225,6 +257,9 @@ def MakeQuadrupedLoop(params: QuadrupedStation = QuadrupedStation(),
         state = delay.get_output_port()
     builder.Connect(state, observation.GetInputPort("state"))
     builder.ConnectInput("action", observation.GetInputPort("action"))
+    if gait:
+        for name in ("offset", "phase"):
+            builder.Connect(trot.GetOutputPort(name), observation.GetInputPort(name))
     builder.ExportInput(observation.GetInputPort("command"), "command")
     builder.ExportOutput(observation.GetOutputPort("observation"), "observation")
     builder.ExportOutput(plant.get_state_output_port(), "state")
@@ -266,12 +301,24 @@ def _EffortLimits(robot) -> np.ndarray:
 
 
 def _ActionToCommand(params, n):
-    """The actuator's command [q*; 0; 0] (3n) from the action: a stateless
-    AffineSystem."""
-    D = np.vstack([params.action_scale * np.eye(n), np.zeros((2 * n, n))])
+    """The actuator's command [q*; 0; 0] (3n) from the action and, with a gait,
+    its offset ([action; offset], 2n): q* = pose + scale·action (+ offset). A
+    stateless AffineSystem."""
+    inputs = [params.action_scale * np.eye(n)] + ([np.eye(n)] if params.gait != "none" else [])
+    D = np.vstack([np.hstack(inputs), np.zeros((2 * n, n * len(inputs)))])
     y0 = np.concatenate([params.standing_pose, np.zeros(2 * n)])
-    return AffineSystem(np.zeros((0, 0)), np.zeros((0, n)), np.zeros(0),
+    return AffineSystem(np.zeros((0, 0)), np.zeros((0, n * len(inputs))), np.zeros(0),
                         np.zeros((3 * n, 0)), D, y0)
+
+
+def _Trot(params):
+    """The trot of `gait_*` for ANYmal C's legs: each leg's flexion folds by
+    lift and its knee by twice that, in the standing pose's sense (the foot
+    rises straight up: 7.5 cm for 0.2 rad at the hip, measured)."""
+    pose = np.asarray(params.standing_pose).reshape(4, 3)
+    fold = np.concatenate([[0.0, np.sign(hfe), 2.0 * np.sign(kfe)] for _, hfe, kfe in pose])
+    return TrotGait(fold, np.repeat(np.arange(4), 3), TROT_PHASE, params.gait_frequency,
+                    params.gait_lift, params.gait_push)
 
 
 def _Oriented(builder, params, command, state, actuator):

@@ -4,9 +4,10 @@ actuator-net slides, `../shared/seeds/`): a thin wrapper of our own around the
 Drake diagram of `diagrams.quadruped.quadruped_station`.
 
 Observation: `LocomotionObservation`'s 108 numbers (base attitude and
-velocities, joints, the last three position errors and actions, the command).
-Action: 12 joint position targets about the standing pose, in [−1, 1] ×
-`action_scale`, held for the station's control period (5 ms, 200 Hz). It
+velocities, joints, the last three position errors and actions, the command),
+and with the station's gait (`trot`, the default) its phase (110).
+Action: 12 joint position targets about the standing pose (and the gait's
+offsets), in [−1, 1] × `action_scale`, held for the station's control period (5 ms, 200 Hz). It
 reaches the drives one plant step (2.5 ms) after the observation it answers,
 as it does in `diagrams.quadruped.locomotion_policy_loop`, where the policy's
 update and the plant's step at one instant are simultaneous (the policy's
@@ -48,6 +49,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
 from drakeloop.diagrams.quadruped.quadruped_station import (
+    FOOT_CENTRE,
     FOOT_RADIUS,
     DrawMachine,
     MakeQuadrupedLoop,
@@ -98,7 +100,8 @@ class AnymalLocomotionEnv(gym.Env):
         self._v = loop.plant.num_positions() + np.array([j.velocity_start()
                                                         for j in loop.joints])
         self.observation_space = gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND,
-                                                (ObservationSize(n),), dtype=np.float32)
+                                                (ObservationSize(n, setup.gait != "none"),),
+                                                dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         diagram = loop.diagram
         self._action_port, self._command_port = (diagram.GetInputPort("action"),
@@ -196,13 +199,14 @@ class AnymalLocomotionEnv(gym.Env):
         qdot = plant.GetVelocities(plant_context)[self._v - plant.num_positions()]
         slip = clearance = 0.0
         for foot in self._loop.feet:
-            z = plant.EvalBodyPoseInWorld(plant_context, foot).translation()[2]
+            # The sphere's lowest point (its centre is 2.25 cm off the frame's).
+            z = (plant.EvalBodyPoseInWorld(plant_context, foot) @ FOOT_CENTRE)[2] - FOOT_RADIUS
             speed = np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(
                 plant_context, foot).translational()[:2])
-            if z - FOOT_RADIUS < STANCE:
+            if z < STANCE:
                 slip += speed
             else:
-                clearance += (z - FOOT_RADIUS - CLEARANCE) ** 2 * speed
+                clearance += (z - CLEARANCE) ** 2 * speed
         tracking = np.exp(-np.sum((self.command[:2] - v_B[:2]) ** 2) / 0.25)
         turning = np.exp(-(self.command[2] - w_B[2]) ** 2 / 0.25)
         costs = dict(torque=tau @ tau, joint_speed=qdot @ qdot, foot_slip=slip,

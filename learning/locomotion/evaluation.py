@@ -64,9 +64,9 @@ def RunEpisode(env, policy, command, seed: int, duration: float) -> Episode:
 def Evaluate(policy, setup, episodes: int, duration: float, seed: int = 0,
              progress=None) -> list[Episode]:
     """`episodes` episodes over `CommandGrid`, episode i seeded `seed + i` (its
-    machine drawn from `setup`'s spreads, its heading)."""
+    machine drawn from `setup`'s spreads, its heading), with the policy's gait."""
     from drakeloop.learning.locomotion.env import AnymalLocomotionEnv
-    env = AnymalLocomotionEnv(setup, episode_steps=10 ** 9)
+    env = AnymalLocomotionEnv(policy.OnMachine(setup), episode_steps=10 ** 9)
     results = []
     for i, command in enumerate(CommandGrid(episodes)):
         results.append(RunEpisode(env, policy, command, seed + i, duration))
@@ -112,7 +112,8 @@ def Record(policy, setup, episode: Episode, duration: float, path: Path) -> Path
 
     from drakeloop.learning.locomotion.env import AnymalLocomotionEnv
     meshcat = Meshcat(MeshcatParams(host="localhost"))
-    env = AnymalLocomotionEnv(setup, episode_steps=10 ** 9, meshcat=meshcat)
+    env = AnymalLocomotionEnv(policy.OnMachine(setup), episode_steps=10 ** 9,
+                              meshcat=meshcat)
     meshcat.StartRecording(frames_per_second=32.0)
     RunEpisode(env, policy, episode.command, episode.seed, duration)
     meshcat.StopRecording()

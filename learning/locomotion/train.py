@@ -35,6 +35,7 @@ from drakeloop.learning.locomotion.policy import (
     ALGORITHMS,
     NET_ARCH,
     POLICY_WEIGHTS,
+    GaitOf,
     PolicyKwargs,
 )
 from drakeloop.run_status import MarkRun
@@ -45,11 +46,14 @@ from drakeloop.run_status import MarkRun
 # one command, and the mean reward did not rise.
 ROLLOUT_STEPS = 256
 ENVIRONMENTS = 8
+# legged_gym's 0.99 at its 50 Hz looks 2 s ahead; at 200 Hz 0.99 looked 0.5 s
+# ahead (the first runs'), 0.995 looks 1 s ahead: a step of the trot.
+GAMMA = 0.995
 PPO_SETTINGS = dict(learning_rate=3e-4, n_steps=ROLLOUT_STEPS, batch_size=512,
-                    n_epochs=5, gamma=0.99, gae_lambda=0.95, clip_range=0.2,
+                    n_epochs=5, gamma=GAMMA, gae_lambda=0.95, clip_range=0.2,
                     ent_coef=0.0, max_grad_norm=1.0)
 TRPO_SETTINGS = dict(learning_rate=1e-3, n_steps=ROLLOUT_STEPS, batch_size=512,
-                     gamma=0.99, gae_lambda=0.95, target_kl=0.01)
+                     gamma=GAMMA, gae_lambda=0.95, target_kl=0.01)
 ACTUATORS = {"ideal": "ideal", "net": "actuator_net"}
 COMMAND_EVERY = 500  # steps (2.5 s): four commands an episode
 
@@ -92,7 +96,9 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
                actuator_model=None if actuator_model is None else
                str(Path(actuator_model).resolve()))
     run = EarlierRun(out, run, ("actuator", "algorithm", "envs"))
-    MakeEnv(actuator, run["actuator_model"]).close()  # a bad setup fails here, once
+    probe = MakeEnv(actuator, run["actuator_model"])  # a bad setup fails here, once
+    gait = GaitOf(probe.setup)
+    probe.close()
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(run, indent=2))
     MarkRun(out, "partial", target_steps=steps)
@@ -156,7 +162,7 @@ def Train(actuator: str, out, steps: int, *, actuator_model=None, algorithm="ppo
     SaveAtomically(model.policy.state_dict(), out / POLICY_WEIGHTS)
     (out / "policy.json").write_text(json.dumps(dict(
         actuator=actuator, algorithm=algorithm, steps=int(model.num_timesteps),
-        net_arch=NET_ARCH, seed=run["seed"]), indent=2))
+        net_arch=NET_ARCH, seed=run["seed"], gait=gait), indent=2))
     ExportOnnx(model, out / "policy.onnx")
     MarkRun(out, "complete", steps=int(model.num_timesteps))
     return model

@@ -12,8 +12,8 @@ ANGULAR_VELOCITY_SCALE = 0.25  # per rad/s
 JOINT_VELOCITY_SCALE = 0.05  # per rad/s
 
 
-def ObservationSize(num_joints: int) -> int:
-    return 3 + 3 + 3 + 2 * num_joints + 2 * HISTORY * num_joints + 3
+def ObservationSize(num_joints: int, gait: bool = False) -> int:
+    return 3 + 3 + 3 + 2 * num_joints + 2 * HISTORY * num_joints + 3 + (2 if gait else 0)
 
 
 class LocomotionObservation(LeafSystem):
@@ -21,7 +21,7 @@ class LocomotionObservation(LeafSystem):
     v_B (3, m/s) and 0.25·ω_B (3) of the base, in its frame; q − q_pose (n, rad);
     0.05·q̇ (n); the last three position errors q* − q (3n, rad, newest
     first); the last three actions (3n); the command (3: forward and lateral
-    speed, m/s, yaw rate, rad/s)].
+    speed, m/s, yaw rate, rad/s); with a gait, its phase (2: sin, cos)].
 
     .. pydrake_system::
 
@@ -30,8 +30,13 @@ class LocomotionObservation(LeafSystem):
         - state
         - action
         - command
+        - offset
+        - phase
         output_ports:
         - observation
+
+    `offset` and `phase` exist with a gait (`systems.primitives.trot_gait`);
+    the target is then q* = q_pose + scale·action + offset.
 
     The newest error and action are the present ones (the action input, the
     joints now); the two before them are samples taken every `period` at the
@@ -47,9 +52,11 @@ class LocomotionObservation(LeafSystem):
         pose: q_pose (n, rad), the action's zero.
         action_scale: rad per unit of action (q* = q_pose + scale·action).
         period: s, the policy's.
+        gait: whether the target has a gait's offset (inputs `offset`, `phase`).
     """
 
-    def __init__(self, plant, base, joints, pose, action_scale: float, period: float):
+    def __init__(self, plant, base, joints, pose, action_scale: float, period: float,
+                 gait: bool = False):
         super().__init__()
         n = self._n = len(joints)
         nq = plant.num_positions()
@@ -63,15 +70,22 @@ class LocomotionObservation(LeafSystem):
         self._state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
         self._action = self.DeclareVectorInputPort("action", n)
         self._command = self.DeclareVectorInputPort("command", 3)
+        self._gait = gait
+        if gait:
+            self._offset = self.DeclareVectorInputPort("offset", n)
+            self._phase = self.DeclareVectorInputPort("phase", 2)
         # [errors (HISTORY − 1 earlier samples, newest first); actions (same)]
         self._history = self.DeclareDiscreteState(2 * (HISTORY - 1) * n)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Sample)
-        self.DeclareVectorOutputPort("observation", ObservationSize(n), self._Calc)
+        self.DeclareVectorOutputPort("observation", ObservationSize(n, gait), self._Calc)
 
     def _Present(self, context):
         """(error q* − q, action) now."""
         action = self._action.Eval(context)
-        return self._pose + self._scale * action - self._state.Eval(context)[self._q], action
+        target = self._pose + self._scale * action
+        if self._gait:
+            target = target + self._offset.Eval(context)
+        return target - self._state.Eval(context)[self._q], action
 
     def _Sample(self, context, discrete_state):
         error, action = self._Present(context)
@@ -94,4 +108,4 @@ class LocomotionObservation(LeafSystem):
             R.T @ x[self._linear], ANGULAR_VELOCITY_SCALE * (R.T @ x[self._angular]),
             x[self._q] - self._pose, JOINT_VELOCITY_SCALE * x[self._v],
             error, history[:m], action, history[m:],
-            self._command.Eval(context)]))
+            self._command.Eval(context)] + ([self._phase.Eval(context)] if self._gait else [])))

@@ -46,7 +46,7 @@ def test_the_scenario_file_is_anymal_c_with_the_urdf_s_twelve_drives():
 def test_standing_on_the_ideal_actuator_the_feet_carry_the_robot_s_weight():
     """Static equilibrium after settling: the ground's normal forces sum to m·g
     and the base is still (a physical law, not the code's numbers)."""
-    loop = MakeQuadrupedLoop(QuadrupedStation())
+    loop = MakeQuadrupedLoop(QuadrupedStation(gait="none"))
     context = _Run(loop, 4.0)  # the stance sways for ~3 s on kd 1.5
     plant_context = loop.plant.GetMyContextFromRoot(context)
     results = loop.plant.get_contact_results_output_port().Eval(plant_context)
@@ -65,7 +65,8 @@ def test_standing_on_the_ideal_actuator_the_feet_carry_the_robot_s_weight():
 
 def test_the_ideal_actuator_is_a_pd_law_within_the_limits():
     """τ = kp·(q* − q) − kd·q̇ at a state set by hand, and clipped at 80 N·m."""
-    params = QuadrupedStation(position_gain=50.0, velocity_gain=1.5, action_scale=0.5)
+    params = QuadrupedStation(position_gain=50.0, velocity_gain=1.5, action_scale=0.5,
+                              gait="none")
     loop = MakeQuadrupedLoop(params)
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyMutableContextFromRoot(context)
@@ -112,7 +113,7 @@ def test_the_observation_sees_gravity_velocities_and_the_command():
     """Base rolled by 0.3 rad and moving at 0.7 m/s along world x: gravity's
     direction in the base frame is [0, −sin 0.3, −cos 0.3], the base velocity
     in its frame is R_WBᵀ·[0.7, 0, 0], the command is passed through."""
-    loop = MakeQuadrupedLoop(QuadrupedStation())
+    loop = MakeQuadrupedLoop(QuadrupedStation(gait="none"))
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyMutableContextFromRoot(context)
     roll = 0.3
@@ -135,7 +136,7 @@ def test_the_observation_sees_gravity_velocities_and_the_command():
 def test_the_history_holds_the_last_three_errors_and_actions():
     """Sampled at mid-period: after the first three periods of a held action
     the history holds it three times, and the errors q* − q of those samples."""
-    params = QuadrupedStation()
+    params = QuadrupedStation(gait="none")
     loop = MakeQuadrupedLoop(params)
     action = np.full(12, 0.2)
     context = _Run(loop, 3 * params.control_period, action)
@@ -183,7 +184,7 @@ def test_the_net_in_its_mountings_carries_the_robot_as_the_ideal_actuator_does(t
     net = Train([LoadAnymalWindows(folder)], TrainSettings()).Save(tmp_path / "net")
 
     def Height(**fields):
-        loop = MakeQuadrupedLoop(QuadrupedStation(**fields))
+        loop = MakeQuadrupedLoop(QuadrupedStation(gait="none", **fields))
         context = _Run(loop, 3.0)
         plant_context = loop.plant.GetMyContextFromRoot(context)
         return loop.plant.EvalBodyPoseInWorld(plant_context, loop.base).translation()[2]
@@ -206,3 +207,29 @@ def test_bad_fields_are_refused_naming_them():
         LoadScenario("anymal", overrides=["sensing_delay=0.003"])
     with pytest.raises(ScenarioError, match="standing_pose must have 12 entries"):
         LoadScenario("anymal", overrides=["standing_pose=[0.0]"])
+
+
+def test_the_trot_with_no_action_lifts_the_diagonal_pairs_in_turn():
+    """The ideal actuator, the action held at zero, the trot (2 Hz) alone for
+    3 s after 1 s: each foot is off the ground part of the time, the feet of a
+    diagonal pair (LF with RH, RF with LH) together, and the two pairs never
+    all at once: the robot on two feet at a time, as a trot is."""
+    from drakeloop.diagrams.quadruped.quadruped_station import FOOT_CENTRE, FOOT_RADIUS
+    loop = MakeQuadrupedLoop(QuadrupedStation())
+    context = loop.diagram.CreateDefaultContext()
+    loop.diagram.GetInputPort("action").FixValue(context, np.zeros(12))
+    loop.diagram.GetInputPort("command").FixValue(context, np.zeros(3))
+    simulator = Simulator(loop.diagram, context)
+    plant_context = loop.plant.GetMyContextFromRoot(context)
+    airborne = []
+    for k in range(1, 1601):  # 4 s at 2.5 ms
+        simulator.AdvanceTo(k * 0.0025)
+        if k > 400:
+            airborne.append([(loop.plant.EvalBodyPoseInWorld(plant_context, foot)
+                              @ FOOT_CENTRE)[2] - FOOT_RADIUS > 0.01 for foot in loop.feet])
+    airborne = np.array(airborne)  # LF, RF, LH, RH
+    assert np.all(airborne.mean(axis=0) > 0.1)
+    first, second = airborne[:, [0, 3]].any(axis=1), airborne[:, [1, 2]].any(axis=1)
+    assert not np.any(first & second)
+    together = airborne[:, 0] == airborne[:, 3]
+    assert together.mean() > 0.8 and (airborne[:, 1] == airborne[:, 2]).mean() > 0.8

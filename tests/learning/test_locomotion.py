@@ -42,7 +42,8 @@ def test_gymnasium_s_and_sb3_s_checkers_pass_and_seeded_resets_repeat(env):
 def test_the_environment_is_registered_under_its_id():
     import gymnasium as gym
     made = gym.make("drakeloop.learning.environments:drakeloop/AnymalLocomotion-v0")
-    assert made.observation_space.shape == (108,) and made.action_space.shape == (12,)
+    # The slides' 108 numbers and the trot's phase (sin, cos).
+    assert made.observation_space.shape == (110,) and made.action_space.shape == (12,)
     made.close()
 
 
@@ -52,8 +53,10 @@ def test_the_environment_is_registered_under_its_id():
 ])
 def test_standing_still_earns_the_tracking_reward_of_its_command(command, tracking):
     """Without the costs (k_c = 0), a robot standing still earns
-    T·(exp(−|v_cmd|²/0.25) + 0.5·exp(−ω_cmd²/0.25)) a step."""
-    env = AnymalLocomotionEnv(randomise=False)
+    T·(exp(−|v_cmd|²/0.25) + 0.5·exp(−ω_cmd²/0.25)) a step (no gait: the
+    trot would step in place)."""
+    still = dataclasses.replace(LoadScenario("anymal").setup, gait="none")
+    env = AnymalLocomotionEnv(still, randomise=False)
     env.reset(seed=0, options={"command": command, "curriculum": 0.0})
     for _ in range(800):  # 4 s: the stance's sway settles
         _, reward, terminated, _, _ = env.step(np.zeros(12))
@@ -131,7 +134,7 @@ def test_training_writes_weights_resumes_and_the_folder_evaluates(tmp_path):
     curriculum = json.loads((out / "curriculum.json").read_text())
     assert curriculum["iteration"] == 2
     assert curriculum["factor"] == pytest.approx(0.3 ** (0.997 ** 2))
-    observation = np.linspace(-1, 1, 108).astype(np.float32)
+    observation = np.linspace(-1, 1, 110).astype(np.float32)
     np.testing.assert_allclose(Policy(out)(observation),
                                model.predict(observation, deterministic=True)[0])
     with pytest.raises(Exception, match="resuming a run of other settings"):
