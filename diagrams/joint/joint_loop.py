@@ -32,10 +32,12 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
+from drakeloop.descriptions import PopulatePackages, UnknownPackageHint
 from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.diagrams.joint.joint_station import (
     CheckJointCounts,
     JointStation,
+    RobotFile,
     RobotUrdf,
 )
 from drakeloop.effects import MakeEffect
@@ -109,11 +111,13 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(scenario.time_step))
     plant.set_name("plant")
+    parser = Parser(plant)
+    PopulatePackages(parser.package_map(), RobotFile(scenario), scenario.robot_packages)
     try:
-        (instance,) = Parser(plant).AddModels(str(urdf))
+        (instance,) = parser.AddModels(str(urdf))
     except RuntimeError as e:  # Drake's parser: the user's file, not our bug
         raise ScenarioError(f"robot: Drake cannot load {scenario.robot}: "
-                            f"{' '.join(str(e).split())}") from None
+                            f"{UnknownPackageHint(str(e))}") from None
     root = RootLink(urdf)
     if root != WORLD:  # else the URDF welds itself to the world
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(root))

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from drakeloop.assets import FindAsset
+from drakeloop.descriptions import AsUrdf, IsUrdfConvertible
 from drakeloop.diagrams.effects_overlay import EffectConfig
 from drakeloop.errors import ScenarioError
 from drakeloop.urdf import CheckUrdf, ExpandXacro, WithoutJointDynamics, WithWorldDeclared
@@ -67,10 +68,16 @@ class ActuatorParams:
 
 @dataclass(frozen=True)
 class JointStation:
-    robot: str = ""  # an asset path (emps/emps.urdf) or a file path: .urdf or .xacro
+    # An asset path (emps/emps.urdf) or a file path: .urdf, .xacro, MJCF (.xml,
+    # .mjcf) or SDFormat (.sdf); the last two are written as a URDF by Drake's
+    # parser (`drakeloop.descriptions.AsUrdf`).
+    robot: str = ""
     # a .xacro's arguments (name → value), as `xacro robot.xacro name:=value` takes
     robot_args: dict[str, typing.Union[str, float, int, bool]] = field(
         default_factory=dict)
+    # Where `package://NAME/...` points (NAME → folder), before the package.xml
+    # files above the robot's file and ROS_PACKAGE_PATH.
+    robot_packages: dict[str, str] = field(default_factory=dict)
     strip_joint_dynamics: bool = False  # drop URDF <dynamics damping/friction>
     gravity: list[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])
     controller: CascadedControllerParams = field(
@@ -85,29 +92,39 @@ class JointStation:
     seed: int = 0
 
 
-def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
-    """The URDF file of the scenario's robot (a .xacro expanded with its
-    `robot_args`), dynamics tags stripped if asked, an undeclared `world` link its
-    first joint welds to declared.
-
-    Such a copy is written to a temporary folder; the original is never modified.
-    """
+def RobotFile(scenario: JointStation, base_dir: Path | None = None) -> Path:
+    """The file the scenario's `robot` names (beside `base_dir`, a file path, or
+    an asset), as given."""
     if not scenario.robot:
         raise ScenarioError("robot: no URDF given")
     path = Path(scenario.robot)
     if not path.is_absolute() and base_dir is not None and (base_dir / path).is_file():
-        path = base_dir / path
-    elif not path.is_file():
-        try:
-            path = Path(FindAsset(scenario.robot))
-        except FileNotFoundError:
-            raise ScenarioError(
-                f"robot: '{scenario.robot}' is neither a file nor an asset") from None
+        return base_dir / path
+    if path.is_file():
+        return path
+    try:
+        return Path(FindAsset(scenario.robot))
+    except FileNotFoundError:
+        raise ScenarioError(
+            f"robot: '{scenario.robot}' is neither a file nor an asset") from None
+
+
+def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
+    """The URDF file of the scenario's robot (a .xacro expanded with its
+    `robot_args`, an MJCF or SDFormat model written as URDF), dynamics tags
+    stripped if asked, an undeclared `world` link its first joint welds to
+    declared.
+
+    Such a copy is written to a temporary folder; the original is never modified.
+    """
+    path = RobotFile(scenario, base_dir)
     if path.suffix == ".xacro":
         path = ExpandXacro(path, scenario.robot_args)
     elif scenario.robot_args:
         raise ScenarioError(f"robot_args: {sorted(scenario.robot_args)} given, but "
                             f"robot '{scenario.robot}' is not a .xacro file")
+    elif IsUrdfConvertible(path):
+        path = AsUrdf(path, scenario.robot_packages)
     CheckUrdf(path)
     path = WithWorldDeclared(path)
     if not scenario.strip_joint_dynamics:
