@@ -1,6 +1,6 @@
 """More generated inputs for the parsers than CI draws: the property-based tests of
 `tests/test_parsers_never_crash.py` (CSV, Parquet, .npz and .mat logs, sidecars,
-ROS 2 bag sidecars, scenario overrides and text, effects overlays, actuator-net model
+ROS 2 bag sidecars and whole bags, scenario overrides and text, effects overlays, actuator-net model
 files), each with `--examples` inputs drawn at random (CI: 2,000 each, the same every run).
 Prints each parser's inputs and wall time; a crash fails with the input that made it.
 

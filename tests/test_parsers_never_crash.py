@@ -1,9 +1,10 @@
 """Parsers that no input crashes: every generated input either reads, or is
 refused with one of the errors a user fixes (`USER_ERRORS`, which the CLI prints
 as one line and exit 2); anything else escaping is a bug (hypothesis shows the
-input). ROS 2 bags: their sidecars against one bag (the bag file itself is not
-generated). 2,000 inputs each, derandomised so that CI draws the same ones every
-run; `benchmarks/parser_fuzz.py` draws more, at random."""
+input). ROS 2 bags: sidecars against one bag, and whole bags generated (their
+messages, stamps and storage), which reading never changes. 2,000 inputs each,
+derandomised so that CI draws the same ones every run; `benchmarks/parser_fuzz.py`
+draws more, at random."""
 
 import json
 import os
@@ -259,3 +260,98 @@ def test_ros2_bag_sidecars(settings_, columns):
     sidecar = _File("bag_sidecar.yaml", yaml.safe_dump(
         dict(format="drakeloop-log/1", bag=settings_, columns=columns), allow_unicode=True))
     _Refused(ReadLog, bag, sidecar)
+
+
+FLOATS = st.floats(allow_nan=True, allow_infinity=True, width=64)
+JOINT_NAMES = st.lists(st.sampled_from(["a", "b", "", "a ", "é"]), max_size=3)
+MESSAGE = st.fixed_dictionaries(dict(
+    receive=st.integers(0, 2**63 - 1), sec=st.integers(0, 2**31 - 1),
+    nanosec=st.integers(0, 10**9 - 1), names=JOINT_NAMES,
+    position=st.lists(FLOATS, max_size=3), velocity=st.lists(FLOATS, max_size=3),
+    effort=st.lists(FLOATS, max_size=3), yaw=st.one_of(st.none(), FLOATS)))
+PAIR = st.lists(st.floats(-10, 10), min_size=2, max_size=2)
+
+
+@st.composite
+def WELL_FORMED(draw):
+    """Messages a robot would log: joints a and b, stamps 1 ms apart (header and
+    receive), finite values; the odometry sometimes missing."""
+    count = draw(st.integers(1, 6))
+    start = draw(st.integers(0, 2**40)) * 10**6
+    return [dict(receive=start + i * 10**6, sec=(start + i * 10**6) // 10**9,
+                 nanosec=(start + i * 10**6) % 10**9, names=["a", "b"],
+                 position=draw(PAIR), velocity=draw(PAIR), effort=draw(PAIR),
+                 yaw=draw(st.one_of(st.floats(-3, 3), st.floats(-3, 3), st.none())))
+            for i in range(count)]
+
+
+# Undamaged three times in six.
+CORRUPTION = st.one_of(st.none(), st.none(), st.none(),
+                       st.tuples(st.just("metadata"), st.text(max_size=40)),
+                       st.tuples(st.just("truncate"), st.integers(0, 4096)),
+                       st.just(("no database", None)))
+
+
+def _WriteBag(folder: Path, messages) -> None:
+    """A rosbag2 folder (sqlite3) of `messages` on /joint_states and /odom_yaw,
+    written with rosbags' own writer, as they are drawn (any stamps, any order,
+    names and arrays of any lengths)."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    types = store.types
+    with Writer(folder, version=9, storage_plugin=StoragePlugin.SQLITE3) as writer:
+        states = writer.add_connection("/joint_states", "sensor_msgs/msg/JointState",
+                                       typestore=store)
+        yaw = writer.add_connection("/odom_yaw", "std_msgs/msg/Float64", typestore=store)
+        for m in messages:
+            header = types["std_msgs/msg/Header"](stamp=types["builtin_interfaces/msg/Time"](
+                sec=m["sec"], nanosec=m["nanosec"]), frame_id="")
+            state = types["sensor_msgs/msg/JointState"](
+                header=header, name=m["names"], position=np.array(m["position"], float),
+                velocity=np.array(m["velocity"], float), effort=np.array(m["effort"], float))
+            writer.write(states, m["receive"], store.serialize_cdr(
+                state, "sensor_msgs/msg/JointState"))
+            if m["yaw"] is not None:
+                writer.write(yaw, m["receive"], store.serialize_cdr(
+                    types["std_msgs/msg/Float64"](data=m["yaw"]), "std_msgs/msg/Float64"))
+
+
+def _Corrupt(folder: Path, corruption) -> None:
+    if corruption is None:
+        return
+    kind, value = corruption
+    database = next(folder.glob("*.db3"))
+    if kind == "metadata":
+        (folder / "metadata.yaml").write_text(value, encoding="utf-8", errors="surrogatepass")
+    elif kind == "truncate":
+        data = database.read_bytes()
+        database.write_bytes(data[:value])
+    else:
+        database.unlink()
+
+
+def _Contents(folder: Path) -> dict:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+BAG_COUNT = iter(range(10**9))
+
+
+@SETTINGS
+@given(messages=st.one_of(WELL_FORMED(), st.lists(MESSAGE, max_size=6)),
+       corruption=CORRUPTION,
+       sidecar=st.one_of(st.just((dict(stamp="receive", base="/joint_states"), VALID_BAG[1])),
+                         st.just(VALID_BAG), st.tuples(BAG_SETTINGS, st.dictionaries(
+           st.sampled_from(["q", "tau", "yaw"]), BAG_COLUMNS, max_size=3))))
+def test_generated_ros2_bags(messages, corruption, sidecar):
+    from drakeloop.logs import ReadLog
+    bag = FOLDER / f"generated_bag_{next(BAG_COUNT)}"
+    _WriteBag(bag, messages)
+    _Corrupt(bag, corruption)
+    settings_, columns = sidecar
+    path = _File("generated_bag_sidecar.yaml", yaml.safe_dump(dict(
+        format="drakeloop-log/1", bag=settings_, columns=columns), allow_unicode=True))
+    before = _Contents(bag)
+    _Refused(ReadLog, bag, path)
+    assert _Contents(bag) == before
