@@ -30,6 +30,13 @@ logs), the parameters within 10 %, and whether `unexplained` was reported on
 the logs that hold the tight spot (and not on the others); written to
 combined.json.
 
+With `--generator mujoco` the logs come from the second independent generator,
+`benchmarks/mujoco_arm.py` (MuJoCo, a three-joint arm the tests do not use, the
+model read from its MJCF): its single effects (joint damping, frictionloss,
+armature, the motors' gear, a payload) and clean logs, or with `--combined N`
+every joint's friction at once with a payload or a rotor, and one log in four a
+spring on the base joint, which the library has no form for.
+
 and writes them to `--out` (confusion.json, confusion.png). Cases run on
 `--workers` processes. Wall time: about 6 s per case on one core of the
 development machine (2 cores), plus 15–90 s for a case that needs a design.
@@ -49,6 +56,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 import independent_stands as stands  # noqa: E402
 
 NONE, AMBIGUOUS = "none", "ambiguous"
@@ -102,23 +110,83 @@ def _CombinedCases(count, noises, seed):
     return cases
 
 
+def _MujocoCases(count, noises, seed):
+    import mujoco_arm
+    rng = np.random.default_rng(seed + 2)
+    cases = []
+    for name, draw in mujoco_arm.DRAWS.items():
+        for i in range(count):
+            joint = "tool" if name in mujoco_arm.ON_TOOL else i % len(mujoco_arm.JOINTS)
+            cases.append(dict(generator="mujoco", effect=name, stand="mujoco_arm",
+                              noise=noises[i % len(noises)],
+                              hidden=mujoco_arm.Hidden(name, joint, draw(rng)),
+                              seed=int(rng.integers(1 << 30))))
+    for noise in noises:
+        for _ in range(count):
+            cases.append(dict(generator="mujoco", effect=NONE, stand="mujoco_arm",
+                              noise=noise, hidden=None, seed=int(rng.integers(1 << 30))))
+    return cases
+
+
+# MuJoCo's form of an effect the library cannot express: a spring on the base.
+SPRING = dict(stiffness=4.0)  # N·m/rad
+
+
+def _MujocoCombinedCases(count, noises, seed):
+    import mujoco_arm
+    rng = np.random.default_rng(seed + 3)
+    cases = []
+    for i in range(count):
+        hidden = [mujoco_arm.Hidden(name, j, mujoco_arm.DRAWS[name](rng)) for j, name in
+                  enumerate(rng.choice(["coulomb_friction", "viscous_friction"], 3))]
+        for name in rng.choice(["payload_mass", "rotor_inertia"], int(rng.integers(0, 3)),
+                               replace=False):
+            joint = "tool" if name == "payload_mass" else int(rng.integers(3))
+            hidden.append(mujoco_arm.Hidden(name, joint, mujoco_arm.DRAWS[name](rng)))
+        outside = i % 4 == 3
+        if outside:
+            hidden.append(mujoco_arm.Hidden("spring", 0, dict(SPRING)))
+        cases.append(dict(generator="mujoco", stand="mujoco_arm",
+                          noise=noises[i % len(noises)], hidden=hidden, outside=outside,
+                          seed=int(rng.integers(1 << 30))))
+    return cases
+
+
+def _Write(case, folder, hidden, **kwargs):
+    """(scenario, log) of `case`'s generator with `hidden`."""
+    if case.get("generator") == "mujoco":
+        import mujoco_arm
+        return mujoco_arm.WriteArm(folder, hidden, noise=case["noise"], seed=case["seed"],
+                                   **kwargs)
+    return stands.WriteStand(folder, case["stand"], hidden, noise=case["noise"],
+                             seed=case["seed"], **kwargs)
+
+
+OUTSIDE = ("tight_spot", "spring")  # the effects outside the library, per generator
+
+
+def _Target(case, h):
+    if case.get("generator") == "mujoco":
+        import mujoco_arm
+        return mujoco_arm.TruthTarget(h)
+    joints = stands.STANDS[case["stand"]].joints
+    return "tool" if h.name == "payload_mass" else joints[h.joint]
+
+
 def _RunCombined(case):
     from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import ReadLog
     from drakeloop.optimisation.gap.workflow import RunGap
 
     started = time.perf_counter()
-    joints = stands.STANDS[case["stand"]].joints
     with tempfile.TemporaryDirectory() as folder:
-        scenario_path, log_path = stands.WriteStand(
-            folder, case["stand"], case["hidden"], noise=case["noise"], seed=case["seed"])
+        scenario_path, log_path = _Write(case, folder, case["hidden"])
         report = RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
     truth = {}
     for h in case["hidden"]:
-        if h.name == "tight_spot":
+        if h.name in OUTSIDE:
             continue
-        target = "tool" if h.name == "payload_mass" else joints[h.joint]
-        truth[(h.name, target)] = dict(h.parameters)
+        truth[(h.name, _Target(case, h))] = dict(h.parameters)
     found = {(e["name"], e["target"]): e for e in report["effects"]}
     named = {f"{k[0]}@{k[1]}": k in found for k in truth}
     errors = {f"{k[0]}@{k[1]}": max(_Errors(found[k], v).values())
@@ -155,13 +223,11 @@ def SummariseCombined(results):
         unexplained_where_inside=sum(r["unexplained"] for r in inside) / max(len(inside), 1))
 
 
-def _TruthTarget(case, joints):
+def _TruthTarget(case):
     h = case["hidden"]
-    if h.name == "payload_mass":
-        return "tool"
     if h.name == "sensor_bias":
-        return f"{joints[h.joint]}/position"
-    return joints[h.joint]
+        return f"{stands.STANDS[case['stand']].joints[h.joint]}/position"
+    return _Target(case, h)
 
 
 def _Truth(case, peak=None):
@@ -189,8 +255,7 @@ def _RunCase(case):
     started = time.perf_counter()
     with tempfile.TemporaryDirectory() as folder:
         hidden = [case["hidden"]] if case["hidden"] else []
-        scenario_path, log_path = stands.WriteStand(
-            folder, case["stand"], hidden, noise=case["noise"], seed=case["seed"])
+        scenario_path, log_path = _Write(case, folder, hidden)
         scenario = LoadSetup(scenario_path)
         log = ReadLog(log_path)
         peak = None
@@ -214,8 +279,7 @@ def _RunCase(case):
             if case["hidden"].name == "effort_saturation":
                 truth = dict(limit=truth["limit"] * peak)
             out["truth"] = truth
-            out["true_target"] = _TruthTarget(case, joints=stands.STANDS[
-                case["stand"]].joints)
+            out["true_target"] = _TruthTarget(case)
             if named == case["effect"] and target == out["true_target"]:
                 out["parameter_errors"] = _Errors(effects[0], truth)
                 if effects[0]["undetermined"]:
@@ -249,15 +313,13 @@ def _Recorded(case, scenario, report, hypotheses):
         duration=6.0 if len(hypotheses) > 1 else scenario.duration)
     reference = design.Reference()
     with tempfile.TemporaryDirectory() as folder:
-        scenario_path, log_path = stands.WriteStand(
-            folder, case["stand"], [case["hidden"]] if case["hidden"] else [],
-            noise=case["noise"], seed=case["seed"],
+        scenario_path, log_path = _Write(
+            case, folder, [case["hidden"]] if case["hidden"] else [],
             frequencies=reference["frequencies"], amplitude=reference["amplitude"])
         return RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
 
 
-def Summarise(results):
-    names = list(stands.DRAWS)
+def Summarise(results, names):
     columns = [*names, NONE, AMBIGUOUS]
     rows = [*names, NONE]
     matrix = np.zeros((len(rows), len(columns)), int)
@@ -344,12 +406,19 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--combined", type=int, default=0,
                         help="logs with several effects at once (then only those)")
+    parser.add_argument("--generator", choices=("independent", "mujoco"),
+                        default="independent",
+                        help="tests/independent_stands.py, or benchmarks/mujoco_arm.py")
     parser.add_argument("--out", type=Path, default=Path("out/gap_confusion"))
     args = parser.parse_args()
     noises = args.noise.split(",")
     if args.combined:
         return _MainCombined(args, noises)
-    cases = _Cases(args.cases, noises, args.seed)
+    if args.generator == "mujoco":
+        import mujoco_arm
+        cases, names = _MujocoCases(args.cases, noises, args.seed), list(mujoco_arm.DRAWS)
+    else:
+        cases, names = _Cases(args.cases, noises, args.seed), list(stands.DRAWS)
     if args.effects:
         keep = set(args.effects.split(","))
         cases = [c for c in cases if c["effect"] in keep]
@@ -363,7 +432,8 @@ def main():
                   f"{r['named']:<18} {r.get('named_target') or ''} "
                   f"{r.get('parameter_errors', '')}", flush=True)
             (args.out / "cases.json").write_text(json.dumps(results, indent=1))
-    summary = Summarise(results)
+    summary = Summarise(results, names)
+    summary["generator"] = args.generator
     summary["wall_seconds"] = time.perf_counter() - started
     (args.out / "confusion.json").write_text(json.dumps(summary, indent=1))
     Plot(summary, args.out / "confusion.png")
@@ -387,14 +457,16 @@ def _MainCombined(args, noises):
     started = time.perf_counter()
     results = []
     with ProcessPoolExecutor(args.workers) as pool:
-        for r in pool.map(_RunCombined, _CombinedCases(args.combined, noises, args.seed)):
+        make = _MujocoCombinedCases if args.generator == "mujoco" else _CombinedCases
+        for r in pool.map(_RunCombined, make(args.combined, noises, args.seed)):
             results.append(r)
             print(f"{r['noise']:>5} {', '.join(r['truth'])}"
-                  f"{' + a tight spot' if r['outside'] else ''} -> missed "
+                  f"{' + one outside the library' if r['outside'] else ''} -> missed "
                   f"{[k for k, v in r['named'].items() if not v]}, false {r['false']}, "
                   f"unexplained {r['unexplained']}", flush=True)
             (args.out / "combined_cases.json").write_text(json.dumps(results, indent=1))
     summary = SummariseCombined(results)
+    summary["generator"] = args.generator
     summary["wall_seconds"] = time.perf_counter() - started
     (args.out / "combined.json").write_text(json.dumps(summary, indent=1))
     for name, c in summary["by_class"].items():
@@ -404,7 +476,7 @@ def _MainCombined(args, noises):
     print(f"every effect of a log named in {summary['all_named_share']:.0%} of "
           f"{summary['logs']} logs; a false effect in {summary['logs_with_a_false_effect']:.0%};"
           f" unexplained reported on {summary['unexplained_where_outside']:.0%} of the logs "
-          f"with the tight spot, {summary['unexplained_where_inside']:.0%} of "
+          f"with an effect outside the library, {summary['unexplained_where_inside']:.0%} of "
           f"the others; wall time {summary['wall_seconds']:.0f} s on {args.workers} workers")
 
 

@@ -13,12 +13,14 @@ as it does in `diagrams.quadruped.locomotion_policy_loop`, where the policy's
 update and the plant's step at one instant are simultaneous (the policy's
 computing time); the two walk alike to round-off.
 
-Reward, per step (each term a rate per second × the control period):
+Reward, per step (each term a rate per second × the control period), clipped
+at zero (legged_gym's `only_positive_rewards`: with costs above the tracking
+reward, a fall would end a losing episode early, and falling would pay):
 
-    1.0·exp(−|v_cmd − v_B,xy|² / 0.25) + 0.5·exp(−(ω_cmd − ω_z)² / 0.25)
-    − k_c·[2e-5·|τ|² + 5e-4·|q̇|² + 0.5·Σ_stance |v_foot,xy|
-           + 10·Σ_swing (z_foot − 0.08)²·|v_foot,xy| + 0.01·|a − a_prev|²
-           + 2·v_z² + 0.05·|ω_xy|²]
+    max(0, 1.0·exp(−|v_cmd − v_B,xy|² / 0.25) + 0.5·exp(−(ω_cmd − ω_z)² / 0.25)
+           − k_c·[2e-5·|τ|² + 5e-4·|q̇|² + 0.5·Σ_stance |v_foot,xy|
+                  + 10·Σ_swing (z_foot − 0.08)²·|v_foot,xy| + 0.01·|a − a_prev|²
+                  + 2·v_z² + 0.05·|ω_xy|²])
 
 command tracking of the base's linear and angular velocity (in its frame),
 and the slides' costs on torque, joint speed, foot slip (feet within 1 cm of
@@ -214,7 +216,9 @@ class AnymalLocomotionEnv(gym.Env):
                      smoothness=np.sum((action - self._action) ** 2),
                      bounce=v_B[2] ** 2, roll=w_B[0] ** 2 + w_B[1] ** 2)
         cost = sum(COSTS[k] * value for k, value in costs.items())
-        reward = self._dt * (tracking + 0.5 * turning - self.curriculum * cost)
+        # Clipped at zero (legged_gym's only_positive_rewards): a step that costs
+        # more than it tracks would make ending the episode, by falling, pay.
+        reward = self._dt * max(tracking + 0.5 * turning - self.curriculum * cost, 0.0)
         terms = dict(velocity=np.array([v_B[0], v_B[1], w_B[2]]), command=self.command.copy(),
                      torque=tau.copy(), power=float(np.sum(np.maximum(tau * qdot, 0.0))),
                      fallen=fallen)

@@ -188,3 +188,12 @@ def test_a_sensing_delay_shows_the_state_one_control_period_late():
     np.testing.assert_array_equal(seen[1][0, state], seen[0][0, state])
     np.testing.assert_allclose(seen[1][1:, state], seen[0][:-1, state], atol=1e-6)
     assert np.abs(seen[1][5:, state] - seen[0][5:, state]).max() > 1e-3  # it moved
+
+
+def test_the_reward_is_clipped_at_zero_when_the_costs_outweigh_the_tracking():
+    """k_c = 10⁶: every cost outweighs the tracking; the reward is 0, never
+    negative, so that falling never pays."""
+    env = AnymalLocomotionEnv(randomise=False)
+    env.reset(seed=0, options={"command": [1.0, 0.0, 0.0], "curriculum": 1e6})
+    rewards = [env.step(np.full(12, 0.5 * (-1) ** k))[1] for k in range(20)]
+    assert rewards == [0.0] * 20
