@@ -37,6 +37,9 @@ def Register(verbs):
     fit.add_argument("--method", choices=("ridge", "lwr"), default="ridge",
                      help="regression of the forcing term: ridge over all basis "
                           "functions (default) or locally weighted, one per function")
+    fit.add_argument("--start-acceleration", action="store_true",
+                     help="start with the demonstration's acceleration too (ridge only; "
+                          "the fit is held at the first sample)")
     AddOutput(fit)
     fit.set_defaults(run=_Fit)
 
@@ -103,8 +106,12 @@ def _Fit(args) -> int:
     log = ReadLog(args.log, args.sidecar)
     if args.weights < 2:
         raise InputError(f"--weights must be at least 2, got {args.weights}")
+    if args.start_acceleration and args.method != "ridge":
+        raise InputError(f"--start-acceleration is held by the ridge fit only, not by "
+                         f"--method {args.method}")
     CheckOutput(args.out, force=args.force)
-    fitted = FitLog(log, CommaList(args.signals), args.weights, args.method)
+    fitted = FitLog(log, CommaList(args.signals), args.weights, args.method,
+                    args.start_acceleration)
     for path in WriteFitted(fitted, args.out):
         print(f"wrote {path}")
     for signal in fitted.signals:

@@ -41,9 +41,11 @@ def DemonstrationSignals(log: Log, signals=()) -> tuple:
     return tuple(signals)
 
 
-def FitLog(log: Log, signals=(), num_weights: int = 30, method: str = "ridge") -> FittedDmp:
-    """The discrete primitive of a logged demonstration (`Imitate`), and how
-    well its rollout reproduces each signal at the log's own instants."""
+def FitLog(log: Log, signals=(), num_weights: int = 30, method: str = "ridge",
+           start_acceleration: bool = False) -> FittedDmp:
+    """The discrete primitive of a logged demonstration (`Imitate`, held to its
+    first acceleration if asked), and how well its rollout reproduces each
+    signal at the log's own instants."""
     signals = DemonstrationSignals(log, signals)
     Y = np.stack([log.Signal(s) for s in signals], 1)
     if not np.all(np.isfinite(Y)):
@@ -54,13 +56,13 @@ def FitLog(log: Log, signals=(), num_weights: int = 30, method: str = "ridge") -
     if np.ptp(steps) > 1e-6 * np.median(steps):
         raise LogError(f"{log.path}: time stamps are not uniformly spaced (steps "
                        f"{steps.min():.6g} to {steps.max():.6g} s); resample the log")
-    dmp = Imitate(t, Y, num_weights, method=method)
+    dmp = Imitate(t, Y, num_weights, method=method, start_acceleration=start_acceleration)
     rollout = dmp.Rollout(np.arange(len(t)) * np.median(steps))
     error = rollout.position - Y
     units = tuple(log.columns[log.Column(s)].unit for s in signals)
     fit = dict(log=str(log.path), signals=list(signals), units=list(units),
                duration_s=dmp.duration, samples=len(t), num_weights=num_weights,
-               method=method,
+               method=method, start_acceleration=start_acceleration,
                rmse={s: float(np.sqrt(np.mean(e ** 2))) for s, e in zip(signals, error.T)},
                max_error={s: float(np.abs(e).max()) for s, e in zip(signals, error.T)},
                start_speed={s: float(abs(v)) for s, v in zip(

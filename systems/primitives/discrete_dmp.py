@@ -205,7 +205,8 @@ class DiscreteDmp:
 
 
 def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
-            method: str = "ridge", regularization: float = 1e-10) -> DiscreteDmp:
+            method: str = "ridge", regularization: float = 1e-10,
+            start_acceleration: bool = False) -> DiscreteDmp:
     """The primitive that reproduces a demonstration, in one shot (slide 35).
 
     The demonstration's velocity and acceleration are its central differences;
@@ -217,8 +218,16 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     the largest reproduction error is 5.2e-4 by ridge and 1.5e-2 by LWR, whose
     local fits ignore their neighbours' overlap; hence ridge by default.
     The primitive starts with the demonstration's velocity at its first sample
-    (its second-order one-sided difference), so a demonstration cut from a
-    longer motion is reproduced from its first sample on.
+    (its second-order one-sided difference), its initial state, so that a
+    demonstration cut from a longer motion is reproduced from its first
+    sample on. With `start_acceleration` (ridge only) it also starts with the
+    demonstration's acceleration: the fit is held to the target at the first
+    sample (`PinnedRidgeWeights`), which is what sets the first acceleration,
+    and a free fit leaves a step there (a torque step on a robot). Its price
+    is the fit elsewhere. Measured on the tests' cut demonstration (30
+    weights): free, −0.65 rad/s² at the start of a joint that starts at 0 and
+    −0.81 for −1.46 on the other, 0.05 mrad RMS; held, 0.01 and −1.459, 0.2
+    mrad RMS. A minimum-jerk rise with 25 weights: 1 mrad more near the start.
 
     Args:
         times: (N,) s, increasing; the duration τ is their span.
@@ -230,6 +239,9 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
         raise InputError("a demonstration needs increasing times")
     if method not in ("lwr", "ridge"):
         raise InputError(f"method must be 'lwr' or 'ridge', got {method!r}")
+    if start_acceleration and method != "ridge":
+        raise InputError("start_acceleration is held by the ridge fit only, not by "
+                         f"{method!r}")
     t = times - times[0]
     tau = float(t[-1])
     velocity = np.gradient(Y, t, axis=0, edge_order=2)
@@ -242,7 +254,8 @@ def Imitate(times, positions, num_weights: int, *, gains: DmpGains = DmpGains(),
     centers, widths = PhaseCenters(num_weights, gains.alpha_x, gains.overlap)
     if method == "ridge":
         Phi = PhaseBasis(x, centers, widths)
-        weights = RidgeWeights(Phi, forcing, regularization)
+        weights = (PinnedRidgeWeights if start_acceleration else RidgeWeights)(
+            Phi, forcing, regularization)
     else:
         psi = np.exp(-widths * (x[:, None] - centers) ** 2)  # (N, m)
         weights = ((psi * x[:, None]).T @ forcing
@@ -271,6 +284,16 @@ def RidgeWeights(Phi, targets, regularization: float = 1e-10) -> np.ndarray:
     """Weights (n, m) minimising ‖Φ wᵀ − targets‖² + λ‖w‖², Φ (N, m), targets (N, n)."""
     return np.linalg.solve(Phi.T @ Phi + regularization * np.eye(Phi.shape[1]),
                            Phi.T @ targets).T
+
+
+def PinnedRidgeWeights(Phi, targets, regularization: float = 1e-10) -> np.ndarray:
+    """`RidgeWeights` held to reproduce the first row exactly (Φ₀ w = targets₀,
+    a Lagrange multiplier per DoF)."""
+    m = Phi.shape[1]
+    kkt = np.zeros((m + 1, m + 1))
+    kkt[:m, :m] = Phi.T @ Phi + regularization * np.eye(m)
+    kkt[m, :m] = kkt[:m, m] = Phi[0]
+    return np.linalg.solve(kkt, np.vstack([Phi.T @ targets, targets[:1]]))[:m].T
 
 
 def DmpFromJson(data: dict, source="dmp.json") -> DiscreteDmp:

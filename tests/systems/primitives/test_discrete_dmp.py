@@ -141,6 +141,21 @@ def test_a_demonstration_cut_from_a_longer_motion_is_reproduced_from_its_start()
     assert old[1] > 3 * rms[1]
 
 
+def test_held_to_its_start_acceleration_the_primitive_starts_as_the_demonstration():
+    """0 (a minimum-jerk start) and −0.4·ω²·sin φ (the cut sine), where the
+    free fit starts 0.5-0.7 rad/s² off; within the issue's 1.5 mrad RMS still."""
+    t, demo = _CutDemonstration()
+    expected = [0.0, -0.4 * 2.0 ** 2 * np.sin(np.arccos(0.33 / 0.8))]
+    free = dut.Imitate(t, demo, 30).Rollout(t)
+    assert np.all(np.abs(free.acceleration[0] - expected) > 0.5)
+    held = dut.Imitate(t, demo, 30, start_acceleration=True).Rollout(t)
+    assert held.acceleration[0] == pytest.approx(expected, abs=0.02)
+    assert held.velocity[0] == pytest.approx([0.0, 0.33], abs=1e-5)
+    assert np.all(np.sqrt(np.mean((held.position - demo) ** 2, axis=0)) < 1.5e-3)
+    with pytest.raises(InputError, match="start_acceleration is held by the ridge fit"):
+        dut.Imitate(t, demo, 30, method="lwr", start_acceleration=True)
+
+
 def test_the_start_velocity_scales_with_the_goal_and_the_tempo():
     """y − y₀ = k (y_d − y₀_d) retimed by τ/τ_d: ẏ(0) = k (τ_d / τ) ẏ₀_d."""
     t, demo = _CutDemonstration()
