@@ -64,17 +64,22 @@ def Overlay(structure) -> list[EffectConfig]:
 
 def _Apply(problem, effects, values, rows):
     """(target (R, m), columns (R, m, k), measured (R, m)) over the compared
-    joints, scaled by spread; `values` must hold every nonlinear parameter."""
+    joints, scaled by spread; `values` must hold every nonlinear parameter.
+    The problem's `known` effects (the scenario's own, with their values) are
+    part of the model: they act at their stages like the fitted ones, their
+    loads subtracted from the target, their values never fitted."""
+    known = list(getattr(problem, "known", ()))
+    staged = [(e, v) for e, v in known] + list(zip(effects, values))
     motion = problem.motion
     moved = False
-    for effect, v in zip(effects, values):
+    for effect, v in staged:
         if effect.stage == "motion":
             motion = effect.Motion(problem, v, motion)
             moved = True
     sub = motion.At(rows)
     model = problem.BaseEffort(rows) if not moved else problem.model.Effort(sub)
     measured = problem.effort
-    commands = [(e, v) for e, v in zip(effects, values) if e.stage == "command"]
+    commands = [(e, v) for e, v in staged if e.stage == "command"]
     if commands:
         changed = sorted({j for e, _ in commands for j in e.JointIndices(problem)})
         # Effects on the held command (a clip) act before the alignment, those on
@@ -91,18 +96,22 @@ def _Apply(problem, effects, values, rows):
         measured_rows[:, changed] = problem.Smooth(commanded[:, changed])[rows]
     else:
         measured_rows = measured[rows]
-    columns = []
-    for effect, v in zip(effects, values):
-        if not effect.linear_names:
-            continue
+
+    def Columns(effect, v):
         if effect.filtered_columns:
             # Parallel filtering: a nonlinear function of the velocity (dry
             # friction's sign, a Stribeck peak a few samples wide) is low-passed
             # like the measured effort it is compared with, so it is computed at
             # every sample, filtered, then sampled at the rows.
-            columns.append(problem.SmoothedColumn(effect, v, motion, rows, moved))
-        else:
-            columns.append(effect.Columns(problem, v, sub))
+            return problem.SmoothedColumn(effect, v, motion, rows, moved)
+        return effect.Columns(problem, v, sub)
+
+    for effect, v in known:
+        if effect.linear_names:
+            beta = np.array([v[n] for n in effect.linear_names])
+            model = model + Columns(effect, v) @ beta
+    columns = [Columns(effect, v) for effect, v in zip(effects, values)
+               if effect.linear_names]
     c = problem.compared
     scale = problem.spread[c]
     target = (measured_rows[:, c] - model[:, c]) / scale

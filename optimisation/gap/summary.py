@@ -63,6 +63,9 @@ def FormatSummary(report: dict) -> str:
     """The effects named with their values and units, and the relative error
     before → after on the fitted and the held-out data."""
     lines = [f"result: {report['result']}"]
+    if report.get("known_effects"):
+        lines.append("  beside the scenario's own effects, part of the model: " + "; ".join(
+            f"{k['name']} on {k['target']} ({_Values(k)})" for k in report["known_effects"]))
     step = report.get("settings", {}).get("determinacy_step", determinacy.STEP)
     reasons = dict(range_end="at the end of its range", flat_profile=(
         f"moved {step:.0%} either way without a significant change in the held-out "

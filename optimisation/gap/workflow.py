@@ -21,8 +21,8 @@ from typing import NamedTuple
 import numpy as np
 
 from drakeloop.diagrams.joint.joint_station import EffectConfig, JointStation, RobotUrdf
-from drakeloop.effects import EFFECTS, MakeEffect
-from drakeloop.errors import InputError, LogError
+from drakeloop.effects import EFFECTS, CheckEffectValues, MakeEffect
+from drakeloop.errors import InputError, LogError, ScenarioError
 from drakeloop.logs import (
     CheckSignals,
     Log,
@@ -293,7 +293,33 @@ def BuildInverseProblem(scenario, logs, settings: GapSettings, *, split=True):
                              np.concatenate([fit_rows, heldout_rows]), segments,
                              commanded=commanded, timing=timing,
                              link_measured=link_measured)
+    problem.known = KnownEffects(scenario, problem)
     return problem, fit_rows, heldout_rows
+
+
+def KnownEffects(scenario: JointStation, problem) -> tuple:
+    """(effect, values) of the scenario's own effects (its `effects` and
+    overlay): part of the model the log is compared with, never fitted, so that
+    a model repaired with a report's overlay is not told again what it has.
+
+    Raises:
+        ScenarioError: an effect on a joint or body the robot lacks.
+    """
+    known = []
+    for i, config in enumerate(scenario.effects):
+        CheckEffectValues(config.name, config.parameters, config.target)
+        effect = MakeEffect(config.name, config.target)
+        places = (problem.joints if effect.target_kind in ("joint", "joints")
+                  else problem.model.Bodies() if effect.target_kind in ("body", "bodies")
+                  else None)
+        if places is not None:
+            missing = [t for t in config.target.split(",") if t not in places]
+            if missing:
+                raise ScenarioError(f"effects[{i}]: {config.name} on {missing[0]}, which "
+                                    f"the robot does not have; it has {list(places)}")
+        known.append((effect, {p.name: config.parameters.get(p.name, p.default)
+                               for p in effect.parameters}))
+    return tuple(known)
 
 
 class JointSelection:
@@ -529,6 +555,9 @@ def RunGap(scenario: JointStation, logs, settings: GapSettings = GapSettings(),
         unit_conversions={str(x.path): x.conversions for x in (*logs, *heldout_logs)
                           if x.conversions},
         result=NO_EFFECT if not E else ", ".join(e.key for e in E),
+        # the scenario's own effects, part of the model compared (not fitted)
+        known_effects=[dict(name=e.name, target=e.target, parameters=dict(v))
+                       for e, v in problem.known],
         where=[w.AsDict() for w in where],
         effects=EffectsReport(problem, structure.effects, structure.values,
                               structure.improvements, structure.std, undetermined),

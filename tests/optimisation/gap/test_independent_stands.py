@@ -305,3 +305,37 @@ def test_what_the_library_cannot_express_is_reported_as_left(tmp_path):
     clean = _Gap(tmp_path / "clean", "pendulum")["unexplained"]
     assert not clean["missing"]
     assert clean["ratio_to_noise_floor"]["joint1"] < clean["threshold"]["ratio"]
+
+
+def test_a_model_repaired_with_its_report_s_overlay_is_told_nothing_more(tmp_path):
+    """The pendulum with a viscous (0.8 N·m·s/rad) and a dry friction (0.6 N·m):
+    the report names both; the scenario with the report's `effects_overlay.yaml`
+    is compared with the same log as a model that has them (the scenario's own
+    effects enter the inverse model, never fitted) and is told nothing more; a
+    model that has only the viscous one is told of the dry one alone (as
+    Coulomb's law or Stribeck's without a peak: the log cannot tell)."""
+    from drakeloop.diagrams.effects_overlay import WriteEffectsOverlay
+    hidden = [stands.Hidden("viscous_friction", 0, dict(coefficient=0.8)),
+              stands.Hidden("coulomb_friction", 0, dict(force=0.6))]
+    scenario, log = stands.WriteStand(tmp_path, "pendulum", hidden, noise="low")
+    first = dut.RunGap(LoadSetup(scenario), ReadLog(log))
+    named = {e["name"] for e in first.report["effects"]}
+    dry = {"coulomb_friction", "stribeck_friction"}  # a peak fitted to nothing, or none
+    assert "viscous_friction" in named and len(named & dry) == 1, \
+        dut.FormatSummary(first.report)
+    overlay = WriteEffectsOverlay(first.overlay, tmp_path / "effects_overlay.yaml")
+    repaired = dut.RunGap(LoadSetup(scenario, overrides=[f"effects_overlay={overlay}"]),
+                          ReadLog(log)).report
+    assert repaired["effects"] == [], dut.FormatSummary(repaired)
+    assert len(repaired["known_effects"]) == 2
+    assert repaired["relative_error"]["heldout_before"] == pytest.approx(
+        first.report["relative_error"]["heldout_after"], rel=1e-6)
+    (viscous,) = [e for e in first.overlay if e.name == "viscous_friction"]
+    only = "effects=[{name: viscous_friction, target: joint1, parameters: {coefficient: %r}}]"
+    partly = dut.RunGap(LoadSetup(scenario, overrides=[
+        only % viscous.parameters["coefficient"]]), ReadLog(log)).report
+    (effect,) = partly["effects"]
+    assert effect["name"] in dry, dut.FormatSummary(partly)
+    level = effect["parameters"]["force" if effect["name"] == "coulomb_friction"
+                                 else "coulomb"]["value"]
+    assert level == pytest.approx(0.6, rel=0.05)
