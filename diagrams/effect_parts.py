@@ -16,6 +16,7 @@ class EffectParts:
         self.model_instance = model_instance
         self.period = period
         self.rotors: dict[str, tuple[str, str]] = {}  # joint → (body, rotor joint)
+        self.payloads: set[str] = set()  # bodies effects add as payloads (not the robot's)
         self.forces = []
         self.offsets = []
         self.stages: dict[str, list] = {}

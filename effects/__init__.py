@@ -28,6 +28,7 @@ from drakeloop.effects.inertial import (
     GravityError,
     InertialError,
     MassModelError,
+    MassScale,
     PayloadMass,
 )
 from drakeloop.effects.mobile import MOBILE_EFFECTS
@@ -48,7 +49,7 @@ def RegisterEffect(cls: type[Effect]) -> type[Effect]:
 for _cls in (CoulombFriction, ViscousFriction, StribeckFriction, EffortOffset,
              Backlash, ActuatorDelay, ActuatorLag, EffortSaturation, PayloadMass,
              SensorBias, JointElasticity, GravityError, InertialError, MassModelError,
-             RotorInertia, EffortScale, LoadDependentFriction, TorqueRipple,
+             RotorInertia, EffortScale, MassScale, LoadDependentFriction, TorqueRipple,
              *MOBILE_EFFECTS):
     RegisterEffect(_cls)
 

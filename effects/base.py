@@ -59,6 +59,11 @@ class Effect:
     # Load columns that are not smooth in the filtered motion (dry friction's
     # sign): the gap's inverse model low-passes them like the measured effort.
     filtered_columns: ClassVar[bool] = False
+    # Effects no motion of the robot can tell from this one (they predict the
+    # same efforts for every motion, not only this log's): where one is named,
+    # the others are reported as ambiguous with it, and `gap design` needs
+    # another experiment than an excitation to separate them.
+    indistinguishable_from: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, target: str):
         self.target = target

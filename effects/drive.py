@@ -21,7 +21,8 @@ class EffortScale(_CommandEffect):
     """The joint gets k times its commanded effort (a drive's torque constant,
     or its current sensor's gain, off by k). On several joints at once
     (target "joint1,joint2"), one k for all: drives of one type, or one
-    supply voltage.
+    supply voltage. Shared by every joint, no motion tells it from a scale of
+    the whole mass model (`mass_scale`), with which it is reported ambiguous.
 
     The gap workflow tries the shared one only (where two or more joints are
     commanded): on one joint a gain is a scale of everything that joint's
@@ -36,6 +37,7 @@ class EffortScale(_CommandEffect):
     parameters = (Parameter("scale", "1", *SCALE_RANGE),)
     signature = "high_effort"
     exposed_by = "effort"
+    indistinguishable_from = ("mass_scale",)  # k = 1 / (1 + change)
 
     @classmethod
     def Targets(cls, problem):

@@ -39,6 +39,7 @@ class PayloadMass(Effect):
         plant.WeldFrames(plant.GetBodyByName(self.target).body_frame(),
                          body.body_frame(), RigidTransform())
         self._body_name = body.name()
+        parts.payloads.add(body.name())
 
     def Insert(self, parts):
         body = parts.plant.GetBodyByName(self._body_name)
@@ -332,6 +333,69 @@ class MassModelError(Effect):
                 _SetChange(body, context,
                            [values[f"{body.name()}.{n}"] for n in INERTIAL_NAMES],
                            "mass_model_error")
+        return ContextSetter(plant, Set)
+
+
+MASS_SCALE_CHANGE = (-0.5, 1.0)  # the whole model at most halved or doubled
+
+
+class MassScale(Effect):
+    """The URDF's whole mass model is off by one factor, 1 + `change`: every
+    body's mass and inertia and every rotor's reflected inertia (a drawing's
+    material density, or a model of another size), the effort it needs
+    (1 + change)·τ_URDF(q, q̇, q̈) with gravity's. No motion of the robot can
+    tell it from a torque constant shared by the drives (`effort_scale`, k =
+    1 / (1 + change)): both are reported, as ambiguous (`indistinguishable_from`),
+    and `gap design` separates them with a known mass fixed to the robot
+    (the scenario's `design_mass`), which the one scales and the other does not.
+    Tried where two joints or more are compared, as `effort_scale` is."""
+
+    name = "mass_scale"
+    stage = "load"
+    target_kind = "bodies"
+    parameters = (Parameter("change", "1", *MASS_SCALE_CHANGE, linear=True),)
+    signature = "high_effort"
+    exposed_by = "effort"
+    indistinguishable_from = ("effort_scale",)
+
+    def __init__(self, target: str):
+        super().__init__(target)
+        self.bodies = tuple(target.split(","))
+
+    @classmethod
+    def Targets(cls, problem):
+        bodies = problem.model.JointBodies()
+        return [",".join(bodies)] if len(problem.compared) > 1 else []
+
+    def Units(self, problem):
+        return {"change": "1"}
+
+    def InertiaBodies(self):
+        return self.bodies
+
+    def Columns(self, problem, values, motion):
+        return problem.model.Effort(motion)[:, :, None]
+
+    def Insert(self, parts):
+        from pydrake.multibody.tree import BodyIndex
+        plant = parts.plant
+        bodies = [plant.get_body(BodyIndex(i)) for i in range(1, plant.num_bodies())]
+        bodies = [b for b in bodies if b.model_instance() == parts.model_instance
+                  and b.name() not in parts.payloads]
+        actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices()]
+
+        def Set(context, values):
+            factor = 1.0 + values["change"]
+            if not factor > 0.0:
+                raise ScenarioError(f"effects: mass_scale change {values['change']:g} "
+                                    "leaves no mass (it must be > -1)")
+            for body in bodies:
+                nominal = body.default_spatial_inertia()
+                body.SetSpatialInertiaInBodyFrame(context, SpatialInertia(
+                    factor * nominal.get_mass(), nominal.get_com(),
+                    nominal.get_unit_inertia(), skip_validity_check=True))
+            for actuator in actuators:
+                actuator.SetRotorInertia(context, factor * actuator.default_rotor_inertia())
         return ContextSetter(plant, Set)
 
 

@@ -229,12 +229,16 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         else 0.0
     # A mass-model error: the true link has other mass, centre of mass, inertia.
     wrong = {e.joint: e.parameters for e in hidden if e.name == "inertial_error"}
-    true = _Dynamics(s, payload, [replace(k, **wrong.get(j, {}))
-                                  for j, k in enumerate(s.links)])
+    # The whole machine heavier or lighter than its drawings by one factor (its
+    # links and rotors; a payload is weighed, not drawn).
+    factor = 1.0 + sum(e.parameters["change"] for e in hidden if e.name == "mass_scale")
+    drawn = [replace(k, **wrong.get(j, {})) for j, k in enumerate(s.links)]
+    true = _Dynamics(s, payload, [replace(k, mass=factor * k.mass, inertia=factor * k.inertia)
+                                  for k in drawn])
     nominal = _Dynamics(s, 0.0)
     # A rotor the URDF does not know of (or heavier than it says).
-    rotor = [k.rotor + sum(e.parameters["inertia"] for e in hidden
-                           if e.name == "rotor_inertia" and e.joint == j)
+    rotor = [factor * k.rotor + sum(e.parameters["inertia"] for e in hidden
+                                    if e.name == "rotor_inertia" and e.joint == j)
              for j, k in enumerate(s.links)]
     two_inertia = {e.joint: e for e in hidden
                    if e.name in ("joint_elasticity", "backlash")}

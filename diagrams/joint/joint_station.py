@@ -47,6 +47,17 @@ class ReferenceParams:
     frequencies: list[float] = field(default_factory=lambda: [0.2, 0.5, 1.1])
 
 
+@dataclass(frozen=True)
+class DesignMass:
+    """A known mass that can be fixed to the robot for an experiment: `gap
+    design` adds it where no motion tells two hypotheses apart (a drive gain
+    and a mass-model scale). `body`: a link of the robot (e.g. its tool);
+    `mass`: kg (0: none given)."""
+
+    body: str = ""
+    mass: float = 0.0  # kg
+
+
 ACTUATOR_KINDS = ("controller", "ideal", "pd", "dc_motor", "sea", "net")
 
 
@@ -86,6 +97,7 @@ class JointStation:
     actuator: ActuatorParams = field(default_factory=ActuatorParams)
     effects: list[EffectConfig] = field(default_factory=list)
     effects_overlay: str = ""
+    design_mass: DesignMass = field(default_factory=DesignMass)
     duration: float = 10.0
     time_step: float = 0.001
     controller_period: float = 0.001
@@ -169,6 +181,11 @@ def ValidateJointStation(scenario: JointStation):
         value = getattr(scenario, name)
         if not (math.isfinite(value) and value > 0):
             raise ScenarioError(f"{name} must be > 0, got {value}")
+    mass = scenario.design_mass.mass
+    if not (math.isfinite(mass) and mass >= 0):
+        raise ScenarioError(f"design_mass.mass must be >= 0 kg, got {mass}")
+    if mass > 0 and not scenario.design_mass.body:
+        raise ScenarioError("design_mass.body: the link the known mass is fixed to")
     if scenario.controller_period > scenario.duration:
         raise ScenarioError(f"duration {scenario.duration:g} s is shorter than one "
                             f"controller_period ({scenario.controller_period:g} s)")

@@ -75,6 +75,9 @@ class Design:
     candidates: tuple  # Candidate, best first
     offset: tuple
     noise_floor: dict  # joint → effort noise floor (N·m or N)
+    # The known masses the experiment fixes to the robot (EffectConfig of
+    # payload_mass), where no motion alone separates the hypotheses.
+    added: tuple = ()
 
     @property
     def criterion(self) -> str:
@@ -196,6 +199,40 @@ def _Scaled(scenario, robot, model, frequencies):
     return amplitude, ", ".join(f"{j}: {w}" for j, w in zip(robot.joints, limited))
 
 
+def Twins(hypotheses) -> list[tuple[str, str]]:
+    """Pairs of hypotheses (labels) that differ only by effects no motion tells
+    apart (`Effect.indistinguishable_from`: a drive gain and a mass-model scale)."""
+    from drakeloop.effects import EffectClass
+    out = []
+    for a, b in itertools.combinations(hypotheses, 2):
+        differ = {e.name for e in a.effects} ^ {e.name for e in b.effects}
+        if differ and all(set(EffectClass(n).indistinguishable_from) & differ
+                          for n in differ):
+            out.append((a.label, b.label))
+    return out
+
+
+def _KnownMass(scenario: JointStation, hypotheses) -> tuple:
+    """The payload the experiment must fix to the robot (`design_mass`), where
+    some hypotheses are twins; none otherwise.
+
+    Raises:
+        InputError: twins, and no known mass in the scenario.
+    """
+    twins = Twins(hypotheses)
+    if not twins:
+        return ()
+    mass = scenario.design_mass
+    if not mass.mass > 0:
+        names = " and ".join(sorted({h.split("@")[0] for pair in twins for h in pair}))
+        raise InputError(
+            f"design_mass: {names} predict the same efforts for every motion of the "
+            "robot, so no excitation tells them apart; a known mass fixed to it does "
+            "(the one scales it, the other does not): give one in the scenario, e.g. "
+            "--set 'design_mass={body: tool, mass: 1.0}' (kg)")
+    return (EffectConfig("payload_mass", mass.body, {"mass": float(mass.mass)}),)
+
+
 def _Efforts(scenario, hypothesis):
     table, columns = SimulateLog(scenario, list(hypothesis.effects), plant_substeps=1)
     names = {spec.signal: name for name, spec in columns.items()}
@@ -287,7 +324,12 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     if unknown:
         raise InputError(f"noise floor for unknown joint(s) {sorted(unknown)}")
     tops = TOPS if top_frequencies is None else np.asarray(top_frequencies, float)
-    trial = replace(scenario, duration=float(min(duration, scenario.duration)))
+    added = _KnownMass(scenario, hypotheses)
+    if added and added[0].target not in model.Bodies():
+        raise InputError(f"design_mass.body '{added[0].target}': not a link of the robot; "
+                         f"its links: {model.Bodies()}")
+    trial = replace(scenario, duration=float(min(duration, scenario.duration)),
+                    effects=[*scenario.effects, *added])
     Score = _Separation if len(hypotheses) > 1 else \
         lambda d, h, j, f: _Precision(d, h[0], j, f)
     candidates = []
@@ -306,15 +348,17 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     candidates.sort(key=lambda c: -c.score)
     return Design(tuple(hypotheses), tuple(candidates),
                   tuple(float(o) for o in scenario.reference.offset),
-                  {j: float(noise_floor.get(j, 0.0)) for j in robot.joints})
+                  {j: float(noise_floor.get(j, 0.0)) for j in robot.joints}, added)
 
 
 def Summary(design: Design) -> str:
     """One line: what the best candidate achieves."""
     best = design.best
     if design.criterion == "separation":
+        added = "".join(f" with {e.parameters['mass']:g} kg fixed to {e.target}"
+                        for e in design.added)
         return (f"separates {' | '.join(h.label for h in design.hypotheses)} by "
-                f"{best.score:.3g} noise floors")
+                f"{best.score:.3g} noise floors{added}")
     worst = max(best.relative_std, key=best.relative_std.get)
     return (f"determines {design.hypotheses[0].label} with a predicted relative "
             f"std of {best.relative_std[worst]:.2g} at most ({worst})")
@@ -337,9 +381,16 @@ def WriteDesign(design: Design, scenario: JointStation, out) -> list:
     best = design.best
     header = f"# drakeloop gap design: {Summary(design)} (amplitude limited by " \
         f"{best.limited_by})\n"
+    fields = dict(reference=design.Reference())
+    if design.added:
+        # The scenario's effects and the known mass: the model of the new log.
+        header += "".join(
+            f"# fix {e.parameters['mass']:g} kg to {e.target} while this is recorded; "
+            "the effects below are the model it is compared with\n" for e in design.added)
+        fields["effects"] = [dict(name=e.name, target=e.target, parameters=dict(
+            e.parameters)) for e in (*scenario.effects, *design.added)]
     excitation = out / "excitation.yaml"
-    excitation.write_text(header + yaml.safe_dump(dict(reference=design.Reference()),
-                                                  sort_keys=False))
+    excitation.write_text(header + yaml.safe_dump(fields, sort_keys=False))
     played = replace(scenario, reference=replace(
         scenario.reference, **{k: v for k, v in design.Reference().items()}))
     reference = MultisineReference(played, len(design.offset))

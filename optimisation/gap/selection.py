@@ -19,6 +19,11 @@ from drakeloop.optimisation.executor import MakeExecutor
 
 SIGNIFICANCE = 2.0  # standard errors of the fold-by-fold difference
 RIVAL_SHARE = 0.8  # of the chosen effect's cut a rival explanation must make
+# An effect `indistinguishable_from` the best is its twin on this log where it
+# makes this share of the best's cut (its remainder the fits' own: on the
+# two-link arm with a drive gain of 1.12, 99.99 %; with a known mass added,
+# where the two differ, 75 %).
+TWIN_SHARE = 0.99
 
 
 class Scored(NamedTuple):
@@ -146,17 +151,29 @@ def _Count(effect) -> int:
     return sum(p.default is None for p in effect.parameters)
 
 
-def _Preferred(scored, settings):
+def _Twin(best_effect, effect, current, best, result) -> bool:
+    """Whether `effect` (fit `result`) is `best_effect`'s twin on this log: an
+    effect it is `indistinguishable_from` that makes `TWIN_SHARE` of its cut of
+    `current`'s error."""
+    return (effect.name in best_effect.indistinguishable_from
+            and current.cv_error - result.cv_error
+            >= TWIN_SHARE * (current.cv_error - best.cv_error))
+
+
+def _Preferred(scored, settings, current):
     """Of the fits tied with the lowest error, the one with the fewest
     parameters, then the one first in the library, then the lowest error. Tied:
     within `settings.tie` (relative), or, for a fit with fewer parameters than
     the lowest error's, where the folds cannot tell it from that one (`Tied`): a
-    richer law is not preferred for a cut the log's own spread does not show."""
+    richer law is not preferred for a cut the log's own spread does not show;
+    and its twin (`_Twin`: what separates their fits is the fit's, not the
+    machine's)."""
     order = {name: i for i, name in enumerate(EFFECTS)}
     best, best_effect = min(scored, key=lambda rc: rc[0].cv_error)
     close = [(r, c) for r, c in scored
              if r.cv_error <= best.cv_error * (1 + settings.tie)
-             or (_Count(c) < _Count(best_effect) and Tied(r, best, settings))]
+             or (_Count(c) < _Count(best_effect) and Tied(r, best, settings))
+             or _Twin(best_effect, c, current, best, r)]
     close.sort(key=lambda rc: (_Count(rc[1]), order[rc[1].name], rc[0].cv_error))
     return close[0]
 
@@ -222,7 +239,7 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 Significant(current, r, where)
                 for where in _Cuts(current, r, settings))]
             if not significant:
-                best_effect = _Preferred(scored, settings)[1]
+                best_effect = _Preferred(scored, settings, current)[1]
                 stopped = (f"{best_effect.key} cuts the held-out error, but not "
                            "significantly over the folds (nor does any other)")
                 break
@@ -234,10 +251,11 @@ def SelectEffects(problem: GapProblem, settings, *, progress=None) -> SelectionR
                 stopped = "no candidate that cuts the held-out error enough " \
                           "significantly can be resolved from the log"
                 break
-            best, best_effect = _Preferred(significant, settings)
+            best, best_effect = _Preferred(significant, settings, current)
             rivals = _Rivals(problem, current, best, _Resolvable(problem, [
                 (r, c) for r, c in scored if r is not best
-                and _MayRival(current, best, r)], rows))
+                and (_MayRival(current, best, r)
+                     or _Twin(best_effect, c, current, best, r))], rows), best_effect)
             if rivals:
                 ambiguous.append(dict(
                     round=round_index + 1, chosen=_Entry(best_effect, best),
@@ -286,14 +304,19 @@ def _MayRival(current, best, result) -> bool:
             and not Significant(result, best))
 
 
-def _Rivals(problem, current, best, others):
+def _Rivals(problem, current, best, others, best_effect=None):
     """Fits that may rival `best` (`_MayRival`) and whose predictions differ
     from its by more than the noise floor: other explanations of the same
     data, not the same one (a Stribeck friction whose peak fits to nothing
-    predicts what Coulomb friction does). The `MAX_RIVALS` closest to `best`."""
+    predicts what Coulomb friction does). `best_effect`'s twin (`_Twin`) is a
+    rival whatever the folds and its predictions say: the same efforts for
+    every motion, yet another machine. The `MAX_RIVALS` closest to `best`."""
     gap = getattr(problem, "PredictionGap", None)
     rivals = []
     for result, candidate in others:
+        if best_effect is not None and _Twin(best_effect, candidate, current, best, result):
+            rivals.append((result, candidate))
+            continue
         if not _MayRival(current, best, result):
             continue
         if gap is not None and gap(best, result) <= 1.0:

@@ -339,3 +339,56 @@ def test_a_model_repaired_with_its_report_s_overlay_is_told_nothing_more(tmp_pat
     level = effect["parameters"]["force" if effect["name"] == "coulomb_friction"
                                  else "coulomb"]["value"]
     assert level == pytest.approx(0.6, rel=0.05)
+
+
+@pytest.mark.parametrize("truth", ["effort_scale", "mass_scale"])
+def test_a_drive_gain_and_a_mass_model_scale_are_ambiguous_until_a_known_mass_is_added(
+        tmp_path, truth):
+    """Both drives 1.12× their command, or the whole arm (links and rotors)
+    1/1.12 as heavy: the same efforts for every motion. The report names one
+    and gives the other as ambiguous, with both fits (k and 1/k − 1). `gap design`
+    with a known 1 kg at the tool (`design_mass`) proposes the experiment; the
+    log recorded with that mass fixed there (the same generator, the mass its
+    own payload), compared with the design's scenario (the mass a known
+    effect), names the truth alone."""
+    import yaml
+
+    from drakeloop.optimisation.gap.design import (
+        DesignExcitation,
+        HypothesesFromReport,
+        WriteDesign,
+    )
+    hidden = ([stands.Hidden("effort_scale", j, dict(scale=1.12)) for j in (0, 1)]
+              if truth == "effort_scale" else
+              [stands.Hidden("mass_scale", 0, dict(change=1 / 1.12 - 1))])
+    scenario, log = stands.WriteStand(tmp_path / "first", "two_link", hidden)
+    report = dut.RunGap(LoadSetup(scenario), ReadLog(log)).report
+    (entry,) = report["ambiguous"]
+    fits = {e["name"]: e["parameters"] for e in [entry["chosen"], *entry["alternatives"]]}
+    assert fits["effort_scale"]["scale"] == pytest.approx(1.12, rel=0.01), \
+        dut.FormatSummary(report)
+    assert fits["mass_scale"]["change"] == pytest.approx(1 / 1.12 - 1, rel=0.05)
+
+    setup = LoadSetup(scenario, overrides=["design_mass={body: tool, mass: 1.0}"])
+    with pytest.raises(Exception, match=r"design_mass: effort_scale and mass_scale "
+                       r"predict the same efforts"):
+        DesignExcitation(LoadSetup(scenario), HypothesesFromReport(report), noise_floor=
+                         report["noise_floor"], top_frequencies=[1.0], duration=4.0)
+    design = DesignExcitation(setup, HypothesesFromReport(report),
+                              noise_floor=report["noise_floor"], top_frequencies=[1.0],
+                              duration=4.0)
+    assert design.best.score > 10.0  # noise floors apart, with the mass
+    written = WriteDesign(design, setup, tmp_path / "design")
+    excitation = yaml.safe_load(written[0].read_text())
+    assert excitation["effects"] == [dict(name="payload_mass", target="tool",
+                                          parameters=dict(mass=1.0))]
+    # Recorded with the mass, under the stand's own reference: what separates
+    # the two is the mass, not the excitation (the design's own amplitudes run
+    # to the URDF's ±10 rad).
+    scenario2, log2 = stands.WriteStand(
+        tmp_path / "second", "two_link",
+        [*hidden, stands.Hidden("payload_mass", "tool", dict(mass=1.0))])
+    again = dut.RunGap(LoadSetup(scenario2, overrides=[
+        f"effects={excitation['effects']}"]), ReadLog(log2)).report
+    assert [e["name"] for e in again["effects"]] == [truth], dut.FormatSummary(again)
+    assert again["ambiguous"] == [], dut.FormatSummary(again)
