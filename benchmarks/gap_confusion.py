@@ -299,24 +299,42 @@ def _Errors(effect, truth):
     return {k: abs(found[k]["value"] - v) / max(abs(v), 1e-12) for k, v in truth.items()}
 
 
+KNOWN_MASS = 1.0  # kg fixed to the tool where the hypotheses are twins
+
+
 def _Recorded(case, scenario, report, hypotheses):
     """The gap report of a log recorded under the excitation `gap design`
     makes for `hypotheses` (two or more: one that separates them; one: D-optimal
-    for its parameters), from the same generator, stand, noise and seed."""
+    for its parameters), from the same generator, stand, noise and seed. Twins
+    (a drive gain and a mass-model scale) are separated by a known mass at the
+    tool: the log is recorded with it, and compared with it as a known effect."""
+    from dataclasses import replace
+
+    from drakeloop.diagrams.joint.joint_station import DesignMass
     from drakeloop.diagrams.scenario import LoadSetup
     from drakeloop.logs import ReadLog
-    from drakeloop.optimisation.gap.design import DesignExcitation
+    from drakeloop.optimisation.gap.design import DesignExcitation, Twins
     from drakeloop.optimisation.gap.workflow import RunGap
 
+    twins = bool(Twins(hypotheses))
+    if twins:
+        scenario = replace(scenario, design_mass=DesignMass("tool", KNOWN_MASS))
     design = DesignExcitation(
         scenario, hypotheses, noise_floor=report["noise_floor"],
         duration=6.0 if len(hypotheses) > 1 else scenario.duration)
     reference = design.Reference()
+    hidden = [case["hidden"]] if case["hidden"] else []
+    Hidden = type(case["hidden"]) if case["hidden"] else stands.Hidden
+    if twins:
+        hidden.append(Hidden("payload_mass", "tool", dict(mass=KNOWN_MASS)))
     with tempfile.TemporaryDirectory() as folder:
         scenario_path, log_path = _Write(
-            case, folder, [case["hidden"]] if case["hidden"] else [],
+            case, folder, hidden,
             frequencies=reference["frequencies"], amplitude=reference["amplitude"])
-        return RunGap(LoadSetup(scenario_path), ReadLog(log_path)).report
+        setup = LoadSetup(scenario_path)
+        if twins:
+            setup = replace(setup, effects=[*setup.effects, *design.added])
+        return RunGap(setup, ReadLog(log_path)).report
 
 
 def Summarise(results, names):
