@@ -191,10 +191,8 @@ def _UrdfShapes(shape):
                 (RigidTransform([0, 0, h / 2]), ET.Element("sphere", radius=repr(r))),
                 (RigidTransform([0, 0, -h / 2]), ET.Element("sphere", radius=repr(r)))]
     if isinstance(shape, Mesh | Convex):
-        scale = shape.scale3() if hasattr(shape, "scale3") else [shape.scale()] * 3
-        return [(here, ET.Element("mesh", filename=shape.source().path().as_posix()
-                                  if hasattr(shape, "source") else shape.filename(),
-                                  scale=_Numbers(scale)))]
+        return [(here, ET.Element("mesh", filename=shape.source().path().as_posix(),
+                                  scale=_Numbers(shape.scale3())))]
     return []
 
 
