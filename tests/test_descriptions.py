@@ -277,11 +277,41 @@ STAND_MJCF = """<mujoco model="test_stand">
 """
 
 
-def test_the_gap_workflow_finds_in_a_log_of_the_urdf_stand_its_friction_on_the_mjcf(
-        tmp_path):
-    """assets/test_stand as MJCF (its rotor's 2e-5 kg·m² × 50² as `armature`): a
-    log simulated from the URDF with a viscous friction of 0.6 N·m·s/rad, the
-    model from the MJCF, by the command line."""
+# The same stand as SDFormat: Drake reads a joint's rotor from its
+# drake:rotor_inertia and drake:gear_ratio. A link without <inertial> weighs
+# 1 kg in SDFormat (the specification's default): the massless ones say so.
+STAND_SDF = """<?xml version="1.0"?>
+<sdf version="1.9" xmlns:drake="http://drake.mit.edu">
+  <model name="test_stand">
+    <link name="stand"><inertial><mass>0</mass><inertia><ixx>0</ixx><iyy>0</iyy>
+      <izz>0</izz></inertia></inertial></link>
+    <joint name="stand_to_world" type="fixed"><parent>world</parent><child>stand</child></joint>
+    <link name="arm">
+      <inertial><pose>0.15 0 0 0 0 0</pose><mass>2.0</mass>
+        <inertia><ixx>0.002</ixx><iyy>0.02</iyy><izz>0.02</izz>
+          <ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>
+    </link>
+    <joint name="stand_joint" type="revolute">
+      <parent>stand</parent><child>arm</child>
+      <axis><xyz>0 1 0</xyz><limit><lower>-3.2</lower><upper>3.2</upper>
+        <effort>40</effort></limit></axis>
+      <drake:rotor_inertia>2.0e-5</drake:rotor_inertia>
+      <drake:gear_ratio>50</drake:gear_ratio>
+    </joint>
+    <link name="tool"><pose>0.3 0 0 0 0 0</pose><inertial><mass>0</mass><inertia>
+      <ixx>0</ixx><iyy>0</iyy><izz>0</izz></inertia></inertial></link>
+    <joint name="tool_joint" type="fixed"><parent>arm</parent><child>tool</child></joint>
+  </model>
+</sdf>
+"""
+
+
+@pytest.mark.parametrize("name, text", [("stand.xml", STAND_MJCF), ("stand.sdf", STAND_SDF)])
+def test_the_gap_workflow_finds_in_a_log_of_the_urdf_stand_its_friction_on_the_twin(
+        tmp_path, name, text):
+    """assets/test_stand as MJCF (its rotor's 2e-5 kg·m² × 50² as `armature`)
+    and as SDFormat: a log simulated from the URDF with a viscous friction of
+    0.6 N·m·s/rad, the model from the twin, by the command line."""
     import json
 
     from drakeloop.cli import main
@@ -291,8 +321,8 @@ def test_the_gap_workflow_finds_in_a_log_of_the_urdf_stand_its_friction_on_the_m
     stand = LoadSetup("test_stand", overrides=["duration=10"])
     log = WriteSyntheticLog(tmp_path / "log.parquet", stand, [EffectConfig(
         "viscous_friction", "stand_joint", {"coefficient": 0.6})])
-    mjcf = _Write(tmp_path, "stand.xml", STAND_MJCF)
-    assert main(["gap", "--scenario", "test_stand", "--set", f"robot={mjcf}",
+    twin = _Write(tmp_path, name, text)
+    assert main(["gap", "--scenario", "test_stand", "--set", f"robot={twin}",
                  "--log", str(log), "--out", str(tmp_path / "gap")]) == 0
     report = json.loads((tmp_path / "gap" / "gap_report.json").read_text())
     (effect,) = report["effects"]
