@@ -143,15 +143,28 @@ class JointElasticity(_Transmission):
                     "overdamped, no gear's spring")
         return None
 
+    @classmethod
+    def Targets(cls, problem):
+        """The motor-side joints (`_Transmission`), and the link-side ones whose
+        URDF gives a rotor: the gear's twist reaches their effort through the
+        rotor's reflected inertia (`_MotorBehindLink`)."""
+        return super().Targets(problem) + [
+            problem.joints[j] for j in problem.compared if j in problem.link_measured
+            and problem.JointType(problem.joints[j]) == "revolute"
+            and problem.model.armature[j] > 0]
+
     def Motion(self, problem, values, motion):
         """The link behind the measured motor by the twist the gear's spring
         and damper take under the torque it passes, log by log. The twist at a
         log's start is not measured: a quasi-static start plus the two free
         responses of the gear, their sizes fitted to the effort while they last
         (`_FreeResponse`), so a log that starts in motion does not read its
-        start-up transient as damping."""
+        start-up transient as damping. Measured on the link, the motor ahead of
+        it instead (`_MotorBehindLink`)."""
         j = self.JointIndex(problem)
         k, c = values["stiffness"], values["damping"]
+        if j in problem.link_measured:
+            return self._MotorBehindLink(problem, j, k, c, motion)
         inertia = problem.model.LinkInertia(j, np.mean(motion.q, axis=0))
         b, a = GearFilter(inertia, c, k, problem.h)
         torque = problem.LinkTorque()[:, j]
@@ -167,6 +180,25 @@ class JointElasticity(_Transmission):
         twist = twist + free @ self._FreeResponse(problem, values, motion, twist,
                                                   free, window)
         return self._LinkMotion(problem, values, motion, twist)
+
+    def _MotorBehindLink(self, problem, j, k, c, motion):
+        """The link measured: the motor is ahead of it by the twist δ with
+        k·δ + c·δ̇ = τ_link (the torque the link's measured motion needs; the
+        spring and damper pass it on), from a quasi-static start, log by log.
+        Only the rotor's reflected inertia sees it: the effort holds
+        J·(q̈_link + δ̈), so that a stiffer gear shows less, as (J/k)·τ̈_link."""
+        K = 2.0 / problem.h  # the bilinear transform of 1 / (c·s + k)
+        b, a = np.array([1.0, 1.0]) / (c * K + k), np.array([1.0, (k - c * K) / (c * K + k)])
+        torque = problem.LinkTorque()[:, j]
+        twist = np.empty_like(torque)
+        for start, stop in problem.segments:
+            piece = torque[start:stop]
+            twist[start:stop] = piece[0] / k + lfilter(b, a, piece - piece[0])
+        a_motor = (motion.a if motion.a_motor is None else motion.a_motor).copy()
+        for start, stop in problem.segments:
+            t = problem.t[start:stop]
+            a_motor[start:stop, j] += np.gradient(np.gradient(twist[start:stop], t), t)
+        return motion._replace(a_motor=a_motor)
 
     def _FreeResponse(self, problem, values, motion, twist, free, window):
         """(2,) the sizes of the free responses `free` that best explain the

@@ -216,9 +216,11 @@ def _Solve(M, r):
 
 
 def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
-             frequencies=FREQUENCIES, amplitude=None, velocity=True):
+             frequencies=FREQUENCIES, amplitude=None, velocity=True, link_side=False):
     """Simulates the stand with `hidden` effects; returns (table, columns) as
-    `drakeloop.logs.WriteLog` takes them, columns as plain dicts. `amplitude`
+    `drakeloop.logs.WriteLog` takes them, columns as plain dicts. `link_side`
+    logs the link's position and velocity (an encoder after the gear) where the
+    drive's are otherwise; the drive is controlled on its own either way. `amplitude`
     (per joint) replaces the stand's reference amplitude."""
     s = STANDS[stand_name]
     if amplitude is not None:
@@ -425,6 +427,11 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
              + g[j] for j in range(n)]
         commands.append(u)
         log_q[k], log_v[k], log_u[k], log_r[k] = q_meas, v_meas, u, r
+        if link_side:
+            for j in two_inertia:
+                log_q[k, j] = x[2 * n + 2 * j] + (rng.normal(0, sigma_q) if sigma_q else 0.0)
+                log_v[k, j] = x[2 * n + 2 * j + 1] + (rng.normal(0, sigma_v) if sigma_v
+                                                      else 0.0)
         if k == steps - 1:
             break
         for start, stop in pieces:
@@ -459,7 +466,8 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
         out[f"q{j}"] = log_q[:, j]
         out[f"r{j}"] = log_r[:, j]
         out[f"effort{j}"] = log_u[:, j]
-        columns[f"q{j}"] = dict(signal=f"{joint}/position", unit=unit_p,
+        side = "link_" if link_side else ""
+        columns[f"q{j}"] = dict(signal=f"{joint}/{side}position", unit=unit_p,
                                 role="measurement")
         columns[f"r{j}"] = dict(signal=f"{joint}/position_reference", unit=unit_p,
                                 role="reference")
@@ -467,7 +475,7 @@ def Simulate(stand_name: str, hidden=(), *, duration=20.0, noise="low", seed=0,
                                      role="input")
         if velocity:
             out[f"v{j}"] = log_v[:, j]
-            columns[f"v{j}"] = dict(signal=f"{joint}/velocity", unit=f"{unit_p}/s",
+            columns[f"v{j}"] = dict(signal=f"{joint}/{side}velocity", unit=f"{unit_p}/s",
                                     role="measurement")
     return pd.DataFrame(out), columns
 

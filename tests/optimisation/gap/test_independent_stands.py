@@ -392,3 +392,16 @@ def test_a_drive_gain_and_a_mass_model_scale_are_ambiguous_until_a_known_mass_is
         f"effects={excitation['effects']}"]), ReadLog(log2)).report
     assert [e["name"] for e in again["effects"]] == [truth], dut.FormatSummary(again)
     assert again["ambiguous"] == [], dut.FormatSummary(again)
+
+
+def test_an_elastic_gear_shows_from_the_link_side_through_the_rotor(tmp_path):
+    """The pendulum's gear a 120 N·m/rad spring (damping 1.5 N·m·s/rad), its
+    encoder on the link, the drive's commanded torque logged: the twist
+    (τ_link)/k shows only through the rotor's 0.018 kg·m² as J·δ̈, and the
+    workflow names the elasticity with its stiffness."""
+    truth = dict(stiffness=120.0, damping=1.5)
+    report = _Gap(tmp_path, "pendulum", [stands.Hidden("joint_elasticity", 0, truth)],
+                  link_side=True)
+    assert report["effects"][0]["name"] == "joint_elasticity", dut.FormatSummary(report)
+    found = _Named(report, "joint_elasticity", "joint1")
+    assert found["stiffness"] == pytest.approx(120.0, rel=0.1), dut.FormatSummary(report)

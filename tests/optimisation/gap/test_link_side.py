@@ -1,6 +1,7 @@
 """Positions measured on the link, after the gear (`<joint>/link_position`): the
-gear's twist cannot show in them, so elasticity and backlash are not tried there;
-the rest of the inverse comparison is the drive-side one's."""
+gear's twist cannot show in them, only in the effort the rotor's reflected
+inertia takes (elasticity is tried there where the URDF gives a rotor; backlash
+is not); the rest of the inverse comparison is the drive-side one's."""
 
 import numpy as np
 import pandas as pd
@@ -41,7 +42,7 @@ def _Problem(scenario, log):
     return dut.BuildInverseProblem(scenario, log, dut.GapSettings())[0]
 
 
-def test_gear_effects_are_tried_only_where_the_drive_is_measured(logs):
+def test_backlash_is_tried_only_where_the_drive_is_measured(logs):
     scenario, drive, link = logs
     on_drive = _Problem(scenario, drive)
     on_link = _Problem(scenario, link)
@@ -49,7 +50,7 @@ def test_gear_effects_are_tried_only_where_the_drive_is_measured(logs):
     def names(p):
         return {e.name for e in gapfit.CandidateEffects(p, EFFECTS)}
     assert GEAR <= names(on_drive)
-    assert names(on_link) == names(on_drive) - GEAR
+    assert names(on_link) == names(on_drive) - {"backlash"}  # the stand has a rotor
     # The same measured motion either way.
     np.testing.assert_array_equal(on_link.motion.q, on_drive.motion.q)
     np.testing.assert_array_equal(on_link.motion.v, on_drive.motion.v)
