@@ -44,6 +44,7 @@ solver failure as truncation (DESIGN.md).
 """
 
 import dataclasses
+import math
 
 import gymnasium as gym
 import numpy as np
@@ -99,8 +100,8 @@ class AnymalLocomotionEnv(gym.Env):
         self._plant_steps = round(setup.control_period / setup.time_step)  # per step
         n = len(loop.joints)
         self._q = np.array([j.position_start() for j in loop.joints])
-        self._v = loop.plant.num_positions() + np.array([j.velocity_start()
-                                                        for j in loop.joints])
+        self._v_index = np.array([j.velocity_start() for j in loop.joints])
+        self._foot_centre = np.array(FOOT_CENTRE)
         self.observation_space = gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND,
                                                 (ObservationSize(n, setup.gait != "none"),),
                                                 dtype=np.float32)
@@ -194,17 +195,21 @@ class AnymalLocomotionEnv(gym.Env):
 
     def _Reward(self, action):
         plant, plant_context = self._loop.plant, self._PlantContext()
-        v_B, w_B, R = self.BaseVelocity()
-        height = plant.EvalBodyPoseInWorld(plant_context, self._loop.base).translation()[2]
-        fallen = bool(height < FALL_HEIGHT or R[2, 2] < FALL_TILT)
+        X = plant.EvalBodyPoseInWorld(plant_context, self._loop.base)
+        V = plant.EvalBodySpatialVelocityInWorld(plant_context, self._loop.base)
+        R = X.rotation().matrix()
+        v_B, w_B = R.T @ V.translational(), R.T @ V.rotational()
+        fallen = bool(X.translation()[2] < FALL_HEIGHT or R[2, 2] < FALL_TILT)
         tau = self._effort_port.Eval(self._simulator.get_context())
-        qdot = plant.GetVelocities(plant_context)[self._v - plant.num_positions()]
+        qdot = plant.GetVelocities(plant_context)[self._v_index]
         slip = clearance = 0.0
         for foot in self._loop.feet:
             # The sphere's lowest point (its centre is 2.25 cm off the frame's).
-            z = (plant.EvalBodyPoseInWorld(plant_context, foot) @ FOOT_CENTRE)[2] - FOOT_RADIUS
-            speed = np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(
-                plant_context, foot).translational()[:2])
+            X_WF = plant.EvalBodyPoseInWorld(plant_context, foot).GetAsMatrix34()
+            z = X_WF[2, 3] + X_WF[2, :3] @ self._foot_centre - FOOT_RADIUS
+            v_x, v_y, _ = plant.EvalBodySpatialVelocityInWorld(
+                plant_context, foot).translational()
+            speed = math.hypot(v_x, v_y)
             if z < STANCE:
                 slip += speed
             else:
