@@ -129,8 +129,9 @@ def _Run(tmp_path, scenario, hidden, seed=0, noise=NOISE):
 # changes several bodies at once; the test stand has one (its case is the
 # independent two-link arm's).
 # `effort_scale` is tried on two joints or more, shared (the one-joint stand's
-# is a scale of its whole effort): its case is the independent two-link arm's.
-NO_CASE = {"gravity_error", "mass_model_error", "effort_scale"}
+# is a scale of its whole effort), and `mass_scale` with it: their cases are
+# the independent two-link arm's.
+NO_CASE = {"gravity_error", "mass_model_error", "effort_scale", "mass_scale"}
 
 
 def test_every_joint_library_effect_has_a_case():
