@@ -333,7 +333,9 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     Score = _Separation if len(hypotheses) > 1 else \
         lambda d, h, j, f: _Precision(d, h[0], j, f)
     candidates = []
-    for i, top in enumerate(tops):
+    pairs = len(hypotheses) * (len(hypotheses) - 1) // 2
+    twins_only = bool(added) and len(Twins(hypotheses)) == pairs
+    for i, top in enumerate([] if twins_only else tops):
         frequencies = tuple(float(f) for f in np.round(
             np.geomspace(top / 6.0, top, TONES), 4))
         amplitude, limited = _Scaled(trial, robot, model, frequencies)
@@ -345,6 +347,19 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
                                     score, limited, std))
         if progress is not None:
             progress(i + 1, len(tops))
+    if twins_only:
+        # Twins only: the mass tells them apart under any motion, so the motion
+        # the scenario already has is kept (the multisines' scaled to the
+        # limits ran the MuJoCo arm, whose MJCF gives no speed limits, to its
+        # ±3 rad, where other effects took the cut).
+        own = trial.reference
+        score, std = Score(trial, hypotheses, robot.joints, noise_floor)
+        candidates = [Candidate(tuple(float(f) for f in own.frequencies),
+                                tuple(float(a) for a in own.amplitude), score,
+                                "the scenario's own reference (the known mass separates "
+                                "them)", std)]
+        if progress is not None:
+            progress(1, 1)
     candidates.sort(key=lambda c: -c.score)
     return Design(tuple(hypotheses), tuple(candidates),
                   tuple(float(o) for o in scenario.reference.offset),

@@ -375,19 +375,20 @@ def test_a_drive_gain_and_a_mass_model_scale_are_ambiguous_until_a_known_mass_is
         DesignExcitation(LoadSetup(scenario), HypothesesFromReport(report), noise_floor=
                          report["noise_floor"], top_frequencies=[1.0], duration=4.0)
     design = DesignExcitation(setup, HypothesesFromReport(report),
-                              noise_floor=report["noise_floor"], top_frequencies=[1.0],
-                              duration=4.0)
+                              noise_floor=report["noise_floor"], duration=4.0)
     assert design.best.score > 10.0  # noise floors apart, with the mass
     written = WriteDesign(design, setup, tmp_path / "design")
     excitation = yaml.safe_load(written[0].read_text())
     assert excitation["effects"] == [dict(name="payload_mass", target="tool",
                                           parameters=dict(mass=1.0))]
-    # Recorded with the mass, under the stand's own reference: what separates
-    # the two is the mass, not the excitation (the design's own amplitudes run
-    # to the URDF's ±10 rad).
+    # Twins only: the design keeps the scenario's own motion (the mass is the
+    # experiment), and the log is recorded under it with the mass fixed.
+    reference = excitation["reference"]
+    assert reference["amplitude"] == list(setup.reference.amplitude)
     scenario2, log2 = stands.WriteStand(
         tmp_path / "second", "two_link",
-        [*hidden, stands.Hidden("payload_mass", "tool", dict(mass=1.0))])
+        [*hidden, stands.Hidden("payload_mass", "tool", dict(mass=1.0))],
+        frequencies=reference["frequencies"], amplitude=reference["amplitude"])
     again = dut.RunGap(LoadSetup(scenario2, overrides=[
         f"effects={excitation['effects']}"]), ReadLog(log2)).report
     assert [e["name"] for e in again["effects"]] == [truth], dut.FormatSummary(again)
