@@ -65,7 +65,8 @@ def _PolicyCost():
     model = PPO("MlpPolicy", env, policy_kwargs=PolicyKwargs(), device="cpu")
     with tempfile.TemporaryDirectory() as folder:
         network = LoadOnnx(ExportOnnx(model, Path(folder) / "policy.onnx"))
-        observation = np.zeros((1, 108), np.float32)
+        size = env.observation_space.shape[0]  # 108, and the gait's phase
+        observation = np.zeros((1, size), np.float32)
         calls = 20000
         for _ in range(100):
             network.session.run(None, {network.input_name: observation})
@@ -76,12 +77,12 @@ def _PolicyCost():
     import torch
     torch.set_num_threads(1)
     with torch.no_grad():
-        x = torch.zeros((1, 108))
+        x = torch.zeros((1, size))
         start = time.perf_counter()
         for _ in range(calls // 10):
             model.policy.action_net(model.policy.mlp_extractor.forward_actor(x))
         eager = (time.perf_counter() - start) / (calls // 10)
-    return onnx, eager
+    return onnx, eager, size
 
 
 def main():
@@ -101,8 +102,8 @@ def main():
         print(f"{name}: bare station {plant_rate:.0f} plant steps/s; environment "
               f"{rate:.0f} steps/s ({rate * setup.control_period:.2f}× real time); "
               f"step / diagram advance {ratio:.2f} (target ≤ 1.2)")
-    onnx, eager = _PolicyCost()
-    print(f"policy (108 → 256 → 128 → 12, tanh): onnxruntime {onnx * 1e6:.1f} µs a call, "
+    onnx, eager, size = _PolicyCost()
+    print(f"policy ({size} → 256 → 128 → 12, tanh): onnxruntime {onnx * 1e6:.1f} µs a call, "
           f"torch {eager * 1e6:.1f} µs (target ≤ 25 µs)")
 
 
