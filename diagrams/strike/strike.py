@@ -32,7 +32,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import MatrixGain
 
-from drakeloop.diagrams.joint.joint_station import RobotUrdf
+from drakeloop.descriptions import PopulatePackages
+from drakeloop.diagrams.joint.joint_station import RobotFile, RobotUrdf
 from drakeloop.diagrams.strike.strike_station import StrikeStation
 from drakeloop.systems.controllers.cascaded_position_controller import (
     CascadedPositionController,
@@ -80,7 +81,10 @@ class Strike:
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, station.time_step)
         plant.set_name("plant")
         plant.set_contact_model(ContactModel.kPoint)
-        arm = Parser(plant).AddModels(str(RobotUrdf(_AsJointStation(station))))[0]
+        parser = Parser(plant)
+        arm_station = _AsJointStation(station)
+        PopulatePackages(parser.package_map(), RobotFile(arm_station))
+        arm = parser.AddModels(str(RobotUrdf(arm_station)))[0]
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base_link", arm),
                          RigidTransform([0.0, 0.0, station.pedestal_height]))
         friction = CoulombFriction(station.friction, station.friction)
