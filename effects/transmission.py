@@ -190,14 +190,11 @@ class JointElasticity(_Transmission):
         K = 2.0 / problem.h  # the bilinear transform of 1 / (c·s + k)
         b, a = np.array([1.0, 1.0]) / (c * K + k), np.array([1.0, (k - c * K) / (c * K + k)])
         torque = problem.LinkTorque()[:, j]
-        twist = np.empty_like(torque)
-        for start, stop in problem.segments:
-            piece = torque[start:stop]
-            twist[start:stop] = piece[0] / k + lfilter(b, a, piece - piece[0])
         a_motor = (motion.a if motion.a_motor is None else motion.a_motor).copy()
         for start, stop in problem.segments:
-            t = problem.t[start:stop]
-            a_motor[start:stop, j] += np.gradient(np.gradient(twist[start:stop], t), t)
+            piece, t = torque[start:stop], problem.t[start:stop]
+            twist = piece[0] / k + lfilter(b, a, piece - piece[0])
+            a_motor[start:stop, j] += np.gradient(np.gradient(twist, t), t)
         return motion._replace(a_motor=a_motor)
 
     def _FreeResponse(self, problem, values, motion, twist, free, window):

@@ -199,31 +199,20 @@ def test_actuator_net_model_files(meta, arrays, broken_json):
 
 
 def _Bag() -> Path:
-    """One small rosbag2 folder (sqlite3), written once with rosbags' own writer:
+    """One small rosbag2 folder (sqlite3), written once (`_WriteBag`):
     /joint_states (JointState of joints a, b) and /odom_yaw (a Float64), 50
     messages each, 1 ms apart."""
     folder = FOLDER / "bag"
     if folder.exists():
         return folder
-    from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.typesys import Stores, get_typestore
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    types = store.types
-    with Writer(folder, version=9, storage_plugin=StoragePlugin.SQLITE3) as writer:
-        states = writer.add_connection("/joint_states", "sensor_msgs/msg/JointState",
-                                       typestore=store)
-        yaw = writer.add_connection("/odom_yaw", "std_msgs/msg/Float64", typestore=store)
-        for i in range(50):
-            ns = 10**18 + i * 10**6
-            header = types["std_msgs/msg/Header"](stamp=types[
-                "builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9),
-                frame_id="")
-            state = types["sensor_msgs/msg/JointState"](
-                header=header, name=["a", "b"], position=np.array([0.1 * i, -0.1 * i]),
-                velocity=np.array([0.1, -0.1]), effort=np.array([1.0, 2.0]))
-            writer.write(states, ns, store.serialize_cdr(state, "sensor_msgs/msg/JointState"))
-            writer.write(yaw, ns + 3, store.serialize_cdr(
-                types["std_msgs/msg/Float64"](data=0.01 * i), "std_msgs/msg/Float64"))
+    messages = []
+    for i in range(50):
+        ns = 10**18 + i * 10**6
+        messages.append(dict(receive=ns, sec=ns // 10**9, nanosec=ns % 10**9,
+                             names=["a", "b"], position=[0.1 * i, -0.1 * i],
+                             velocity=[0.1, -0.1], effort=[1.0, 2.0], yaw=0.01 * i,
+                             yaw_receive=ns + 3))
+    _WriteBag(folder, messages)
     return folder
 
 
@@ -295,7 +284,8 @@ CORRUPTION = st.one_of(st.none(), st.none(), st.none(),
 def _WriteBag(folder: Path, messages) -> None:
     """A rosbag2 folder (sqlite3) of `messages` on /joint_states and /odom_yaw,
     written with rosbags' own writer, as they are drawn (any stamps, any order,
-    names and arrays of any lengths)."""
+    names and arrays of any lengths; the yaw received at `yaw_receive` where
+    given, else with the joint states)."""
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
     store = get_typestore(Stores.ROS2_HUMBLE)
@@ -313,7 +303,7 @@ def _WriteBag(folder: Path, messages) -> None:
             writer.write(states, m["receive"], store.serialize_cdr(
                 state, "sensor_msgs/msg/JointState"))
             if m["yaw"] is not None:
-                writer.write(yaw, m["receive"], store.serialize_cdr(
+                writer.write(yaw, m.get("yaw_receive", m["receive"]), store.serialize_cdr(
                     types["std_msgs/msg/Float64"](data=m["yaw"]), "std_msgs/msg/Float64"))
 
 

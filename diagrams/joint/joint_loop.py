@@ -35,6 +35,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from drakeloop.descriptions import PopulatePackages, UnknownPackageHint
 from drakeloop.diagrams.effect_parts import EffectParts
 from drakeloop.diagrams.joint.joint_station import (
+    CheckEffectTarget,
     CheckJointCounts,
     JointStation,
     RobotFile,
@@ -78,22 +79,6 @@ def _Selection(plant, joints, rotors) -> np.ndarray:
     return S
 
 
-def _CheckTarget(index, effect, joints, plant, urdf):
-    """Refuses an effect whose target the robot does not have."""
-    kind = effect.target_kind
-    joint = effect.target.split("/")[0] if kind == "position" else effect.target
-    if kind in ("body", "bodies"):
-        for body in effect.target.split(","):
-            if not plant.HasBodyNamed(body):
-                raise ScenarioError(f"effects[{index}].target: no body '{body}' "
-                                    f"in {urdf}")
-    else:
-        for name in joint.split(",") if kind == "joints" else [joint]:
-            if name not in joints:
-                raise ScenarioError(f"effects[{index}].target: no joint '{name}' in "
-                                    f"{urdf}; its joints: {joints}")
-
-
 def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
                   log_period=None) -> JointLoop:
     """Builds the loop of `scenario` with its effects.
@@ -129,7 +114,7 @@ def MakeJointLoop(scenario: JointStation, *, reference=None, effort=None,
     parts = EffectParts(builder, plant, instance, scenario.controller_period)
     effects = [MakeEffect(e.name, e.target) for e in scenario.effects]
     for i, effect in enumerate(effects):
-        _CheckTarget(i, effect, joints, plant, urdf)
+        CheckEffectTarget(i, effect, joints, plant.HasBodyNamed, urdf)
     for effect in effects:
         effect.ModifyPlant(parts)
     plant.Finalize()

@@ -144,6 +144,24 @@ def RobotUrdf(scenario: JointStation, base_dir: Path | None = None) -> Path:
     return WithoutJointDynamics(path)
 
 
+def CheckEffectTarget(index, effect, joints, has_body, robot) -> None:
+    """Refuses the scenario's effect number `index` whose target the robot does
+    not have: a joint not among `joints`, a body `has_body` (name → bool)
+    denies; `robot` names the file in the message."""
+    kind = effect.target_kind
+    joint = effect.target.split("/")[0] if kind == "position" else effect.target
+    if kind in ("body", "bodies"):
+        for body in effect.target.split(","):
+            if not has_body(body):
+                raise ScenarioError(f"effects[{index}].target: no body '{body}' "
+                                    f"in {robot}")
+    else:
+        for name in joint.split(",") if kind == "joints" else [joint]:
+            if name not in joints:
+                raise ScenarioError(f"effects[{index}].target: no joint '{name}' in "
+                                    f"{robot}; its joints: {joints}")
+
+
 def _CheckList(values, name, length=None, positive=False, minimum=None):
     if length is not None and len(values) != length:
         raise ScenarioError(f"{name} must have {length} entries, got {len(values)}")

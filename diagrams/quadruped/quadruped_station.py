@@ -68,7 +68,7 @@ JOINTS = tuple(f"{leg}_{joint}" for leg in ("LF", "RF", "LH", "RH")
                for joint in ("HAA", "HFE", "KFE"))
 FEET = ("LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT")
 FOOT_RADIUS = 0.03  # m, the URDF's foot spheres
-FOOT_CENTRE = [0.0, 0.0, 0.0225]  # m, their centres in the FOOT frames
+FOOT_CENTRE = np.array([0.0, 0.0, 0.0225])  # m, their centres in the FOOT frames
 GAITS = ("none", "trot")
 # The trot's diagonal pairs: LF with RH, RF with LH, half a period apart.
 TROT_PHASE = [0.0, np.pi, np.pi, 0.0]  # rad, per leg in JOINTS' order

@@ -101,7 +101,6 @@ class AnymalLocomotionEnv(gym.Env):
         n = len(loop.joints)
         self._q = np.array([j.position_start() for j in loop.joints])
         self._v_index = np.array([j.velocity_start() for j in loop.joints])
-        self._foot_centre = np.array(FOOT_CENTRE)
         self.observation_space = gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND,
                                                 (ObservationSize(n, setup.gait != "none"),),
                                                 dtype=np.float32)
@@ -185,14 +184,6 @@ class AnymalLocomotionEnv(gym.Env):
         truncated = self._steps >= self._episode_steps and not fallen
         return self._Observation(), reward, fallen, truncated, info
 
-    def BaseVelocity(self):
-        """[v_x, v_y, ω_z] of the base, in its frame's heading (m/s, rad/s)."""
-        plant, plant_context = self._loop.plant, self._PlantContext()
-        X = plant.EvalBodyPoseInWorld(plant_context, self._loop.base)
-        V = plant.EvalBodySpatialVelocityInWorld(plant_context, self._loop.base)
-        R = X.rotation().matrix()
-        return R.T @ V.translational(), R.T @ V.rotational(), R
-
     def _Reward(self, action):
         plant, plant_context = self._loop.plant, self._PlantContext()
         X = plant.EvalBodyPoseInWorld(plant_context, self._loop.base)
@@ -206,7 +197,7 @@ class AnymalLocomotionEnv(gym.Env):
         for foot in self._loop.feet:
             # The sphere's lowest point (its centre is 2.25 cm off the frame's).
             X_WF = plant.EvalBodyPoseInWorld(plant_context, foot).GetAsMatrix34()
-            z = X_WF[2, 3] + X_WF[2, :3] @ self._foot_centre - FOOT_RADIUS
+            z = X_WF[2, 3] + X_WF[2, :3] @ FOOT_CENTRE - FOOT_RADIUS
             v_x, v_y, _ = plant.EvalBodySpatialVelocityInWorld(
                 plant_context, foot).translational()
             speed = math.hypot(v_x, v_y)

@@ -212,14 +212,13 @@ def Twins(hypotheses) -> list[tuple[str, str]]:
     return out
 
 
-def _KnownMass(scenario: JointStation, hypotheses) -> tuple:
+def _KnownMass(scenario: JointStation, twins) -> tuple:
     """The payload the experiment must fix to the robot (`design_mass`), where
-    some hypotheses are twins; none otherwise.
+    some hypotheses are `twins` (`Twins`); none otherwise.
 
     Raises:
         InputError: twins, and no known mass in the scenario.
     """
-    twins = Twins(hypotheses)
     if not twins:
         return ()
     mass = scenario.design_mass
@@ -324,7 +323,8 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     if unknown:
         raise InputError(f"noise floor for unknown joint(s) {sorted(unknown)}")
     tops = TOPS if top_frequencies is None else np.asarray(top_frequencies, float)
-    added = _KnownMass(scenario, hypotheses)
+    twins = Twins(hypotheses)
+    added = _KnownMass(scenario, twins)
     if added and added[0].target not in model.Bodies():
         raise InputError(f"design_mass.body '{added[0].target}': not a link of the robot; "
                          f"its links: {model.Bodies()}")
@@ -333,8 +333,7 @@ def DesignExcitation(scenario: JointStation, hypotheses, *, noise_floor: dict,
     Score = _Separation if len(hypotheses) > 1 else \
         lambda d, h, j, f: _Precision(d, h[0], j, f)
     candidates = []
-    pairs = len(hypotheses) * (len(hypotheses) - 1) // 2
-    twins_only = bool(added) and len(Twins(hypotheses)) == pairs
+    twins_only = bool(twins) and len(twins) == len(hypotheses) * (len(hypotheses) - 1) // 2
     for i, top in enumerate([] if twins_only else tops):
         frequencies = tuple(float(f) for f in np.round(
             np.geomspace(top / 6.0, top, TONES), 4))

@@ -69,7 +69,7 @@ def _Apply(problem, effects, values, rows):
     part of the model: they act at their stages like the fitted ones, their
     loads subtracted from the target, their values never fitted."""
     known = list(getattr(problem, "known", ()))
-    staged = [(e, v) for e, v in known] + list(zip(effects, values))
+    staged = known + list(zip(effects, values))
     motion = problem.motion
     moved = False
     for effect, v in staged:

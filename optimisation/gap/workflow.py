@@ -20,9 +20,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from drakeloop.diagrams.joint.joint_station import EffectConfig, JointStation, RobotUrdf
+from drakeloop.diagrams.joint.joint_station import (
+    CheckEffectTarget,
+    EffectConfig,
+    JointStation,
+    RobotUrdf,
+)
 from drakeloop.effects import EFFECTS, CheckEffectValues, MakeEffect
-from drakeloop.errors import InputError, LogError, ScenarioError
+from drakeloop.errors import InputError, LogError
 from drakeloop.logs import (
     CheckSignals,
     Log,
@@ -306,17 +311,11 @@ def KnownEffects(scenario: JointStation, problem) -> tuple:
         ScenarioError: an effect on a joint or body the robot lacks.
     """
     known = []
+    bodies = problem.model.Bodies()
     for i, config in enumerate(scenario.effects):
         CheckEffectValues(config.name, config.parameters, config.target)
         effect = MakeEffect(config.name, config.target)
-        places = (problem.joints if effect.target_kind in ("joint", "joints")
-                  else problem.model.Bodies() if effect.target_kind in ("body", "bodies")
-                  else None)
-        if places is not None:
-            missing = [t for t in config.target.split(",") if t not in places]
-            if missing:
-                raise ScenarioError(f"effects[{i}]: {config.name} on {missing[0]}, which "
-                                    f"the robot does not have; it has {list(places)}")
+        CheckEffectTarget(i, effect, problem.joints, bodies.__contains__, scenario.robot)
         known.append((effect, {p.name: config.parameters.get(p.name, p.default)
                                for p in effect.parameters}))
     return tuple(known)
